@@ -37,3 +37,7 @@ SCENE_FIELDS = (
 )
 
 Scene = namedtuple("Scene", SCENE_FIELDS)
+
+STATE_FIELDS = ()
+"""Scene arrays the kernels write: per-element history (committed once per accepted step).
+A checkpoint saves them with the state; everything else in a Scene is read-only."""
