@@ -58,7 +58,7 @@ def fydik_run(compiled, steps: int, threads: int = 1):
     state = compiled.initial_state.copy()
     committed = compiled.initial_angles.copy()
     work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
-    frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 5
+    frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
     started = time.perf_counter()
     status = advance(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, steps,
                      H, steps * H, steps, steps, *frames)
@@ -285,7 +285,7 @@ def parallel_speedup(nx: int, steps: int, pairs: int = 5):
         c = compiled[count]
         state, committed = c.initial_state.copy(), c.initial_angles.copy()
         work, stages = allocate_work(state.size, c.n_points, committed.size, tableau.stages)
-        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 5
+        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
         fn = advance if count == 1 else advance_parallel
         started = time.perf_counter()
         fn(c.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, n_steps, H, n_steps * H,

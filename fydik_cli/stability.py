@@ -220,7 +220,9 @@ def law_slopes(kinds: np.ndarray, starts: np.ndarray, pool: np.ndarray, x: np.nd
     """dF/dx of each element's law at x (asymmetric laws: the stiffer branch; tables: the
     steeper of the segments meeting at x)."""
     slope = np.zeros(x.shape)
-    sel = kinds == codes.LINEAR
+    # laws whose largest slope is their k: linear, one-sided, and the history laws (their
+    # elastic stiffness; damage and plasticity only soften them)
+    sel = np.isin(kinds, (codes.LINEAR, codes.TENSION_ONLY, codes.COMPRESSION_ONLY)) | (kinds >= codes.HISTORY)
     slope[sel] = pool[starts[sel]]
     sel = kinds == codes.ASYMMETRIC_LINEAR
     slope[sel] = np.maximum(pool[starts[sel]], pool[starts[sel] + 1])
@@ -288,7 +290,8 @@ def highest_frequency(compiled: CompiledScene) -> float:
     moment = np.zeros(sc.rot_i.size)
     rotation = np.zeros(sc.rot_i.size)
     angles = np.zeros(compiled.initial_angles.size)
-    measure(sc, state, compiled.initial_angles.copy(), angles, force, elongation, moment, rotation, np.zeros(0))
+    measure(sc, state, compiled.initial_angles.copy(), angles, force, elongation, moment, rotation, np.zeros(0),
+            np.zeros(0))
     free = free_dofs(compiled)
     mass = sc.mass
     rows = np.zeros((n, 2))  # Gershgorin row values

@@ -87,7 +87,7 @@ def measured(compiled, state, committed=None):
     rotation, moment = np.zeros(sc.rot_i.size), np.zeros(sc.rot_i.size)
     energy = np.zeros(len(codes.ENERGIES))
     e = np.zeros(0)
-    measure(sc, state, committed.copy(), np.zeros(sc.rot_i.size), e, e, moment, rotation, energy)
+    measure(sc, state, committed.copy(), np.zeros(sc.rot_i.size), e, e, moment, rotation, e, energy)
     return rotation, moment, energy
 
 

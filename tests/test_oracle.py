@@ -204,11 +204,12 @@ def test_energies_match_naive(network):
         _, state, committed = random_sample(compiled, rng)
         energy = np.zeros(len(codes.ENERGIES))
         e = np.zeros(0)
-        measure(sc, state, committed, np.zeros(sc.rot_i.size), e, e, e, e, energy)
+        measure(sc, state, committed, np.zeros(sc.rot_i.size), e, e, e, e, e, energy)
         kinetic, elastic, scale = naive.energies(sc, state, committed)
         assert energy[0] == pytest.approx(kinetic, rel=1e-13)
         assert abs(energy[1] - elastic) <= 1e-12 * scale
-        np.testing.assert_array_equal(energy[2:], state[4 * n:4 * n + 3])
+        np.testing.assert_array_equal(energy[2:5], state[4 * n:4 * n + 3])
+        assert energy[5] == 0.0  # no history-dependent law: nothing dissipated by damage
 
 
 def test_state_after_impose_is_consistent(network):

@@ -50,7 +50,7 @@ def test_parallel_time_loop_matches_serial():
     for compiled, fn in ((serial, advance), (parallel, advance_parallel)):
         state, committed = compiled.initial_state.copy(), compiled.initial_angles.copy()
         work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
-        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 5
+        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
         h = compiled.step
         status = fn(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, 200,
                     h, 200 * h, 200, 200, *frames)

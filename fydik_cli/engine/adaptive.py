@@ -26,7 +26,8 @@ import math
 
 from numba import njit
 
-from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, NON_FINITE, OK, STEP_TOO_SMALL
+from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK, STEP_TOO_SMALL
+from .history import commit, events_full
 from .guard import guard_tick
 from .rhs import evaluate
 from .stepper import all_finite, record
@@ -40,7 +41,7 @@ N_CONTROL = 6
 @njit(cache=True, error_model="numpy")
 def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, guard, error_weight, first_step,
                      n_steps, step, end_time, total_steps, every, rtol, atol, frame_time, frame_state,
-                     frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_energy):
+                     frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
     """Integrate from the time of nominal step `first_step` to that of first_step + n_steps,
     recording a frame at every `every`-th nominal step time and at the end of the run.
 
@@ -63,7 +64,7 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
         return OK, 0, 0, -1
     if control[C_STARTED] == 0.0:
         status = evaluate(sc, t, state, stages[0], committed, angles, fx, fy)
-        committed[:] = angles
+        commit(sc, committed, angles, t)
         if status != OK:
             return DEGENERATE_SPRING, 0, 0, status - 1
         control[C_STARTED] = 1.0
@@ -108,8 +109,8 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
                 for q in range(size):
                     state[q] = trial[q]
                     stages[0][q] = stages[last][q]
-                committed[:] = angles  # angles of y_new, from the FSAL evaluation
                 t = target if clipped else t + hh
+                commit(sc, committed, angles, t)  # history of y_new, from the FSAL evaluation
                 control[C_TIME] = t
                 control[C_ACCEPTED] += 1.0
                 fac = FAC_MAX if err == 0.0 else min(FAC_MAX, max(FAC_MIN, SAFETY * err ** -0.2))
@@ -143,7 +144,10 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
         if index % every == 0 or index == total_steps:
             frame_time[frames] = t
             record(sc, state, committed, angles, frames, frame_state, frame_spring_force,
-                   frame_spring_elongation, frame_moment, frame_rotation, frame_energy)
+                   frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy)
             frames += 1
+            if events_full(sc) and j < n_steps:  # the runner drains the events (at a frame time)
+                control[C_STEP] = h
+                return EVENTS_FULL, covered, frames, -1
     control[C_STEP] = h
     return OK, n_steps, frames, -1

@@ -6,12 +6,21 @@ starting at its offset:
   ASYMMETRIC_LINEAR [k_tension, k_compression]
   POLYNOMIAL        [n, c0 … c(n-1)]
   TABLE             [n, extrapolate (0 linear, 1 constant), x0 … x(n-1), y0 … y(n-1)]
+  TENSION_ONLY      [k, gap]
+  COMPRESSION_ONLY  [k, gap]
+  BRITTLE           [k, tension limit, compression limit]      (inf: unlimited)
+  SOFTENING         [k, limit, shape (0 linear, 1 exponential), u_f (linear) or u_c (exponential), symmetric]
+  PLASTIC           [k, yield force, hardening H]
   T_CONSTANT        [value]
   T_RAMP            [start, duration, amplitude]
   T_HARMONIC        [omega, amplitude, phase, offset]
   T_TABLE           [n, t0 … t(n-1), v0 … v(n-1)]
 """
-LINEAR, ASYMMETRIC_LINEAR, POLYNOMIAL, TABLE = 0, 1, 2, 3
+LINEAR, ASYMMETRIC_LINEAR, POLYNOMIAL, TABLE, TENSION_ONLY, COMPRESSION_ONLY = 0, 1, 2, 3, 4, 5
+# laws with history (engine/history.py): codes from HISTORY on
+HISTORY = 10
+BRITTLE, SOFTENING, PLASTIC = 10, 11, 12
+N_SLOTS = 4  # history slots per element: [s0, s1, active, broken]
 T_CONSTANT, T_RAMP, T_HARMONIC, T_TABLE = 0, 1, 2, 3
 NO_TIME_FUNCTION = -1  # f(t) = 0: a fixed value
 
@@ -20,10 +29,13 @@ AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK = 0, 1, 2
 N_AUX = 3
 
 # Energies recorded per frame, in this order.
-ENERGIES = ("kinetic_energy", "elastic_energy", "damping_dissipation", "load_work", "support_work")
+ENERGIES = ("kinetic_energy", "elastic_energy", "damping_dissipation", "load_work", "support_work",
+            "material_dissipation")
 
 # Kernel status codes.
 OK, NON_FINITE, DEGENERATE_SPRING = 0, 1, 2
 # ENERGY_GROWTH: kinetic + elastic grew beyond what the initial state, loads and supports
 # supplied (engine/guard.py); STEP_TOO_SMALL: the adaptive step fell below its floor.
 ENERGY_GROWTH, STEP_TOO_SMALL = 3, 4
+# EVENTS_FULL: not a failure: the block stopped early for the runner to drain the event buffer.
+EVENTS_FULL = 5

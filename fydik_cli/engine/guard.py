@@ -13,7 +13,9 @@ amount; the run stops (status ENERGY_GROWTH) as soon as
 
     kinetic > factor * (|E0| + max over time |W|) + floor
 
-Why kinetic only: it costs one pass over the points (no element is visited), so the check
+Prescribed velocity components are left out of the kinetic energy: they are imposed, so
+they cannot grow unstably, and a prescribed motion may start with a jump of velocity that
+the support work does not see. Why kinetic only: it costs one pass over the points (no element is visited), so the check
 can run every few steps and stop a blow-up long before it overflows; the criterion is only
 more lenient than one on the stored energy. The dissipated energy is left out of the
 allowance on purpose: it can only lower what is available (so leaving it out never raises a
@@ -49,6 +51,9 @@ def energy_exceeded(sc, state, guard):
     kinetic = 0.0
     for i in range(n):
         kinetic += sc.mass[i] * (state[2 * n + i] ** 2 + state[3 * n + i] ** 2)
+    for p in range(sc.presc_point.size):  # imposed velocities cannot blow up (and may jump)
+        i = sc.presc_point[p]
+        kinetic -= sc.mass[i] * state[(2 + sc.presc_axis[p]) * n + i] ** 2
     kinetic *= 0.5
     supplied = abs(state[4 * n + AUX_LOAD_WORK]) + abs(state[4 * n + AUX_SUPPORT_WORK])
     if supplied > guard[G_SUPPLIED]:
@@ -73,7 +78,7 @@ def guard_tick(sc, state, guard, steps):
 @njit(cache=True, error_model="numpy")
 def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time,
                     total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                    frame_moment, frame_rotation, frame_energy):
+                    frame_moment, frame_rotation, frame_history, frame_energy):
     """`advance` (the explicit Runge–Kutta loop) in chunks that end where the energy check
     is due; same arguments and results, plus the guard array."""
     taken = 0
@@ -83,7 +88,7 @@ def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_st
         status, done, recorded, element = advance(
             sc, a, b, c, state, committed, work, stages, first_step + taken, chunk, step, end_time, total_steps,
             every, frame_time[frames:], frame_state[frames:], frame_spring_force[frames:],
-            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:],
+            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:], frame_history[frames:],
             frame_energy[frames:])
         taken += done
         frames += recorded

@@ -5,7 +5,8 @@ import math
 
 from numba import njit
 
-from .codes import ASYMMETRIC_LINEAR, LINEAR, NO_TIME_FUNCTION, POLYNOMIAL, T_CONSTANT, T_HARMONIC, T_RAMP
+from .codes import (ASYMMETRIC_LINEAR, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, POLYNOMIAL, T_CONSTANT, T_HARMONIC,
+                    T_RAMP, TENSION_ONLY)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -21,6 +22,10 @@ def law_value(kind, pool, start, x):
         for m in range(n - 1, -1, -1):  # Horner
             value = value * x + pool[start + 1 + m]
         return value
+    if kind == TENSION_ONLY:
+        return pool[start] * (x - pool[start + 1]) if x > pool[start + 1] else 0.0
+    if kind == COMPRESSION_ONLY:
+        return pool[start] * (x + pool[start + 1]) if x < -pool[start + 1] else 0.0
     return _table_value(pool, start, x)
 
 
@@ -37,6 +42,12 @@ def law_energy(kind, pool, start, x):
         for m in range(n - 1, -1, -1):
             value = value * x + pool[start + 1 + m] / (m + 1)
         return value * x
+    if kind == TENSION_ONLY:
+        d = max(0.0, x - pool[start + 1])
+        return 0.5 * pool[start] * d * d
+    if kind == COMPRESSION_ONLY:
+        d = min(0.0, x + pool[start + 1])
+        return 0.5 * pool[start] * d * d
     return _table_antiderivative(pool, start, x) - _table_antiderivative(pool, start, 0.0)
 
 

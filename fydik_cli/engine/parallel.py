@@ -10,10 +10,11 @@ from __future__ import annotations
 
 from numba import njit, prange
 
-from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, NON_FINITE, OK
+from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
+from .history import commit, events_full
 from .guard import G_COUNTER, G_INTERVAL, guard_tick
-from .rhs import (add_bend_forces, add_linear_bend_forces, add_linear_spring_forces, add_spring_forces,
-                  point_derivatives, point_forces)
+from .rhs import (add_bend_forces, add_history_bend_forces, add_history_spring_forces, add_linear_bend_forces,
+                  add_linear_spring_forces, add_spring_forces, point_derivatives, point_forces)
 from .stepper import combine, conclude_step
 
 
@@ -31,9 +32,11 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
         bx[:] = 0.0
         by[:] = 0.0
         status[c] = max(add_linear_spring_forces(sc, x, y, bx, by, c, parts),
-                        add_spring_forces(sc, x, y, bx, by, c, parts))
+                        add_spring_forces(sc, x, y, bx, by, c, parts),
+                        add_history_spring_forces(sc, x, y, bx, by, c, parts))
         add_linear_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
+        add_history_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
     for i in prange(n):
         sx, sy = fx[i], fy[i]
         for c in range(parts):
@@ -51,7 +54,7 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
 @njit(cache=True, error_model="numpy")
 def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
                      total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                     frame_moment, frame_rotation, frame_energy):
+                     frame_moment, frame_rotation, frame_history, frame_energy):
     """stepper.advance with the parallel right-hand side (numba compiles a parallel
     region only where it is asked for, so the serial engine does not pay its compile
     time). Take up to n_steps steps from global step `first_step`; record a frame after every
@@ -68,7 +71,7 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
         status = evaluate_parallel(sc, t, state, stages[0], committed, angles, fx, fy)
-        committed[:] = angles  # the accepted state's history: commit once per step
+        commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
         for s in range(1, n_stages):
             combine(state, stages, a[s], h, stage_state)
             status = max(status, evaluate_parallel(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
@@ -77,16 +80,18 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
         combine(state, stages, b, h, state)
         finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
                                        frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_energy)
+                                       frame_moment, frame_rotation, frame_history, frame_energy)
         if not finite:
             return NON_FINITE, m + 1, frames, -1
+        if events_full(sc):
+            return EVENTS_FULL, m + 1, frames, -1
     return OK, n_steps, frames, -1
 
 
 @njit(cache=True, error_model="numpy")
 def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step,
                              end_time, total_steps, every, frame_time, frame_state, frame_spring_force,
-                             frame_spring_elongation, frame_moment, frame_rotation, frame_energy):
+                             frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
     """guard.guarded_advance over advance_parallel (the blow-up check between chunks)."""
     taken = 0
     frames = 0
@@ -95,7 +100,7 @@ def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard,
         status, done, recorded, element = advance_parallel(
             sc, a, b, c, state, committed, work, stages, first_step + taken, chunk, step, end_time, total_steps,
             every, frame_time[frames:], frame_state[frames:], frame_spring_force[frames:],
-            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:],
+            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:], frame_history[frames:],
             frame_energy[frames:])
         taken += done
         frames += recorded

@@ -11,7 +11,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, OK
+from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
+from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .laws import law_energy, law_value, time_value
 
 TWO_PI = 2.0 * math.pi
@@ -198,6 +199,50 @@ def add_bend_forces(sc, x, y, committed, angles, fx, fy, c=0, parts=1):
         add_couples(i, j, k, moment, ux, uy, wx, wy, fx, fy)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def add_history_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
+    """Live springs with a history-dependent law: force from the committed history, the
+    history this state implies into the trial slots (committed only at accepted states)."""
+    status = OK
+    index, history = sc.hist_spring, sc.spring_history
+    lo, hi = part(sc.hist_counts[0], c, parts)
+    for m in range(lo, hi):
+        q = index[1, m]
+        s = index[0, q]
+        i, j = sc.spring_i[s], sc.spring_j[s]
+        dx, dy = x[j] - x[i], y[j] - y[i]
+        length = math.sqrt(dx * dx + dy * dy)
+        if not length > 0.0:
+            status = 1 + s
+        force, s0, s1, active, broken = response(sc.spring_law[s], sc.law_pool, sc.spring_start[s],
+                                                 length - sc.spring_rest[s], history[q, 0, S0], history[q, 0, S1])
+        history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
+        f = force / length
+        gx, gy = f * dx, f * dy
+        fx[i] += gx
+        fy[i] += gy
+        fx[j] -= gx
+        fy[j] -= gy
+    return status
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def add_history_bend_forces(sc, x, y, committed, angles, fx, fy, c=0, parts=1):
+    """Live rotational springs with a history-dependent law (plastic hinges, brittle joints)."""
+    index, history = sc.hist_rot, sc.rot_history
+    lo, hi = part(sc.hist_counts[1], c, parts)
+    for m in range(lo, hi):
+        q = index[1, m]
+        r = index[0, q]
+        i, j, k = sc.rot_i[r], sc.rot_j[r], sc.rot_k[r]
+        phi, ux, uy, wx, wy = bend(x, y, i, j, k, committed[r])
+        angles[r] = phi
+        moment, s0, s1, active, broken = response(sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi - sc.rot_rest[r],
+                                                  history[q, 0, S0], history[q, 0, S1])
+        history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
+        add_couples(i, j, k, moment, ux, uy, wx, wy, fx, fy)
+
+
 @njit(cache=True, error_model="numpy")
 def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
     """deriv = f(t, state). Imposes prescriptions on `state` first.
@@ -211,8 +256,10 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
     load_power, dissipation = point_forces(sc, t, state, fx, fy)
     status = add_linear_spring_forces(sc, x, y, fx, fy)
     status = max(status, add_spring_forces(sc, x, y, fx, fy))
+    status = max(status, add_history_spring_forces(sc, x, y, fx, fy))
     add_linear_bend_forces(sc, x, y, committed, angles, fx, fy)
     add_bend_forces(sc, x, y, committed, angles, fx, fy)
+    add_history_bend_forces(sc, x, y, committed, angles, fx, fy)
     point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation)
     return status
 
@@ -287,37 +334,68 @@ def point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation):
 
 
 @njit(cache=True, error_model="numpy")
-def measure(sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, energy):
-    """Element forces, elongations, moments, rotations and energies of a state.
+def measure(sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, history, energy):
+    """Element forces, elongations, moments, rotations, history and energies of a state.
 
-    Arrays of length zero are skipped (unrequested output); `energy` gets
-    [kinetic, elastic, dissipated, load work, support work].
+    Arrays of length zero are skipped (unrequested output); `history` gets per spring
+    damage and plastic elongation, then per rotational spring damage and plastic rotation
+    (4 blocks); `energy` gets [kinetic, elastic, dissipated, load work, support work,
+    dissipated by damage and plasticity]. History-dependent laws are evaluated from the
+    committed history, as the forces are.
     """
     n = sc.mass.size
+    ns, nr = sc.spring_i.size, sc.rot_i.size
     x, y = state[0:n], state[n:2 * n]
     want_energy = energy.size > 0
-    want_springs = want_energy or spring_force.size > 0 or spring_elongation.size > 0
-    want_rot = want_energy or moment.size > 0 or rotation.size > 0
+    want_history = history.size > 0
+    want_springs = want_energy or want_history or spring_force.size > 0 or spring_elongation.size > 0
+    want_rot = want_energy or want_history or moment.size > 0 or rotation.size > 0
     elastic = 0.0
+    material = 0.0
     if want_springs:
-        for s in range(sc.spring_i.size):
+        for s in range(ns):
             i, j = sc.spring_i[s], sc.spring_j[s]
             elongation = math.hypot(x[j] - x[i], y[j] - y[i]) - sc.spring_rest[s]
             if spring_elongation.size > 0:
                 spring_elongation[s] = elongation
+            law = sc.spring_law[s]
+            if law >= HISTORY:
+                continue
             if spring_force.size > 0:
-                spring_force[s] = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], elongation)
+                spring_force[s] = law_value(law, sc.law_pool, sc.spring_start[s], elongation)
             if want_energy:
-                elastic += law_energy(sc.spring_law[s], sc.law_pool, sc.spring_start[s], elongation)
+                elastic += law_energy(law, sc.law_pool, sc.spring_start[s], elongation)
+        for q in range(sc.spring_history.shape[0]):
+            s = sc.hist_spring[0, q]
+            i, j = sc.spring_i[s], sc.spring_j[s]
+            elongation = math.hypot(x[j] - x[i], y[j] - y[i]) - sc.spring_rest[s]
+            value, e, d = history_measure(sc.spring_law[s], sc.law_pool, sc.spring_start[s], elongation,
+                                          sc.spring_history[q, 0], history, s, ns, want_energy)
+            if spring_force.size > 0:
+                spring_force[s] = value
+            elastic += e
+            material += d
     if want_rot:
-        for r in range(sc.rot_i.size):
+        for r in range(nr):
             phi = bend(x, y, sc.rot_i[r], sc.rot_j[r], sc.rot_k[r], committed[r])[0] - sc.rot_rest[r]
             if rotation.size > 0:
                 rotation[r] = phi
+            law = sc.rot_law[r]
+            if law >= HISTORY:
+                continue
             if moment.size > 0:
-                moment[r] = law_value(sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi)
+                moment[r] = law_value(law, sc.law_pool, sc.rot_start[r], phi)
             if want_energy:
-                elastic += law_energy(sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi)
+                elastic += law_energy(law, sc.law_pool, sc.rot_start[r], phi)
+        for q in range(sc.rot_history.shape[0]):
+            r = sc.hist_rot[0, q]
+            phi = bend(x, y, sc.rot_i[r], sc.rot_j[r], sc.rot_k[r], committed[r])[0] - sc.rot_rest[r]
+            value, e, d = history_measure(sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi, sc.rot_history[q, 0],
+                                          history, 2 * ns + r, nr, want_energy)
+            if moment.size > 0:
+                moment[r] = value
+            elastic += e
+            material += d
     if want_energy:
         kinetic = 0.0
         for i in range(n):
@@ -327,3 +405,21 @@ def measure(sc, state, committed, angles, spring_force, spring_elongation, momen
         energy[2] = state[4 * n + AUX_DISSIPATED]
         energy[3] = state[4 * n + AUX_LOAD_WORK]
         energy[4] = state[4 * n + AUX_SUPPORT_WORK]
+        energy[5] = material
+
+
+@njit(cache=True, error_model="numpy")
+def history_measure(kind, pool, start, x, committed, history, column, stride, want_energy):
+    """One history element in `measure`: (force, stored, dissipated) at x, and its damage
+    and plastic deformation into history[column] and history[column + stride]."""
+    if committed[BROKEN] != 0.0:
+        force, s0, s1, broken = 0.0, committed[S0], committed[S1], 1.0
+    else:
+        force, s0, s1, _, broken = response(kind, pool, start, x, committed[S0], committed[S1])
+    if history.size > 0:
+        history[column] = damage(kind, pool, start, s0, broken)
+        history[column + stride] = s0 if kind == PLASTIC else 0.0
+    if not want_energy:
+        return force, 0.0, 0.0
+    return force, stored_energy(kind, pool, start, x, s0, s1, broken), dissipated_energy(kind, pool, start, s0, s1,
+                                                                                           broken)

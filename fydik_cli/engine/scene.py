@@ -32,12 +32,19 @@ SCENE_FIELDS = (
     # linear rotational springs (index, stiffness) and the others (index)
     "linear_rot", "linear_rot_i", "linear_rot_j", "linear_rot_k_point", "linear_rot_k", "linear_rot_rest",
     "nonlinear_rot",
+    # elements with history-dependent laws (engine/history.py), few fields on purpose (each
+    # field of the scene costs compile time in every kernel): hist_* (2, n) = [the spring or
+    # rotational spring of history element q; the live (unbroken) elements first],
+    # *_history (n, 2, 4) = [committed, trial] slots; hist_counts = [live springs, live
+    # rotational springs, events recorded]; events (capacity, 4) = [time, kind, element
+    # type, element], drained by the runner after each block
+    "hist_spring", "hist_rot", "spring_history", "rot_history", "hist_counts", "events",
     # workspace of the parallel engine: one force buffer per thread (shape (1, 0) when serial)
     "buffer_x", "buffer_y",
 )
 
 Scene = namedtuple("Scene", SCENE_FIELDS)
 
-STATE_FIELDS = ()
+STATE_FIELDS = ("hist_spring", "hist_rot", "spring_history", "rot_history", "hist_counts")
 """Scene arrays the kernels write: per-element history (committed once per accepted step).
 A checkpoint saves them with the state; everything else in a Scene is read-only."""

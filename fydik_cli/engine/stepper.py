@@ -6,14 +6,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .codes import DEGENERATE_SPRING, NON_FINITE, OK
+from .codes import DEGENERATE_SPRING, EVENTS_FULL, NON_FINITE, OK
+from .history import commit, events_full
 from .rhs import evaluate, impose, measure
 
 
 @njit(cache=True, error_model="numpy")
 def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
             total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-            frame_moment, frame_rotation, frame_energy):
+            frame_moment, frame_rotation, frame_history, frame_energy):
     """Take up to n_steps steps from global step `first_step`; record a frame after every
     `every`-th step and after the last step of the run.
 
@@ -28,7 +29,7 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
         status = evaluate(sc, t, state, stages[0], committed, angles, fx, fy)
-        committed[:] = angles  # the accepted state's history: commit once per step
+        commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
         for s in range(1, n_stages):
             combine(state, stages, a[s], h, stage_state)
             status = max(status, evaluate(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
@@ -37,15 +38,17 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
         combine(state, stages, b, h, state)
         finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
                                        frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_energy)
+                                       frame_moment, frame_rotation, frame_history, frame_energy)
         if not finite:
             return NON_FINITE, m + 1, frames, -1
+        if events_full(sc):
+            return EVENTS_FULL, m + 1, frames, -1
     return OK, n_steps, frames, -1
 
 
 @njit(cache=True, error_model="numpy")
 def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame_time, frame_state,
-                  frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_energy):
+                  frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
     """After a step to time t (`done` steps in all): impose the prescribed values, check
     the state is finite, and record a frame when one is due. Returns (finite, frames)."""
     impose(sc, t, state)
@@ -54,7 +57,7 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
     if done % every == 0 or done == total_steps:
         frame_time[frames] = t
         record(sc, state, committed, angles, frames, frame_state, frame_spring_force, frame_spring_elongation,
-               frame_moment, frame_rotation, frame_energy)
+               frame_moment, frame_rotation, frame_history, frame_energy)
         frames += 1
     return True, frames
 
@@ -96,13 +99,22 @@ def all_finite(values):
 
 @njit(cache=True, error_model="numpy")
 def record(sc, state, committed, angles, f, frame_state, frame_spring_force, frame_spring_elongation,
-           frame_moment, frame_rotation, frame_energy):
+           frame_moment, frame_rotation, frame_history, frame_energy):
     """Store frame f: the state (points only) and what `measure` computes."""
     n4 = frame_state.shape[1]
     for q in range(n4):
         frame_state[f, q] = state[q]
     measure(sc, state, committed, angles, frame_spring_force[f], frame_spring_elongation[f],
-            frame_moment[f], frame_rotation[f], frame_energy[f])
+            frame_moment[f], frame_rotation[f], frame_history[f], frame_energy[f])
+
+
+@njit(cache=True, error_model="numpy")
+def settle(sc, t, state, deriv, committed, work):
+    """Commit the history of the final state (no step follows it to do so)."""
+    angles, fx, fy, _ = work
+    status = evaluate(sc, t, state, deriv, committed, angles, fx, fy)
+    commit(sc, committed, angles, t)
+    return status
 
 
 def allocate_work(n_state: int, n_points: int, n_rotational: int, n_stages: int):

@@ -27,7 +27,8 @@ from __future__ import annotations
 
 from numba import njit
 
-from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, NON_FINITE, OK
+from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
+from .history import commit, events_full
 from .guard import guard_tick
 from .rhs import evaluate
 from .stepper import conclude_step
@@ -36,7 +37,7 @@ from .stepper import conclude_step
 @njit(cache=True, error_model="numpy")
 def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps,
                    every, frame_time, frame_state, frame_spring_force, frame_spring_elongation, frame_moment,
-                   frame_rotation, frame_energy):
+                   frame_rotation, frame_history, frame_energy):
     """Take up to n_steps Verlet steps from global step `first_step`; frames as `advance`.
 
     `stages[0]` carries the last evaluation (a_n and the powers) from step to step and from
@@ -50,7 +51,7 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
     frames = 0
     if first_step == 0 and n_steps > 0:
         status = evaluate(sc, 0.0, state, deriv, committed, angles, fx, fy)
-        committed[:] = angles
+        commit(sc, committed, angles, 0.0)
         if status != OK:
             return DEGENERATE_SPRING, 0, 0, status - 1
     for m in range(n_steps):
@@ -66,7 +67,7 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
         for q in range(4 * n, size):
             trial[q] = deriv[q]  # the powers at t_n, kept for the trapezoidal rule
         status = evaluate(sc, t + h, trial, deriv, committed, angles, fx, fy)
-        committed[:] = angles  # the accepted positions' history: commit once per step
+        commit(sc, committed, angles, t + h)  # the accepted positions' history: commit once per step
         if status != OK:
             return DEGENERATE_SPRING, m, frames, status - 1
         for q in range(2 * n):
@@ -76,9 +77,11 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
             state[q] += half * (trial[q] + deriv[q])
         finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
                                        frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_energy)
+                                       frame_moment, frame_rotation, frame_history, frame_energy)
         if not finite:
             return NON_FINITE, m + 1, frames, -1
         if guard_tick(sc, state, guard, 1) != OK:
             return ENERGY_GROWTH, m + 1, frames, -1
+        if events_full(sc):
+            return EVENTS_FULL, m + 1, frames, -1
     return OK, n_steps, frames, -1

@@ -3,16 +3,21 @@
 Each law is a plain value model; the engine evaluates it (engine/laws.py). Units: for a
 translational spring F in N and dl in m; for a rotational spring M in N·m and dphi in rad.
 Positive F is tension; positive M turns the two springs back toward the rest angle.
-History-dependent laws (damage, fracture, plasticity) join this union with their own
-state, committed once per accepted step (see MODEL.md).
+
+History-dependent laws (brittle, softening, plastic) carry a state per element that is
+committed once per accepted step, never inside the trial stages of a step or in a
+rejected adaptive step (engine/history.py); the energy they dissipate is written as
+`material_dissipation`, so that the energy balance still closes. docs/laws.md shows each
+law's curve.
 """
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+import math
+from typing import Annotated, Literal, Optional, Union
 
-from pydantic import Discriminator, Field, Tag, model_validator
+from pydantic import Discriminator, Field, StrictBool, Tag, model_validator
 
-from .base import NonNegative, Num, StrictModel
+from .base import NonNegative, Num, Positive, StrictModel
 
 
 class Linear(StrictModel):
@@ -64,7 +69,141 @@ class Table(StrictModel):
         return self
 
 
-Law = Annotated[Union[Linear, AsymmetricLinear, Polynomial, Table], Field(discriminator="type")]
+class TensionOnly(StrictModel):
+    """F = k·(dl − gap) for dl > gap, else 0: a cable that is slack up to `gap`."""
+
+    type: Literal["tension_only"]
+    k: Positive
+    """Stiffness once taut."""
+    gap: NonNegative = 0.0
+    """Slack: the elongation at which the cable becomes taut (m or rad)."""
+
+
+class CompressionOnly(StrictModel):
+    """F = k·(dl + gap) for dl < −gap, else 0: a contact that closes after `gap`."""
+
+    type: Literal["compression_only"]
+    k: Positive
+    """Stiffness once in contact."""
+    gap: NonNegative = 0.0
+    """Opening: the shortening at which contact begins (m or rad)."""
+
+
+def _limit(elongation, force, k, what) -> float:
+    if elongation is not None and force is not None:
+        raise ValueError(f"give {what}_limit (an elongation) or {what}_strength (a force), not both")
+    if elongation is not None:
+        return float(elongation)
+    if force is not None:
+        return float(force) / k
+    return math.inf
+
+
+class Brittle(StrictModel):
+    """F = k·dl up to a limit, then F = 0 for good (the element breaks).
+
+    Limits in tension and in compression, each as an elongation (`*_limit`) or a force
+    (`*_strength` = k·limit); a side without one is unlimited. Breaking dissipates the
+    energy k·limit²/2 stored at the limit.
+    """
+
+    type: Literal["brittle"]
+    k: Positive
+    """Stiffness before the break."""
+    tension_limit: Optional[Positive] = None
+    """Elongation (m; rad for rotational springs) at which it breaks in tension."""
+    tension_strength: Optional[Positive] = None
+    """Alternatively the force (N; N·m) at which it breaks in tension."""
+    compression_limit: Optional[Positive] = None
+    """Shortening (positive, m or rad) at which it breaks in compression; default unlimited."""
+    compression_strength: Optional[Positive] = None
+    """Alternatively the compressive force (positive) at which it breaks."""
+
+    @model_validator(mode="after")
+    def _check_limits(self):
+        tension = _limit(self.tension_limit, self.tension_strength, self.k, "tension")
+        compression = _limit(self.compression_limit, self.compression_strength, self.k, "compression")
+        if math.isinf(tension) and math.isinf(compression):
+            raise ValueError("give a limit in tension or in compression (tension_limit, tension_strength, "
+                             "compression_limit or compression_strength); without one the law is linear")
+        return self
+
+    @property
+    def tension_elongation(self) -> float:
+        return _limit(self.tension_limit, self.tension_strength, self.k, "tension")
+
+    @property
+    def compression_elongation(self) -> float:
+        return _limit(self.compression_limit, self.compression_strength, self.k, "compression")
+
+
+class Softening(StrictModel):
+    """Quasi-brittle damage: F = k·dl up to the peak, then softening along an envelope.
+
+    Damage is driven by the largest elongation reached, kappa (irreversible): past the
+    peak (dl_p = limit, F_p = k·dl_p) the element unloads and reloads along the damaged
+    secant F = F_env(kappa)/kappa · dl. Envelopes, with G the fracture energy (the area
+    under the whole curve, J):
+
+    - linear: F_env = F_p·(u_f − kappa)/(u_f − dl_p), zero from u_f = 2G/F_p on;
+    - exponential: F_env = F_p·exp(−(kappa − dl_p)/u_c), u_c = (G − F_p·dl_p/2)/F_p
+      (broken once F_env < 10⁻⁶·F_p).
+
+    Damage grows in tension only (compression stays elastic with the undamaged k: a crack
+    closes) unless `symmetric`, where |dl| drives it. Fully damaged, the element breaks
+    and carries no force at all. Dissipated so far: ∫₀^κ F_env − F_env(κ)·κ/2 (G once broken).
+    """
+
+    type: Literal["softening"]
+    k: Positive
+    """Initial stiffness."""
+    limit: Optional[Positive] = None
+    """Elongation at the peak force (m; rad for rotational springs)."""
+    strength: Optional[Positive] = None
+    """Alternatively the peak force (N; N·m) = k·limit."""
+    fracture_energy: Positive
+    """Energy to break the element completely (J): the area under its force–elongation
+    curve; must exceed the elastic energy at the peak, k·limit²/2 (no snap-back)."""
+    softening: Literal["linear", "exponential"] = "linear"
+    """Shape of the softening branch."""
+    symmetric: StrictBool = False
+    """Damage driven by |dl| (e.g. a rotational spring); default: by tension only."""
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.limit is None) == (self.strength is None):
+            raise ValueError("give exactly one of limit (the elongation at the peak) or strength (the peak force)")
+        peak = self.peak_elongation
+        elastic = 0.5 * self.k * peak * peak
+        if not self.fracture_energy > elastic:
+            raise ValueError(f"fracture_energy ({self.fracture_energy:g} J) must exceed the elastic energy at "
+                             f"the peak, k·limit²/2 = {elastic:.6g} J (otherwise the softening branch snaps back)")
+        return self
+
+    @property
+    def peak_elongation(self) -> float:
+        return float(self.limit) if self.limit is not None else float(self.strength) / self.k
+
+
+class Plastic(StrictModel):
+    """Elastic–plastic with linear isotropic hardening (a plastic hinge for rotational springs).
+
+    F = k·(dl − dl_p); the plastic elongation dl_p grows when |F| would exceed
+    F_y + H·alpha (alpha: accumulated plastic elongation), so that the elastic–plastic
+    tangent is k·H/(k + H); H = 0 is perfectly plastic. Dissipated: F_y·alpha + H·alpha²/2.
+    """
+
+    type: Literal["plastic"]
+    k: Positive
+    """Elastic stiffness."""
+    yield_force: Positive
+    """Yield force F_y (N; a yield moment in N·m for rotational springs)."""
+    hardening: NonNegative = 0.0
+    """Plastic modulus H (N/m; N·m/rad): the yield force grows by H per unit of plastic elongation."""
+
+
+Law = Annotated[Union[Linear, AsymmetricLinear, Polynomial, Table, TensionOnly, CompressionOnly, Brittle, Softening,
+                      Plastic], Field(discriminator="type")]
 """A force or moment law, chosen by its `type`."""
 
 

@@ -16,10 +16,11 @@ from .base import Id, Num, StrictModel
 
 POINT_METRICS = {"x": "position", "y": "position", "displacement": "position", "displacement_x": "position",
                  "displacement_y": "position", "vx": "velocity", "vy": "velocity", "speed": "velocity"}
-SPRING_METRICS = {"spring_force": "spring_force", "spring_elongation": "spring_elongation"}
+SPRING_METRICS = {"spring_force": "spring_force", "spring_elongation": "spring_elongation", "spring_damage": "damage"}
 ROTATIONAL_METRICS = {"moment": "moment", "rotation": "rotation"}
 GLOBAL_METRICS = {"kinetic_energy": "energy", "elastic_energy": "energy", "total_energy": "energy",
-                  "damping_dissipation": "energy", "load_work": "energy", "support_work": "energy"}
+                  "damping_dissipation": "energy", "load_work": "energy", "support_work": "energy",
+                  "material_dissipation": "energy"}
 GROUP_OF = {**POINT_METRICS, **SPRING_METRICS, **ROTATIONAL_METRICS, **GLOBAL_METRICS}
 """Metric variable -> the output.variables group it is computed from."""
 
@@ -31,7 +32,8 @@ NEEDS_ELEMENT = ("final", "initial", "mean")
 extreme over all elements when `at` is omitted)."""
 RESERVED = {"case", "case_id", "case_index", "status", "error", "wall_time", "compute_time", "steps", "time",
             "x", "y", "vx", "vy", "spring_force", "spring_elongation", "moment", "rotation", "kinetic_energy",
-            "elastic_energy", "damping_dissipation", "load_work", "support_work", "node_x", "node_y", "mass",
+            "elastic_energy", "damping_dissipation", "load_work", "support_work", "material_dissipation",
+            "spring_damage", "node_x", "node_y", "mass",
             "rest_length", "spring_points", "rotational_spring_points", "network", "point_id", "spring_id",
             "rotational_spring_id"}
 """Names of the collected dataset's own variables, which a metric cannot take."""
@@ -42,9 +44,9 @@ class Metric(StrictModel):
 
     Point variables: x, y (m), displacement (distance from the initial position, m),
     displacement_x, displacement_y (m), vx, vy, speed (m/s). Spring variables: spring_force
-    (N), spring_elongation (m); rotational springs: moment (N·m), rotation (rad). Global:
+    (N), spring_elongation (m), spring_damage (history-dependent laws; 1 = broken); rotational springs: moment (N·m), rotation (rad). Global:
     kinetic_energy, elastic_energy, total_energy (kinetic + elastic), damping_dissipation,
-    load_work, support_work (J). A metric that has no value (a threshold never crossed) is
+    material_dissipation (damage and plasticity), load_work, support_work (J). A metric that has no value (a threshold never crossed) is
     empty: null in the manifest, NaN in the collected dataset.
     """
 

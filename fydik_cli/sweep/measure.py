@@ -13,7 +13,8 @@ import numpy as np
 from ..scenario.metrics import GLOBAL_METRICS, POINT_METRICS, ROTATIONAL_METRICS, Metric
 
 _ELEMENT_IDS = {**{k: "point_id" for k in POINT_METRICS}, "spring_force": "spring_id",
-                "spring_elongation": "spring_id", **{k: "rotational_spring_id" for k in ROTATIONAL_METRICS}}
+                "spring_elongation": "spring_id", "spring_damage": "spring_id",
+                **{k: "rotational_spring_id" for k in ROTATIONAL_METRICS}}
 
 
 def compute(metrics: list[Metric], path: Path) -> dict[str, float | None]:
