@@ -1,16 +1,24 @@
 """Cross-references of a validated scenario: ids → indices, checked all at once.
 
 Every problem is collected (not just the first) with its path into the YAML, so a
-user fixes a file in one pass. The resulting Topology is what `compile.py` builds on.
+user fixes a file in one pass. Elements written in the YAML are checked one by one, the
+rows of tables (tables.py) column by column with numpy, so that 10^6 rows take about a
+second. The resulting Topology holds every element as numpy columns in declaration order
+(YAML elements and table rows alike): it is what `compile.py` builds on.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from bisect import bisect_right
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from ..errors import Problem
 from ..expressions import CONSTANTS, FUNCTIONS
-from .models import Scenario
+from .models import PointsFromTable, RotationalSpringsFromTable, Scenario, SpringsFromTable
+from .tables import STATE_VARIABLES, Tables, _Table, factorize, id_strings, row_problem
 
 
 @dataclass(frozen=True)
@@ -28,20 +36,325 @@ class RotationalJoint:
     """Spring 2 is declared k → j, so angle(j→k) = its angle + π."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
+class PointColumns:
+    """Every point of the scenario, in declaration order."""
+
+    x: np.ndarray
+    y: np.ndarray
+    mass: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    fixed: np.ndarray
+    """(n, 4) bool: x, y, vx, vy held at their initial values."""
+    damping: np.ndarray
+    """(n, 4): c, c2, c3 and 1 for per-component damping: the point's own, else the scenario's."""
+    prescribed: dict[int, dict]
+    """The points with prescribed motions: index -> {state variable: time function}."""
+
+
+@dataclass(frozen=True, eq=False)
+class SpringColumns:
+    """Every translational spring, in declaration order."""
+
+    i: np.ndarray
+    j: np.ndarray
+    """Indices of point1 and point2 (int64; -1 where a point is unknown)."""
+    rest_length: np.ndarray
+    """NaN where it is the initial distance."""
+    law: np.ndarray
+    """Index into `laws` of each spring's law."""
+    laws: list
+    """Law names (entries of `functions`) and inline laws."""
+
+
+@dataclass(frozen=True, eq=False)
+class RotationalColumns:
+    """Every rotational spring, in declaration order: springs i–j and j–k, j the centre."""
+
+    spring1: np.ndarray
+    spring2: np.ndarray
+    i: np.ndarray
+    j: np.ndarray
+    k: np.ndarray
+    flip1: np.ndarray
+    """Spring 1 is declared j → i, so angle(i→j) = its angle + π."""
+    flip2: np.ndarray
+    """Spring 2 is declared k → j, so angle(j→k) = its angle + π."""
+    rest_angle: np.ndarray
+    """NaN where it is the initial angle."""
+    correct_angle: np.ndarray
+    law: np.ndarray
+    laws: list
+
+
+class Names(Sequence):
+    """Element ids, made into text when first used: the default ids of 10^6 table rows
+    ('<point1>-<point2>', 'r<index>') take a second to write, which a validation that never
+    shows them need not spend. Behaves as a list of str (len, index, iterate, ==)."""
+
+    def __init__(self):
+        self._pieces: list[tuple] = []
+        self._size = 0
+        self._built: list[str] | None = None
+
+    def extend(self, names: list[str]) -> None:
+        self._pieces.append(("list", names))
+        self._size += len(names)
+
+    def pairs(self, point_names: np.ndarray, first: np.ndarray, second: np.ndarray, given: list[str] | None) -> None:
+        """'<point1>-<point2>' from the points' ids (an object array), where `given` is ''."""
+        self._pieces.append(("pairs", point_names, first, second, given))
+        self._size += first.size
+
+    def numbered(self, start: int, stop: int, given: list[str] | None) -> None:
+        """'r<index>' for index in [start, stop), where `given` is ''."""
+        self._pieces.append(("numbered", start, stop, given))
+        self._size += stop - start
+
+    def _list(self) -> list[str]:
+        if self._built is None:
+            built: list[str] = []
+            for piece in self._pieces:
+                if piece[0] == "list":
+                    built.extend(piece[1])
+                elif piece[0] == "pairs":
+                    _, names, first, second, given = piece
+                    pairs = zip(names[first].tolist(), names[second].tolist())
+                    built.extend(f"{a}-{b}" for a, b in pairs) if given is None else \
+                        built.extend(g or f"{a}-{b}" for g, (a, b) in zip(given, pairs))
+                else:
+                    _, start, stop, given = piece
+                    built.extend(f"r{m}" for m in range(start, stop)) if given is None else \
+                        built.extend(g or f"r{m}" for m, g in zip(range(start, stop), given))
+            self._built, self._pieces = built, []
+        return self._built
+
+    def __len__(self) -> int:
+        return self._size
+
+    def __getitem__(self, index):
+        return self._list()[index]
+
+    def __iter__(self):
+        return iter(self._list())
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Sequence) and not isinstance(other, str) and self._list() == list(other)
+
+    def __array__(self, dtype=None, copy=None):
+        return np.array(self._list(), dtype=object if dtype is None else dtype)
+
+    def __repr__(self) -> str:
+        return f"Names({self._list()!r})" if self._size <= 20 else f"Names(<{self._size:,} ids>)"
+
+
+@dataclass(frozen=True, eq=False)
 class Topology:
     point_ids: list[str]
-    spring_ids: list[str]
-    rotational_ids: list[str]
-    spring_points: list[tuple[int, int]]
-    joints: list[RotationalJoint]
+    spring_ids: Names
+    """Spring ids: a list of str (made into text when first used)."""
+    rotational_ids: Names
+    points: PointColumns
+    springs: SpringColumns
+    rotational: RotationalColumns
+    point_index: dict[str, int] = field(default_factory=dict, repr=False)
+    """Point id -> index."""
 
     @property
-    def point_index(self) -> dict[str, int]:
-        return {pid: i for i, pid in enumerate(self.point_ids)}
+    def spring_points(self) -> list[tuple[int, int]]:
+        return list(zip(self.springs.i.tolist(), self.springs.j.tolist()))
+
+    @property
+    def joints(self) -> list[RotationalJoint]:
+        r = self.rotational
+        return [RotationalJoint(*values) for values in zip(
+            r.spring1.tolist(), r.spring2.tolist(), r.i.tolist(), r.j.tolist(), r.k.tolist(),
+            r.flip1.tolist(), r.flip2.tolist())]
 
 
-def resolve(scenario: Scenario) -> tuple[Topology, list[Problem]]:
+class _Layout:
+    """Where each element of one list comes from: a YAML item, or a row of a table item."""
+
+    def __init__(self, key: str):
+        self.key, self.starts, self.items, self.tables = key, [], [], []
+
+    def add(self, item: int, start: int, table: _Table | None = None) -> None:
+        self.starts.append(start)
+        self.items.append(item)
+        self.tables.append(table)
+
+    def describe(self, position: int) -> str:
+        """'springs[4]', or 'points[3] (points.csv row 12)'."""
+        k = bisect_right(self.starts, position) - 1
+        text = f"{self.key}[{self.items[k]}]"
+        table = self.tables[k]
+        return text if table is None else f"{text} ({table.where(position - self.starts[k])})"
+
+
+def _canonical_int(text: str) -> int | None:
+    body = text[1:] if text.startswith("-") else text
+    if body.isdigit() and body.isascii() and str(int(text)) == text:
+        return int(text)
+    return None
+
+
+class _Lookup:
+    """Ids -> indices: a dict, and for integer ids a lookup table that numpy indexes."""
+
+    def __init__(self, index: dict[str, int], int_keys: np.ndarray | None = None):
+        self.index, self.int_keys, self.table, self.sorted = index, int_keys, None, None
+        if int_keys is not None and int_keys.size:
+            low, high = int(int_keys.min()), int(int_keys.max())
+            if high - low <= 4 * int_keys.size + 1024:
+                table = np.full(high - low + 1, -1, dtype=np.int64)
+                table[(int_keys - low)[::-1]] = np.arange(int_keys.size)[::-1]  # the first of equal ids wins
+                self.low, self.table = low, table
+            else:
+                self.order = np.argsort(int_keys, kind="stable")
+                self.sorted = int_keys[self.order]
+
+    def get(self, ref: str) -> int | None:
+        return self.index.get(ref)
+
+    def find(self, refs: np.ndarray) -> np.ndarray:
+        """Index of each ref (int64), -1 where unknown."""
+        if refs.dtype.kind in "iu" and self.int_keys is not None:
+            refs = refs.astype(np.int64, copy=False)
+            if self.table is not None:
+                shifted = refs - self.low
+                if not shifted.size or (shifted.min() >= 0 and shifted.max() < self.table.size):
+                    return self.table[shifted]
+                inside = (shifted >= 0) & (shifted < self.table.size)
+                out = np.full(refs.size, -1, dtype=np.int64)
+                out[inside] = self.table[shifted[inside]]
+                return out
+            if self.sorted is None:
+                return np.full(refs.size, -1, dtype=np.int64)
+            at = np.minimum(np.searchsorted(self.sorted, refs), self.sorted.size - 1)
+            return np.where(self.sorted[at] == refs, self.order[at], -1)
+        get = self.index.get
+        names = id_strings(refs)
+        return np.fromiter((get(name, -1) for name in names), dtype=np.int64, count=len(names))
+
+
+class _Pairs:
+    """Which spring joins two points (the first declared), for rotational springs given by points."""
+
+    def __init__(self, i: np.ndarray, j: np.ndarray, n_points: int):
+        valid = np.flatnonzero((i >= 0) & (j >= 0) & (i != j))
+        self.n = max(n_points, 1)
+        keys = self._keys(i[valid], j[valid])
+        self.keys, first = np.unique(keys, return_index=True)
+        self.spring = valid[first]
+
+    def _keys(self, a, b):
+        return np.minimum(a, b) * self.n + np.maximum(a, b)
+
+    def find(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        out = np.full(a.size, -1, dtype=np.int64)
+        if not self.keys.size:
+            return out
+        valid = (a >= 0) & (b >= 0)
+        keys = self._keys(a[valid], b[valid])
+        at = np.minimum(np.searchsorted(self.keys, keys), self.keys.size - 1)
+        out[valid] = np.where(self.keys[at] == keys, self.spring[at], -1)
+        return out
+
+    def get(self, a: int, b: int) -> int | None:
+        found = int(self.find(np.array([a]), np.array([b]))[0])
+        return found if found >= 0 else None
+
+
+def _joints(s1: np.ndarray, s2: np.ndarray, si: np.ndarray, sj: np.ndarray):
+    """Orient springs s1, s2 as i→j and j→k around their shared point j (vectorised `_joint`):
+    (i, j, k, flip1, flip2, shared), shared = the number of points the two springs share."""
+    a1, b1, a2, b2 = si[s1], sj[s1], si[s2], sj[s2]
+    shared = ((a1 == a2).astype(np.int64) + (a1 == b2) + (b1 == a2) + (b1 == b2))
+    j = np.where((a1 == a2) | (a1 == b2), a1, b1)
+    return a1 + b1 - j, j, a2 + b2 - j, a1 == j, b2 == j, shared
+
+
+def _damping_row(d) -> list[float]:
+    return [d.c, d.c2, d.c3, 1.0 if d.mode == "per_component" else 0.0]
+
+
+class _Laws:
+    """The laws of one kind of element: a slot per name and per inline law."""
+
+    def __init__(self, functions: dict):
+        self.functions, self.laws, self.names = functions, [], {}
+
+    def slot(self, ref) -> int:
+        if isinstance(ref, str):
+            if ref not in self.names:
+                self.names[ref] = len(self.laws)
+                self.laws.append(ref)
+            return self.names[ref]
+        self.laws.append(ref)
+        return len(self.laws) - 1
+
+    def known(self) -> str:
+        return ", ".join(self.functions) or "none defined"
+
+    def of_table(self, path: tuple, table, default, out: np.ndarray, problems: list, what: str) -> None:
+        """Each row's law: its `function` column, else the item's `function`."""
+        fallback = self.slot(default) if default is not None and (not isinstance(default, str)
+                                                                   or default in self.functions) else None
+        if table.function is None:
+            if default is None:
+                problems.append(Problem(path, f"{table.file}: no `function` column, so the item needs a "
+                                              f"`function:` (the {what} law: a name from `functions` or inline)"))
+            out[:] = fallback if fallback is not None else 0
+            return
+        names, codes = factorize(table.function)
+        for code, name in enumerate(names):
+            rows = codes == code
+            if name == "":
+                if default is None:
+                    problems.append(row_problem(path, table, rows, "function", "is empty and the item gives "
+                                                                               "no `function:`"))
+                out[rows] = fallback if fallback is not None else 0
+            elif name not in self.functions:
+                problems.append(row_problem(path, table, rows, "function",
+                                            f"unknown function '{name}' (functions: {self.known()})"))
+                out[rows] = 0
+            else:
+                out[rows] = self.slot(name)
+
+
+def _unknown_rows(problems, path, table, found, refs, column, kind) -> None:
+    bad = found < 0
+    if bad.any():
+        ref = id_strings(refs[bad][:1])[0]
+        problems.append(row_problem(path, table, bad, column, f"unknown {kind} '{ref}'"))
+
+
+def _duplicates(ids: list[str], layout: _Layout, yaml_only: set, kind: str, path_of, problems) -> None:
+    """Report duplicate ids that involve a table row (the YAML ones are reported one by one)."""
+    first: dict[str, int] = {}
+    rows_of: dict[int, list] = {}
+    for position, eid in enumerate(ids):
+        earlier = first.setdefault(eid, position)
+        if earlier == position:
+            continue
+        k = bisect_right(layout.starts, position) - 1
+        if layout.tables[k] is None:
+            if bisect_right(layout.starts, earlier) - 1 in yaml_only:
+                continue  # YAML and YAML: reported already
+            problems.append(Problem(path_of(layout.items[k]), f"duplicate {kind} id '{eid}' "
+                                                              f"(first at {layout.describe(earlier)})"))
+        else:
+            rows_of.setdefault(k, []).append((position - layout.starts[k], eid, earlier))
+    for k, found in rows_of.items():
+        row, eid, earlier = found[0]
+        problems.append(row_problem((layout.key, layout.items[k]), layout.tables[k], [r for r, _, _ in found], "id",
+                                    f"duplicate {kind} id '{eid}' (first at {layout.describe(earlier)})"))
+
+
+def resolve(scenario: Scenario, tables: Tables | None = None) -> tuple[Topology, list[Problem]]:
+    """Check the cross-references of `scenario` (whose table items were read into `tables`)."""
+    tables = tables if tables is not None else Tables()
     problems: list[Problem] = []
     add = lambda path, msg: problems.append(Problem(tuple(path), msg))  # noqa: E731
 
@@ -51,85 +364,233 @@ def resolve(scenario: Scenario) -> tuple[Topology, list[Problem]]:
         elif name in CONSTANTS or name in FUNCTIONS:
             add(("parameters", name), f"'{name}' is a built-in name and cannot be a parameter")
 
-    point_index: dict[str, int] = {}
-    for n, point in enumerate(scenario.points):
-        if point.id in point_index:
-            add(("points", n, "id"), f"duplicate point id '{point.id}' (first at points[{point_index[point.id]}])")
-        else:
-            point_index[point.id] = n
-        fixed = set(point.fixed)
-        for var in point.prescribed:
-            if var in fixed:
-                add(("points", n, "prescribed", var), f"'{var}' is both fixed and prescribed")
-        for pos, vel in (("x", "vx"), ("y", "vy")):
-            if pos in point.prescribed and (vel in point.prescribed or vel in fixed):
-                add(("points", n, "prescribed", pos),
-                    f"prescribing {pos} also sets {vel}; do not fix or prescribe {vel} as well")
-            if pos in fixed and vel in point.prescribed:
-                add(("points", n, "prescribed", vel), f"{pos} is fixed, so {vel} is 0; it cannot be prescribed")
+    points, point_ids, lookup = _points(scenario, tables, add, problems)
+    n_points = len(point_ids)
 
     def point_ref(path, ref) -> int | None:
-        if ref not in point_index:
+        found = lookup.get(ref)
+        if found is None:
             add(path, f"unknown point '{ref}'")
-            return None
-        return point_index[ref]
+        return found
 
     def law_ref(path, ref) -> None:
         if isinstance(ref, str) and ref not in scenario.functions:
             known = ", ".join(scenario.functions) or "none defined"
             add(path, f"unknown function '{ref}' (functions: {known})")
 
+    # springs
+    layout = _Layout("springs")
+    items = scenario.springs
+    sizes = [len(tables.springs[n]) if n in tables.springs else 0 if isinstance(item, SpringsFromTable) else 1
+             for n, item in enumerate(items)]
+    total = sum(sizes)
+    spring_i, spring_j = np.full(total, -1, dtype=np.int64), np.full(total, -1, dtype=np.int64)
+    spring_rest, spring_law = np.full(total, np.nan), np.zeros(total, dtype=np.int64)
+    spring_laws = _Laws(scenario.functions)
     spring_index: dict[str, int] = {}
-    spring_ids: list[str] = []
-    spring_points: list[tuple[int, int]] = []
-    pair_to_spring: dict[frozenset, int] = {}
-    for n, spring in enumerate(scenario.springs):
+    spring_ids = Names()
+    named_springs = False  # some spring gives its id (else all ids are '<point1>-<point2>')
+    yaml_items: set[int] = set()
+    point_names = None
+    position = 0
+    for n, item in enumerate(items):
+        if isinstance(item, SpringsFromTable):
+            table = tables.springs.get(n)
+            if table is None:
+                continue
+            path, stop = ("springs", n), position + len(table)
+            layout.add(n, position, table)
+            a, b = lookup.find(table.point1), lookup.find(table.point2)
+            _unknown_rows(problems, path, table, a, table.point1, "point1", "point")
+            _unknown_rows(problems, path, table, b, table.point2, "point2", "point")
+            known = (a >= 0) & (b >= 0)
+            same = known & (a == b)
+            if same.any():
+                ref = id_strings(table.point1[same][:1])[0]
+                problems.append(row_problem(path, table, same, "point2",
+                                            f"a spring joins two different points, not '{ref}' twice"))
+            coincide = known & ~same
+            coincide[coincide] = (points.x[a[coincide]] == points.x[b[coincide]]) & \
+                                 (points.y[a[coincide]] == points.y[b[coincide]])
+            if coincide.any():
+                first = int(np.flatnonzero(coincide)[0])
+                problems.append(row_problem(path, table, coincide, "point2",
+                                            f"points '{point_ids[a[first]]}' and '{point_ids[b[first]]}' "
+                                            "coincide: a zero-length spring has no direction"))
+            spring_i[position:stop], spring_j[position:stop] = a, b
+            spring_rest[position:stop] = table.rest_length
+            if isinstance(item.function, str):
+                law_ref(path + ("function",), item.function)
+            spring_laws.of_table(path, table, item.function, spring_law[position:stop], problems, "force")
+            given = id_strings(table.ids) if table.ids is not None else None
+            named_springs = named_springs or (given is not None and any(given))
+            if known.all():  # '<point1>-<point2>' from the points' own ids, when first used
+                if point_names is None:
+                    point_names = np.array(point_ids, dtype=object)
+                spring_ids.pairs(point_names, spring_i[position:stop], spring_j[position:stop], given)
+            else:
+                first, second = id_strings(table.point1), id_strings(table.point2)
+                spring_ids.extend([g or f"{p}-{q}" for g, p, q in zip(given or [""] * len(first), first, second)])
+            position = stop
+            continue
+        spring = item
+        layout.add(n, position)
+        yaml_items.add(len(layout.items) - 1)
         a, b = spring.points
         sid = spring.id if spring.id is not None else f"{a}-{b}"
         if sid in spring_index:
             hint = "" if spring.id is not None else " (the default id is '<point1>-<point2>'; give one an id)"
             add(("springs", n, "id") if spring.id is not None else ("springs", n),
-                f"duplicate spring id '{sid}' (first at springs[{spring_index[sid]}]){hint}")
+                f"duplicate spring id '{sid}' (first at {layout.describe(spring_index[sid])}){hint}")
         else:
-            spring_index[sid] = n
-        spring_ids.append(sid)
+            spring_index[sid] = position
+        spring_ids.extend([sid])
+        named_springs = named_springs or spring.id is not None
         i, j = point_ref(("springs", n, "points", 0), a), point_ref(("springs", n, "points", 1), b)
         law_ref(("springs", n, "function"), spring.function)
+        spring_law[position] = spring_laws.slot(spring.function)
+        if spring.rest_length is not None:
+            spring_rest[position] = spring.rest_length
         if i is not None and j is not None:
             if i == j:
                 add(("springs", n, "points"), f"a spring joins two different points, not '{a}' twice")
-            else:
-                p, q = scenario.points[i], scenario.points[j]
-                if math.hypot(q.x - p.x, q.y - p.y) == 0.0:
-                    add(("springs", n, "points"),
-                        f"points '{a}' and '{b}' coincide: a zero-length spring has no direction")
-                pair_to_spring.setdefault(frozenset((i, j)), n)
-        spring_points.append((i if i is not None else -1, j if j is not None else -1))
+            elif math.hypot(points.x[j] - points.x[i], points.y[j] - points.y[i]) == 0.0:
+                add(("springs", n, "points"),
+                    f"points '{a}' and '{b}' coincide: a zero-length spring has no direction")
+        spring_i[position] = i if i is not None else -1
+        spring_j[position] = j if j is not None else -1
+        position += 1
+    if tables.springs and _may_repeat(spring_ids, named_springs, lookup, spring_i, spring_j, n_points):
+        _duplicates(list(spring_ids), layout, yaml_items, "spring", lambda n: ("springs", n, "id"), problems)
 
-    joints: list[RotationalJoint] = []
-    rotational_ids: list[str] = []
+    spring_lookup = None
+
+    def springs_by_id() -> _Lookup:
+        nonlocal spring_lookup
+        if spring_lookup is None:
+            spring_lookup = _Lookup(spring_index if not tables.springs else dict(zip(spring_ids, range(total))))
+        return spring_lookup
+
+    pairs = None
+
+    def pair_index() -> _Pairs:
+        nonlocal pairs
+        if pairs is None:
+            pairs = _Pairs(spring_i, spring_j, n_points)
+        return pairs
+
+    # rotational springs
+    rot_layout = _Layout("rotational_springs")
+    items = scenario.rotational_springs
+    sizes = [len(tables.rotational_springs[n]) if n in tables.rotational_springs
+             else 0 if isinstance(item, RotationalSpringsFromTable) else 1 for n, item in enumerate(items)]
+    total_rot = sum(sizes)
+    columns = {name: np.full(total_rot, -1, dtype=np.int64) for name in ("spring1", "spring2", "i", "j", "k")}
+    flips = np.zeros((2, total_rot), dtype=bool)
+    rot_rest, rot_correct = np.full(total_rot, np.nan), np.zeros(total_rot, dtype=bool)
+    rot_law = np.zeros(total_rot, dtype=np.int64)
+    rot_laws = _Laws(scenario.functions)
+    rotational_ids = Names()
+    named_rotational = False
     seen_rot: dict[str, int] = {}
-    for n, rot in enumerate(scenario.rotational_springs):
-        rid = rot.id if rot.id is not None else f"r{n}"
+    yaml_rot: set[int] = set()
+
+    def store(where, joint) -> None:
+        for name, values in zip(("i", "j", "k"), joint[:3]):
+            columns[name][where] = values
+        flips[0, where], flips[1, where] = joint[3], joint[4]
+
+    position = 0
+    for n, item in enumerate(items):
+        if isinstance(item, RotationalSpringsFromTable):
+            table = tables.rotational_springs.get(n)
+            if table is None:
+                continue
+            path, stop = ("rotational_springs", n), position + len(table)
+            part = slice(position, stop)
+            rot_layout.add(n, position, table)
+            if table.springs is not None:
+                s1, s2 = (springs_by_id().find(refs) for refs in table.springs)
+                _unknown_rows(problems, path, table, s1, table.springs[0], "spring1", "spring")
+                _unknown_rows(problems, path, table, s2, table.springs[1], "spring2", "spring")
+                ok = (s1 >= 0) & (s2 >= 0)
+                if ok.any():
+                    rows = np.flatnonzero(ok)
+                    a, b = s1[rows], s2[rows]
+                    shared = _joints(a, b, spring_i, spring_j)[5]
+                    resolved = (spring_i[a] >= 0) & (spring_j[a] >= 0) & (spring_i[b] >= 0) & (spring_j[b] >= 0)
+                    for bad, why in ((resolved & (a == b), "are the same spring"),
+                                     (resolved & (a != b) & (shared == 2), "join the same two points"),
+                                     (resolved & (a != b) & (shared == 0), "share no point")):
+                        if bad.any():
+                            first = int(rows[bad][0])
+                            names = id_strings(table.springs[0][first:first + 1]) + \
+                                id_strings(table.springs[1][first:first + 1])
+                            problems.append(row_problem(path, table, rows[bad], "spring2",
+                                                        f"springs '{names[0]}' and '{names[1]}' {why}"))
+                    ok[rows[~(resolved & (a != b) & (shared == 1))]] = False
+            else:
+                ends = [lookup.find(refs) for refs in table.points]
+                for refs, found, column in zip(table.points, ends, ("point_i", "point_j", "point_k")):
+                    _unknown_rows(problems, path, table, found, refs, column, "point")
+                pi, pj, pk = ends
+                known = (pi >= 0) & (pj >= 0) & (pk >= 0)
+                alike = known & ((pi == pj) | (pj == pk) | (pi == pk))
+                if alike.any():
+                    problems.append(row_problem(path, table, alike, "point_k", "the three points must be different"))
+                usable = known & ~alike
+                s1, s2 = pair_index().find(pi, pj), pair_index().find(pj, pk)
+                for found, (p, q) in ((s1, (pi, pj)), (s2, (pj, pk))):
+                    missing = usable & (found < 0)
+                    if missing.any():
+                        first = int(np.flatnonzero(missing)[0])
+                        problems.append(row_problem(path, table, missing, "point_j",
+                                                    f"no spring joins '{point_ids[p[first]]}' and "
+                                                    f"'{point_ids[q[first]]}'"))
+                ok = usable & (s1 >= 0) & (s2 >= 0)
+            where = np.flatnonzero(ok)
+            columns["spring1"][position + where], columns["spring2"][position + where] = s1[where], s2[where]
+            store(position + where, _joints(s1[where], s2[where], spring_i, spring_j)[:5])
+            rot_rest[part] = table.rest_angle
+            rot_correct[part] = item.correct_angle if table.correct_angle is None else \
+                np.where(table.correct_angle >= 0, table.correct_angle == 1, item.correct_angle)
+            if isinstance(item.function, str):
+                law_ref(path + ("function",), item.function)
+            rot_laws.of_table(path, table, item.function, rot_law[part], problems, "moment")
+            given = id_strings(table.ids) if table.ids is not None else None
+            named_rotational = named_rotational or (given is not None and any(given))
+            rotational_ids.numbered(position, stop, given)
+            position = stop
+            continue
+        rot = item
+        rot_layout.add(n, position)
+        yaml_rot.add(len(rot_layout.items) - 1)
+        rid = rot.id if rot.id is not None else f"r{position}"
         if rid in seen_rot:
             add(("rotational_springs", n, "id"), f"duplicate rotational spring id '{rid}' "
-                                                  f"(first at rotational_springs[{seen_rot[rid]}])")
-        seen_rot.setdefault(rid, n)
-        rotational_ids.append(rid)
+                                                  f"(first at {rot_layout.describe(seen_rot[rid])})")
+        seen_rot.setdefault(rid, position)
+        rotational_ids.extend([rid])
+        named_rotational = named_rotational or rot.id is not None
         law_ref(("rotational_springs", n, "function"), rot.function)
+        rot_law[position] = rot_laws.slot(rot.function)
+        if rot.rest_angle is not None:
+            rot_rest[position] = rot.rest_angle
+        rot_correct[position] = rot.correct_angle
         joint = None
         if rot.springs is not None:
             refs = []
             for m, sref in enumerate(rot.springs):
-                if sref not in spring_index:
+                found = springs_by_id().get(sref)
+                if found is None:
                     add(("rotational_springs", n, "springs", m), f"unknown spring '{sref}'")
                 else:
-                    refs.append(spring_index[sref])
+                    refs.append(found)
             if len(refs) == 2:
-                joint = _joint(refs[0], refs[1], spring_points)
+                joint = _joint(refs[0], refs[1], spring_i, spring_j)
                 if joint is None:
                     s1, s2 = rot.springs
-                    shared = set(spring_points[refs[0]]) & set(spring_points[refs[1]])
+                    shared = {spring_i[refs[0]], spring_j[refs[0]]} & {spring_i[refs[1]], spring_j[refs[1]]}
                     why = "are the same spring" if refs[0] == refs[1] else (
                         "join the same two points" if len(shared) == 2 else "share no point")
                     if -1 not in shared:
@@ -143,15 +604,20 @@ def resolve(scenario: Scenario) -> tuple[Topology, list[Problem]]:
                 else:
                     found = []
                     for a, b in ((i, j), (j, k)):
-                        s = pair_to_spring.get(frozenset((a, b)))
+                        s = pair_index().get(a, b)
                         if s is None:
                             add(("rotational_springs", n, "points"),
-                                f"no spring joins '{scenario.points[a].id}' and '{scenario.points[b].id}'")
+                                f"no spring joins '{point_ids[a]}' and '{point_ids[b]}'")
                         found.append(s)
                     if None not in found:
-                        joint = _joint(found[0], found[1], spring_points)
+                        joint = _joint(found[0], found[1], spring_i, spring_j)
         if joint is not None:
-            joints.append(joint)
+            columns["spring1"][position], columns["spring2"][position] = joint.spring1, joint.spring2
+            store(position, (joint.i, joint.j, joint.k, joint.flip1, joint.flip2))
+        position += 1
+    if tables.rotational_springs and named_rotational and len(set(rotational_ids)) < len(rotational_ids):
+        _duplicates(rotational_ids, rot_layout, yaml_rot, "rotational spring",
+                    lambda n: ("rotational_springs", n, "id"), problems)
 
     for n, load in enumerate(scenario.loads):
         point_ref(("loads", n, "point"), load.point)
@@ -169,20 +635,131 @@ def resolve(scenario: Scenario) -> tuple[Topology, list[Problem]]:
     if scenario.metrics:
         from .metrics import metric_problems
 
-        problems.extend(metric_problems(scenario, point_index, spring_index, rotational_ids))
+        problems.extend(metric_problems(scenario, lookup.index, spring_ids, rotational_ids))
 
-    topology = Topology(list(point_index) if len(point_index) == len(scenario.points)
-                        else [p.id for p in scenario.points],
-                        spring_ids, rotational_ids, spring_points, joints)
+    springs = SpringColumns(spring_i, spring_j, spring_rest, spring_law, spring_laws.laws)
+    rotational = RotationalColumns(columns["spring1"], columns["spring2"], columns["i"], columns["j"], columns["k"],
+                                   flips[0], flips[1], rot_rest, rot_correct, rot_law, rot_laws.laws)
+    topology = Topology(point_ids, spring_ids, rotational_ids, points, springs, rotational, lookup.index)
     return topology, problems
 
 
-def _joint(s1: int, s2: int, spring_points: list[tuple[int, int]]) -> RotationalJoint | None:
+def _may_repeat(ids: Names, named: bool, lookup: _Lookup, i: np.ndarray, j: np.ndarray, n_points: int) -> bool:
+    """Whether two springs may share an id. When every id is '<point1>-<point2>' of integer
+    point ids, two ids are equal exactly when the ordered pairs of points are (no text needed)."""
+    if not named and lookup.int_keys is not None:
+        known = (i >= 0) & (j >= 0)
+        keys = np.sort(i[known] * max(n_points, 1) + j[known])  # (np.unique hashes: several times slower)
+        return bool(np.any(keys[1:] == keys[:-1]))
+    return len(set(ids)) < len(ids)
+
+
+def _points(scenario: Scenario, tables: Tables, add, problems) -> tuple[PointColumns, list[str], _Lookup]:
+    """The points' columns, ids and id lookup; duplicate ids and conflicting motions reported."""
+    items = scenario.points
+    sizes = [len(tables.points[n]) if n in tables.points else 0 if isinstance(item, PointsFromTable) else 1
+             for n, item in enumerate(items)]
+    total = sum(sizes)
+    x, y, mass, vx, vy = (np.zeros(total) for _ in range(5))
+    fixed = np.zeros((total, 4), dtype=bool)
+    damping = np.zeros((total, 4))
+    if scenario.damping is not None:
+        damping[:] = _damping_row(scenario.damping)
+    prescribed: dict[int, dict] = {}
+    ids: list[str] = []
+    index: dict[str, int] = {}
+    int_keys = np.zeros(total, dtype=np.int64)
+    all_int = True
+    layout = _Layout("points")
+    yaml_at, yaml_points = [], []
+    starts = {}
+    position = 0
+    for n, item in enumerate(items):
+        if isinstance(item, PointsFromTable):
+            table = tables.points.get(n)
+            if table is None:
+                continue
+            stop = position + len(table)
+            part = slice(position, stop)
+            layout.add(n, position, table)
+            starts[n] = position
+            for column, values in ((x, table.x), (y, table.y), (mass, table.mass), (vx, table.vx), (vy, table.vy)):
+                column[part] = values
+            fixed[part] = table.fixed
+            if item.damping is not None:
+                damping[part] = _damping_row(item.damping)
+            new = id_strings(table.ids)
+            if table.ids.dtype.kind in "iu":
+                int_keys[part] = table.ids
+            else:
+                all_int = False
+            fresh = dict(zip(new, range(position, stop)))
+            if len(fresh) < len(new) or not fresh.keys().isdisjoint(index):
+                rows, earlier = [], []
+                for row, pid in enumerate(new):
+                    first = index.setdefault(pid, position + row)
+                    if first != position + row:
+                        rows.append(row)
+                        earlier.append(first)
+                problems.append(row_problem(("points", n), table, rows, "id", f"duplicate point id "
+                                            f"'{new[rows[0]]}' (first at {layout.describe(earlier[0])})"))
+            else:
+                index.update(fresh)
+            ids.extend(new)
+            position = stop
+            continue
+        point = item
+        layout.add(n, position)
+        if point.id in index:
+            add(("points", n, "id"), f"duplicate point id '{point.id}' (first at {layout.describe(index[point.id])})")
+        else:
+            index[point.id] = position
+        held = set(point.fixed)
+        for var in point.prescribed:
+            if var in held:
+                add(("points", n, "prescribed", var), f"'{var}' is both fixed and prescribed")
+        for pos, vel in (("x", "vx"), ("y", "vy")):
+            if pos in point.prescribed and (vel in point.prescribed or vel in held):
+                add(("points", n, "prescribed", pos),
+                    f"prescribing {pos} also sets {vel}; do not fix or prescribe {vel} as well")
+            if pos in held and vel in point.prescribed:
+                add(("points", n, "prescribed", vel), f"{pos} is fixed, so {vel} is 0; it cannot be prescribed")
+        if all_int:
+            key = _canonical_int(point.id)
+            if key is None:
+                all_int = False
+            else:
+                int_keys[position] = key
+        ids.append(point.id)
+        yaml_at.append(position)
+        yaml_points.append(point)
+        position += 1
+    if yaml_points:
+        at = np.array(yaml_at, dtype=np.int64)
+        for column, name in ((x, "x"), (y, "y"), (mass, "mass")):
+            column[at] = [getattr(p, name) for p in yaml_points]
+        vx[at] = [p.velocity[0] for p in yaml_points]
+        vy[at] = [p.velocity[1] for p in yaml_points]
+        for k, var in enumerate(STATE_VARIABLES):
+            fixed[at, k] = [var in p.fixed for p in yaml_points]
+        for where, point in zip(yaml_at, yaml_points):
+            if point.damping is not None:
+                damping[where] = _damping_row(point.damping)
+            if point.prescribed:
+                prescribed[where] = dict(point.prescribed)
+    for (n, row), motion in tables.prescribed.items():
+        if n in starts:
+            prescribed[starts[n] + row] = motion
+    columns = PointColumns(x, y, mass, vx, vy, fixed, damping, dict(sorted(prescribed.items())))
+    return columns, ids, _Lookup(index, int_keys if all_int and total else None)
+
+
+def _joint(s1: int, s2: int, spring_i: np.ndarray, spring_j: np.ndarray) -> RotationalJoint | None:
     """Orient springs s1, s2 as i→j and j→k around their shared point j, or None."""
     if s1 == s2:
         return None
-    a1, b1 = spring_points[s1]
-    a2, b2 = spring_points[s2]
+    a1, b1 = int(spring_i[s1]), int(spring_j[s1])
+    a2, b2 = int(spring_i[s2]), int(spring_j[s2])
     shared = {a1, b1} & {a2, b2}
     if len(shared) != 1 or -1 in shared:
         return None
