@@ -7,11 +7,13 @@ The Python API, for notebooks and scripts::
     ds = fydik.simulate(scenario)          # xarray.Dataset in memory, time in seconds
     fydik.run(scenario, "out.nc")          # or write the netCDF file, as `fydik run` does
     ds = fydik.open_result("out.nc")       # open a result with time in seconds
+    fig = fydik.plot_result(ds, [0, 0.5], histories=["point:p10:y"], energy=True)  # a Figure
+    fydik.write_animation(ds, "out.gif")   # a movie of the structure (needs matplotlib)
 """
 __version__ = "0.1.0"
 
 __all__ = ["__version__", "load_file", "load_text", "run", "simulate", "open_result",
-           "ScenarioError", "RunError"]
+           "ScenarioError", "RunError", "plot_result", "plot_structure", "plot_histories", "write_animation"]
 
 
 def open_result(path, **kwargs):
@@ -22,7 +24,8 @@ def open_result(path, **kwargs):
 
 
 _LAZY = {"load_file": "scenario", "load_text": "scenario", "run": "runner", "simulate": "runner",
-         "ScenarioError": "errors", "RunError": "errors"}
+         "ScenarioError": "errors", "RunError": "errors", "plot_result": "plot", "plot_structure": "plot",
+         "plot_histories": "plot", "write_animation": "animate"}
 
 
 def __getattr__(name):  # imported on first use, so `fydik --help` stays fast

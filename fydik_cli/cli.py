@@ -68,44 +68,123 @@ def run(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
     threads: Annotated[Optional[int], typer.Option("--threads", "-t", min=1, help="Threads for the force "
                        "evaluation (opt-in parallel engine; same as --set solver.threads=N).")] = None,
+    resume: Annotated[bool, typer.Option("--resume", help="Continue an interrupted (or killed) run from its "
+                      "checkpoint to the original end time, into the same partial file: the same result as an "
+                      "uninterrupted run. Give the same scenario, --set and -o as the first run.")] = False,
+    force: Annotated[bool, typer.Option("--force", help="With --resume: continue even though the scenario (or "
+                     "the fydik version) changed since the checkpoint; says what changed.")] = False,
+    checkpoint_every: Annotated[Optional[str], typer.Option("--checkpoint-every", metavar="N|TIME|off",
+                                help="Save a checkpoint every N steps (500), every TIME of wall time (30s, 5min, "
+                                     "2h) or never (off); replaces output.checkpoint's intervals (default: "
+                                     "every 30 s).")] = None,
 ):
     """Run a scenario and write its time history to netCDF.
 
     The file is written as <name>.partial.nc and moved into place when complete; an
-    interrupted run (Ctrl-C) keeps the partial file, readable, and exits with code 130.
+    interrupted run (Ctrl-C, or SIGTERM) keeps the partial file, readable, saves a
+    checkpoint and exits with code 130 (143 for SIGTERM). Checkpoints (every 30 s of wall
+    time by default, to <name>.checkpoint.nc) let `fydik run SCENARIO --resume` continue an
+    interrupted or killed run (docs/checkpoints.md).
     """
+    import signal
+
+    from .checkpoint import parse_every, settings as checkpoint_settings
     from .errors import RunError
+    from .output import output_path
     from .runner import Interrupted, run as run_scenario
 
+    if force and not resume:
+        _err("error: --force goes with --resume (continue a checkpoint even though the scenario changed)")
+        raise typer.Exit(2)
+    if checkpoint_every is not None:
+        try:
+            parse_every(checkpoint_every)
+        except ValueError as exc:
+            _err(f"error: {exc}")
+            raise typer.Exit(2) from None
     loaded = _load(scenario, (set_ or []) + ([f"solver.threads={threads}"] if threads else []))
     solver = loaded.scenario.solver
-    try:
-        if quiet:
-            result = run_scenario(loaded, output, notice=_warn)
-        else:
-            from rich.console import Console
+    checkpoint = checkpoint_settings(loaded.scenario.output, output_path(loaded, output), checkpoint_every)
+    options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
+    with _terminate_as_interrupt():
+        try:
+            if quiet:
+                result = run_scenario(loaded, output, **options)
+            else:
+                from rich.console import Console
 
-            with _progress(Console(stderr=True), solver.end_time) as update:
-                result = run_scenario(loaded, output, progress=update, notice=_warn)
-    except Interrupted as exc:
-        _err(f"interrupted at t = {exc.time:g} s; the frames so far are in {exc.partial}")
-        raise typer.Exit(130) from None
-    except RunError as exc:
-        _err(f"error: {exc}")
-        partial = getattr(exc, "partial", None)
-        if partial is not None:
-            _err(f"the frames up to the failure are in {partial}")
-        raise typer.Exit(1) from None
-    except OSError as exc:
-        _err(f"error: cannot write the output: {exc}")
-        raise typer.Exit(1) from None
+                with _progress(Console(stderr=True), solver.end_time) as update:
+                    result = run_scenario(loaded, output, progress=update, **options)
+        except Interrupted as exc:
+            signum = exc.signum
+            how = " by SIGTERM" if signum == signal.SIGTERM else ""
+            _err(f"interrupted{how} at t = {exc.time:g} s; the frames so far are in {exc.partial}")
+            if exc.note:
+                _err(f"note: {exc.note}")
+            if exc.checkpoint is not None:
+                _err(f"{_checkpoint_line(exc.checkpoint)}: run the same command with --resume to continue")
+            raise typer.Exit(128 + signum if signum else 130) from None
+        except KeyboardInterrupt as exc:  # while compiling or preparing, or finishing
+            signum = getattr(exc, "signum", None)
+            _err(f"interrupted{' by SIGTERM' if signum == signal.SIGTERM else ''} outside the time loop "
+                 "(while preparing or finishing the run)")
+            raise typer.Exit(128 + signum if signum else 130) from None
+        except RunError as exc:
+            _err(f"error: {exc}")
+            partial = getattr(exc, "partial", None)
+            if partial is not None:
+                _err(f"the frames up to the failure are in {partial}")
+            saved = getattr(exc, "checkpoint", None)
+            if saved is not None and Path(saved).exists():
+                _err(f"{_checkpoint_line(saved)}: once that is fixed, run the same command with --resume")
+            raise typer.Exit(exc.exit_code) from None
+        except OSError as exc:
+            _err(f"error: cannot write the output: {exc}")
+            raise typer.Exit(1) from None
     if not quiet:
-        rate = result.steps / result.wall_time if result.wall_time > 0 else float("inf")
-        _err(f"wrote {result.path}: {result.frames} frames, {result.steps} steps of {solver.method} "
+        done = result.steps - (result.resumed_from[1] if result.resumed_from else 0)
+        rate = done / result.wall_time if result.wall_time > 0 else float("inf")
+        if result.resumed_from is not None:
+            t0, step0 = result.resumed_from
+            _err(f"resumed from t = {t0:g} s (step {step0:,} of {result.steps:,}) with the checkpoint "
+                 f"{checkpoint.path}")
+        _err(f"wrote {result.path}: {result.frames} frames, {done} steps of {solver.method} "
              f"in {result.wall_time:.2f} s ({rate:,.0f} steps/s)")
         if result.accepted is not None:
             _err(f"dopri5: {result.accepted:,} accepted and {result.rejected:,} rejected steps "
                  f"(rtol {solver.rtol:g}, atol {solver.atol:g})")
+
+
+def _terminate_as_interrupt():
+    """During a run, SIGTERM (a batch system's stop, `kill`) stops it as Ctrl-C does:
+    partial file kept, checkpoint saved (runner.raise_interrupt). The previous handler is
+    restored after."""
+    import signal
+    import threading
+    from contextlib import contextmanager
+
+    from .runner import raise_interrupt
+
+    @contextmanager
+    def context():
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+        previous = signal.signal(signal.SIGTERM, raise_interrupt)
+        try:
+            yield
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
+    return context()
+
+
+def _checkpoint_line(path) -> str:
+    from .checkpoint import peek
+
+    found = peek(path)
+    where = f" (t = {found[1]:g} s, step {found[0]:,} of {found[2]:,})" if found else ""
+    return f"the checkpoint{where} is in {path}"
 
 
 def _progress(console, end_time: float):
@@ -123,13 +202,14 @@ def _progress(console, end_time: float):
             import time
 
             start = None
+            first = 0
 
             def update(t: float, step: int):
-                nonlocal start
-                if start is None:  # the first call comes once the engine is compiled
-                    start = time.perf_counter()
+                nonlocal start, first
+                if start is None:  # the first call comes once the engine is compiled (or resumed)
+                    start, first = time.perf_counter(), step
                 elapsed = time.perf_counter() - start
-                rate = f"{step / elapsed:,.0f}" if elapsed > 0 else "-"
+                rate = f"{(step - first) / elapsed:,.0f}" if elapsed > 0 else "-"
                 progress.update(task, completed=t, t=t, rate=rate)
 
             yield update
@@ -172,6 +252,43 @@ def schema(
         sys.stdout.write(text)
     else:
         output.write_text(text)
+        _err(f"wrote {output}")
+
+
+# --- expand ------------------------------------------------------------------------------
+
+@app.command()
+def expand(
+    scenario: ScenarioArg,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o",
+                                                   help="Write to this file instead of standard output.")] = None,
+    set_: SetOption = None,
+):
+    """Print the scenario with its generators, supports and selections written out as ordinary
+    points, springs, rotational springs and loads (YAML that loads to the same scenario)."""
+    from .errors import ScenarioError
+    from .scenario.generators import expanded_data, to_yaml
+
+    loaded = _load(scenario, set_)  # every problem reported with its line, as by validate
+    try:
+        data = expanded_data(loaded.text, set_ or [])
+    except ScenarioError as exc:  # not reached for a file that loaded
+        _err(f"error: {scenario} is not a valid scenario:")
+        for problem in exc.problems:
+            _err(f"  {problem}")
+        raise typer.Exit(2) from None
+    overrides = "".join(f" --set {item}" for item in set_ or [])
+    header = (f"# Expanded by `fydik expand {scenario}{overrides}`: generators, supports and selections\n"
+              "# written out as ordinary points, springs, rotational springs and loads.\n")
+    text = to_yaml(data, header)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        try:
+            output.write_text(text, encoding="utf-8")
+        except OSError as exc:
+            _err(f"error: cannot write {output}: {exc.strerror or exc}")
+            raise typer.Exit(1) from None
         _err(f"wrote {output}")
 
 
@@ -468,6 +585,144 @@ def collect(
         _err(f"note: {done.reason}: collected the summaries only")
     left = ", ".join(f"{n} {status}" for status, n in done.left_out.items())
     _err(f"wrote {done.path}: {done.cases} cases, {what}" + (f" (left out: {left})" if left else ""))
+
+
+# --- pictures ----------------------------------------------------------------------------
+
+ResultArg = Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run).", show_default=False)]
+ColorOption = Annotated[Optional[str], typer.Option(
+    "--color", "-c", metavar="QUANTITY",
+    help="force | elongation | damage | moment | none: colour the springs by force (diverging, centred "
+         "on 0), elongation or damage, or the rotational springs by moment; none: plain. Default: damage "
+         "when the file has spring_damage, else force.")]
+BrokenOption = Annotated[Optional[str], typer.Option(
+    "--broken", metavar="hide|mark", help="Broken springs (spring_damage >= 1): hidden, or drawn as faint "
+                                          "dashed lines (default: mark).")]
+ScaleOption = Annotated[float, typer.Option("--scale", help="Magnify displacements from the initial "
+                                            "positions by this factor (small deflections made visible).")]
+EventsOption = Annotated[bool, typer.Option("--events", help="Mark where springs broke (the file's event "
+                                            "list, written by scenarios with fracture).")]
+
+
+def _pictures():
+    """matplotlib, headless; a clear message when it is not installed."""
+    try:
+        import matplotlib
+    except ImportError:
+        _err("error: pictures need matplotlib: pip install 'fydik[plot]'")
+        raise typer.Exit(1) from None
+    matplotlib.use("Agg")
+
+
+def _open_result(path: Path):
+    from . import open_result
+
+    if not path.is_file():
+        _err(f"error: cannot read {path}: no such file")
+        raise typer.Exit(2)
+    try:
+        return open_result(path)
+    except Exception as exc:  # noqa: BLE001 - netCDF4/xarray raise many kinds for a bad file
+        _err(f"error: {path} is not a readable netCDF file: {exc}")
+        raise typer.Exit(2) from None
+
+
+@app.command()
+def plot(
+    result: ResultArg,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="PNG to write (default: the "
+                                                   "result's name with .png).")] = None,
+    time_: Annotated[Optional[list[float]], typer.Option("--time", "-t", metavar="T", help="Draw the "
+                     "structure at the frame nearest to T (s); repeatable, a panel each (default: the first "
+                     "and the last frame).")] = None,
+    color: ColorOption = None,
+    broken: BrokenOption = None,
+    history: Annotated[Optional[list[str]], typer.Option("--history", "-H", metavar="SPEC", help="A time "
+                       "history below the structure: point:<id>:x|y|vx|vy|displacement, "
+                       "spring:<id>:force|elongation|damage|plastic_elongation, "
+                       "rotational:<id>:moment|rotation|damage|plastic_rotation. Repeatable; the same "
+                       "quantity of several elements shares a panel.")] = None,
+    energy: Annotated[bool, typer.Option("--energy", help="Every energy variable and the balance residual "
+                                         "(kinetic + elastic + dissipated - work of loads and supports - its "
+                                         "initial value).")] = False,
+    events: EventsOption = False,
+    scale: ScaleOption = 1.0,
+    structure: Annotated[bool, typer.Option("--structure/--no-structure", help="Draw the structure panels "
+                                            "(--no-structure: only the histories).")] = True,
+    dpi: Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of the PNG.")] = 150,
+):
+    """Draw a result: the structure at chosen times (springs coloured by force, elongation,
+    damage or moment), time histories and the energy balance, into one PNG."""
+    _pictures()
+    from .plot import PlotError, plot_result
+
+    ds = _open_result(result)
+    target = output or result.with_suffix(".png")
+    try:
+        with ds:
+            figure = plot_result(ds, time_, color=color, broken=broken, scale=scale, events=events,
+                                 histories=history or (), energy=energy, structure=structure, dpi=dpi)
+            figure.savefig(target)
+    except PlotError as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(exc.exit_code) from None
+    except OSError as exc:
+        _err(f"error: cannot write {target}: {exc}")
+        raise typer.Exit(1) from None
+    _err(f"wrote {target}")
+
+
+@app.command()
+def animate(
+    result: ResultArg,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Movie to write: .gif, or .mp4 "
+                                                   "when ffmpeg is installed (default: the result's name "
+                                                   "with .gif).")] = None,
+    fps: Annotated[float, typer.Option("--fps", min=0.1, help="Frames per second of the movie.")] = 20.0,
+    frames: Annotated[int, typer.Option("--frames", "-n", min=1, help="At most this many frames, evenly "
+                                        "subsampled from the file (first and last included).")] = 200,
+    color: ColorOption = None,
+    broken: BrokenOption = None,
+    events: EventsOption = False,
+    scale: ScaleOption = 1.0,
+    dpi: Annotated[int, typer.Option("--dpi", min=20, max=600, help="Resolution of the frames.")] = 100,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+):
+    """Make a movie of a result: the structure over time, with fixed axis limits and one
+    colour scale covering every frame."""
+    _pictures()
+    from .animate import Movie
+    from .plot import PlotError
+
+    ds = _open_result(result)
+    target = output or result.with_suffix(".gif")
+    try:
+        with ds:
+            movie = Movie(ds, target, fps=fps, frames=frames, color=color, broken=broken, scale=scale,
+                          events=events, dpi=dpi)
+            if quiet:
+                movie.write()
+            else:
+                from rich.console import Console
+                from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, \
+                    TimeElapsedColumn, TimeRemainingColumn
+
+                columns = (TextColumn("[bold]frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                           TextColumn("ETA"), TimeRemainingColumn())
+                with Progress(*columns, console=Console(stderr=True), refresh_per_second=4) as progress:
+                    task = progress.add_task("frames", total=len(movie.frames))
+                    movie.write(lambda done, total: progress.update(task, completed=done))
+    except KeyboardInterrupt:
+        _err(f"interrupted; {target} holds the frames drawn so far")
+        raise typer.Exit(130) from None
+    except PlotError as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(exc.exit_code) from None
+    except OSError as exc:
+        _err(f"error: cannot write {target}: {exc}")
+        raise typer.Exit(1) from None
+    if not quiet:
+        _err(f"wrote {target}: {len(movie.frames)} frames at {fps:g} fps")
 
 
 def main():

@@ -16,7 +16,7 @@ from .engine.scene import Scene
 from .scenario import LoadedScenario
 from .scenario import laws as law_models
 from .scenario import timefunctions as tf_models
-from .scenario.models import Damping, Scenario
+from .scenario.models import Scenario
 
 INT = np.int64
 INDEX = np.uint64
@@ -81,6 +81,21 @@ def _encode_law(law, pool: _Pool) -> tuple[int, int]:
         return codes.POLYNOMIAL, pool.add([len(law.coefficients), *law.coefficients])
     if isinstance(law, law_models.Table):
         return codes.TABLE, pool.add([len(law.x), 1.0 if law.extrapolate == "constant" else 0.0, *law.x, *law.y])
+    if isinstance(law, law_models.TensionOnly):
+        return codes.TENSION_ONLY, pool.add([law.k, law.gap])
+    if isinstance(law, law_models.CompressionOnly):
+        return codes.COMPRESSION_ONLY, pool.add([law.k, law.gap])
+    if isinstance(law, law_models.Brittle):
+        return codes.BRITTLE, pool.add([law.k, law.tension_elongation, law.compression_elongation])
+    if isinstance(law, law_models.Softening):
+        limit = law.peak_elongation
+        if law.softening == "linear":
+            shape, width = 0.0, 2.0 * law.fracture_energy / (law.k * limit)  # u_f: G = k·limit·u_f/2
+        else:
+            shape, width = 1.0, (law.fracture_energy - 0.5 * law.k * limit * limit) / (law.k * limit)  # u_c
+        return codes.SOFTENING, pool.add([law.k, limit, shape, width, 1.0 if law.symmetric else 0.0])
+    if isinstance(law, law_models.Plastic):
+        return codes.PLASTIC, pool.add([law.k, law.yield_force, law.hardening])
     raise TypeError(f"no engine code for law {type(law).__name__}")
 
 
@@ -103,14 +118,12 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         threads = loaded.scenario.solver.threads
     sc: Scenario = loaded.scenario
     topo = loaded.topology
-    n = len(sc.points)
+    points = topo.points  # every point, YAML and table rows alike, as columns
+    n = points.mass.size
     index = topo.point_index
 
-    mass = np.array([p.mass for p in sc.points], dtype=FLOAT)
-    x0 = np.array([p.x for p in sc.points], dtype=FLOAT)
-    y0 = np.array([p.y for p in sc.points], dtype=FLOAT)
-    vx0 = np.array([p.velocity[0] for p in sc.points], dtype=FLOAT)
-    vy0 = np.array([p.velocity[1] for p in sc.points], dtype=FLOAT)
+    mass, x0, y0 = (np.array(values, dtype=FLOAT) for values in (points.mass, points.x, points.y))
+    vx0, vy0 = np.array(points.vx, dtype=FLOAT), np.array(points.vy, dtype=FLOAT)
 
     # time functions, shared by loads and prescriptions
     tf_pool, tf_kind, tf_start = _Pool(), [], []
@@ -137,18 +150,12 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
             load_tf.append(time_function(load.time))
 
     # damping: only damped points are visited by the engine; linear damping has its own loop
-    damp = [], [], [], [], []
-    linear_damp = [], []
-    for i, point in enumerate(sc.points):
-        d: Damping | None = point.damping or sc.damping
-        if d is None or d.c == 0:
-            continue
-        if d.c2 == 0 and d.c3 == 0:
-            linear_damp[0].append(i)
-            linear_damp[1].append(d.c * mass[i])
-        else:
-            for column, value in zip(damp, (i, d.c, d.c2, d.c3, d.mode == "per_component")):
-                column.append(value)
+    c, c2, c3, per_component = points.damping.T  # the point's own damping, else the scenario's
+    damped = c != 0
+    linear_point = np.flatnonzero(damped & (c2 == 0) & (c3 == 0))
+    damp_point = np.flatnonzero(damped & ((c2 != 0) | (c3 != 0)))
+    linear_damp = linear_point, c[linear_point] * mass[linear_point]
+    damp = damp_point, c[damp_point], c2[damp_point], c3[damp_point], per_component[damp_point] != 0
 
     # prescribed state variables
     presc = [], [], [], [], []  # point, axis, velocity?, tf, base
@@ -159,17 +166,32 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
 
     initial_velocity = (vx0, vy0)
     initial_position = (x0, y0)
-    for i, point in enumerate(sc.points):
-        fixed = set(point.fixed)
+    for i, motion in points.prescribed.items():  # the few points with prescribed motions, in order
+        fixed = {var for var, held in zip(("x", "y", "vx", "vy"), points.fixed[i]) if held}
         for axis, (pos, vel) in enumerate((("x", "vx"), ("y", "vy"))):
-            if pos in point.prescribed:
-                prescribe(i, axis, False, time_function(point.prescribed[pos]), initial_position[axis][i])
+            if pos in motion:
+                prescribe(i, axis, False, time_function(motion[pos]), initial_position[axis][i])
             elif pos in fixed:
                 prescribe(i, axis, False, codes.NO_TIME_FUNCTION, initial_position[axis][i])
-            elif vel in point.prescribed:
-                prescribe(i, axis, True, time_function(point.prescribed[vel]), 0.0)
+            elif vel in motion:
+                prescribe(i, axis, True, time_function(motion[vel]), 0.0)
             elif vel in fixed:
                 prescribe(i, axis, True, codes.NO_TIME_FUNCTION, initial_velocity[axis][i])
+    # every other point: its fixed state variables, all at once; then all in (point, axis) order
+    plain = np.ones(n, dtype=bool)
+    plain[list(points.prescribed)] = False
+    held = points.fixed & plain[:, None]
+    pieces = [[np.array(column, dtype=dtype)] for column, dtype in zip(presc, (INT, INT, np.bool_, INT, FLOAT))]
+    for axis in (0, 1):
+        for velocity, chosen, base in ((False, held[:, axis], initial_position[axis]),
+                                       (True, held[:, 2 + axis] & ~held[:, axis], initial_velocity[axis])):
+            at = np.flatnonzero(chosen)
+            for piece, values in zip(pieces, (at, np.full(at.size, axis), np.full(at.size, velocity),
+                                              np.full(at.size, codes.NO_TIME_FUNCTION), base[at])):
+                piece.append(values)
+    presc = [np.concatenate(piece) for piece in pieces]
+    order = np.lexsort((presc[1], presc[0]))
+    presc = [column[order] for column in presc]
 
     # springs
     law_pool = _Pool()
@@ -178,26 +200,21 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     def law(ref) -> tuple[int, int]:
         return named_laws[ref] if isinstance(ref, str) else _encode_law(ref, law_pool)
 
-    spring_i = np.array([i for i, _ in topo.spring_points], dtype=INT)
-    spring_j = np.array([j for _, j in topo.spring_points], dtype=INT)
-    spring_laws = [law(s.function) for s in sc.springs]
+    springs, rotational = topo.springs, topo.rotational
+    spring_i, spring_j = np.array(springs.i, dtype=INT), np.array(springs.j, dtype=INT)
+    spring_laws = [law(ref) for ref in springs.laws]  # each name or inline law once, in order of use
     initial_length = np.hypot(x0[spring_j] - x0[spring_i], y0[spring_j] - y0[spring_i])
-    spring_rest = np.array([s.rest_length if s.rest_length is not None else initial_length[m]
-                            for m, s in enumerate(sc.springs)], dtype=FLOAT)
+    spring_rest = np.where(np.isnan(springs.rest_length), initial_length, springs.rest_length).astype(FLOAT)
 
     # rotational springs: the initial rotation as MODEL.md defines it (spring angles in
     # [0, 2π), + π when a spring is declared towards i or from k), and the correct-angle rule
     spring_angle = np.mod(np.arctan2(y0[spring_j] - y0[spring_i], x0[spring_j] - x0[spring_i]), TWO_PI)
-    initial_angles, rot_rest, rot_laws = [], [], []
-    for joint, rot in zip(topo.joints, sc.rotational_springs):
-        initial = (spring_angle[joint.spring2] + math.pi * joint.flip2) \
-            - (spring_angle[joint.spring1] + math.pi * joint.flip1)
-        rest = initial if rot.rest_angle is None else rot.rest_angle
-        if rot.correct_angle and abs(initial - rest) > math.pi:
-            rest += TWO_PI * round((initial - rest) / TWO_PI)
-        initial_angles.append(initial)
-        rot_rest.append(rest)
-        rot_laws.append(law(rot.function))
+    initial_angles = (spring_angle[rotational.spring2] + math.pi * rotational.flip2) \
+        - (spring_angle[rotational.spring1] + math.pi * rotational.flip1)
+    rot_rest = np.where(np.isnan(rotational.rest_angle), initial_angles, rotational.rest_angle)
+    turn = rotational.correct_angle & (np.abs(initial_angles - rot_rest) > math.pi)
+    rot_rest[turn] += TWO_PI * np.round((initial_angles[turn] - rot_rest[turn]) / TWO_PI)
+    rot_laws = [law(ref) for ref in rotational.laws]
 
     def ints(values):
         return np.array(values, dtype=INT)
@@ -208,14 +225,18 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     def indices(values):
         return np.array(values, dtype=INDEX)
 
-    spring_law = ints([k for k, _ in spring_laws])
-    spring_start = ints([s for _, s in spring_laws])
-    rot_law = ints([k for k, _ in rot_laws])
-    rot_start = ints([s for _, s in rot_laws])
+    spring_law = ints([k for k, _ in spring_laws])[springs.law]
+    spring_start = ints([s for _, s in spring_laws])[springs.law]
+    rot_law = ints([k for k, _ in rot_laws])[rotational.law]
+    rot_start = ints([s for _, s in rot_laws])[rotational.law]
     pool = law_pool.array()
     linear = np.flatnonzero(spring_law == codes.LINEAR)
     forced = (constant_fx != 0) | (constant_fy != 0)  # gravity or a constant load
     linear_rot = np.flatnonzero(rot_law == codes.LINEAR)
+    hist_spring = np.flatnonzero(spring_law >= codes.HISTORY)
+    hist_rot = np.flatnonzero(rot_law >= codes.HISTORY)
+    n_history = hist_spring.size + hist_rot.size
+    events = 4 * n_history + 1024 if n_history else 0
     scene = Scene(
         forced_point=np.flatnonzero(forced), forced_fx=constant_fx[forced], forced_fy=constant_fy[forced],
         track_energy=sc.output.variables is None or "energy" in sc.output.variables,
@@ -231,17 +252,20 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         spring_law=spring_law, spring_start=spring_start, law_pool=pool,
         linear_spring=linear, linear_spring_i=spring_i[linear].astype(INDEX), linear_spring_j=spring_j[linear].astype(INDEX),
         linear_spring_k=pool[spring_start[linear]], linear_spring_rest=spring_rest[linear],
-        nonlinear_spring=np.flatnonzero(spring_law != codes.LINEAR),
-        rot_i=ints([jt.i for jt in topo.joints]), rot_j=ints([jt.j for jt in topo.joints]),
-        rot_k=ints([jt.k for jt in topo.joints]),
-        rot_spring1=ints([jt.spring1 for jt in topo.joints]), rot_spring2=ints([jt.spring2 for jt in topo.joints]),
+        nonlinear_spring=np.flatnonzero((spring_law != codes.LINEAR) & (spring_law < codes.HISTORY)),
+        rot_i=ints(rotational.i), rot_j=ints(rotational.j), rot_k=ints(rotational.k),
+        rot_spring1=ints(rotational.spring1), rot_spring2=ints(rotational.spring2),
         rot_rest=floats(rot_rest), rot_law=rot_law, rot_start=rot_start,
         linear_rot=linear_rot, linear_rot_k=pool[rot_start[linear_rot]],
-        linear_rot_i=indices([topo.joints[r].i for r in linear_rot]),
-        linear_rot_j=indices([topo.joints[r].j for r in linear_rot]),
-        linear_rot_k_point=indices([topo.joints[r].k for r in linear_rot]),
+        linear_rot_i=indices(rotational.i[linear_rot]), linear_rot_j=indices(rotational.j[linear_rot]),
+        linear_rot_k_point=indices(rotational.k[linear_rot]),
         linear_rot_rest=floats(rot_rest)[linear_rot],
-        nonlinear_rot=np.flatnonzero(rot_law != codes.LINEAR),
+        nonlinear_rot=np.flatnonzero((rot_law != codes.LINEAR) & (rot_law < codes.HISTORY)),
+        hist_spring=np.stack([hist_spring, np.arange(hist_spring.size)]).astype(INT),
+        hist_rot=np.stack([hist_rot, np.arange(hist_rot.size)]).astype(INT),
+        spring_history=np.zeros((hist_spring.size, 2, codes.N_SLOTS)),
+        rot_history=np.zeros((hist_rot.size, 2, codes.N_SLOTS)),
+        hist_counts=ints([hist_spring.size, hist_rot.size, 0]), events=np.zeros((events, 4)),
         buffer_x=np.zeros((threads, n) if threads > 1 else (1, 0)),
         buffer_y=np.zeros((threads, n) if threads > 1 else (1, 0)),
     )
@@ -256,14 +280,15 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     else:
         every = max(1, math.ceil(total_steps / DEFAULT_FRAMES))
     features = {
-        "damping": bool(damp[0] or linear_damp[0]),
-        "nonlinear_damping": bool(damp[0]),
+        "damping": bool(damp[0].size or linear_damp[0].size),
+        "nonlinear_damping": bool(damp[0].size),
         "time_dependent_loads": bool(load_point),
-        "prescribed_motion": any(t >= 0 for t in presc[3]),
-        "supports": bool(presc[0]),
+        "prescribed_motion": bool(np.any(presc[3] >= 0)),
+        "supports": bool(len(presc[0])),
         "gravity": bool(gx or gy),
-        "rotational_springs": bool(topo.joints),
-        "nonlinear_laws": any(k != codes.LINEAR for k, _ in spring_laws + rot_laws),
+        "rotational_springs": bool(rotational.i.size),
+        "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
+        "history_laws": bool(n_history),
     }
     return CompiledScene(scene, state, floats(initial_angles), topo.point_ids, topo.spring_ids,
                          topo.rotational_ids, solver.method, solver.step, solver.end_time, total_steps,

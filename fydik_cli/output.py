@@ -39,14 +39,29 @@ ENERGY_VARIABLES = {
     "damping_dissipation": "energy dissipated by viscous damping since t = 0",
     "load_work": "work done by loads and gravity since t = 0",
     "support_work": "work done by supports and prescribed motions since t = 0",
+    "material_dissipation": "energy dissipated by damage, fracture and plasticity since t = 0",
 }
+# per-element history of history-dependent laws: (dimension, units, long name, column block
+# of the frames' history array: spring damage, spring plastic, rotational damage, rotational plastic)
+HISTORY_VARIABLES = {
+    "spring_damage": ("spring", "1", "damage of translational spring (loss of secant stiffness; 1 = broken)", 0),
+    "spring_plastic_elongation": ("spring", "m", "plastic elongation of translational spring", 1),
+    "rotational_damage": ("rotational_spring", "1", "damage of rotational spring (1 = broken)", 2),
+    "rotational_plastic_rotation": ("rotational_spring", "rad", "plastic rotation of rotational spring", 3),
+}
+EVENT_KINDS = {1: "yield", 2: "break", 3: "unload"}
 GROUPS = {"position": ("x", "y"), "velocity": ("vx", "vy"), "spring_force": ("spring_force",),
           "spring_elongation": ("spring_elongation",), "moment": ("moment",), "rotation": ("rotation",),
-          "energy": tuple(ENERGY_VARIABLES)}
+          "energy": tuple(ENERGY_VARIABLES), "damage": tuple(HISTORY_VARIABLES)}
 
 
 def partial_path(path: Path) -> Path:
     return path.with_name(path.stem + ".partial" + (path.suffix or ".nc"))
+
+
+def output_path(loaded, output: str | Path | None = None) -> Path:
+    """Where a run writes: `output` (-o), else the scenario's output.path, else '<name>.nc'."""
+    return Path(output if output is not None else (loaded.scenario.output.path or f"{loaded.scenario.name}.nc"))
 
 
 class NetcdfWriter:
@@ -61,6 +76,8 @@ class NetcdfWriter:
         self.partial.unlink(missing_ok=True)
         self.variables = [name for group in variables for name in GROUPS[group]]
         self.frames = 0
+        self.events = 0
+        self.n_springs, self.n_rotational = len(compiled.spring_ids), len(compiled.rotational_ids)
         dtype = "f8" if precision == "float64" else "f4"
         comp = {"zlib": True, "complevel": compression} if compression else {}
         ds = self.ds = netCDF4.Dataset(self.partial, "w", format="NETCDF4")
@@ -133,6 +150,14 @@ class NetcdfWriter:
                 var.setncatts({"units": units, "long_name": long_name})
                 if dim == "spring":
                     var.setncatts({"mesh": "network", "location": "edge"})
+            elif name in HISTORY_VARIABLES:
+                dim, units, long_name, _ = HISTORY_VARIABLES[name]
+                having = sc.spring_history.shape[0] if dim == "spring" else sc.rot_history.shape[0]
+                if having == 0:  # no element of this kind has a history-dependent law
+                    continue
+                size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
+                var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
+                var.setncatts({"units": units, "long_name": long_name})
             else:
                 var = ds.createVariable(name, "f8", ("time",))
                 var.setncatts({"units": "J", "long_name": ENERGY_VARIABLES[name]})
@@ -140,7 +165,39 @@ class NetcdfWriter:
             # default, tens of MB per variable, made the writer's memory grow with the run)
             var.set_var_chunk_cache(size=CHUNK_CACHE_BYTES, nelems=61, preemption=1.0)
             self.vars[name] = var
+        if compiled.scene.spring_history.shape[0] + compiled.scene.rot_history.shape[0]:
+            self._create_events(ds)
         self.set_status("running")
+
+    def _create_events(self, ds):
+        """The event list of history-dependent laws: when which element yielded, broke or unloaded."""
+        ds.createDimension("event", None)
+        specs = {
+            "event_time": ("f8", {"units": "s", "long_name": "simulated time of the event (an accepted state)"}),
+            "event_kind": ("i1", {"long_name": "kind of event", "flag_values": np.array(list(EVENT_KINDS), "i1"),
+                                  "flag_meanings": " ".join(EVENT_KINDS.values())}),
+            "event_element_type": ("i1", {"long_name": "kind of element of the event",
+                                          "flag_values": np.array([0, 1], "i1"),
+                                          "flag_meanings": "spring rotational_spring"}),
+            "event_element": ("i4", {"long_name": "index of the element (into dimension spring or rotational_spring)",
+                                     "start_index": np.int32(0)}),
+        }
+        self.event_vars = {}
+        for name, (dtype, attributes) in specs.items():
+            var = ds.createVariable(name, dtype, ("event",))
+            var.setncatts(attributes)
+            self.event_vars[name] = var
+        ds.setncattr("fydik_events_dropped", np.int64(0))
+
+    def append_events(self, times, kinds, types, elements, dropped: int = 0):
+        """Append events (recorded by the kernels in time order)."""
+        a, b = self.events, self.events + times.size
+        for name, values in (("event_time", times), ("event_kind", kinds), ("event_element_type", types),
+                             ("event_element", elements)):
+            self.event_vars[name][a:b] = values
+        self.events = b
+        if dropped:
+            self.ds.setncattr("fydik_events_dropped", np.int64(self.ds.getncattr("fydik_events_dropped") + dropped))
 
     @staticmethod
     def _chunks(size: int, frames: int):
@@ -148,7 +205,7 @@ class NetcdfWriter:
         allocated whole, so an oversized one bloats a short file)."""
         return (max(1, min(frames, (1 << 18) // max(size, 1))), max(size, 1))
 
-    def append(self, times, state, spring_force, spring_elongation, moment, rotation, energy):
+    def append(self, times, state, spring_force, spring_elongation, moment, rotation, history, energy):
         """Append a block of frames (arrays with the frame index first)."""
         count = times.size
         if count == 0:
@@ -161,16 +218,73 @@ class NetcdfWriter:
             "spring_force": lambda: spring_force, "spring_elongation": lambda: spring_elongation,
             "moment": lambda: moment, "rotation": lambda: rotation,
         }
+        ns, nr = self.n_springs, self.n_rotational
+        blocks = (0, ns, 2 * ns, 2 * ns + nr, 2 * ns + 2 * nr)
         self.vars["time"][a:b] = times
         for name, var in self.vars.items():
             if name == "time":
                 continue
-            if name in columns:
+            if name in HISTORY_VARIABLES:
+                block = HISTORY_VARIABLES[name][3]
+                var[a:b, :] = history[:, blocks[block]:blocks[block + 1]]
+            elif name in columns:
                 var[a:b, :] = columns[name]()
             else:
                 var[a:b] = energy[:, ENERGIES.index(name)]
         self.frames = b
         self.ds.sync()
+
+    def counters(self) -> dict[str, int]:
+        """How far each growing dimension is written: saved in a checkpoint and given back
+        to `reopen` (a writer that appends along another dimension adds its counter here)."""
+        counters = {"frames": self.frames}
+        if getattr(self, "event_vars", None):
+            counters["events"] = self.events
+            counters["events_dropped"] = int(self.ds.getncattr("fydik_events_dropped"))
+        return counters
+
+    @classmethod
+    def reopen(cls, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
+               counters: dict[str, int]) -> "NetcdfWriter":
+        """Continue the partial file of an interrupted run (`fydik run --resume`): appending
+        starts at the checkpoint's counters, over anything written after the checkpoint.
+        Raises OSError or RuntimeError when the file cannot be opened, ValueError when it
+        does not fit the run."""
+        import netCDF4
+
+        self = cls.__new__(cls)
+        self.path = Path(path)
+        self.partial = partial_path(self.path)
+        self.variables = [name for group in variables for name in GROUPS[group]]
+        ds = self.ds = netCDF4.Dataset(self.partial, "a")
+        try:
+            sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
+                     "rotational_spring": len(compiled.rotational_ids)}
+            for dim, size in sizes.items():
+                if dim not in ds.dimensions or ds.dimensions[dim].size != size:
+                    raise ValueError(f"its dimension '{dim}' is not of size {size}")
+            self.n_springs, self.n_rotational = sizes["spring"], sizes["rotational_spring"]
+            self.vars = {"time": ds.variables["time"]}
+            for name in self.variables:
+                if name in ds.variables:
+                    var = self.vars[name] = ds.variables[name]
+                    var.set_var_chunk_cache(size=CHUNK_CACHE_BYTES, nelems=61, preemption=1.0)
+                elif name in POINT_VARIABLES or name in ENERGY_VARIABLES:  # the others exist only with their elements
+                    raise ValueError(f"it has no variable '{name}'")
+            self.event_vars = {name: var for name, var in ds.variables.items() if var.dimensions == ("event",)}
+            self.frames, self.events = int(counters["frames"]), int(counters.get("events", 0))
+            if "events_dropped" in counters:
+                ds.setncattr("fydik_events_dropped", np.int64(counters["events_dropped"]))
+            written = ds.dimensions["time"].size
+            if written < self.frames:
+                raise ValueError(f"it has {written} frames, fewer than the {self.frames} the checkpoint counts")
+            ds.setncatts(attributes)
+            self.set_status("running")
+            ds.sync()
+        except BaseException:
+            ds.close()
+            raise
+        return self
 
     def set_status(self, status: str):
         self.ds.setncattr("fydik_status", status)

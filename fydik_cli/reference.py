@@ -21,8 +21,10 @@ def _models() -> list[type[BaseModel]]:
     from .scenario import laws, metrics, models, sweeps, timefunctions
 
     return [models.Scenario, models.Point, models.Damping, models.Spring, models.RotationalSpring,
-            models.Load, models.Solver, models.Output,
-            laws.Linear, laws.AsymmetricLinear, laws.Polynomial, laws.Table,
+            models.PointsFromTable, models.SpringsFromTable, models.RotationalSpringsFromTable,
+            models.Load, models.Solver, models.Output, models.Checkpoint,
+            laws.Linear, laws.AsymmetricLinear, laws.Polynomial, laws.Table, laws.TensionOnly,
+            laws.CompressionOnly, laws.Brittle, laws.Softening, laws.Plastic,
             timefunctions.Constant, timefunctions.Ramp, timefunctions.Harmonic, timefunctions.TimeTable,
             metrics.Metric, sweeps.Sweep, sweeps.Linspace, sweeps.Logspace, sweeps.Arange,
             sweeps.RandomSamples, sweeps.Uniform, sweeps.LogUniform, sweeps.Normal]

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .compile import CompiledScene, compile_scene
+from .engine.codes import ENERGIES, EVENTS_FULL
 from .errors import RunError
 from .scenario import LoadedScenario
 from .scenario.models import VARIABLES
@@ -42,6 +43,10 @@ class RunResult:
     accepted: int | None = None
     """dopri5: accepted and rejected steps (None for the fixed-step methods)."""
     rejected: int | None = None
+    resumed_from: tuple[float, int] | None = None
+    """(time, step) the run resumed from (`--resume`); None for a run from t = 0."""
+    checkpoint_seconds: tuple[float, ...] = ()
+    """Wall time of each checkpoint written."""
 
 
 class Frames:
@@ -56,18 +61,20 @@ class Frames:
         self.spring_elongation = np.zeros((capacity, ns if "spring_elongation" in want else 0))
         self.moment = np.zeros((capacity, nr if "moment" in want else 0))
         self.rotation = np.zeros((capacity, nr if "rotation" in want else 0))
-        self.energy = np.zeros((capacity, 5 if "energy" in want else 0))
+        history = "damage" in want and compiled.features.get("history_laws", False)
+        self.history = np.zeros((capacity, 2 * (ns + nr) if history else 0))
+        self.energy = np.zeros((capacity, len(ENERGIES) if "energy" in want else 0))
 
     def arrays(self):
         return (self.time, self.state, self.spring_force, self.spring_elongation, self.moment,
-                self.rotation, self.energy)
+                self.rotation, self.history, self.energy)
 
     def head(self, count: int):
         return [a[:count] for a in self.arrays()]
 
     @staticmethod
     def bytes_per_frame(compiled: CompiledScene) -> int:
-        return 8 * (4 * compiled.n_points + 2 * len(compiled.spring_ids) + 2 * len(compiled.rotational_ids) + 6)
+        return 8 * (4 * compiled.n_points + 4 * len(compiled.spring_ids) + 4 * len(compiled.rotational_ids) + 7)
 
 
 class _Integrator:
@@ -94,9 +101,9 @@ class _Integrator:
         self.committed = compiled.initial_angles.copy()
         self.work, self.stages = allocate_work(self.state.size, compiled.n_points, self.committed.size,
                                                self.method.stages)
-        energy = np.zeros(5)
+        energy = np.zeros(len(ENERGIES))
         empty = np.zeros(0)
-        measure(sc, self.state, self.committed, self.work[0].copy(), empty, empty, empty, empty, energy)
+        measure(sc, self.state, self.committed, self.work[0].copy(), empty, empty, empty, empty, empty, energy)
         interval = max(1, CHECK_EVALUATIONS // self.method.evaluations_per_step)
         self.guard = new_guard(energy[0] + energy[1], GROWTH_FACTOR,
                                GROWTH_FLOOR * elastic_scale(compiled) + 1e-300, interval)
@@ -133,6 +140,24 @@ class _Integrator:
                                 self.stages, self.control, self.guard, self.error_weight, first_step, n_steps,
                                 c.step, c.end_time, c.total_steps, c.every, c.rtol, c.atol, *frames.arrays())
 
+    def drain_events(self, writer) -> None:
+        """Move the events the kernels recorded to the file (the buffer is emptied)."""
+        sc = self.compiled.scene
+        count = int(sc.hist_counts[2])
+        if count == 0:
+            return
+        events = sc.events[:min(count, sc.events.shape[0])]
+        writer.append_events(events[:, 0], events[:, 1].astype(np.int8), events[:, 2].astype(np.int8),
+                             events[:, 3].astype(np.int32), dropped=count - len(events))
+        sc.hist_counts[2] = 0
+
+    def settle(self, step: int) -> None:
+        """Commit the history of the final state (its events: what broke in the last step)."""
+        if self.compiled.features.get("history_laws"):
+            from .engine.stepper import settle
+
+            settle(self.compiled.scene, self.time(step), self.state, self.stages[-1].copy(), self.committed, self.work)
+
     def time(self, step: int) -> float:
         """Simulated time reached after `step` nominal steps (dopri5: where it stopped)."""
         if self.kind == "adaptive":
@@ -148,6 +173,42 @@ class _Integrator:
 
         return int(self.control[C_ACCEPTED]), int(self.control[C_REJECTED])
 
+    def _mutable(self) -> dict[str, np.ndarray]:
+        from .engine.scene import STATE_FIELDS
+
+        arrays = {"state": self.state, "committed": self.committed, "guard": self.guard}
+        if self.kind != "explicit":  # verlet's a_n (and powers) and dopri5's FSAL stage carry
+            arrays["stages"] = self.stages[0]  # over; every other stage is recomputed before use
+        if self.kind == "adaptive":
+            arrays["control"] = self.control
+        for name in STATE_FIELDS:
+            arrays[f"scene.{name}"] = getattr(self.compiled.scene, name)
+        return arrays
+
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """Copies of the complete mutable state between blocks: the state (with its energy
+        integrals), the accumulated angles, the stage that carries over (verlet: a_n in
+        stages[0]; dopri5: its FSAL stage; the fixed-step Runge–Kutta methods recompute every
+        stage), the blow-up guard, dopri5's controller, and the scene arrays the kernels write
+        (engine.scene.STATE_FIELDS). What a checkpoint saves."""
+        return {name: np.array(values, copy=True) for name, values in self._mutable().items()}
+
+    def restore(self, arrays: dict[str, np.ndarray]) -> None:
+        """Take a snapshot back, in place (the compiled loops hold these very arrays).
+        ValueError, saying what differs, if it is not a snapshot of this scene and method."""
+        live = self._mutable()
+        if set(arrays) != set(live):
+            missing, extra = sorted(set(live) - set(arrays)), sorted(set(arrays) - set(live))
+            raise ValueError("it holds " + "; ".join(
+                ([f"no {', '.join(missing)}"] if missing else []) + ([f"unknown {', '.join(extra)}"] if extra else [])))
+        for name, target in live.items():
+            values = np.asarray(arrays[name])
+            if values.shape != target.shape or values.dtype != target.dtype:
+                raise ValueError(f"its {name} is {values.dtype}{list(values.shape)}, this run's "
+                                 f"{target.dtype}{list(target.shape)}")
+        for name, target in live.items():
+            target[...] = arrays[name]
+
     def block(self, step: int, wanted: int, capacity: int) -> int:
         """Steps for the next call: fits the frame buffer; dopri5 blocks end on frame times
         (so that where the runner splits the run never changes the steps taken)."""
@@ -162,21 +223,30 @@ class _Integrator:
 
 def run(loaded: LoadedScenario, output: str | Path | None = None,
         progress: Callable[[float, int], None] | None = None,
-        notice: Callable[[str], None] | None = None) -> RunResult:
+        notice: Callable[[str], None] | None = None, checkpoint=None, resume: bool = False,
+        force: bool = False) -> RunResult:
     """Run a validated scenario and write its netCDF time history; returns where and how long.
 
-    `notice` receives warnings before the run starts (a step above the stable estimate)."""
+    `notice` receives warnings before the run starts (a step above the stable estimate).
+    `checkpoint` (fydik_cli.checkpoint.Settings; None: none, as for sweeps and `simulate`)
+    saves the run's complete state between blocks; `resume` continues the run saved at its
+    path into the same partial file, `force` even when the scenario changed since
+    (docs/checkpoints.md)."""
+    from .checkpoint import CheckpointError, Checkpointer, check_folder, settings as checkpoint_settings, \
+        write_failure
     from .engine.stepper import record
-    from .output import NetcdfWriter, provenance
+    from .output import NetcdfWriter, output_path, provenance
     from .stability import estimate, step_warning
 
-    compiled = compile_scene(loaded)
     out = loaded.scenario.output
-    path = Path(output if output is not None else (out.path or f"{loaded.scenario.name}.nc"))
-    if path.is_dir():
-        raise RunError(f"output path {path} is a folder; give a file name")
-    if not path.parent.exists():
-        raise RunError(f"output folder {path.parent} does not exist")
+    path = output_path(loaded, output)
+    check_folder(path, "output")
+    if resume and checkpoint is None:
+        checkpoint = checkpoint_settings(out, path)
+    if checkpoint is not None and checkpoint.enabled:
+        check_folder(checkpoint.path, "checkpoint")
+    saved = _resumable(loaded, path, checkpoint, force, notice) if resume else None
+    compiled = compile_scene(loaded)
     variables = list(out.variables or VARIABLES)
     predicted = estimate(compiled)
     warning = step_warning(compiled, predicted)
@@ -198,50 +268,111 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     attributes = provenance(loaded, compiled)
     if math.isfinite(predicted.step):
         attributes["solver_stable_step_estimate"] = predicted.step
-    writer = NetcdfWriter(path, compiled, variables, attributes, out.precision, out.compression)
+    if saved is None:
+        if checkpoint is not None:
+            _discard_stale(checkpoint.path, notice)
+        _storage_notice(path, compiled, variables, out.precision, checkpoint, notice)
+        writer = NetcdfWriter(path, compiled, variables, attributes, out.precision, out.compression)
+    else:
+        writer = _continue(integrator, saved, path, compiled, variables, attributes)
     started = wallclock.perf_counter()
-    step = 0
+    step = 0 if saved is None else saved.step
+    last_frame = 0.0 if saved is None else saved.last_frame_time
+    checkpoints = (Checkpointer(checkpoint, loaded, compiled, path, step, started)
+                   if checkpoint is not None and checkpoint.enabled else None)
+    consistent = saved is not None  # the state and the files agree: true between blocks
+    interrupts = _DeferredInterrupts()
     try:
-        # frame 0: the initial state with its prescriptions imposed
-        frames.time[0] = 0.0
-        record(sc, state, committed, integrator.work[0], 0, *frames.arrays()[1:])
-        writer.append(*frames.head(1))
+        interrupts.start()
+        if saved is None:
+            # frame 0: the initial state with its prescriptions imposed
+            frames.time[0] = 0.0
+            record(sc, state, committed, integrator.work[0], 0, *frames.arrays()[1:])
+            writer.append(*frames.head(1))
+            consistent = True
         if progress is not None:
-            progress(0.0, 0)
+            progress(integrator.time(step), step)
         block = 1
         while step < compiled.total_steps:
-            n_steps = integrator.block(step, block, capacity)
+            interrupts.check()  # a Ctrl-C or SIGTERM during the last block stops here
+            wanted = block if checkpoints is None else min(block, checkpoints.steps_left(step) or block)
+            n_steps = integrator.block(step, wanted, capacity)
+            consistent = False
             tick = wallclock.perf_counter()
             status, taken, recorded, element = integrator.advance(step, n_steps, frames)
             elapsed = wallclock.perf_counter() - tick
             writer.append(*frames.head(recorded))
+            integrator.drain_events(writer)
             step += taken
-            if status != 0:
+            if status not in (0, EVENTS_FULL):  # EVENTS_FULL: drained, go on
                 raise _failure(integrator, predicted, status, step, element)
+            if recorded:
+                last_frame = float(frames.time[recorded - 1])
+            consistent = True  # all of this block is on disk: a checkpoint now is complete
+            if checkpoints is not None and step < compiled.total_steps and \
+                    checkpoints.due(step, wallclock.perf_counter()):
+                checkpoints.save(integrator, writer, step, last_frame)
             if progress is not None:
                 progress(integrator.time(step), step)
             block = int(max(1, min(taken * BLOCK_SECONDS / max(elapsed, 1e-6), 2 * taken + 1, 1 << 30)))
+        consistent = False  # the end of the run: nothing left to resume
         from .engine.codes import ENERGY_GROWTH
         from .engine.guard import energy_exceeded
 
         if energy_exceeded(sc, state, integrator.guard):  # the last steps since the last check
             raise _failure(integrator, predicted, ENERGY_GROWTH, step, -1)
-    except KeyboardInterrupt:
+        integrator.settle(step)
+        integrator.drain_events(writer)
+    except KeyboardInterrupt as exc:
         t = integrator.time(step)
         _count_steps(writer, integrator)
-        partial = writer.abandon(f"interrupted at t = {t:g} s (step {step} of {compiled.total_steps})")
-        raise Interrupted(partial, t) from None
+        saved_now, note = None, None
+        if checkpoints is not None and consistent:
+            try:
+                saved_now = checkpoints.save(integrator, writer, step, last_frame)
+            except RunError as failure:
+                note = str(failure)
+        elif checkpoints is not None:
+            note = "stopped inside a block: no checkpoint at the interruption"
+        partial = _abandon(writer, f"interrupted at t = {t:g} s (step {step} of {compiled.total_steps})") \
+            or writer.partial
+        raise Interrupted(partial, t, saved_now or (checkpoints and checkpoints.saved),
+                          interrupts.signum or getattr(exc, "signum", None), note) from None
     except RunError as exc:
         _count_steps(writer, integrator)
-        exc.partial = writer.abandon(f"failed: {exc}")
+        exc.partial = _abandon(writer, f"failed: {exc}")
+        if isinstance(exc, CheckpointError):
+            exc.checkpoint = checkpoints.saved if checkpoints is not None else None
         raise
+    except (OSError, RuntimeError) as exc:
+        if not _write_error(exc):
+            _abandon(writer, "failed: internal error")
+            raise
+        error = RunError(write_failure(exc, writer.partial))
+        error.partial = _abandon(writer, f"failed: {error}")
+        error.checkpoint = checkpoints.saved if checkpoints is not None else None
+        raise error from None
     except BaseException:
-        writer.abandon("failed: internal error")
+        _abandon(writer, "failed: internal error")
         raise
+    finally:
+        interrupts.stop()
     _count_steps(writer, integrator)
-    final = writer.finish()
+    try:
+        final = writer.finish()
+    except (OSError, RuntimeError) as exc:
+        error = RunError(write_failure(exc, writer.partial))
+        error.partial = writer.partial if writer.partial.exists() else None
+        error.checkpoint = checkpoints.saved if checkpoints is not None else None
+        raise error from None
+    if checkpoints is not None:
+        checkpoints.discard()
+    elif saved is not None:  # resumed with checkpoints off: the one it came from is done with
+        checkpoint.path.unlink(missing_ok=True)
     accepted, rejected = integrator.counts()
-    return RunResult(final, writer.frames, step, wallclock.perf_counter() - started, compiled, accepted, rejected)
+    return RunResult(final, writer.frames, step, wallclock.perf_counter() - started, compiled, accepted, rejected,
+                     resumed_from=None if saved is None else (saved.time, saved.step),
+                     checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else ())
 
 
 def _count_steps(writer, integrator: _Integrator):
@@ -251,11 +382,228 @@ def _count_steps(writer, integrator: _Integrator):
 
 
 class Interrupted(Exception):
-    """The user stopped the run; the partial file holds the frames so far."""
+    """The user stopped the run (Ctrl-C, or SIGTERM through `raise_interrupt`); the partial
+    file holds the frames so far, `checkpoint` (if any) the state to resume from, `signum`
+    the signal (None when not stopped by one), `note` why no checkpoint was written."""
 
-    def __init__(self, partial: Path, time: float):
-        self.partial, self.time = partial, time
+    def __init__(self, partial: Path, time: float, checkpoint: Path | None = None, signum: int | None = None,
+                 note: str | None = None):
+        self.partial, self.time, self.checkpoint, self.signum, self.note = partial, time, checkpoint, signum, note
         super().__init__(f"interrupted at t = {time:g} s; frames so far are in {partial}")
+
+
+class SignalInterrupt(KeyboardInterrupt):
+    """KeyboardInterrupt raised by a signal handler; `signum` says which signal."""
+
+    def __init__(self, signum: int):
+        self.signum = signum
+        super().__init__(signum)
+
+
+def raise_interrupt(signum, frame):
+    """A signal handler that stops a run as Ctrl-C does (the CLI installs it for SIGTERM)."""
+    raise SignalInterrupt(signum)
+
+
+class _DeferredInterrupts:
+    """While the block loop runs, Ctrl-C (and SIGTERM, when its handler is `raise_interrupt`)
+    only take note, and the loop stops at the next block boundary (a fraction of a second
+    later), where the state, the file and a checkpoint agree: a stop landing between the
+    engine's call and the bookkeeping of its steps would lose them. A second signal stops
+    at once. Only in the main thread (the only one that receives signals); other handlers
+    (a sweep worker's, say) are left alone."""
+
+    def __init__(self):
+        self.signum: int | None = None
+        self._previous: dict = {}
+
+    def start(self):
+        import signal
+        import threading
+
+        if threading.current_thread() is not threading.main_thread():
+            return
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            if signal.getsignal(signum) in (signal.default_int_handler, raise_interrupt):
+                self._previous[signum] = signal.signal(signum, self._note)
+
+    def _note(self, signum, frame):
+        if self.signum is not None:
+            raise SignalInterrupt(signum)
+        self.signum = signum
+
+    def check(self):
+        if self.signum is not None:
+            raise KeyboardInterrupt
+
+    def stop(self):
+        import signal
+
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
+        self._previous = {}
+
+
+def _abandon(writer, status: str) -> Path | None:
+    """Close the partial file with its status; a failure to (a full disk) is not reported
+    over the error that stopped the run."""
+    try:
+        return writer.abandon(status)
+    except (OSError, RuntimeError):
+        return writer.partial if writer.partial.exists() else None
+
+
+def _write_error(exc: BaseException) -> bool:
+    """An error of the file system or of netCDF/HDF5 (which reports a full disk as
+    RuntimeError('NetCDF: HDF error')), not of the engine."""
+    return isinstance(exc, OSError) or "NetCDF" in str(exc) or "HDF" in str(exc)
+
+
+def _resumable(loaded: LoadedScenario, path: Path, settings, force: bool, notice):
+    """The checkpoint to resume from, checked against this run; CheckpointError saying why not."""
+    from .checkpoint import CheckpointError, changes, read
+    from .output import partial_path
+
+    partial = partial_path(path)
+    again = "run without --resume to start over"
+    if not settings.path.exists():
+        if path.exists() and not partial.exists():
+            raise CheckpointError(f"nothing to resume: the run is complete ({path}); {again}")
+        held = f" (the partial output {partial} has frames, but they cannot be continued without one)" \
+            if partial.exists() else ""
+        raise CheckpointError(f"no checkpoint at {settings.path}: nothing to resume{held}; {again}")
+    saved = read(settings.path)
+    changed = changes(saved, loaded)
+    if changed and not force:
+        raise CheckpointError(f"the scenario changed since the checkpoint {settings.path} was written: "
+                              f"{'; '.join(changed)}. Resuming would not give the run that was started: {again}, "
+                              f"or add --force to continue the saved state under the changed scenario")
+    if changed and notice is not None:
+        notice(f"--force: resuming under changes since the checkpoint: {'; '.join(changed)}")
+    if not partial.exists():
+        if path.exists():
+            raise CheckpointError(f"nothing to resume: the run is complete ({path}); {again}")
+        raise CheckpointError(f"the partial output {partial} is missing: the checkpoint alone cannot rebuild the "
+                              f"{saved.counters.get('frames', 0)} frames before t = {saved.time:g} s; {again}")
+    return saved
+
+
+def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScene, variables, attributes: dict):
+    """Restore the checkpoint into the integrator and reopen the partial file after it."""
+    from datetime import datetime, timezone
+
+    from .checkpoint import CheckpointError
+    from .output import NetcdfWriter, partial_path
+
+    partial = partial_path(path)
+    again = "run without --resume to start over"
+    if saved.step > compiled.total_steps:
+        raise CheckpointError(f"the checkpoint is at step {saved.step}, beyond the end of this run "
+                              f"({compiled.total_steps} steps); {again}")
+    try:
+        integrator.restore(saved.arrays)
+    except ValueError as exc:
+        raise CheckpointError(f"the checkpoint does not fit this scenario ({exc}): its structure or method "
+                              f"changed, which even --force cannot continue; {again}") from None
+    attributes = dict(attributes)
+    now = attributes.pop("history", "")
+    try:
+        writer = NetcdfWriter.reopen(path, compiled, variables, attributes, saved.counters)
+    except ValueError as exc:
+        raise CheckpointError(f"the partial output {partial} does not belong to the checkpoint ({exc}); "
+                              f"{again}") from None
+    except (OSError, RuntimeError) as exc:
+        if _in_use(partial):
+            raise CheckpointError(f"the partial output {partial} is in use by another process (is the run still "
+                                  "going?): stop it or let it finish, then --resume") from None
+        raise CheckpointError(
+            f"the partial output {partial} is unreadable ({exc}): a run killed while writing can leave it so, and "
+            f"its {saved.counters.get('frames', 0)} frames up to the checkpoint (t = {saved.time:g} s) cannot be "
+            f"rebuilt from the checkpoint. If `h5clear -s {partial}` (HDF5 tools) makes it readable, --resume "
+            f"again; else {again}") from None
+    try:
+        n = writer.frames
+        found = float(writer.vars["time"][n - 1]) if n else saved.last_frame_time
+        written = writer.ds.dimensions["time"].size
+        if found != saved.last_frame_time:
+            raise CheckpointError(f"the partial output {partial} does not belong to the checkpoint (its frame {n} "
+                                  f"is at t = {found:g} s, the checkpoint's last at t = "
+                                  f"{saved.last_frame_time:g} s); {again}")
+        if written > compiled.n_frames:
+            raise CheckpointError(f"the partial output {partial} has {written} frames, more than this run writes "
+                                  f"({compiled.n_frames}); {again}")
+        stamp = datetime.now(timezone.utc).isoformat(timespec="seconds")
+        history = (writer.ds.getncattr("history") + "\n") if "history" in writer.ds.ncattrs() else ""
+        resumed = now.split(" ", 1)[1] if " " in now else "fydik run"
+        writer.ds.setncattr("history", f"{history}{stamp} {resumed} --resume (from t = {saved.time:g} s, "
+                                       f"step {saved.step})")
+    except BaseException:
+        writer.ds.close()
+        raise
+    return writer
+
+
+def _in_use(path: Path) -> bool:
+    """Another process holds the file locked (HDF5 locks the files it writes, with flock)."""
+    try:
+        import fcntl
+    except ImportError:
+        return False
+    try:
+        with open(path, "rb") as handle:
+            try:
+                fcntl.flock(handle.fileno(), fcntl.LOCK_SH | fcntl.LOCK_NB)
+            except BlockingIOError:
+                return True
+            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+    except OSError:
+        return False
+    return False
+
+
+def _discard_stale(path: Path, notice):
+    """A fresh run replaces the partial file, so an earlier run's checkpoint is of no use."""
+    from .checkpoint import peek
+
+    if not path.exists():
+        return
+    found = peek(path)
+    if found is not None and notice is not None:
+        step, t, total = found
+        notice(f"discarding the checkpoint {path} of an earlier run (at t = {t:g} s, step {step} of {total}); "
+               "--resume would have continued it")
+    try:
+        path.unlink()
+    except OSError:
+        pass
+
+
+def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: str, checkpoint, notice):
+    """Warn before the run when the output (uncompressed) and a checkpoint may not fit on their disks."""
+    import shutil
+
+    if notice is None:
+        return
+    n, ns, nr = compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids)
+    width = {"position": 2 * n, "velocity": 2 * n, "spring_force": ns, "spring_elongation": ns, "moment": nr,
+             "rotation": nr}
+    size = 4 if precision == "float32" else 8
+    needed = compiled.n_frames * (sum(width.get(v, 0) for v in variables) * size + 8 * (1 + 5))
+    wanted = {path.parent.resolve(): needed}
+    if checkpoint is not None and checkpoint.enabled:  # the new one is written beside the old one
+        state = 4 * n + 8
+        stages = METHODS[compiled.method].stages
+        folder = checkpoint.path.parent.resolve()
+        wanted[folder] = wanted.get(folder, 0) + 2 * 8 * (state * (1 + stages) + 2 * nr)
+    for folder, bytes_needed in wanted.items():
+        try:
+            free = shutil.disk_usage(folder).free
+        except OSError:
+            continue
+        if bytes_needed > free:
+            notice(f"the output and checkpoints need up to {bytes_needed / 1e6:,.1f} MB in {folder}, which has "
+                   f"{free / 1e6:,.1f} MB free: the run will stop when the disk is full (resume it with --resume "
+                   f"once there is space)")
 
 
 def _failure(integrator: _Integrator, predicted, status: int, step: int, element: int) -> RunError:
@@ -296,7 +644,8 @@ def _largest_force(integrator: _Integrator) -> str:
     force = np.zeros(sc.spring_i.size)
     empty = np.zeros(0)
     with np.errstate(all="ignore"):
-        measure(sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty)
+        measure(sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty,
+                empty)
         magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
     s = int(np.argmax(magnitude))
     if magnitude[s] < 0:

@@ -17,7 +17,7 @@ import fydik_cli as fydik
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 FILES = sorted(SCENARIOS.glob("*.yaml"))
-EXPECTED = {"oscillator", "pendulum", "cantilever", "column", "ring", "lattice"}
+EXPECTED = {"oscillator", "pendulum", "cantilever", "column", "ring", "lattice", "frame"}
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
 # element-steps take a fraction of a second on one core, so 5e6 keeps every example
@@ -291,3 +291,76 @@ def test_lattice_energy_symmetry_and_decay(results):
     # the bottom row is fixed, the top row moved
     assert np.all(x[:, 0, :] == np.arange(nx)) and np.all(y[:, 0, :] == 0)
     assert np.abs(y[:, -1, :] - (ny - 1)).max() > 0.005
+
+
+def portal_frame_sway(h, b, EI, EA, F):
+    """Sway of the continuum portal frame (Euler–Bernoulli members with axial stretch,
+    clamped feet, rigid corners) under F/2 at each corner: the direct stiffness method with
+    the exact 6x6 element matrix of each member (one element per member is exact)."""
+    nodes = [(0.0, 0.0), (0.0, h), (b, h), (b, 0.0)]
+    K = np.zeros((12, 12))
+    for a, c in ((0, 1), (1, 2), (3, 2)):
+        dx, dy = np.subtract(nodes[c], nodes[a])
+        L = math.hypot(dx, dy)
+        cs, sn = dx / L, dy / L
+        k = np.array([[EA / L, 0, 0, -EA / L, 0, 0],
+                      [0, 12 * EI / L**3, 6 * EI / L**2, 0, -12 * EI / L**3, 6 * EI / L**2],
+                      [0, 6 * EI / L**2, 4 * EI / L, 0, -6 * EI / L**2, 2 * EI / L],
+                      [-EA / L, 0, 0, EA / L, 0, 0],
+                      [0, -12 * EI / L**3, -6 * EI / L**2, 0, 12 * EI / L**3, -6 * EI / L**2],
+                      [0, 6 * EI / L**2, 2 * EI / L, 0, -6 * EI / L**2, 4 * EI / L]])
+        T = np.zeros((6, 6))
+        T[:3, :3] = T[3:, 3:] = [[cs, sn, 0], [-sn, cs, 0], [0, 0, 1]]
+        dofs = [3 * a, 3 * a + 1, 3 * a + 2, 3 * c, 3 * c + 1, 3 * c + 2]
+        K[np.ix_(dofs, dofs)] += T.T @ k @ T
+    free = [3, 4, 5, 6, 7, 8]  # B and C; A and D are clamped
+    load = np.zeros(12)
+    load[3] = load[6] = F / 2
+    u = np.linalg.solve(K[np.ix_(free, free)], load[free])
+    return (u[0] + u[3]) / 2
+
+
+def frame_sway(ds):
+    ids = list(ds.point_id.values)
+    b, c = ids.index("frame.B"), ids.index("frame.C")
+    return float((ds.x.values[-1, b] - ds.x.values[0, b] + ds.x.values[-1, c] - ds.x.values[0, c]) / 2)
+
+
+def test_frame_sways_as_the_portal_frame_formula_says(results):
+    """The comments' figures: slope-deflection K = 24 EI / h^3 (1 + 6 rho) / (4 + 6 rho) =
+    1500 N/m; the continuum frame with the columns' axial stretch sways 0.21 % more; the
+    chain converges to it at second order in N from the soft side. Checked: the settled
+    sway against the continuum at N = 16 (as shipped) and N = 8, the observed order
+    log2(e8 / e16) = 2 within 0.05 (the next term is O(N^-4), 1/64 of the error at N = 8, and
+    what the run adds, transient 3e-7 and geometric nonlinearity O(F^2) ~ 4e-7 of the sway,
+    is below 1e-4 of e16), and the moments of the clamp and corner joints against
+    slope-deflection's 0.3 F h and 0.2 F h (1 %: they sit half a segment from the nodes)."""
+    _, ds = results["frame"]
+    h, b, EI, EA, F = 1.0, 1.5, 100.0, 1.0e5, 1.0
+    rho = (EI / b) / (EI / h)
+    K = 24 * EI / h**3 * (1 + 6 * rho) / (4 + 6 * rho)
+    assert K == pytest.approx(1500.0)
+    exact = portal_frame_sway(h, b, EI, EA, F)
+    assert exact * K / F == pytest.approx(1.0021, abs=1e-4)  # the axial stretch, as the comments say
+    assert float(ds.kinetic_energy[-1]) < 1e-15  # settled
+    sway16 = frame_sway(ds)
+    assert sway16 == pytest.approx(0.6729e-3, abs=1e-7)  # the figure in the comments
+    e16 = sway16 / exact - 1
+    e8 = frame_sway(simulate("frame", ["parameters.N=8"])) / exact - 1
+    assert 0 < e16 < e8 and e16 == pytest.approx(0.0072, abs=5e-4)
+    assert math.log2(e8 / e16) == pytest.approx(2.0, abs=0.05)
+    moments = dict(zip(ds.rotational_spring_id.values, ds.moment.values[-1]))
+    for joint in ("frame.A.clamp.r0", "frame.D.clamp.r0"):
+        assert abs(moments[joint]) == pytest.approx(0.3 * F * h, rel=0.01)
+    for joint in ("frame.B.r0", "frame.C.r0"):
+        assert abs(moments[joint]) == pytest.approx(0.2 * F * h, rel=0.01)
+
+
+def test_table_lattice_is_the_lattice(results):
+    """table_lattice.yaml reads the points, springs and rotational springs of lattice.yaml
+    from CSV tables: the same elements in the same order, so the same run to the last bit."""
+    _, ds = results["table_lattice"]
+    _, reference = results["lattice"]
+    for name in ("x", "y", "vx", "vy", "spring_force", "moment", "kinetic_energy", "elastic_energy"):
+        assert np.array_equal(ds[name].values, reference[name].values), name
+    assert list(ds.point_id.values) == list(reference.point_id.values)

@@ -40,12 +40,14 @@ def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise ScenarioError([Problem((), f"the file is not UTF-8 text (byte {exc.start})", line)]) from None
-    loaded = load_text(text, overrides)
+    loaded = _load(parse(text), overrides, path.parent)
     return LoadedScenario(loaded.scenario, loaded.topology, loaded.parameters, text, tuple(overrides), path)
 
 
-def load_text(text: str, overrides: list[str] | tuple[str, ...] = ()) -> LoadedScenario:
-    return _load(parse(text), overrides)
+def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
+              folder: str | Path | None = None) -> LoadedScenario:
+    """`folder`: where the tables' relative paths start (default: the working directory)."""
+    return _load(parse(text), overrides, Path(folder) if folder is not None else None)
 
 
 def load_parsed(source: Source, overrides: list[str] | tuple[str, ...] = (),
@@ -54,11 +56,12 @@ def load_parsed(source: Source, overrides: list[str] | tuple[str, ...] = (),
     with different overrides (the cases of a sweep); `source` itself is left unchanged."""
     from copy import deepcopy
 
-    loaded = _load(Source(deepcopy(source.data), source.lines, source.text), overrides)
+    folder = Path(path).parent if path is not None else None
+    loaded = _load(Source(deepcopy(source.data), source.lines, source.text), overrides, folder)
     return replace(loaded, path=Path(path)) if path is not None else loaded
 
 
-def _load(source: Source, overrides: list[str] | tuple[str, ...]) -> LoadedScenario:
+def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path | None = None) -> LoadedScenario:
     text = source.text
     if not isinstance(source.data, dict):
         raise ScenarioError([Problem((), "the scenario must be a mapping of keys (name, points, solver, …)",
@@ -71,11 +74,19 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...]) -> LoadedScena
     parameters, problems = _resolve_parameters(data.get("parameters"))
     if problems:
         raise ScenarioError(_with_lines(problems, source))
+    from .tables import expand_with_tables, read_tables  # points, springs, rotational springs from files
+
+    tables, table_problems = read_tables(data, folder)
+    data, problems = expand_with_tables(data, parameters, source, tables)  # generators, supports, selections
+    if problems:
+        raise ScenarioError(_with_lines(problems + table_problems, source))
     try:
         scenario = Scenario.model_validate(data, context={"parameters": parameters})
     except ValidationError as exc:
-        raise ScenarioError(_with_lines(_pydantic_problems(exc, data), source)) from None
-    topology, problems = resolve(scenario)
+        raise ScenarioError(_with_lines(_pydantic_problems(exc, data) + table_problems, source)) from None
+    if table_problems:
+        raise ScenarioError(_with_lines(table_problems, source))
+    topology, problems = resolve(scenario, tables)
     if problems:
         raise ScenarioError(_with_lines(problems, source))
     return LoadedScenario(scenario, topology, parameters, text, tuple(overrides))
@@ -248,8 +259,9 @@ def _data_path(loc: tuple, data) -> tuple:
 
 
 _UNION_TAGS = {"law-name", "law-inline", "linear", "asymmetric_linear", "polynomial", "table",
+               "tension_only", "compression_only", "brittle", "softening", "plastic",
                "constant", "ramp", "harmonic", "linspace", "logspace", "arange", "uniform", "loguniform",
-               "normal", "bool", "list", "range"}
+               "normal", "bool", "list", "range", "yaml-element", "table-file"}
 _OWN_TYPE_ERRORS = {"number_type", "id_type", "scalar_type", "values_type"}  # their messages already quote the input
 
 

@@ -5,11 +5,12 @@ Cross-references (unknown ids, duplicates, geometry) are checked afterwards in
 """
 from __future__ import annotations
 
-from typing import Annotated, Literal, Optional
+from typing import Annotated, Literal, Optional, Union
 
-from pydantic import Field, StrictBool, StrictInt, StrictStr, model_validator
+from pydantic import ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag, model_validator
 
 from .base import Id, NonNegative, Num, Pair, Positive, StrictModel
+from .generators import Generator, Selection, Support
 from .laws import Law, LawRef
 from .metrics import Metric
 from .sweeps import Sweep
@@ -17,7 +18,7 @@ from .timefunctions import TimeFunction
 
 StateVariable = Literal["x", "y", "vx", "vy"]
 METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet", "dopri5")
-VARIABLES = ("position", "velocity", "spring_force", "spring_elongation", "moment", "rotation", "energy")
+VARIABLES = ("position", "velocity", "spring_force", "spring_elongation", "moment", "rotation", "energy", "damage")
 
 
 class Damping(StrictModel):
@@ -93,15 +94,91 @@ class RotationalSpring(StrictModel):
         return self
 
 
-class Load(StrictModel):
-    """A force on a point, optionally scaled by a function of time."""
+class PointsFromTable(StrictModel):
+    """Points read from a table file, one per row (docs/tables.md): columns `id, x, y, mass`
+    (required), `vx, vy` (default 0), `fixed` (the state variables held, e.g. "x y") or the
+    true/false columns `fixed_x, fixed_y, fixed_vx, fixed_vy`. The ids join those of the
+    other points; loads, supports and springs refer to them as to any point."""
 
-    point: Id
-    """Id of the loaded point."""
-    force: Pair
-    """Force [Fx, Fy] (N)."""
+    table: StrictStr
+    """The file: .csv (a header row of column names, then one row per point), .npz (one array
+    per column, np.savez) or .nc (one netCDF variable per column along one dimension). A
+    relative path is relative to the scenario file's folder."""
+    damping: Optional[Damping] = None
+    """Damping of these points; default: the scenario's `damping`, else none."""
+
+
+class SpringsFromTable(StrictModel):
+    """Springs read from a table file, one per row (docs/tables.md): columns `point1, point2`
+    (point ids, required), `id` (default '<point1>-<point2>'), `rest_length` (default: the
+    initial distance) and `function` (a name from `functions`); an empty field takes the default."""
+
+    table: StrictStr
+    """The file (.csv, .npz or .nc, as for points), relative to the scenario file's folder."""
+    function: Optional[LawRef] = None
+    """Force law of the rows whose `function` column is empty or absent: a name from `functions`
+    or inline. Required unless every row names its law."""
+
+
+class RotationalSpringsFromTable(StrictModel):
+    """Rotational springs read from a table file, one per row (docs/tables.md): columns
+    `point_i, point_j, point_k` (three point ids) or `spring1, spring2` (two spring ids), and
+    optionally `id` (default 'r<index>'), `rest_angle` (default: the initial angle), `function`
+    and `correct_angle` (true/false); an empty field takes the default."""
+
+    table: StrictStr
+    """The file (.csv, .npz or .nc, as for points), relative to the scenario file's folder."""
+    function: Optional[LawRef] = None
+    """Moment law of the rows whose `function` column is empty or absent: a name from
+    `functions` or inline. Required unless every row names its law."""
+    correct_angle: StrictBool = False
+    """`correct_angle` of the rows whose `correct_angle` column is empty or absent."""
+
+
+def _element_or_table(value) -> str:
+    if isinstance(value, dict):
+        return "table-file" if "table" in value else "yaml-element"
+    return "table-file" if isinstance(value, (PointsFromTable, SpringsFromTable, RotationalSpringsFromTable)) \
+        else "yaml-element"
+
+
+def _or_table(element, table):
+    """A list item: one element written out, or a table of them ({table: FILE, ...})."""
+    return Annotated[Union[Annotated[element, Tag("yaml-element")], Annotated[table, Tag("table-file")]],
+                     Discriminator(_element_or_table)]
+
+
+PointItem = _or_table(Point, PointsFromTable)
+SpringItem = _or_table(Spring, SpringsFromTable)
+RotationalSpringItem = _or_table(RotationalSpring, RotationalSpringsFromTable)
+
+
+class Load(StrictModel):
+    """A force on a point (or on each point of a selection), optionally scaled by a function of time."""
+
+    point: Optional[Id] = None
+    """Id of the loaded point (or a one-point selection such as 'beam1.end')."""
+    points: Optional[Selection] = None
+    """Alternatively a selection of points: a list of ids, a selection name ('block.top'),
+    {region: {x: [a, b], y: [c, d]}} or {near: [x, y]}; each gets `force`, or an equal share
+    of `total_force` (the loader writes one load per point)."""
+    force: Optional[Pair] = None
+    """Force [Fx, Fy] (N) on the point (on each point of `points`)."""
+    total_force: Optional[Pair] = None
+    """With `points`: the force [Fx, Fy] (N) shared equally by the selected points."""
     time: Optional[TimeFunction] = None
     """Time factor f(t) multiplying the force; default: constant 1."""
+
+    @model_validator(mode="after")
+    def _point_and_force(self):
+        if (self.point is None) == (self.points is None):
+            raise ValueError("give exactly one of 'point' (a point id) or 'points' (a selection)")
+        if (self.force is None) == (self.total_force is None):
+            raise ValueError("give exactly one of 'force' or 'total_force'")
+        if self.total_force is not None and self.points is None:
+            raise ValueError("total_force is shared by the points of a selection: give 'points', "
+                             "or 'force' for one point")
+        return self
 
 
 class Solver(StrictModel):
@@ -125,6 +202,18 @@ class Solver(StrictModel):
     Runge–Kutta methods; verlet and dopri5 run on one thread. Worth it from about 10^4 points."""
 
 
+class Checkpoint(StrictModel):
+    """When `fydik run` saves its complete state, so that `fydik run --resume` can continue an
+    interrupted run (docs/checkpoints.md). Saved between blocks of steps, atomically."""
+
+    every_steps: Optional[StrictInt] = Field(default=None, ge=1)
+    """Save every N steps (at the end of the block that reaches them); default: not by steps."""
+    every_seconds: Optional[Positive] = 30.0
+    """Save every T seconds of wall time; null: not by time. With both, whichever comes first."""
+    path: Optional[StrictStr] = None
+    """Checkpoint file; default '<output stem>.checkpoint.nc' beside the output file."""
+
+
 class Output(StrictModel):
     """What is written to the netCDF file, and how often."""
 
@@ -135,11 +224,19 @@ class Output(StrictModel):
     dt: Optional[Positive] = None
     """Alternatively, save every dt seconds (a whole multiple of the step)."""
     variables: Optional[list[Literal[VARIABLES]]] = None
-    """Variables to write; default all. The initial positions and connectivity are always written."""
+    """Variables to write; default all. The initial positions and connectivity are always written.
+    'damage' writes the damage and plastic deformation of the elements with history-dependent
+    laws (with the event list, always written when there are such elements); 'energy'
+    includes the energy they dissipate."""
     precision: Literal["float64", "float32"] = "float64"
     """Floating-point type of the time histories in the file."""
     compression: StrictInt = Field(default=0, ge=0, le=9)
     """zlib level 1-9, 0 = none."""
+    checkpoint: Union[Checkpoint, StrictBool] = Field(default=Checkpoint(), exclude=True)
+    """Checkpoints of `fydik run` for `--resume`: `{every_steps: N, every_seconds: T, path: FILE}`
+    (every_steps: default none; every_seconds: default 30, null for none; path: default
+    '<output stem>.checkpoint.nc'), `true` for the defaults, `false` for none. Not part of the
+    results: it is left out of the scenario's hash, so changing it never blocks a resume."""
 
     @model_validator(mode="after")
     def _every_or_dt(self):
@@ -148,8 +245,17 @@ class Output(StrictModel):
         return self
 
 
+def _points_or_generators(schema: dict) -> None:
+    """JSON Schema: `points` may be left out when `generators` make them."""
+    if "points" in schema.get("required", []):
+        schema["required"].remove("points")
+        schema["anyOf"] = [{"required": ["points"]}, {"required": ["generators"]}]
+
+
 class Scenario(StrictModel):
     """A FyDiK2D model and how to run it."""
+
+    model_config = ConfigDict(json_schema_extra=_points_or_generators)
 
     name: StrictStr
     """Short name; the default output file is '<name>.nc'."""
@@ -159,14 +265,26 @@ class Scenario(StrictModel):
     """Named scalars, usable in any numeric field; a parameter may use earlier ones."""
     functions: dict[StrictStr, Law] = {}
     """Named force and moment laws."""
-    points: Annotated[list[Point], Field(min_length=1)]
-    """The mass points (at least one)."""
-    springs: list[Spring] = []
-    """Translational springs between pairs of points."""
-    rotational_springs: list[RotationalSpring] = []
-    """Rotational (bending) springs between pairs of springs that share a point."""
+    generators: list[Generator] = []
+    """Structures written as a few numbers (beam, polyline, arc, ring, frame, lattice,
+    random_lattice), each with a unique `name`: expanded into points '<name>.<k>', springs and
+    rotational springs after those declared here, with named selections ('beam1.end',
+    'block.top', 'frame1.A') usable wherever points are chosen (docs/generators.md; `fydik
+    expand` prints the result)."""
+    points: Annotated[list[PointItem], Field(min_length=1)]
+    """The mass points (at least one, or generators that make them); an item `{table: FILE}`
+    stands for the points of a table file, one per row (docs/tables.md)."""
+    springs: list[SpringItem] = []
+    """Translational springs between pairs of points; an item `{table: FILE, function: ...}`
+    stands for the springs of a table file."""
+    rotational_springs: list[RotationalSpringItem] = []
+    """Rotational (bending) springs between pairs of springs that share a point; an item
+    `{table: FILE, function: ...}` stands for those of a table file."""
     loads: list[Load] = []
     """Point forces, constant or scaled by a function of time."""
+    supports: list[Support] = []
+    """Supports of selected points: {at: <point id or selection>, fixed: [x, y], prescribed:
+    {...}}, added to the points' own `fixed` and `prescribed`."""
     gravity: Pair = [0.0, 0.0]
     """Gravitational acceleration [gx, gy] (m/s²), acting on every point."""
     damping: Optional[Damping] = None
