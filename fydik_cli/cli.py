@@ -153,6 +153,20 @@ def run(
         if result.accepted is not None:
             _err(f"dopri5: {result.accepted:,} accepted and {result.rejected:,} rejected steps "
                  f"(rtol {solver.rtol:g}, atol {solver.atol:g})")
+        history = _history_summary(result.compiled)
+        if history:
+            _err(history)
+
+
+def _history_summary(compiled) -> str | None:
+    """'history: 12 of 7,106 springs broken, …' for scenes with history-dependent laws."""
+    sc = compiled.scene
+    parts = []
+    for what, total, live in (("springs", sc.spring_history.shape[0], sc.hist_counts[0]),
+                              ("rotational springs", sc.rot_history.shape[0], sc.hist_counts[1])):
+        if total:
+            parts.append(f"{total - int(live):,} of {total:,} {what} with history-dependent laws broken")
+    return ("history: " + "; ".join(parts) + " (events in event_time, event_kind, event_element)") if parts else None
 
 
 def _terminate_as_interrupt():

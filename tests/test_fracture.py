@@ -360,3 +360,15 @@ def test_history_is_committed_only_at_accepted_states():
     ds = fydik.simulate(load_text(two_points(law, ramp, step=0.01, end=1.0)))
     # u = 0.0205 t: u > 0.01 first at t = 0.49 (0.010045); u(0.48) = 0.00984
     assert ds.event_time.values.tolist() == [pytest.approx(0.49)]
+
+
+def test_run_summary_counts_broken_elements(tmp_path):
+    from typer.testing import CliRunner
+
+    from fydik_cli.cli import app
+
+    scenario = tmp_path / "bar.yaml"
+    scenario.write_text(two_points(LAWS["brittle"], smooth_pull(0.02)))
+    result = CliRunner().invoke(app, ["run", str(scenario), "-o", str(tmp_path / "bar.nc")])
+    assert result.exit_code == 0, result.output
+    assert "history: 1 of 1 springs with history-dependent laws broken" in result.output
