@@ -17,7 +17,8 @@ import fydik_cli as fydik
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 FILES = sorted(SCENARIOS.glob("*.yaml"))
-EXPECTED = {"oscillator", "pendulum", "cantilever", "column", "ring", "lattice", "frame"}
+EXPECTED = {"oscillator", "pendulum", "cantilever", "column", "ring", "lattice", "frame", "shallow_arch",
+            "double_pendulum"}
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
 # element-steps take a fraction of a second on one core, so 5e6 keeps every example
@@ -364,3 +365,23 @@ def test_table_lattice_is_the_lattice(results):
     for name in ("x", "y", "vx", "vy", "spring_force", "moment", "kinetic_energy", "elastic_energy"):
         assert np.array_equal(ds[name].values, reference[name].values), name
     assert list(ds.point_id.values) == list(reference.point_id.values)
+
+
+def test_shallow_arch_snaps_through(results):
+    """Displacement control at the crown traces the whole path: a limit point, a branch of
+    negative load (the arch pulls the crown: what a load-controlled arch jumps across), and
+    the stiffening inverted arch (numbers as the file's comments quote)."""
+    import sys
+
+    sys.path.insert(0, str(SCENARIOS.parent / "scripts"))
+    from plot_arch import crown_path
+
+    _, ds = results["shallow_arch"]
+    u, load, _ = crown_path(ds)
+    h = 0.05
+    before = u < h
+    limit = int(np.argmax(np.where(before, load, -np.inf)))
+    assert load[limit] == pytest.approx(6.35, rel=0.02) and u[limit] / h == pytest.approx(0.57, abs=0.03)
+    assert load.min() < -1.5  # the unstable branch: negative stiffness and negative load
+    assert u[np.argmin(load)] / h == pytest.approx(1.69, abs=0.05)
+    assert load[-1] > 2 * load[limit]  # inverted and stretched: stiffening
