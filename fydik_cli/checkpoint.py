@@ -181,6 +181,8 @@ def fingerprint(loaded) -> tuple[str, dict[str, dict]]:
                 entry["items"] = len(value)
         entry["sha256"] = hashlib.sha256(piece.encode()).hexdigest()
         sections[key] = entry
+    # the structure as resolved: table files and generators are not in the scenario's text
+    sections["structure"] = {"sha256": loaded.topology.digest()}
     text = json.dumps({key: entry["sha256"] for key, entry in sections.items()}, sort_keys=True)
     result = hashlib.sha256(_HASH_SALT + text.encode()).hexdigest(), sections
     try:

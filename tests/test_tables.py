@@ -274,6 +274,25 @@ def test_load_file_resolves_tables_beside_the_scenario(tmp_path, monkeypatch):
         load_text(path.read_text())  # without a file: relative to the working directory
 
 
+def test_changing_a_table_file_changes_the_run_identity(tmp_path):
+    """A checkpoint (--resume) and a sweep case are identified by the scenario; with tables
+    the text is unchanged when a file changes, so the identity includes the resolved
+    structure: a resume after editing a table is refused, a sweep case rerun."""
+    from fydik_cli.checkpoint import fingerprint
+    from fydik_cli.sweep.cases import case_id
+
+    path = write_tables(tmp_path, "npz")
+    before = fydik.load_file(path)
+    columns = lattice()
+    columns["points"]["mass"] = [m * (1.5 if n == 3 else 1.0) for n, m in enumerate(columns["points"]["mass"])]
+    write_tables(tmp_path, "npz", columns)
+    after = fydik.load_file(path)
+    assert before.text == after.text
+    assert fingerprint(before)[0] != fingerprint(after)[0]
+    assert case_id(before) != case_id(after)
+    assert case_id(fydik.load_file(path)) == case_id(after)  # and stable while nothing changes
+
+
 # --- bad tables ------------------------------------------------------------------------------
 
 POINTS = "id,x,y,mass\n0,0,0,1\n1,1,0,1\n2,2,0,1\n"

@@ -8,6 +8,7 @@ second. The resulting Topology holds every element as numpy columns in declarati
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from bisect import bisect_right
 from collections.abc import Sequence
@@ -160,6 +161,21 @@ class Topology:
     rotational: RotationalColumns
     point_index: dict[str, int] = field(default_factory=dict, repr=False)
     """Point id -> index."""
+
+    def digest(self) -> str:
+        """sha256 of the resolved structure (ids, coordinates, masses, supports, damping,
+        connectivity, rest lengths and angles, which law each element has): what the
+        scenario text alone does not show when points or springs come from table files."""
+        h = hashlib.sha256()
+        h.update("\n".join(map(str, self.point_ids)).encode())
+        p, s, r = self.points, self.springs, self.rotational
+        for values in (p.x, p.y, p.mass, p.vx, p.vy, p.fixed, p.damping, s.i, s.j, s.rest_length, s.law,
+                       r.spring1, r.spring2, r.rest_angle, r.correct_angle, r.law):
+            array = np.ascontiguousarray(values)
+            h.update(str(array.dtype).encode() + str(array.shape).encode())
+            h.update(array.tobytes())
+        h.update(repr(sorted((k, sorted(v)) for k, v in p.prescribed.items())).encode())
+        return h.hexdigest()
 
     @property
     def spring_points(self) -> list[tuple[int, int]]:

@@ -27,8 +27,15 @@ _EXCLUDE = {"output": {"path"}, "sweep": True, "metrics": True}
 def case_id(loaded: LoadedScenario) -> str:
     """Stable id of a validated scenario (hex)."""
     dump = loaded.scenario.model_dump(mode="json", exclude=_EXCLUDE)
+    if _reads_tables(loaded.scenario):  # the table files' content is not in the text
+        dump["structure"] = loaded.topology.digest()
     text = json.dumps(dump, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(_HASH_SALT + text.encode()).hexdigest()[:ID_LENGTH]
+
+
+def _reads_tables(scenario) -> bool:
+    return any(hasattr(item, "table") for key in ("points", "springs", "rotational_springs")
+               for item in getattr(scenario, key))
 
 
 @dataclass
