@@ -52,10 +52,44 @@ loads:
 solver: {method: rk4, step: 0.001, end_time: 0.01}
 output: {every: 1}
 """
+GENERATED = """\
+name: generated
+parameters: {E: 1.0e6, a: 0.1}
+functions:
+  crack: {type: softening, k: 1.0, limit: 1.0e-3, fracture_energy: 0.5}
+  glass: {type: brittle, k: 100, tension_limit: 0.01, compression_strength: 5}
+  cable: {type: tension_only, k: 50, gap: 0.001}
+generators:
+  - {type: beam, name: b1, start: [0, 1], end: [0.4, 1], segments: 4, EA: 1000, EI: 10, mass_per_length: 1,
+     supports: {start: clamped}}
+  - type: lattice
+    name: blk
+    origin: [0, 0]
+    size: [0.4, 0.3]
+    spacing: a
+    young_modulus: E
+    density: 100
+    thickness: 0.01
+    notches: [{x: [0.19, 0.21], y: [0, 0.1]}]
+    function: crack
+    strength_scatter: {distribution: weibull, modulus: 6, seed: 2}
+springs:
+  - {points: [b1.end, blk.top_right], function: cable}
+rotational_springs:
+  - {points: [b1.2, b1.3, b1.4], function: {type: plastic, k: 10, yield_force: 0.1, hardening: 1}}
+supports:
+  - {at: blk.bottom, fixed: [x, y]}
+  - {at: {near: [0.2, 0.3], of: blk}, prescribed: {vy: {type: ramp, duration: 0.01, amplitude: 0.1}}}
+loads:
+  - {points: b1, total_force: [0, -1]}
+solver: {method: rk4, step: 1.0e-4, end_time: 0.002}
+output: {every: 5}
+"""
 BASES = {
     "oscillator": (ROOT / "scenarios" / "oscillator.yaml").read_text(),
     "cantilever": (ROOT / "scenarios" / "cantilever.yaml").read_text(),
     "small": SMALL,
+    "generated": GENERATED,
 }
 BASE_DATA = {name: yaml.safe_load(text) for name, text in BASES.items()}
 

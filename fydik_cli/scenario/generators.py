@@ -833,11 +833,12 @@ def _overlap(a: np.ndarray, b: np.ndarray) -> bool:
         for ex, ey in edges:
             if ex or ey:
                 axes.append(np.array([-ey, ex]))
-    for axis in axes:
-        pa, pb = a @ axis, b @ axis
-        scale = 1e-12 * max(1.0, float(np.abs(pa).max()), float(np.abs(pb).max()))
-        if pa.max() <= pb.min() + scale or pb.max() <= pa.min() + scale:
-            return False
+    with np.errstate(over="ignore", invalid="ignore"):  # absurd coordinates (1e308) overflow: no crash
+        for axis in axes:
+            pa, pb = a @ axis, b @ axis
+            scale = 1e-12 * max(1.0, float(np.abs(pa).max()), float(np.abs(pb).max()))
+            if pa.max() <= pb.min() + scale or pb.max() <= pa.min() + scale:
+                return False
     return True
 
 
@@ -885,6 +886,14 @@ def _remove_cells(gen, cells: list[tuple], corners: dict, block: np.ndarray) -> 
     return active
 
 
+def _check_cells(count: float) -> None:
+    """A spacing so small that the block would have more cells along a side than allowed
+    (or infinitely many: a spacing of 5e-324) is an error before anything is rounded."""
+    if not count <= MAX_COUNT:
+        shown = f"{count:.3g}" if math.isfinite(count) else "infinitely many"
+        raise _GenError(("spacing",), f"{shown} cells along a side: at most {MAX_COUNT:,}")
+
+
 def _lattice_grid(gen: Lattice) -> tuple[float, int, int]:
     (Lx, Ly) = gen.size
     if gen.pattern == "square":
@@ -893,6 +902,7 @@ def _lattice_grid(gen: Lattice) -> tuple[float, int, int]:
             counts = []
             for axis, L in (("x", Lx), ("y", Ly)):
                 c = L / a
+                _check_cells(c)
                 if abs(c - round(c)) > 1e-6 * max(1.0, c) or round(c) < 1:
                     raise _GenError(("spacing",), f"size {L:g} along {axis} is {c:g} cells of {a:g}, not a whole "
                                                   "number: adjust size or spacing, or give cells: [nx, ny]")
@@ -909,6 +919,8 @@ def _lattice_grid(gen: Lattice) -> tuple[float, int, int]:
     if gen.spacing is not None:
         a = gen.spacing
         c = Lx / a
+        _check_cells(c)
+        _check_cells(Ly / (a * math.sqrt(3) / 2))
         if abs(c - round(c)) > 1e-6 * max(1.0, c) or round(c) < 1:
             raise _GenError(("spacing",), f"size {Lx:g} along x is {c:g} triangles of side {a:g}, not a whole "
                                           "number: adjust size[0] or spacing, or give cells: [nx, ny]")
@@ -1268,7 +1280,8 @@ def _validate_generator(entry, n: int, data: dict, context: dict) -> tuple[objec
         law_raw = functions[raw_function]
     if isinstance(law_raw, dict):
         law_raw = dict(law_raw)
-        cls = _law_classes().get(law_raw.get("type"))
+        kind_of_law = law_raw.get("type")
+        cls = _law_classes().get(kind_of_law) if isinstance(kind_of_law, str) else None
         if cls is not None and STIFFNESS_FIELD not in cls.model_fields:
             return None, [Problem(where + ("function",), f"the springs take their stiffness k from young_modulus: "
                                                          "give a law that has one (such as linear, brittle, "

@@ -210,8 +210,8 @@ class _Layout:
 
 def _canonical_int(text: str) -> int | None:
     body = text[1:] if text.startswith("-") else text
-    if body.isdigit() and body.isascii() and str(int(text)) == text:
-        return int(text)
+    if body.isdigit() and body.isascii() and len(body) <= 18 and str(int(text)) == text:
+        return int(text)  # fits an int64 lookup table; longer integer ids are looked up as text
     return None
 
 

@@ -61,7 +61,12 @@ def parse(text: str) -> Source:
         raise ScenarioError([Problem((), "the file is empty")])
     _check_expansion(node)
     builder = _Builder(source)
-    source.data = builder.build(node, ())
+    try:
+        source.data = builder.build(node, ())
+    except yaml.MarkedYAMLError as exc:  # e.g. a merge key (<<) whose value is not a mapping
+        mark = exc.problem_mark or exc.context_mark
+        reason = exc.problem or "invalid YAML"
+        raise ScenarioError([Problem((), f"YAML error: {reason}", mark.line + 1 if mark else None)]) from None
     return source
 
 
