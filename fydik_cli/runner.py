@@ -83,9 +83,9 @@ class _Integrator:
 
     def __init__(self, compiled: CompiledScene):
         from .engine.guard import new_guard
-        from .engine.rhs import impose, measure
+        from .engine.rhs import measure
         from .engine.stepper import allocate_work
-        from .stability import elastic_scale
+        from .stability import elastic_scale, imposed_initial_state
 
         self.compiled = compiled
         threads = compiled.scene.buffer_x.shape[0]
@@ -96,8 +96,7 @@ class _Integrator:
         self.method = METHODS[compiled.method]
         self.kind = self.method.kind
         sc = compiled.scene
-        self.state = compiled.initial_state.copy()
-        impose(sc, 0.0, self.state)
+        self.state = imposed_initial_state(compiled)  # prescriptions imposed
         self.committed = compiled.initial_angles.copy()
         self.work, self.stages = allocate_work(self.state.size, compiled.n_points, self.committed.size,
                                                self.method.stages)

@@ -208,11 +208,17 @@ def free_dofs(compiled: CompiledScene) -> np.ndarray:
     return free
 
 
-def _initial_state(compiled: CompiledScene) -> np.ndarray:
-    from .engine.rhs import impose
+def imposed_initial_state(compiled: CompiledScene) -> np.ndarray:
+    """The initial state with its prescriptions imposed. Through `evaluate` (which imposes
+    them first), not the small `impose`: every run compiles `evaluate` anyway, while
+    `impose` is inlined into the kernels, so compiling it alone costs ~2 s of a cold start."""
+    from .engine.rhs import evaluate
 
     state = compiled.initial_state.copy()
-    impose(compiled.scene, 0.0, state)
+    n = compiled.n_points
+    with np.errstate(all="ignore"):  # only the imposed state is wanted, not the derivatives
+        evaluate(compiled.scene, 0.0, state, np.zeros(state.size), compiled.initial_angles.copy(),
+                 np.zeros(compiled.initial_angles.size), np.zeros(n), np.zeros(n))
     return state
 
 
@@ -283,7 +289,7 @@ def highest_frequency(compiled: CompiledScene) -> float:
 
     sc = compiled.scene
     n = compiled.n_points
-    state = _initial_state(compiled)
+    state = imposed_initial_state(compiled)
     x, y = state[:n], state[n:2 * n]
     force = np.zeros(sc.spring_i.size)
     elongation = np.zeros(sc.spring_i.size)
@@ -336,7 +342,7 @@ def damping_rates(compiled: CompiledScene) -> tuple[float, float]:
     """Least and largest linearised damping rate (1/s) over the points with a free DOF."""
     sc = compiled.scene
     n = compiled.n_points
-    state = _initial_state(compiled)
+    state = imposed_initial_state(compiled)
     rate = np.zeros(n)
     p = sc.damp_point
     speed = np.hypot(state[2 * n + p], state[3 * n + p])
