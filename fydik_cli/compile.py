@@ -261,6 +261,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         linear_rot_k_point=indices(rotational.k[linear_rot]),
         linear_rot_rest=floats(rot_rest)[linear_rot],
         nonlinear_rot=np.flatnonzero((rot_law != codes.LINEAR) & (rot_law < codes.HISTORY)),
+        rot_scratch=np.zeros((3, linear_rot.size)),
         hist_spring=np.stack([hist_spring, np.arange(hist_spring.size)]).astype(INT),
         hist_rot=np.stack([hist_rot, np.arange(hist_rot.size)]).astype(INT),
         spring_history=np.zeros((hist_spring.size, 2, codes.N_SLOTS)),

@@ -13,6 +13,7 @@ from numba import njit
 
 from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
+from .atan2 import atan2
 from .laws import law_energy, law_value, time_value
 
 TWO_PI = 2.0 * math.pi
@@ -174,16 +175,33 @@ def add_couples(i, j, k, moment, ux, uy, wx, wy, fx, fy):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def add_linear_bend_forces(sc, x, y, committed, angles, fx, fy, c=0, parts=1):
-    """M = k (phi − phi0) for each linear rotational spring."""
+    """M = k (phi − phi0) for each linear rotational spring, in three passes so that the
+    angles (the costly part) are computed by a loop that vectorises: gather the cross and
+    dot products, then the angles and moments (atan2.py; no gather, no scatter), then
+    scatter the couples. sc.rot_scratch (3, n) holds what passes between them."""
     ri, rj, rk = sc.linear_rot_i, sc.linear_rot_j, sc.linear_rot_k_point
     stiffness, rest, index = sc.linear_rot_k, sc.linear_rot_rest, sc.linear_rot
+    first, second, last = sc.rot_scratch[0], sc.rot_scratch[1], sc.rot_scratch[2]
     lo, hi = part(index.size, c, parts)
     for q in range(lo, hi):
-        r = index[q]
         i, j, k = ri[q], rj[q], rk[q]
-        phi, ux, uy, wx, wy = bend(x, y, i, j, k, committed[r])
-        angles[r] = phi
-        add_couples(i, j, k, stiffness[q] * (phi - rest[q]), ux, uy, wx, wy, fx, fy)
+        ux, uy = x[j] - x[i], y[j] - y[i]
+        wx, wy = x[k] - x[j], y[k] - y[j]
+        first[q] = ux * wy - uy * wx
+        second[q] = ux * wx + uy * wy
+        last[q] = committed[index[q]]
+    for q in range(lo, hi):
+        # phi = the committed rotation + the change since, wrapped (as `bend`)
+        previous = last[q]
+        phi = previous + wrap(atan2(first[q], second[q]) - previous)
+        first[q] = phi
+        second[q] = stiffness[q] * (phi - rest[q])
+    for q in range(lo, hi):
+        i, j, k = ri[q], rj[q], rk[q]
+        angles[index[q]] = first[q]
+        ux, uy = x[j] - x[i], y[j] - y[i]
+        wx, wy = x[k] - x[j], y[k] - y[j]
+        add_couples(i, j, k, second[q], ux, uy, wx, wy, fx, fy)
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -32,6 +32,8 @@ SCENE_FIELDS = (
     # linear rotational springs (index, stiffness) and the others (index)
     "linear_rot", "linear_rot_i", "linear_rot_j", "linear_rot_k_point", "linear_rot_k", "linear_rot_rest",
     "nonlinear_rot",
+    # workspace of the linear rotational springs' passes (3, n_linear_rot)
+    "rot_scratch",
     # elements with history-dependent laws (engine/history.py), few fields on purpose (each
     # field of the scene costs compile time in every kernel): hist_* (2, n) = [the spring or
     # rotational spring of history element q; the live (unbroken) elements first],
