@@ -123,9 +123,11 @@ def test_stop_at_a_random_point_and_resume_bit_for_bit(tmp_path, references, sig
             if process.poll() is None:
                 process.send_signal(getattr(signal, signame))
             out, err = process.communicate(timeout=60)
-            if process.returncode != 0:  # stopped by the signal (not finished just before it)
+            if process.returncode != 0 and not target.exists():  # stopped by the signal before the end
                 break
-            target.unlink(missing_ok=True)
+            # finished before the signal (or the signal came after the output was complete)
+            for path in (target, partial, saved):
+                path.unlink(missing_ok=True)
             window /= 3
         else:
             pytest.fail(f"{method}: the run always finished before the signal")

@@ -24,11 +24,11 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK, STEP_TOO_SMALL
 from .history import commit, events_full
 from .guard import guard_tick
+from .jit import kernel
 from .rhs import evaluate
 from .stepper import all_finite, record
 
@@ -38,7 +38,7 @@ C_STEP, C_ACCEPTED, C_REJECTED, C_TIME, C_STARTED, C_ERROR = range(6)
 N_CONTROL = 6
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, guard, error_weight, first_step,
                      n_steps, step, end_time, total_steps, every, rtol, atol, frame_time, frame_state,
                      frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):

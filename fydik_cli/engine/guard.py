@@ -29,9 +29,9 @@ boundaries of the runner never change when the check happens.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from .codes import AUX_LOAD_WORK, AUX_SUPPORT_WORK, ENERGY_GROWTH, OK
+from .jit import kernel
 from .stepper import advance
 
 G_E0, G_SUPPLIED, G_FACTOR, G_FLOOR, G_INTERVAL, G_COUNTER, G_KINETIC, G_LIMIT = range(8)
@@ -44,7 +44,7 @@ def new_guard(initial_energy: float, factor: float, floor: float, interval: int)
     return guard
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def energy_exceeded(sc, state, guard):
     """True if the kinetic energy exceeds the allowance (or is not finite)."""
     n = sc.mass.size
@@ -64,7 +64,7 @@ def energy_exceeded(sc, state, guard):
     return not kinetic <= limit
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def guard_tick(sc, state, guard, steps):
     """Count `steps` accepted steps; check the energy when the interval is full."""
     guard[G_COUNTER] += steps
@@ -75,7 +75,7 @@ def guard_tick(sc, state, guard, steps):
     return OK
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time,
                     total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
                     frame_moment, frame_rotation, frame_history, frame_energy):

@@ -31,6 +31,7 @@ import math
 from numba import njit
 
 from .codes import BRITTLE, N_SLOTS, PLASTIC, SOFTENING
+from .jit import kernel
 
 S0, S1, ACTIVE, BROKEN = range(N_SLOTS)
 YIELD, BREAK, UNLOAD = 1, 2, 3
@@ -51,7 +52,7 @@ def envelope(pool, start, kappa):
     return strength * math.exp(-(kappa - limit) / width)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def response(kind, pool, start, x, s0, s1):
     """(force, s0, s1, active, broken) at elongation x from the committed history (s0, s1)."""
     k = pool[start]
@@ -86,7 +87,7 @@ def response(kind, pool, start, x, s0, s1):
     return force, plastic, alpha, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def stored_energy(kind, pool, start, x, s0, s1, broken):
     """Elastic energy the element gives back on unloading, in the history (s0, s1)."""
     if broken != 0.0:
@@ -101,7 +102,7 @@ def stored_energy(kind, pool, start, x, s0, s1, broken):
     return 0.5 * k * (x - s0) * (x - s0)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def dissipated_energy(kind, pool, start, s0, s1, broken):
     """Energy dissipated by damage or plasticity in the history (s0, s1)."""
     k = pool[start]
@@ -134,7 +135,7 @@ def damage(kind, pool, start, s0, broken):
     return 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def commit_elements(history, index, counts, slot, element_type, t, events):
     """Make the trial history of the live elements the committed one; record events;
     drop broken elements from the live list index[1] (swap with the last live one)."""
@@ -170,11 +171,12 @@ def commit_elements(history, index, counts, slot, element_type, t, events):
     counts[slot] = count
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def commit(sc, committed, angles, t):
     """The evaluation just made is at an accepted state (time t): commit its accumulated
     rotations and element history."""
-    committed[:] = angles
+    for r in range(angles.size):  # (a loop: slice assignment may allocate a copy)
+        committed[r] = angles[r]
     if sc.spring_history.shape[0] > 0:
         commit_elements(sc.spring_history, sc.hist_spring, sc.hist_counts, 0, SPRING_ELEMENT, t, sc.events)
     if sc.rot_history.shape[0] > 0:

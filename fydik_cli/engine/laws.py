@@ -7,6 +7,7 @@ from numba import njit
 
 from .codes import (ASYMMETRIC_LINEAR, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, POLYNOMIAL, T_CONSTANT, T_HARMONIC,
                     T_RAMP, TENSION_ONLY)
+from .jit import kernel
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -29,7 +30,7 @@ def law_value(kind, pool, start, x):
     return _table_value(pool, start, x)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def law_energy(kind, pool, start, x):
     """Stored energy: the integral of the law from 0 to x."""
     if kind == LINEAR:
@@ -66,7 +67,7 @@ def segment(pool, first, n, x):
     return low
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _table_value(pool, start, x):
     n = int(pool[start])
     constant = pool[start + 1] != 0.0
@@ -81,7 +82,7 @@ def _table_value(pool, start, x):
     return pool[ys + seg] + slope * (x - pool[xs + seg])
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def _table_antiderivative(pool, start, x):
     """G(x) = integral of the table from its first x to x (negative to the left of it)."""
     n = int(pool[start])

@@ -13,6 +13,7 @@ from numba import njit, prange
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
 from .guard import G_COUNTER, G_INTERVAL, guard_tick
+from .jit import kernel
 from .rhs import (add_bend_forces, add_history_bend_forces, add_history_spring_forces, add_linear_bend_forces,
                   add_linear_spring_forces, add_spring_forces, point_derivatives, point_forces)
 from .stepper import combine, conclude_step
@@ -51,7 +52,7 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
     return worst
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
                      total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
                      frame_moment, frame_rotation, frame_history, frame_energy):
@@ -88,7 +89,7 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
     return OK, n_steps, frames, -1
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step,
                              end_time, total_steps, every, frame_time, frame_state, frame_spring_force,
                              frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):

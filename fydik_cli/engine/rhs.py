@@ -12,8 +12,9 @@ import numpy as np
 from numba import njit
 
 from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
-from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .atan2 import atan2
+from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
+from .jit import kernel
 from .laws import law_energy, law_value, time_value
 
 TWO_PI = 2.0 * math.pi
@@ -261,7 +262,7 @@ def add_history_bend_forces(sc, x, y, committed, angles, fx, fy, c=0, parts=1):
         add_couples(i, j, k, moment, ux, uy, wx, wy, fx, fy)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
     """deriv = f(t, state). Imposes prescriptions on `state` first.
 
@@ -351,7 +352,7 @@ def point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation):
     deriv[4 * n + AUX_SUPPORT_WORK] = support_power
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def measure(sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, history, energy):
     """Element forces, elongations, moments, rotations, history and energies of a state.
 
@@ -426,7 +427,7 @@ def measure(sc, state, committed, angles, spring_force, spring_elongation, momen
         energy[5] = material
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def history_measure(kind, pool, start, x, committed, history, column, stride, want_energy):
     """One history element in `measure`: (force, stored, dissipated) at x, and its damage
     and plastic deformation into history[column] and history[column + stride]."""

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 
 import numpy as np
-from numba import njit
 
 from .codes import DEGENERATE_SPRING, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
+from .jit import kernel
 from .rhs import evaluate, impose, measure
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
             total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
             frame_moment, frame_rotation, frame_history, frame_energy):
@@ -46,7 +46,7 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
     return OK, n_steps, frames, -1
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame_time, frame_state,
                   frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
     """After a step to time t (`done` steps in all): impose the prescribed values, check
@@ -62,7 +62,7 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
     return True, frames
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def combine(state, stages, weights, h, out):
     """out = state + h · Σ weights[r] · stages[r] (out may be state): one vectorised
     axpy pass per non-zero weight, no allocation."""
@@ -80,13 +80,14 @@ def combine(state, stages, weights, h, out):
             for q in range(size):
                 out[q] += coef * k[q]
     if first:
-        out[:] = state
+        for q in range(size):
+            out[q] = state[q]
 
 
 EXPONENT = np.int64(0x7FF0000000000000)
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def all_finite(values):
     """No inf or NaN: tested on the exponent bits, an integer OR that vectorises
     (a floating-point sum or isfinite test in a loop does not)."""
@@ -97,7 +98,7 @@ def all_finite(values):
     return bad == 0
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def record(sc, state, committed, angles, f, frame_state, frame_spring_force, frame_spring_elongation,
            frame_moment, frame_rotation, frame_history, frame_energy):
     """Store frame f: the state (points only) and what `measure` computes."""
@@ -108,7 +109,7 @@ def record(sc, state, committed, angles, f, frame_state, frame_spring_force, fra
             frame_moment[f], frame_rotation[f], frame_history[f], frame_energy[f])
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def settle(sc, t, state, deriv, committed, work):
     """Commit the history of the final state (no step follows it to do so)."""
     angles, fx, fy, _ = work

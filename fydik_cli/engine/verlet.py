@@ -25,16 +25,16 @@ the accumulated spring angles are committed right after it, once per step.
 """
 from __future__ import annotations
 
-from numba import njit
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
 from .guard import guard_tick
+from .jit import kernel
 from .rhs import evaluate
 from .stepper import conclude_step
 
 
-@njit(cache=True, error_model="numpy")
+@kernel
 def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps,
                    every, frame_time, frame_state, frame_spring_force, frame_spring_elongation, frame_moment,
                    frame_rotation, frame_history, frame_energy):
