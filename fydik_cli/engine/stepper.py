@@ -64,24 +64,50 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
 
 @kernel
 def combine(state, stages, weights, h, out):
-    """out = state + h · Σ weights[r] · stages[r] (out may be state): one vectorised
-    axpy pass per non-zero weight, no allocation."""
+    """out = state + h · Σ weights[r] · stages[r] (out may be state), summed left to right:
+    one pass over the state for up to four non-zero weights (RK4's final update reads five
+    arrays once instead of making four passes), a further pass per weight beyond."""
     size = state.size
-    first = True
+    count = 0
+    r0 = r1 = r2 = r3 = 0
     for r in range(weights.size):
-        if weights[r] == 0.0:
-            continue
-        coef, k = h * weights[r], stages[r]
-        if first:
-            for q in range(size):
-                out[q] = state[q] + coef * k[q]
-            first = False
-        else:
-            for q in range(size):
-                out[q] += coef * k[q]
-    if first:
+        if weights[r] != 0.0:
+            if count == 0:
+                r0 = r
+            elif count == 1:
+                r1 = r
+            elif count == 2:
+                r2 = r
+            elif count == 3:
+                r3 = r
+            count += 1
+    if count == 0:
         for q in range(size):
             out[q] = state[q]
+        return
+    k0, c0 = stages[r0], h * weights[r0]
+    if count == 1:
+        for q in range(size):
+            out[q] = state[q] + c0 * k0[q]
+        return
+    k1, c1 = stages[r1], h * weights[r1]
+    if count == 2:
+        for q in range(size):
+            out[q] = state[q] + c0 * k0[q] + c1 * k1[q]
+        return
+    k2, c2 = stages[r2], h * weights[r2]
+    if count == 3:
+        for q in range(size):
+            out[q] = state[q] + c0 * k0[q] + c1 * k1[q] + c2 * k2[q]
+        return
+    k3, c3 = stages[r3], h * weights[r3]
+    for q in range(size):
+        out[q] = state[q] + c0 * k0[q] + c1 * k1[q] + c2 * k2[q] + c3 * k3[q]
+    for r in range(r3 + 1, weights.size):
+        if weights[r] != 0.0:
+            coef, k = h * weights[r], stages[r]
+            for q in range(size):
+                out[q] += coef * k[q]
 
 
 EXPONENT = np.int64(0x7FF0000000000000)
