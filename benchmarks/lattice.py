@@ -130,8 +130,7 @@ def numpy_step_time(compiled, steps: int) -> float:
         sc.linear_spring_rest
     ri, rj, rk = sc.rot_i, sc.rot_j, sc.rot_k
     kr, phi0 = sc.linear_rot_k, sc.rot_rest
-    cm = np.zeros(n)
-    cm[sc.linear_damp_point] = sc.linear_damp_cm
+    cm = sc.linear_damp_cm.copy() if sc.linear_damp_cm.size else np.zeros(n)
     free = np.ones(n)
     free[sc.presc_point] = 0.0
     inv_m = free / sc.mass

@@ -349,8 +349,8 @@ def damping_rates(compiled: CompiledScene) -> tuple[float, float]:
     vmax = np.maximum(np.abs(state[2 * n + p]), np.abs(state[3 * n + p]))
     v = np.where(sc.damp_per_component, vmax, speed)
     rate[p] = sc.damp_c * (1 + 2 * sc.damp_c2 * v + 3 * sc.damp_c3 * v * v)
-    linear = sc.linear_damp_point  # F = -c m v with c m stored
-    rate[linear] = sc.linear_damp_cm / sc.mass[linear]
+    linear = np.flatnonzero(sc.linear_damp_cm)  # F = -c m v with c m stored per point
+    rate[linear] = sc.linear_damp_cm[linear] / sc.mass[linear]
     moving = free_dofs(compiled).any(axis=1)
     if not moving.any():
         return 0.0, 0.0

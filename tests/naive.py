@@ -217,7 +217,7 @@ def rhs(sc, t, state, committed):
     # damping: F = -c m v (1 + c2|v| + c3|v|^2), isotropic or per component; the
     # compiler lists linear damping (c2 = c3 = 0) apart, with c·m
     dissipation = dissipation_scale = 0.0
-    damped = [(int(i), cm / sc.mass[int(i)], 0.0, 0.0, False) for i, cm in zip(sc.linear_damp_point, sc.linear_damp_cm)]
+    damped = [(int(i), sc.linear_damp_cm[i] / sc.mass[i], 0.0, 0.0, False) for i in np.flatnonzero(sc.linear_damp_cm)]
     damped += [(int(i), c, c2, c3, bool(pc)) for i, c, c2, c3, pc in
                zip(sc.damp_point, sc.damp_c, sc.damp_c2, sc.damp_c3, sc.damp_per_component)]
     for i, c, c2, c3, per_component in damped:

@@ -128,7 +128,7 @@ def test_compiled_scene_matches_scenario(network):
     # (linear damping, c2 = c3 = 0, is listed apart with c·m: its mode cannot matter)
     damped = {int(i): (c, c2, c3, bool(pc)) for i, c, c2, c3, pc in
               zip(sc.damp_point, sc.damp_c, sc.damp_c2, sc.damp_c3, sc.damp_per_component)}
-    linear = {int(i): cm for i, cm in zip(sc.linear_damp_point, sc.linear_damp_cm)}
+    linear = {int(i): sc.linear_damp_cm[i] for i in np.flatnonzero(sc.linear_damp_cm)}
     assert not set(damped) & set(linear)
     for m, point in enumerate(data["points"]):
         d = point.get("damping", data.get("damping"))

@@ -237,7 +237,7 @@ solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
     assert sc.spring_i.tolist() == [0, 1, 2, 3] and sc.spring_j.tolist() == [1, 2, 3, 4]
     assert (sc.rot_i.tolist(), sc.rot_j.tolist(), sc.rot_k.tolist()) == ([1], [2], [3])
     assert sorted(zip(sc.presc_point.tolist(), sc.presc_axis.tolist())) == [(0, 0), (0, 1), (1, 1)]
-    assert sc.linear_damp_point.tolist() == [1, 2, 3]
+    assert np.flatnonzero(sc.linear_damp_cm).tolist() == [1, 2, 3]
     assert fydik.simulate(loaded).time.size > 1
 
 

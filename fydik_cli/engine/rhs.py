@@ -66,28 +66,6 @@ def bend(x, y, i, j, k, committed):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def add_linear_damping(sc, vx, vy, fx, fy, energy):
-    """F = −c m v (c2 = c3 = 0); returns the dissipated power if `energy` (a serial sum
-    that costs as much as the forces, so it is skipped when energies are not written;
-    the work of loads and supports is always integrated: the blow-up guard needs it)."""
-    dissipation = 0.0
-    points, cm = sc.linear_damp_point, sc.linear_damp_cm
-    if energy:
-        for d in range(points.size):
-            i = points[d]
-            u, v = vx[i], vy[i]
-            fx[i] -= cm[d] * u
-            fy[i] -= cm[d] * v
-            dissipation += cm[d] * (u * u + v * v)
-    else:
-        for d in range(points.size):
-            i = points[d]
-            fx[i] -= cm[d] * vx[i]
-            fy[i] -= cm[d] * vy[i]
-    return dissipation
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def add_damping(sc, vx, vy, fx, fy):
     """F = −c m v (1 + c2 |v| + c3 |v|²), isotropic or per component; returns the dissipated power."""
     dissipation = 0.0
@@ -285,12 +263,12 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def point_forces(sc, t, state, fx, fy):
-    """Impose prescriptions, then fx, fy = loads, gravity and damping; returns the load
-    power and the dissipated power (when energies are tracked)."""
+    """Impose prescriptions, then fx, fy = loads, gravity and nonlinear damping (linear
+    damping is applied with the accelerations, point_derivatives); returns the load power
+    and the power dissipated by nonlinear damping."""
     n = sc.mass.size
     impose(sc, t, state)
     vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
-    energy = sc.track_energy
     for i in range(n):
         fx[i] = 0.0
         fy[i] = 0.0
@@ -310,27 +288,41 @@ def point_forces(sc, t, state, fx, fy):
         fy[i] += ly
         load_power += lx * vx[i] + ly * vy[i]
 
-    dissipation = add_linear_damping(sc, vx, vy, fx, fy, energy) + add_damping(sc, vx, vy, fx, fy)
-    return load_power, dissipation
+    return load_power, add_damping(sc, vx, vy, fx, fy)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation):
-    """deriv from the resultants: velocities, accelerations, the prescribed derivatives
-    and the energy rates."""
+    """deriv from the resultants: velocities, accelerations (with linear damping,
+    F = −c m v, in the same pass: it needs no pass of its own), the prescribed derivatives
+    and the energy rates. The power of linear damping is summed only when energies are
+    written (a serial sum that costs as much as the damping; the work of loads and supports
+    is always integrated: the blow-up guard needs it)."""
     n = sc.mass.size
     vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
-    for i in range(n):
-        deriv[i] = vx[i]
-        deriv[n + i] = vy[i]
-        deriv[2 * n + i] = fx[i] * sc.inverse_mass[i]
-        deriv[3 * n + i] = fy[i] * sc.inverse_mass[i]
+    cm, inverse_mass = sc.linear_damp_cm, sc.inverse_mass
+    if cm.size == 0:
+        for i in range(n):
+            deriv[i] = vx[i]
+            deriv[n + i] = vy[i]
+            deriv[2 * n + i] = fx[i] * inverse_mass[i]
+            deriv[3 * n + i] = fy[i] * inverse_mass[i]
+    else:
+        for i in range(n):
+            u, v = vx[i], vy[i]
+            deriv[i] = u
+            deriv[n + i] = v
+            deriv[2 * n + i] = (fx[i] - cm[i] * u) * inverse_mass[i]
+            deriv[3 * n + i] = (fy[i] - cm[i] * v) * inverse_mass[i]
+        if sc.track_energy:
+            for i in range(n):
+                dissipation += cm[i] * (vx[i] * vx[i] + vy[i] * vy[i])
 
     support_power = 0.0
     for p in range(sc.presc_point.size):
         tf = sc.presc_tf[p]
         i, axis = sc.presc_point[p], sc.presc_axis[p]
-        reaction = fx[i] if axis == 0 else fy[i]
+        reaction = (fx[i] if axis == 0 else fy[i]) - (cm[i] * state[(2 + axis) * n + i] if cm.size else 0.0)
         if tf < 0:  # held: no acceleration; a held velocity does work against the reaction
             deriv[(2 + axis) * n + i] = 0.0
             if sc.presc_velocity[p]:

@@ -15,8 +15,9 @@ SCENE_FIELDS = (
     "load_point", "load_fx", "load_fy", "load_tf",
     # time functions (n_tf) and their pool
     "tf_kind", "tf_start", "tf_pool",
-    # damped points: linear damping (c2 = c3 = 0) with c·m, and the others
-    "linear_damp_point", "linear_damp_cm",
+    # damping: linear (c2 = c3 = 0) as c·m per point (n; 0 where none; size 0 when no point
+    # has it), applied in the pass that computes accelerations; the others listed
+    "linear_damp_cm",
     "damp_point", "damp_c", "damp_c2", "damp_c3", "damp_per_component",
     # prescribed state variables (n_prescribed): axis 0 = x, 1 = y; velocity 0 = position prescribed
     "presc_point", "presc_axis", "presc_velocity", "presc_tf", "presc_base",
