@@ -26,10 +26,10 @@ def _cache_dir() -> str:
 
 
 _CACHE_DIR = _cache_dir()
-# The parallel engine's OpenMP threads must not spin while they wait: on a shared or
-# oversubscribed machine (sweeps run one process per core) spinning makes every parallel
-# region cost milliseconds instead of microseconds.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+# OpenMP's own wait policy (spin a while, then sleep) for the parallel engine: forcing
+# PASSIVE made every parallel region cost 60–75 µs of thread wake-up (the 100×100 lattice
+# ran at half the serial speed). Sweeps, which run one process per core, set PASSIVE for
+# their workers (sweep/executors.py).
 if "numba" in __import__("sys").modules:  # imported before us: its config is already read
     import numba
 

@@ -4,8 +4,9 @@
 allocate (all arrays come from the caller, which keeps them alive), and counting costs an
 atomic call per array view: hundreds per right-hand-side evaluation, ~2 µs, more than the
 forces of a 100-point scene. numba then refuses any allocation in a kernel at compile
-time. (The option is numba's own, used by its `register_jitable`; the parallel region
-keeps the default, since its thread launch allocates.)
+time. (The option is numba's own, used by its `register_jitable`.) A kernel's callees are
+compiled with its options, so the parallel engine's loops (parallel.py), whose thread
+launch allocates, keep numba's default.
 """
 from __future__ import annotations
 

@@ -8,51 +8,79 @@ with the serial engine to round-off.
 """
 from __future__ import annotations
 
+import numpy as np
 from numba import njit, prange
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
 from .guard import G_COUNTER, G_INTERVAL, guard_tick
-from .jit import kernel
-from .rhs import (add_bend_forces, add_history_bend_forces, add_history_spring_forces, add_linear_bend_forces,
-                  add_linear_spring_forces, add_spring_forces, point_derivatives, point_forces)
-from .stepper import combine, conclude_step
+from .rhs import (accelerations, add_bend_forces, add_history_bend_forces, add_history_spring_forces,
+                  add_linear_bend_forces, add_linear_spring_forces, add_point_forces, add_spring_forces, energy_rates,
+                  impose, part, prescribed_derivatives)
+from .stepper import combine_range, conclude_step
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
 def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
-    """As rhs.evaluate, with the scene's force buffers sc.buffer_x, sc.buffer_y (parts × n)."""
+    """As rhs.evaluate, with the scene's force buffers sc.buffer_x, sc.buffer_y (parts × n).
+
+    Thread c adds the forces of its part of every element list into buffer c and clears
+    its part of fx, fy; the listed point forces (loads, nonlinear damping) go into fx;
+    then thread c sums the buffers into its part of the points and computes their
+    derivatives. Only the impose and the few listed and prescribed points are serial."""
     n = sc.mass.size
     buffer_x, buffer_y = sc.buffer_x, sc.buffer_y
     x, y = state[0:n], state[n:2 * n]
-    load_power, dissipation = point_forces(sc, t, state, fx, fy)
+    impose(sc, t, state)
     parts = buffer_x.shape[0]
-    status = [OK] * parts
+    status = np.zeros(parts, dtype=np.int64)
+    dissipated = np.zeros(parts)
     for c in prange(parts):
         bx, by = buffer_x[c], buffer_y[c]
-        bx[:] = 0.0
-        by[:] = 0.0
+        for i in range(n):
+            bx[i] = 0.0
+            by[i] = 0.0
+        lo, hi = part(n, c, parts)
+        for i in range(lo, hi):
+            fx[i] = 0.0
+            fy[i] = 0.0
         status[c] = max(add_linear_spring_forces(sc, x, y, bx, by, c, parts),
                         add_spring_forces(sc, x, y, bx, by, c, parts),
                         add_history_spring_forces(sc, x, y, bx, by, c, parts))
         add_linear_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_history_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
-    for i in prange(n):
-        sx, sy = fx[i], fy[i]
-        for c in range(parts):
-            sx += buffer_x[c, i]
-            sy += buffer_y[c, i]
-        fx[i] = sx
-        fy[i] = sy
-    point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation)
+    load_power, dissipation = add_point_forces(sc, t, state, fx, fy)
+    for c in prange(parts):
+        lo, hi = part(n, c, parts)
+        for i in range(lo, hi):
+            sx, sy = fx[i], fy[i]
+            for b in range(parts):
+                sx += buffer_x[b, i]
+                sy += buffer_y[b, i]
+            fx[i] = sx
+            fy[i] = sy
+        dissipated[c] = accelerations(sc, state, deriv, fx, fy, lo, hi)
+    for c in range(parts):
+        dissipation += dissipated[c]
+    support_power = prescribed_derivatives(sc, t, state, deriv, fx, fy)
+    energy_rates(sc, deriv, load_power, dissipation, support_power)
     worst = OK
     for c in range(parts):
         worst = max(worst, status[c])
     return worst
 
 
-@kernel
+@njit(cache=True, error_model="numpy", parallel=True)
+def combine_parallel(state, stages, weights, h, out, parts):
+    """stepper.combine with the state cut into `parts` ranges, one per thread."""
+    size = state.size
+    for c in prange(parts):
+        lo, hi = part(size, c, parts)
+        combine_range(state, stages, weights, h, out, lo, hi)
+
+
+@njit(cache=True, error_model="numpy")  # not `kernel`: a caller's _nrt=False reaches its callees
 def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
                      total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
                      frame_moment, frame_rotation, frame_history, frame_energy):
@@ -74,11 +102,11 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
         status = evaluate_parallel(sc, t, state, stages[0], committed, angles, fx, fy)
         commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
         for s in range(1, n_stages):
-            combine(state, stages, a[s], h, stage_state)
+            combine_parallel(state, stages, a[s], h, stage_state, sc.buffer_x.shape[0])
             status = max(status, evaluate_parallel(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
         if status != OK:
             return DEGENERATE_SPRING, m, frames, status - 1
-        combine(state, stages, b, h, state)
+        combine_parallel(state, stages, b, h, state, sc.buffer_x.shape[0])
         finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
                                        frame_time, frame_state, frame_spring_force, frame_spring_elongation,
                                        frame_moment, frame_rotation, frame_history, frame_energy)
@@ -89,7 +117,7 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
     return OK, n_steps, frames, -1
 
 
-@kernel
+@njit(cache=True, error_model="numpy")
 def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step,
                              end_time, total_steps, every, frame_time, frame_state, frame_spring_force,
                              frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):

@@ -264,20 +264,28 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
 @njit(cache=True, error_model="numpy", inline="always")
 def point_forces(sc, t, state, fx, fy):
     """Impose prescriptions, then fx, fy = loads, gravity and nonlinear damping (linear
-    damping is applied with the accelerations, point_derivatives); returns the load power
-    and the power dissipated by nonlinear damping."""
+    damping is applied with the accelerations); returns the load power and the power
+    dissipated by nonlinear damping."""
     n = sc.mass.size
     impose(sc, t, state)
-    vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
     for i in range(n):
         fx[i] = 0.0
         fy[i] = 0.0
+    return add_point_forces(sc, t, state, fx, fy)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def add_point_forces(sc, t, state, fx, fy):
+    """Add the forces that act on listed points (gravity and constant loads where they are
+    non-zero, time-dependent loads, nonlinear damping); returns (load power, dissipated power)."""
+    n = sc.mass.size
+    vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
     load_power = 0.0
     forced, cfx, cfy = sc.forced_point, sc.forced_fx, sc.forced_fy
-    for q in range(forced.size):  # gravity and constant loads, only where they are non-zero
+    for q in range(forced.size):
         i = forced[q]
-        fx[i] = cfx[q]
-        fy[i] = cfy[q]
+        fx[i] += cfx[q]
+        fy[i] += cfy[q]
         load_power += cfx[q] * vx[i] + cfy[q] * vy[i]  # always: the blow-up guard needs it
     for q in range(sc.load_point.size):
         tf = sc.load_tf[q]
@@ -287,37 +295,53 @@ def point_forces(sc, t, state, fx, fy):
         fx[i] += lx
         fy[i] += ly
         load_power += lx * vx[i] + ly * vy[i]
-
     return load_power, add_damping(sc, vx, vy, fx, fy)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation):
-    """deriv from the resultants: velocities, accelerations (with linear damping,
-    F = −c m v, in the same pass: it needs no pass of its own), the prescribed derivatives
-    and the energy rates. The power of linear damping is summed only when energies are
-    written (a serial sum that costs as much as the damping; the work of loads and supports
-    is always integrated: the blow-up guard needs it)."""
+    """deriv from the resultants: velocities, accelerations, the prescribed derivatives
+    and the energy rates."""
+    dissipation += accelerations(sc, state, deriv, fx, fy, 0, sc.mass.size)
+    support_power = prescribed_derivatives(sc, t, state, deriv, fx, fy)
+    energy_rates(sc, deriv, load_power, dissipation, support_power)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def accelerations(sc, state, deriv, fx, fy, lo, hi):
+    """deriv of points lo … hi−1: velocities and accelerations, with linear damping
+    F = −c m v applied here (it needs no pass of its own). Returns the power of linear
+    damping when energies are written (a serial sum that costs as much as the damping;
+    the work of loads and supports is always integrated: the blow-up guard needs it)."""
     n = sc.mass.size
     vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
     cm, inverse_mass = sc.linear_damp_cm, sc.inverse_mass
+    dissipation = 0.0
     if cm.size == 0:
-        for i in range(n):
+        for i in range(lo, hi):
             deriv[i] = vx[i]
             deriv[n + i] = vy[i]
             deriv[2 * n + i] = fx[i] * inverse_mass[i]
             deriv[3 * n + i] = fy[i] * inverse_mass[i]
-    else:
-        for i in range(n):
-            u, v = vx[i], vy[i]
-            deriv[i] = u
-            deriv[n + i] = v
-            deriv[2 * n + i] = (fx[i] - cm[i] * u) * inverse_mass[i]
-            deriv[3 * n + i] = (fy[i] - cm[i] * v) * inverse_mass[i]
-        if sc.track_energy:
-            for i in range(n):
-                dissipation += cm[i] * (vx[i] * vx[i] + vy[i] * vy[i])
+        return dissipation
+    for i in range(lo, hi):
+        u, v = vx[i], vy[i]
+        deriv[i] = u
+        deriv[n + i] = v
+        deriv[2 * n + i] = (fx[i] - cm[i] * u) * inverse_mass[i]
+        deriv[3 * n + i] = (fy[i] - cm[i] * v) * inverse_mass[i]
+    if sc.track_energy:
+        for i in range(lo, hi):
+            dissipation += cm[i] * (vx[i] * vx[i] + vy[i] * vy[i])
+    return dissipation
 
+
+@njit(cache=True, error_model="numpy", inline="always")
+def prescribed_derivatives(sc, t, state, deriv, fx, fy):
+    """The derivatives of prescribed state variables (after `accelerations`); returns the
+    power of the supports."""
+    n = sc.mass.size
+    cm = sc.linear_damp_cm
     support_power = 0.0
     for p in range(sc.presc_point.size):
         tf = sc.presc_tf[p]
@@ -338,7 +362,12 @@ def point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation):
             deriv[axis * n + i] = f1
         deriv[(2 + axis) * n + i] = accel
         support_power += (sc.mass[i] * accel - reaction) * velocity
+    return support_power
 
+
+@njit(cache=True, error_model="numpy", inline="always")
+def energy_rates(sc, deriv, load_power, dissipation, support_power):
+    n = sc.mass.size
     deriv[4 * n + AUX_DISSIPATED] = dissipation
     deriv[4 * n + AUX_LOAD_WORK] = load_power
     deriv[4 * n + AUX_SUPPORT_WORK] = support_power

@@ -2,8 +2,8 @@
 in place, no Python call per step or stage."""
 from __future__ import annotations
 
-
 import numpy as np
+from numba import njit
 
 from .codes import DEGENERATE_SPRING, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
@@ -64,10 +64,15 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
 
 @kernel
 def combine(state, stages, weights, h, out):
-    """out = state + h · Σ weights[r] · stages[r] (out may be state), summed left to right:
-    one pass over the state for up to four non-zero weights (RK4's final update reads five
-    arrays once instead of making four passes), a further pass per weight beyond."""
-    size = state.size
+    """out = state + h · Σ weights[r] · stages[r] (out may be state), summed left to right."""
+    combine_range(state, stages, weights, h, out, 0, state.size)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def combine_range(state, stages, weights, h, out, lo, hi):
+    """`combine` for entries lo … hi−1 (the parallel engine's threads take a range each):
+    one pass for up to four non-zero weights (RK4's final update reads five arrays once
+    instead of making four passes), a further pass per weight beyond."""
     count = 0
     r0 = r1 = r2 = r3 = 0
     for r in range(weights.size):
@@ -82,31 +87,31 @@ def combine(state, stages, weights, h, out):
                 r3 = r
             count += 1
     if count == 0:
-        for q in range(size):
+        for q in range(lo, hi):
             out[q] = state[q]
         return
     k0, c0 = stages[r0], h * weights[r0]
     if count == 1:
-        for q in range(size):
+        for q in range(lo, hi):
             out[q] = state[q] + c0 * k0[q]
         return
     k1, c1 = stages[r1], h * weights[r1]
     if count == 2:
-        for q in range(size):
+        for q in range(lo, hi):
             out[q] = state[q] + c0 * k0[q] + c1 * k1[q]
         return
     k2, c2 = stages[r2], h * weights[r2]
     if count == 3:
-        for q in range(size):
+        for q in range(lo, hi):
             out[q] = state[q] + c0 * k0[q] + c1 * k1[q] + c2 * k2[q]
         return
     k3, c3 = stages[r3], h * weights[r3]
-    for q in range(size):
+    for q in range(lo, hi):
         out[q] = state[q] + c0 * k0[q] + c1 * k1[q] + c2 * k2[q] + c3 * k3[q]
     for r in range(r3 + 1, weights.size):
         if weights[r] != 0.0:
             coef, k = h * weights[r], stages[r]
-            for q in range(size):
+            for q in range(lo, hi):
                 out[q] += coef * k[q]
 
 

@@ -18,6 +18,10 @@ from .worker import CaseTask, lost, run_case, warm
 
 Started = Callable[[CaseTask], None]
 
+# Worker processes share the cores: a case run with the parallel engine must not spin its
+# OpenMP threads while it waits (they would take the cores of the other workers).
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 
 def core_count() -> int:
     """Cores this process may use (the affinity mask, e.g. a SLURM allocation)."""
