@@ -233,7 +233,7 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     (docs/checkpoints.md)."""
     from .checkpoint import CheckpointError, Checkpointer, check_folder, settings as checkpoint_settings, \
         write_failure
-    from .engine.stepper import record
+    from .engine.rhs import measure
     from .output import NetcdfWriter, output_path, provenance
     from .stability import estimate, step_warning
 
@@ -285,8 +285,9 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
         interrupts.start()
         if saved is None:
             # frame 0: the initial state with its prescriptions imposed
-            frames.time[0] = 0.0
-            record(sc, state, committed, integrator.work[0], 0, *frames.arrays()[1:])
+            frames.time[0] = 0.0  # as engine.stepper.record, through `measure` (compiled already)
+            frames.state[0] = state[:frames.state.shape[1]]
+            measure(sc, state, committed, integrator.work[0], *(a[0] for a in frames.arrays()[2:]))
             writer.append(*frames.head(1))
             consistent = True
         if progress is not None:

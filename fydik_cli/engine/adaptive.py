@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK, STEP_TOO_SMALL
 from .history import commit, events_full
@@ -56,7 +57,7 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
     for q in range(error_weight.size):
         free += error_weight[q]
     free = max(free, 1.0)
-    frames = 0
+    frames = np.int64(0)  # not Literal[int](0): one specialisation of record
     covered = 0
     t = min(first_step * step, end_time)
     control[C_TIME] = t

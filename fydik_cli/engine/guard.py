@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from .codes import AUX_LOAD_WORK, AUX_SUPPORT_WORK, ENERGY_GROWTH, OK
-from .jit import kernel
+from .jit import internal, kernel
 from .stepper import advance
 
 G_E0, G_SUPPLIED, G_FACTOR, G_FLOOR, G_INTERVAL, G_COUNTER, G_KINETIC, G_LIMIT = range(8)
@@ -44,16 +44,22 @@ def new_guard(initial_energy: float, factor: float, floor: float, interval: int)
     return guard
 
 
-@kernel
 def energy_exceeded(sc, state, guard):
     """True if the kinetic energy exceeds the allowance (or is not finite)."""
-    n = sc.mass.size
+    return kinetic_exceeded(sc.mass, sc.presc_point, sc.presc_axis, state, guard)
+
+
+@kernel
+def kinetic_exceeded(mass, presc_point, presc_axis, state, guard):
+    """energy_exceeded on the three scene arrays it reads: a kernel that takes the whole
+    Scene pays ~0.5 s of cold compile for its ~60 arguments alone."""
+    n = mass.size
     kinetic = 0.0
     for i in range(n):
-        kinetic += sc.mass[i] * (state[2 * n + i] ** 2 + state[3 * n + i] ** 2)
-    for p in range(sc.presc_point.size):  # imposed velocities cannot blow up (and may jump)
-        i = sc.presc_point[p]
-        kinetic -= sc.mass[i] * state[(2 + sc.presc_axis[p]) * n + i] ** 2
+        kinetic += mass[i] * (state[2 * n + i] ** 2 + state[3 * n + i] ** 2)
+    for p in range(presc_point.size):  # imposed velocities cannot blow up (and may jump)
+        i = presc_point[p]
+        kinetic -= mass[i] * state[(2 + presc_axis[p]) * n + i] ** 2
     kinetic *= 0.5
     supplied = abs(state[4 * n + AUX_LOAD_WORK]) + abs(state[4 * n + AUX_SUPPORT_WORK])
     if supplied > guard[G_SUPPLIED]:
@@ -64,13 +70,13 @@ def energy_exceeded(sc, state, guard):
     return not kinetic <= limit
 
 
-@kernel
+@internal
 def guard_tick(sc, state, guard, steps):
     """Count `steps` accepted steps; check the energy when the interval is full."""
     guard[G_COUNTER] += steps
     if guard[G_COUNTER] >= guard[G_INTERVAL]:
         guard[G_COUNTER] = 0.0
-        if energy_exceeded(sc, state, guard):
+        if kinetic_exceeded(sc.mass, sc.presc_point, sc.presc_axis, state, guard):
             return ENERGY_GROWTH
     return OK
 

@@ -28,10 +28,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
-from .codes import BRITTLE, N_SLOTS, PLASTIC, SOFTENING
-from .jit import kernel
+from .codes import BRITTLE, N_SLOTS, SOFTENING
+from .jit import internal, kernel
 
 S0, S1, ACTIVE, BROKEN = range(N_SLOTS)
 YIELD, BREAK, UNLOAD = 1, 2, 3
@@ -42,7 +43,7 @@ EXHAUSTED = 1e-6
 fallen to this fraction of its strength (what is left is released as dissipated)."""
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@internal
 def envelope(pool, start, kappa):
     """Softening envelope F_env(kappa) for kappa > limit: linear to zero at u_f, or exponential."""
     k, limit, shape, width = pool[start], pool[start + 1], pool[start + 2], pool[start + 3]
@@ -125,7 +126,7 @@ def dissipated_energy(kind, pool, start, s0, s1, broken):
     return pool[start + 1] * s1 + 0.5 * pool[start + 2] * s1 * s1
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@internal
 def damage(kind, pool, start, s0, broken):
     """Loss of secant stiffness in [0, 1] (1 = broken; plasticity: 0)."""
     if broken != 0.0:
@@ -135,7 +136,7 @@ def damage(kind, pool, start, s0, broken):
     return 0.0
 
 
-@kernel
+@internal
 def commit_elements(history, index, counts, slot, element_type, t, events):
     """Make the trial history of the live elements the committed one; record events;
     drop broken elements from the live list index[1] (swap with the last live one)."""
@@ -171,16 +172,16 @@ def commit_elements(history, index, counts, slot, element_type, t, events):
     counts[slot] = count
 
 
-@kernel
+@internal
 def commit(sc, committed, angles, t):
     """The evaluation just made is at an accepted state (time t): commit its accumulated
     rotations and element history."""
     for r in range(angles.size):  # (a loop: slice assignment may allocate a copy)
         committed[r] = angles[r]
     if sc.spring_history.shape[0] > 0:
-        commit_elements(sc.spring_history, sc.hist_spring, sc.hist_counts, 0, SPRING_ELEMENT, t, sc.events)
+        commit_elements(sc.spring_history, sc.hist_spring, sc.hist_counts, np.int64(0), np.int64(SPRING_ELEMENT), t, sc.events)
     if sc.rot_history.shape[0] > 0:
-        commit_elements(sc.rot_history, sc.hist_rot, sc.hist_counts, 1, ROTATIONAL_ELEMENT, t, sc.events)
+        commit_elements(sc.rot_history, sc.hist_rot, sc.hist_counts, np.int64(1), np.int64(ROTATIONAL_ELEMENT), t, sc.events)
 
 
 @njit(cache=True, error_model="numpy", inline="always")

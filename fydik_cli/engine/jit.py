@@ -12,5 +12,14 @@ from __future__ import annotations
 
 from numba import njit
 
-kernel = njit(cache=True, error_model="numpy", _nrt=False)
-"""A compiled, cached engine kernel (see the module docstring)."""
+kernel = njit(cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+"""A compiled, cached engine kernel (see the module docstring). No cfunc wrapper: nothing
+takes a kernel as a first-class function, and for a kernel that takes the Scene the wrapper
+(~420 flattened arguments) is most of its LLVM IR."""
+
+internal = njit(cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True, no_cpython_wrapper=True)
+"""A kernel only ever called from other kernels: no CPython wrapper either (unboxing the
+Scene's ~60 arrays costs ~0.5 s of cold compile per kernel that takes it)."""
+
+inlined = njit(cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True, inline="always")
+"""Inlined into its callers by numba (one library fewer to link and re-generate code for)."""

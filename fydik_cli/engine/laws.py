@@ -3,14 +3,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from .codes import (ASYMMETRIC_LINEAR, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, POLYNOMIAL, T_CONSTANT, T_HARMONIC,
                     T_RAMP, TENSION_ONLY)
-from .jit import kernel
+from .jit import internal, kernel
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel
 def law_value(kind, pool, start, x):
     """F(x) (or M(x)) of one law."""
     if kind == LINEAR:
@@ -52,7 +50,7 @@ def law_energy(kind, pool, start, x):
     return _table_antiderivative(pool, start, x) - _table_antiderivative(pool, start, 0.0)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@internal
 def segment(pool, first, n, x):
     """Index s of the segment [v[s], v[s+1]) of the n increasing values pool[first:first+n]
     that holds x (clamped to 0 … n−2). A plain binary search on the pool: slicing and
@@ -113,7 +111,7 @@ def _table_antiderivative(pool, start, x):
     return total
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@kernel
 def time_value(kind, pool, start, t):
     """(f, f', f'') of a time function at t; kind NO_TIME_FUNCTION is f = 0."""
     if kind == NO_TIME_FUNCTION:

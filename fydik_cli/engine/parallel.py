@@ -94,7 +94,7 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
     """
     angles, fx, fy, stage_state = work
     n_stages = b.size
-    frames = 0
+    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     for m in range(n_steps):
         index = first_step + m
         t = min(index * step, end_time)
@@ -123,7 +123,7 @@ def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard,
                              frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
     """guard.guarded_advance over advance_parallel (the blow-up check between chunks)."""
     taken = 0
-    frames = 0
+    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     while taken < n_steps:
         chunk = min(n_steps - taken, max(1, int(guard[G_INTERVAL] - guard[G_COUNTER])))
         status, done, recorded, element = advance_parallel(

@@ -14,7 +14,7 @@ from numba import njit
 from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
 from .atan2 import atan2
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
-from .jit import kernel
+from .jit import internal, kernel
 from .laws import law_energy, law_value, time_value
 
 TWO_PI = 2.0 * math.pi
@@ -448,7 +448,7 @@ def measure(sc, state, committed, angles, spring_force, spring_elongation, momen
         energy[5] = material
 
 
-@kernel
+@internal
 def history_measure(kind, pool, start, x, committed, history, column, stride, want_energy):
     """One history element in `measure`: (force, stored, dissipated) at x, and its damage
     and plastic deformation into history[column] and history[column + stride]."""

@@ -7,11 +7,11 @@ from numba import njit
 
 from .codes import DEGENERATE_SPRING, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
-from .jit import kernel
+from .jit import inlined, internal, kernel
 from .rhs import evaluate, impose, measure
 
 
-@kernel
+@inlined
 def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
             total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
             frame_moment, frame_rotation, frame_history, frame_energy):
@@ -23,7 +23,7 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
     """
     angles, fx, fy, stage_state = work
     n_stages = b.size
-    frames = 0
+    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     for m in range(n_steps):
         index = first_step + m
         t = min(index * step, end_time)
@@ -46,7 +46,7 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
     return OK, n_steps, frames, -1
 
 
-@kernel
+@inlined
 def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame_time, frame_state,
                   frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
     """After a step to time t (`done` steps in all): impose the prescribed values, check
@@ -62,7 +62,7 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
     return True, frames
 
 
-@kernel
+@internal
 def combine(state, stages, weights, h, out):
     """out = state + h · Σ weights[r] · stages[r] (out may be state), summed left to right."""
     combine_range(state, stages, weights, h, out, 0, state.size)
@@ -118,7 +118,7 @@ def combine_range(state, stages, weights, h, out, lo, hi):
 EXPONENT = np.int64(0x7FF0000000000000)
 
 
-@kernel
+@internal
 def all_finite(values):
     """No inf or NaN: tested on the exponent bits, an integer OR that vectorises
     (a floating-point sum or isfinite test in a loop does not)."""
@@ -129,7 +129,7 @@ def all_finite(values):
     return bad == 0
 
 
-@kernel
+@inlined
 def record(sc, state, committed, angles, f, frame_state, frame_spring_force, frame_spring_elongation,
            frame_moment, frame_rotation, frame_history, frame_energy):
     """Store frame f: the state (points only) and what `measure` computes."""

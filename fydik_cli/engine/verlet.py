@@ -25,6 +25,7 @@ the accumulated spring angles are committed right after it, once per step.
 """
 from __future__ import annotations
 
+import numpy as np
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
@@ -48,7 +49,7 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
     deriv = stages[0]
     n = sc.mass.size
     size = state.size
-    frames = 0
+    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     if first_step == 0 and n_steps > 0:
         status = evaluate(sc, 0.0, state, deriv, committed, angles, fx, fy)
         commit(sc, committed, angles, 0.0)
