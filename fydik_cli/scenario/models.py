@@ -199,7 +199,8 @@ class Solver(StrictModel):
     """dopri5 only: absolute tolerance of the local error (m for positions, m/s for velocities)."""
     threads: StrictInt = Field(default=1, ge=1, le=1024)
     """Threads for the force evaluation (the opt-in parallel engine) of the explicit
-    Runge–Kutta methods; verlet and dopri5 run on one thread. Worth it from about 10^4 points."""
+    Runge–Kutta methods; verlet and dopri5 run on one thread. Worth it from about 10^5
+    points (the gain is bounded by the memory bandwidth: benchmarks/RESULTS.md)."""
 
 
 class Checkpoint(StrictModel):
