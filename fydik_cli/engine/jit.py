@@ -1,4 +1,6 @@
-"""How the engine's kernels are compiled: one decorator, so that every kernel agrees.
+"""How the engine's kernels are compiled: `kernel`, `internal` and `inlined` share their
+options, so that every kernel agrees, and differ only in what numba builds around them
+(the wrappers and separate libraries are most of a cold start: ~14 s instead of ~24 s).
 
 `_nrt=False` turns off numba's reference counting inside the kernels. The kernels never
 allocate (all arrays come from the caller, which keeps them alive), and counting costs an
