@@ -151,7 +151,8 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
             load_fy.append(load.force[1])
             load_tf.append(time_function(load.time))
 
-    # damping: only damped points are visited by the engine; linear damping has its own loop
+    # damping: linear damping (c2 = c3 = 0) as c·m per point, applied in the acceleration
+    # pass; only the points with nonlinear damping are listed and visited
     c, c2, c3, per_component = points.damping.T  # the point's own damping, else the scenario's
     damped = c != 0
     linear_point = np.flatnonzero(damped & (c2 == 0) & (c3 == 0))

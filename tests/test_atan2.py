@@ -11,7 +11,7 @@ from numba import njit
 from fydik_cli.engine.atan2 import atan2
 
 
-@njit(cache=False)
+@njit(cache=False, error_model="numpy")  # as the engine compiles it
 def _angles(y, x, out):
     for q in range(y.size):
         out[q] = atan2(y[q], x[q])

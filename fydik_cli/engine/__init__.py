@@ -28,8 +28,8 @@ def _cache_dir() -> str:
 _CACHE_DIR = _cache_dir()
 # OpenMP's own wait policy (spin a while, then sleep) for the parallel engine: forcing
 # PASSIVE made every parallel region cost 60–75 µs of thread wake-up (the 100×100 lattice
-# ran at half the serial speed). Sweeps, which run one process per core, set PASSIVE for
-# their workers (sweep/executors.py).
+# ran at half the serial speed). Sweep workers, one process per core, set PASSIVE
+# (sweep/executors.share_cores).
 if "numba" in __import__("sys").modules:  # imported before us: its config is already read
     import numba
 

@@ -6,9 +6,10 @@ options, so that every kernel agrees, and differ only in what numba builds aroun
 allocate (all arrays come from the caller, which keeps them alive), and counting costs an
 atomic call per array view: hundreds per right-hand-side evaluation, ~2 µs, more than the
 forces of a 100-point scene. numba then refuses any allocation in a kernel at compile
-time. (The option is numba's own, used by its `register_jitable`.) A kernel's callees are
-compiled with its options, so the parallel engine's loops (parallel.py), whose thread
-launch allocates, keep numba's default.
+time. (The option is numba's own, used by its `register_jitable`.) A callee compiled for
+a kernel inherits the options it does not set itself, `_nrt` among them, and numba keeps
+one compiled version per signature (the first caller's options win); so the parallel
+engine's loops (parallel.py), whose thread launch allocates, keep numba's default.
 """
 from __future__ import annotations
 

@@ -157,7 +157,7 @@ def add_linear_bend_forces(sc, x, y, committed, angles, fx, fy, c=0, parts=1):
     """M = k (phi − phi0) for each linear rotational spring, in three passes so that the
     angles (the costly part) are computed by a loop that vectorises: gather the cross and
     dot products, then the angles and moments (atan2.py; no gather, no scatter), then
-    scatter the couples. sc.rot_scratch (3, n) holds what passes between them."""
+    scatter the couples. sc.rot_scratch (3, n_linear_rot) holds what passes between them."""
     ri, rj, rk = sc.linear_rot_i, sc.linear_rot_j, sc.linear_rot_k_point
     stiffness, rest, index = sc.linear_rot_k, sc.linear_rot_rest, sc.linear_rot
     first, second, last = sc.rot_scratch[0], sc.rot_scratch[1], sc.rot_scratch[2]

@@ -50,4 +50,7 @@ Scene = namedtuple("Scene", SCENE_FIELDS)
 
 STATE_FIELDS = ("hist_spring", "hist_rot", "spring_history", "rot_history", "hist_counts")
 """Scene arrays the kernels write: per-element history (committed once per accepted step).
-A checkpoint saves them with the state; everything else in a Scene is read-only."""
+A checkpoint saves them with the state. The kernels also write workspace that carries
+nothing from one evaluation to the next (rot_scratch, buffer_x, buffer_y) and the event
+buffer (drained by the runner); everything else in a Scene is read-only. (So two
+evaluations must not run on one Scene at the same time.)"""

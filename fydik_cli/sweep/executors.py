@@ -18,9 +18,12 @@ from .worker import CaseTask, lost, run_case, warm
 
 Started = Callable[[CaseTask], None]
 
-# Worker processes share the cores: a case run with the parallel engine must not spin its
-# OpenMP threads while it waits (they would take the cores of the other workers).
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+def share_cores():
+    """In a worker process, before its first parallel region: a case run with the parallel
+    engine must not spin its OpenMP threads while they wait (they would take the cores of
+    the other workers). The driver and `--workers 1` keep OpenMP's default."""
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
 def core_count() -> int:
@@ -136,6 +139,7 @@ def _serve(connection, template: Template, first: CaseTask):
     """A pool worker: cases in, records out, until told to stop or the driver is gone."""
     import signal
 
+    share_cores()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     warm(template, first)
     while True:
@@ -187,6 +191,7 @@ class Dask:
                 raise SweepError(f"cannot reach the Dask scheduler at {self.scheduler}: {exc}") from None
         try:
             self.workers = len(client.scheduler_info().get("workers", {})) or self.workers
+            client.run(share_cores)
             client.run(warm, template, tasks[0])
             shared = client.scatter(template, broadcast=True)
             since = time.time()
