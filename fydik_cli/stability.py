@@ -209,25 +209,13 @@ def free_dofs(compiled: CompiledScene) -> np.ndarray:
 
 
 def imposed_initial_state(compiled: CompiledScene) -> np.ndarray:
-    """The initial state with its prescriptions imposed.
-
-    Held values (supports, fixed velocities) are set here, as `impose` sets them: no kernel
-    is needed (one kernel fewer to load for `fydik validate`, ~0.05 s). Prescribed
-    motions go through `evaluate` (which imposes them first), not the small `impose`: every
-    run compiles `evaluate` anyway, while `impose` is inlined into the kernels, so compiling
-    it alone costs ~2 s of a cold start."""
-    sc = compiled.scene
-    state = compiled.initial_state.copy()
-    n = compiled.n_points
-    if np.all(sc.presc_tf < 0):
-        point, axis, velocity, base = sc.presc_point, sc.presc_axis, sc.presc_velocity, sc.presc_base
-        held = ~velocity
-        state[axis[held] * n + point[held]] = base[held]
-        state[(2 + axis[held]) * n + point[held]] = 0.0
-        state[(2 + axis[velocity]) * n + point[velocity]] = base[velocity]
-        return state
+    """The initial state with its prescriptions imposed. Through `evaluate` (which imposes
+    them first), not the small `impose`: every run compiles `evaluate` anyway, while
+    `impose` is inlined into the kernels, so compiling it alone costs ~2 s of a cold start."""
     from .engine.rhs import evaluate
 
+    state = compiled.initial_state.copy()
+    n = compiled.n_points
     with np.errstate(all="ignore"):  # only the imposed state is wanted, not the derivatives
         evaluate(compiled.scene, 0.0, state, np.zeros(state.size), compiled.initial_angles.copy(),
                  np.zeros(compiled.initial_angles.size), np.zeros(n), np.zeros(n))

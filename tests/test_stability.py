@@ -260,33 +260,3 @@ def test_no_warning_below_the_limit_and_dopri5_reports_its_steps(tmp_path):
                               "--set", "solver.step=0.05", "--set", "output.every=1"])
     assert result.exit_code == 0, result.output
     assert "dopri5:" in result.output and "accepted and" in result.output and "rejected steps" in result.output
-
-
-def test_held_values_are_imposed_as_the_kernels_impose_them():
-    """Supports and held velocities are imposed without a kernel; the state is the one
-    `evaluate` imposes, bit for bit."""
-    from fydik_cli.engine.rhs import evaluate
-    from fydik_cli.stability import imposed_initial_state
-
-    text = """
-name: held
-points:
-  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y], velocity: [0.3, -0.2]}
-  - {id: b, x: 1.5, y: 0.2, mass: 2, fixed: [vx], velocity: [0.7, 0.1]}
-  - {id: c, x: 3, y: -0.1, mass: 1, fixed: [y, vx], velocity: [0.4, 0.9]}
-  - {id: d, x: 4, y: 0, mass: 1, velocity: [0.5, 0.5]}
-springs:
-  - {id: ab, points: [a, b], function: {type: linear, k: 10}}
-  - {id: bc, points: [b, c], function: {type: linear, k: 10}}
-  - {id: cd, points: [c, d], function: {type: linear, k: 10}}
-solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
-"""
-    compiled = compile_scene(fydik.load_text(text))
-    assert np.all(compiled.scene.presc_tf < 0) and compiled.scene.presc_velocity.any()
-    fast = imposed_initial_state(compiled)
-    reference = compiled.initial_state.copy()
-    n = compiled.n_points
-    evaluate(compiled.scene, 0.0, reference, np.zeros(reference.size), compiled.initial_angles.copy(),
-             np.zeros(compiled.initial_angles.size), np.zeros(n), np.zeros(n))
-    assert np.array_equal(fast, reference)
-    assert not np.array_equal(fast, compiled.initial_state)  # something was imposed
