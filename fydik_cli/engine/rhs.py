@@ -98,6 +98,15 @@ def part(count, c, parts):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def add_pair(i, j, gx, gy, fx, fy):
+    """A spring's force (gx, gy) on point i and its reaction on point j."""
+    fx[i] += gx
+    fy[i] += gy
+    fx[j] -= gx
+    fy[j] -= gy
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
     """F = k (l − l0) along each linear spring; returns OK or 1 + a zero-length spring."""
     status = OK
@@ -110,11 +119,7 @@ def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         if not length > 0.0:
             status = 1 + sc.linear_spring[q]
         f = k[q] * (length - rest[q]) / length
-        gx, gy = f * dx, f * dy
-        fx[i] += gx
-        fy[i] += gy
-        fx[j] -= gx
-        fy[j] -= gy
+        add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
 
 
@@ -131,11 +136,7 @@ def add_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         if not length > 0.0:
             status = 1 + s
         f = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - sc.spring_rest[s]) / length
-        gx, gy = f * dx, f * dy
-        fx[i] += gx
-        fy[i] += gy
-        fx[j] -= gx
-        fy[j] -= gy
+        add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
 
 
@@ -215,11 +216,7 @@ def add_history_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
                                                  length - sc.spring_rest[s], history[q, 0, S0], history[q, 0, S1])
         history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
         f = force / length
-        gx, gy = f * dx, f * dy
-        fx[i] += gx
-        fy[i] += gy
-        fx[j] -= gx
-        fy[j] -= gy
+        add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
 
 
