@@ -293,6 +293,30 @@ def test_changing_a_table_file_changes_the_run_identity(tmp_path):
     assert case_id(fydik.load_file(path)) == case_id(after)  # and stable while nothing changes
 
 
+def test_renaming_a_tables_law_changes_the_run_identity(tmp_path):
+    """A springs table's `function` column names laws; renamed consistently in every row
+    (soft -> stiff) the slots stay the same numbers, so the identity must hold the names."""
+    from fydik_cli.checkpoint import fingerprint
+    from fydik_cli.sweep.cases import case_id
+
+    (tmp_path / "points.csv").write_text("id,x,y,mass\n0,0,0,1\n1,1,0,1\n")
+    text = """name: laws
+functions: {soft: {type: linear, k: 1.0}, stiff: {type: linear, k: 100.0}}
+points:
+  - {table: points.csv}
+springs:
+  - {table: springs.csv}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
+"""
+    (tmp_path / "scenario.yaml").write_text(text)
+    identities = []
+    for law in ("soft", "stiff"):
+        (tmp_path / "springs.csv").write_text(f"point1,point2,function\n0,1,{law}\n")
+        loaded = fydik.load_file(tmp_path / "scenario.yaml")
+        identities.append((fingerprint(loaded)[0], case_id(loaded)))
+    assert identities[0][0] != identities[1][0] and identities[0][1] != identities[1][1]
+
+
 # --- bad tables ------------------------------------------------------------------------------
 
 POINTS = "id,x,y,mass\n0,0,0,1\n1,1,0,1\n2,2,0,1\n"

@@ -164,7 +164,8 @@ class Topology:
 
     def digest(self) -> str:
         """sha256 of the resolved structure (ids, coordinates, masses, supports, damping,
-        connectivity, rest lengths and angles, which law each element has): what the
+        connectivity, rest lengths and angles, which law each element has, by name or
+        definition): what the
         scenario text alone does not show when points or springs come from table files."""
         h = hashlib.sha256()
         h.update("\n".join(map(str, self.point_ids)).encode())
@@ -175,6 +176,8 @@ class Topology:
             h.update(str(array.dtype).encode() + str(array.shape).encode())
             h.update(array.tobytes())
         h.update(repr(sorted((k, sorted(v)) for k, v in p.prescribed.items())).encode())
+        for laws in (s.laws, r.laws):  # the slots above are numbers: what each slot names
+            h.update(repr([law if isinstance(law, str) else law.model_dump_json() for law in laws]).encode())
         return h.hexdigest()
 
     @property
