@@ -16,6 +16,9 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    # help as click writes it: no rich markup, so every text shows as written ('points[c]' is
+    # not a markup tag) and docstrings are rewrapped as paragraphs
+    rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
 
@@ -740,7 +743,7 @@ def animate(
 
 
 def main():
-    app()
+    app(prog_name="fydik")  # also under `python -m fydik_cli`
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 import subprocess
 import sys
@@ -106,3 +107,35 @@ def test_reference_documents_every_key():
     for model in _models():
         for name in model.model_fields:
             assert f"| `{name}` |" in text
+
+
+# --- help as printed by the real process ---------------------------------------------
+
+def _commands():
+    import typer.main
+
+    return typer.main.get_command(app).commands
+
+
+def _squeezed(text: str) -> str:
+    """The text without whitespace: help is rewrapped to the terminal, never reworded."""
+    return "".join(text.split())
+
+
+@pytest.mark.parametrize("name", sorted(_commands()))
+def test_help_of_every_command_shows_its_texts_literally(name):
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", name, "--help"], capture_output=True, text=True,
+                          env={**os.environ, "COLUMNS": "100"})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(f"Usage: fydik {name} ")
+    shown = _squeezed(done.stdout)
+    command = _commands()[name]
+    texts = [command.help] + [param.help for param in command.params if getattr(param, "help", None)]
+    for text in texts:  # brackets ([c], [x, y]) and every other character, as written
+        assert _squeezed(text) in shown, (name, text)
+
+
+@pytest.mark.parametrize("name", ["run", "sweep"])
+def test_set_example_keeps_its_brackets(name):
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", name, "--help"], capture_output=True, text=True)
+    assert "'points[c].velocity[1]=0.2'" in done.stdout
