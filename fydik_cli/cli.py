@@ -29,6 +29,13 @@ SetOption = Annotated[Optional[list[str]], typer.Option(
          "--set parameters.EI=3e3. Repeatable.")]
 
 
+DEPRECATED_SHORT_FLAGS = {
+    "run": {"-t": "-t for --threads is deprecated and will be removed (in fydik plot, -t is --time): "
+                  "use --threads"},
+}
+"""Short flags that changed meaning, kept working (hidden) where they are unambiguous: the warning each prints."""
+
+
 def _version(value: bool):
     if value:
         typer.echo(f"fydik {__version__}")
@@ -69,8 +76,10 @@ def run(
                                                    "(default: output.path of the file, else <name>.nc).")] = None,
     set_: SetOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
-    threads: Annotated[Optional[int], typer.Option("--threads", "-t", min=1, help="Threads for the force "
-                       "evaluation (opt-in parallel engine; same as --set solver.threads=N).")] = None,
+    threads: Annotated[Optional[int], typer.Option("--threads", min=1, help="Threads for the force "
+                       "evaluation (opt-in parallel engine; same as --set solver.threads=N). Its short flag "
+                       "-t is deprecated: -t is --time in fydik plot.")] = None,
+    threads_short: Annotated[Optional[int], typer.Option("-t", min=1, hidden=True)] = None,
     resume: Annotated[bool, typer.Option("--resume", help="Continue an interrupted (or killed) run from its "
                       "checkpoint to the original end time, into the same partial file: the same result as an "
                       "uninterrupted run. Give the same scenario, --set and -o as the first run.")] = False,
@@ -96,6 +105,9 @@ def run(
     from .output import output_path
     from .runner import Interrupted, run as run_scenario
 
+    if threads_short is not None:
+        _warn(DEPRECATED_SHORT_FLAGS["run"]["-t"])
+        threads = threads if threads is not None else threads_short
     if force and not resume:
         _err("error: --force goes with --resume (continue a checkpoint even though the scenario changed)")
         raise typer.Exit(2)

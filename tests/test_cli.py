@@ -130,7 +130,8 @@ def test_help_of_every_command_shows_its_texts_literally(name):
     assert done.stdout.startswith(f"Usage: fydik {name} ")
     shown = _squeezed(done.stdout)
     command = _commands()[name]
-    texts = [command.help] + [param.help for param in command.params if getattr(param, "help", None)]
+    texts = [command.help] + [param.help for param in command.params
+                              if getattr(param, "help", None) and not getattr(param, "hidden", False)]
     for text in texts:  # brackets ([c], [x, y]) and every other character, as written
         assert _squeezed(text) in shown, (name, text)
 
@@ -139,3 +140,51 @@ def test_help_of_every_command_shows_its_texts_literally(name):
 def test_set_example_keeps_its_brackets(name):
     done = subprocess.run([sys.executable, "-m", "fydik_cli", name, "--help"], capture_output=True, text=True)
     assert "'points[c].velocity[1]=0.2'" in done.stdout
+
+
+# --- one meaning per flag ------------------------------------------------------------
+
+def _options(command):
+    return [p for p in command.params if p.param_type_name == "option" and not p.hidden]
+
+
+def test_no_short_flag_has_two_meanings():
+    meanings: dict[str, set[str]] = {}
+    for name, command in _commands().items():
+        for option in _options(command):
+            longs = [o for o in option.opts + option.secondary_opts if o.startswith("--")]
+            for flag in option.opts + option.secondary_opts:
+                if not flag.startswith("--"):
+                    meanings.setdefault(flag, set()).add(longs[0] if longs else f"{name} {flag}")
+    assert meanings, "no short flags found: the walk is broken"
+    assert {flag: longs for flag, longs in meanings.items() if len(longs) > 1} == {}
+
+
+def test_every_command_that_reports_progress_has_quiet():
+    # validate prints only its report, on standard output; every other command reports
+    # progress or what it wrote on standard error, which -q turns off
+    for name, command in _commands().items():
+        if name == "validate":
+            continue
+        quiet = [o for o in _options(command) if "--quiet" in o.opts]
+        assert quiet and "-q" in quiet[0].opts and quiet[0].is_flag, name
+
+
+def test_hidden_options_are_only_the_deprecated_short_flags():
+    from fydik_cli.cli import DEPRECATED_SHORT_FLAGS
+
+    hidden = {(name, flag) for name, command in _commands().items() for p in command.params
+              if p.param_type_name == "option" and p.hidden for flag in p.opts}
+    assert hidden == {(name, flag) for name, flags in DEPRECATED_SHORT_FLAGS.items() for flag in flags}
+
+
+def test_run_short_t_still_sets_threads_with_a_warning(tmp_path, oscillator_text):
+    path = tmp_path / "osc.yaml"
+    path.write_text(oscillator_text)
+    out = tmp_path / "osc.nc"
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(path), "-o", str(out), "-q", "-t", "1",
+                           "--set", "solver.end_time=0.05"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "-t for --threads is deprecated" in done.stderr and "use --threads" in done.stderr
+    with xr.open_dataset(out, decode_times=False) as ds:
+        assert "solver.threads=1" in ds.attrs["fydik_overrides"]
