@@ -27,6 +27,8 @@ SetOption = Annotated[Optional[list[str]], typer.Option(
     "--set", "-s", metavar="PATH=VALUE",
     help="Override a value of the file, e.g. --set solver.step=1e-4 --set 'points[c].velocity[1]=0.2' "
          "--set parameters.EI=3e3. Repeatable.")]
+QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only errors and warnings (no progress, "
+                                           "no 'wrote ...').")]
 
 
 DEPRECATED_SHORT_FLAGS = {
@@ -264,6 +266,7 @@ def schema(
                                                    help="Write to this file instead of standard output.")] = None,
     format_: Annotated[str, typer.Option("--format", "-f", help="'json' (JSON Schema) or 'markdown' "
                                          "(the reference of every key, as in docs/scenario-format.md).")] = "json",
+    quiet: QuietOption = False,
 ):
     """Print (or write) the JSON Schema of the scenario format, for editors and validators."""
     if format_ not in ("json", "markdown"):
@@ -281,7 +284,8 @@ def schema(
         sys.stdout.write(text)
     else:
         output.write_text(text)
-        _err(f"wrote {output}")
+        if not quiet:
+            _err(f"wrote {output}")
 
 
 # --- expand ------------------------------------------------------------------------------
@@ -292,6 +296,7 @@ def expand(
     output: Annotated[Optional[Path], typer.Option("--output", "-o",
                                                    help="Write to this file instead of standard output.")] = None,
     set_: SetOption = None,
+    quiet: QuietOption = False,
 ):
     """Print the scenario with its generators, supports and selections written out as ordinary
     points, springs, rotational springs and loads (YAML that loads to the same scenario)."""
@@ -318,7 +323,8 @@ def expand(
         except OSError as exc:
             _err(f"error: cannot write {output}: {exc.strerror or exc}")
             raise typer.Exit(1) from None
-        _err(f"wrote {output}")
+        if not quiet:
+            _err(f"wrote {output}")
 
 
 # --- accuracy ----------------------------------------------------------------------------
@@ -339,6 +345,7 @@ def accuracy(
                     "<name>-accuracy.csv).")] = None,
     plot_: Annotated[Optional[Path], typer.Option("--plot", help="Work-precision diagram, PNG (default "
                      "<name>-accuracy.png; needs matplotlib).")] = None,
+    quiet: QuietOption = False,
 ):
     """Work-precision on your scenario: the error of each method over a ladder of steps
     against a fine rk4 reference, its wall time (the fastest of 3 runs), its observed order."""
@@ -350,11 +357,11 @@ def accuracy(
 
     loaded = _load(scenario, set_)
     chosen = [m.strip() for m in methods.split(",") if m.strip()] if methods else None
-    console = Console(stderr=True)
+    console = Console(stderr=True, quiet=quiet)
     try:
         with console.status("accuracy") as status:
             study = acc.study(scenario, set_ or [], chosen, levels, end_time, repeat=3,
-                              progress=lambda text: status.update(f"running {text}"))
+                              progress=None if quiet else lambda text: status.update(f"running {text}"))
     except acc.AccuracyError as exc:
         _err(f"error: {exc}")
         raise typer.Exit(2) from None
@@ -407,10 +414,12 @@ def accuracy(
                       f"the full scenario ({study.full_end_time:g} s, about {choice.full_steps:,} steps) "
                       f"should take about {choice.full_run_time:.3g} s", highlight=False)
     csv_path = acc.write_csv(study, csv_ or Path(f"{name}-accuracy.csv"))
-    _err(f"wrote {csv_path}")
+    if not quiet:
+        _err(f"wrote {csv_path}")
     try:
         plot_path = acc.plot(study, plot_ or Path(f"{name}-accuracy.png"))
-        _err(f"wrote {plot_path}")
+        if not quiet:
+            _err(f"wrote {plot_path}")
     except ImportError:
         _warn("matplotlib is not installed: no plot (pip install 'fydik[plot]')")
 
@@ -595,6 +604,7 @@ def collect(
     output: Annotated[Path, typer.Option("--output", "-o", help="The netCDF file to write.")] = Path("sweep.nc"),
     summaries: Annotated[bool, typer.Option("--summaries", help="Only the per-case summaries (swept values, "
                                             "status, times, metrics), not the time histories.")] = False,
+    quiet: QuietOption = False,
 ):
     """Collect a sweep into one netCDF dataset with a `case` dimension, the swept values as
     coordinates, the metrics, and (when the cases share their topology) the time histories."""
@@ -613,7 +623,8 @@ def collect(
     if done.reason and not summaries:
         _err(f"note: {done.reason}: collected the summaries only")
     left = ", ".join(f"{n} {status}" for status, n in done.left_out.items())
-    _err(f"wrote {done.path}: {done.cases} cases, {what}" + (f" (left out: {left})" if left else ""))
+    if not quiet:
+        _err(f"wrote {done.path}: {done.cases} cases, {what}" + (f" (left out: {left})" if left else ""))
 
 
 # --- pictures ----------------------------------------------------------------------------
@@ -679,6 +690,7 @@ def plot(
     structure: Annotated[bool, typer.Option("--structure/--no-structure", help="Draw the structure panels "
                                             "(--no-structure: only the histories).")] = True,
     dpi: Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of the PNG.")] = 150,
+    quiet: QuietOption = False,
 ):
     """Draw a result: the structure at chosen times (springs coloured by force, elongation,
     damage or moment), time histories and the energy balance, into one PNG."""
@@ -698,7 +710,8 @@ def plot(
     except OSError as exc:
         _err(f"error: cannot write {target}: {exc}")
         raise typer.Exit(1) from None
-    _err(f"wrote {target}")
+    if not quiet:
+        _err(f"wrote {target}")
 
 
 @app.command()

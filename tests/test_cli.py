@@ -188,3 +188,42 @@ def test_run_short_t_still_sets_threads_with_a_warning(tmp_path, oscillator_text
     assert "-t for --threads is deprecated" in done.stderr and "use --threads" in done.stderr
     with xr.open_dataset(out, decode_times=False) as ds:
         assert "solver.threads=1" in ds.attrs["fydik_overrides"]
+
+
+@pytest.fixture(scope="module")
+def made(tmp_path_factory):
+    """The oscillator (a short window), its result and a finished two-case sweep of it."""
+    folder = tmp_path_factory.mktemp("quiet")
+    scenario = folder / "osc.yaml"
+    scenario.write_text((ROOT / "scenarios" / "oscillator.yaml").read_text())
+    short = ["--set", "solver.end_time=0.05"]
+    result = folder / "osc.nc"
+    assert runner.invoke(app, ["run", str(scenario), "-o", str(result), "-q", *short]).exit_code == 0
+    sweep = folder / "osc-sweep"
+    done = runner.invoke(app, ["sweep", str(scenario), "-o", str(sweep), "--grid", "parameters.A=0.1,0.2", "-w", "1",
+                               "-q", *short])
+    assert done.exit_code == 0, done.output
+    return {"scenario": scenario, "result": result, "sweep": sweep, "folder": folder}
+
+
+QUIET_CASES = {
+    "plot": lambda m: (["plot", m["result"], "-o", m["folder"] / "osc.png", "--dpi", "40"], "osc.png"),
+    "collect": lambda m: (["collect", m["sweep"], "-o", m["folder"] / "all.nc"], "all.nc"),
+    "expand": lambda m: (["expand", m["scenario"], "-o", m["folder"] / "expanded.yaml"], "expanded.yaml"),
+    "schema": lambda m: (["schema", "-o", m["folder"] / "schema.json"], "schema.json"),
+    "accuracy": lambda m: (["accuracy", m["scenario"], "--methods", "heun", "--levels", "1", "--end-time", "0.01",
+                            "--csv", m["folder"] / "acc.csv", "--plot", m["folder"] / "acc.png"], "acc.csv"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(QUIET_CASES))
+def test_quiet_leaves_standard_error_empty(made, name):
+    args, written = QUIET_CASES[name](made)
+    command = [sys.executable, "-m", "fydik_cli", *map(str, args)]
+    loud = subprocess.run(command, capture_output=True, text=True, cwd=made["folder"])
+    assert loud.returncode == 0 and "wrote" in loud.stderr, loud.stderr
+    (made["folder"] / written).unlink()
+    quiet = subprocess.run(command + ["-q"], capture_output=True, text=True, cwd=made["folder"])
+    assert quiet.returncode == 0 and quiet.stderr == "", quiet.stderr
+    assert (made["folder"] / written).stat().st_size > 0
+    assert quiet.stdout == loud.stdout or name == "accuracy"  # the result itself (accuracy: wall times differ)
