@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import sys
+from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -14,7 +15,7 @@ app = typer.Typer(
     help="Simulate 2D structures as discrete dynamical systems (FyDiK2D): mass points, springs "
          "and rotational springs, integrated in time, written to netCDF.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
     # help as click writes it: no rich markup, so every text shows as written ('points[c]' is
     # not a markup tag) and docstrings are rewrapped as paragraphs
@@ -36,6 +37,26 @@ DEPRECATED_SHORT_FLAGS = {
                   "use --threads"},
 }
 """Short flags that changed meaning, kept working (hidden) where they are unambiguous: the warning each prints."""
+
+
+def _one_of(name: str, *values: str) -> type[Enum]:
+    """The type of an option with a fixed set of values: an Enum, so that help and shell
+    completion list them. Declare the option with callback=_plain: the command receives the
+    value as a plain string."""
+    return Enum(name, {value: value for value in values}, type=str)
+
+
+def _plain(value):
+    return value.value if isinstance(value, Enum) else value
+
+
+SchemaFormat = _one_of("SchemaFormat", "json", "markdown")
+Sampling = _one_of("Sampling", "independent", "latin_hypercube")   # as scenario.sweeps.RandomSamples.method
+DaskCluster = _one_of("DaskCluster", "local")                      # as sweep.make_executor
+Coloring = _one_of("Coloring", "force", "elongation", "damage", "moment", "none")   # plot.COLORS
+BrokenStyle = _one_of("BrokenStyle", "hide", "mark")                                # plot.BROKEN
+# (written out here, not imported: `fydik --help` imports neither pydantic nor matplotlib;
+# tests/test_cli.py checks they equal the values the code accepts)
 
 
 def _version(value: bool):
@@ -264,14 +285,11 @@ def validate(scenario: ScenarioArg, set_: SetOption = None):
 def schema(
     output: Annotated[Optional[Path], typer.Option("--output", "-o",
                                                    help="Write to this file instead of standard output.")] = None,
-    format_: Annotated[str, typer.Option("--format", "-f", help="'json' (JSON Schema) or 'markdown' "
-                                         "(the reference of every key, as in docs/scenario-format.md).")] = "json",
+    format_: Annotated[SchemaFormat, typer.Option("--format", "-f", callback=_plain, help="json (JSON Schema) or "
+                       "markdown (the reference of every key, as in docs/scenario-format.md).")] = "json",
     quiet: QuietOption = False,
 ):
     """Print (or write) the JSON Schema of the scenario format, for editors and validators."""
-    if format_ not in ("json", "markdown"):
-        _err(f"error: --format must be 'json' or 'markdown', not '{format_}'")
-        raise typer.Exit(2)
     if format_ == "json":
         from .schema import schema_text
 
@@ -329,12 +347,22 @@ def expand(
 
 # --- accuracy ----------------------------------------------------------------------------
 
+def _complete_methods(incomplete: str) -> list[str]:
+    """Shell completion of a comma-separated list of methods, from the registry."""
+    from .solvers import METHODS
+
+    done, comma, last = incomplete.rpartition(",")
+    chosen = set(done.split(",")) if comma else set()
+    return [done + comma + name for name in METHODS if name.startswith(last) and name not in chosen]
+
+
 @app.command()
 def accuracy(
     scenario: ScenarioArg,
     set_: SetOption = None,
-    methods: Annotated[Optional[str], typer.Option("--methods", "-m", help="Comma-separated methods (default: "
-                       "euler, modified_euler, heun, rk4, verlet, dopri5; dopri5 on a ladder of rtol).")] = None,
+    methods: Annotated[Optional[str], typer.Option("--methods", "-m", autocompletion=_complete_methods, help=
+                       "Comma-separated methods of euler, modified_euler, heun, rk4, verlet, dopri5 (default: "
+                       "all; dopri5 on a ladder of rtol).")] = None,
     levels: Annotated[int, typer.Option("--levels", "-l", help="Steps per method: h0, h0/2, ... (h0: the "
                                         "scenario's step); dopri5: rtol 1e-3, 1e-5, ...")] = 4,
     end_time: Annotated[Optional[float], typer.Option("--end-time", help="Simulated window (s); default "
@@ -444,16 +472,16 @@ def sweep(
                       "PATH=uniform(a,b) | loguniform(a,b) | normal(mean,std); with --samples and --seed.")] = None,
     samples: Annotated[Optional[int], typer.Option(help="Number of random samples.")] = None,
     seed: Annotated[Optional[int], typer.Option(help="Seed of the random samples.")] = None,
-    sampling: Annotated[Optional[str], typer.Option("--sampling", help="How random samples are drawn: "
-                        "independent or latin_hypercube.")] = None,
+    sampling: Annotated[Optional[Sampling], typer.Option("--sampling", callback=_plain, help="How random "
+                        "samples are drawn: independent or latin_hypercube.")] = None,
     cases: Annotated[Optional[Path], typer.Option("--cases", help="Explicit cases: a CSV file with a header "
                                                   "of paths and a row per case.")] = None,
     plan: Annotated[bool, typer.Option("--plan", help="List the cases, their count, output size and run "
                                        "time; run nothing.")] = False,
     workers: Annotated[Optional[int], typer.Option("--workers", "-w", help="Worker processes (default: the "
                                                    "core count; 1 runs in this process).")] = None,
-    dask: Annotated[Optional[str], typer.Option("--dask", help="'local': run on a Dask LocalCluster "
-                                                "of --workers processes.")] = None,
+    dask: Annotated[Optional[DaskCluster], typer.Option("--dask", callback=_plain, help="local: run on a Dask "
+                    "LocalCluster of --workers processes.")] = None,
     scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Run on the Dask cluster at "
                                                      "this address (tcp://host:port).")] = None,
     shard: Annotated[Optional[str], typer.Option("--shard", metavar="K/N", help="Run only the K-th of N "
@@ -630,14 +658,13 @@ def collect(
 # --- pictures ----------------------------------------------------------------------------
 
 ResultArg = Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run).", show_default=False)]
-ColorOption = Annotated[Optional[str], typer.Option(
-    "--color", "-c", metavar="QUANTITY",
-    help="force | elongation | damage | moment | none: colour the springs by force (diverging, centred "
-         "on 0), elongation or damage, or the rotational springs by moment; none: plain. Default: damage "
-         "when the file has spring_damage, else force.")]
-BrokenOption = Annotated[Optional[str], typer.Option(
-    "--broken", metavar="hide|mark", help="Broken springs (spring_damage >= 1): hidden, or drawn as faint "
-                                          "dashed lines (default: mark).")]
+ColorOption = Annotated[Optional[Coloring], typer.Option(
+    "--color", "-c", callback=_plain,
+    help="Colour the springs by force (diverging, centred on 0), elongation or damage, or the rotational "
+         "springs by moment; none: plain. Default: damage when the file has spring_damage, else force.")]
+BrokenOption = Annotated[Optional[BrokenStyle], typer.Option(
+    "--broken", callback=_plain, help="Broken springs (spring_damage >= 1): hidden, or drawn as faint "
+                                      "dashed lines (default: mark).")]
 ScaleOption = Annotated[float, typer.Option("--scale", help="Magnify displacements from the initial "
                                             "positions by this factor (small deflections made visible).")]
 EventsOption = Annotated[bool, typer.Option("--events", help="Mark where springs broke (the file's event "

@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 import subprocess
 import sys
+import typing
 
 import numpy as np
 import pytest
@@ -227,3 +229,66 @@ def test_quiet_leaves_standard_error_empty(made, name):
     assert quiet.returncode == 0 and quiet.stderr == "", quiet.stderr
     assert (made["folder"] / written).stat().st_size > 0
     assert quiet.stdout == loud.stdout or name == "accuracy"  # the result itself (accuracy: wall times differ)
+
+
+# --- options with a fixed set of values ------------------------------------------------
+
+def _choices():
+    """(command, option, its values) for every option declared with a fixed set of values."""
+    from fydik_cli.plot import BROKEN, COLORS
+    from fydik_cli.scenario.sweeps import RandomSamples
+
+    sampling = typing.get_args(RandomSamples.model_fields["method"].annotation)
+    return [("schema", "--format", ("json", "markdown")), ("sweep", "--sampling", sampling),
+            ("sweep", "--dask", ("local",)), ("plot", "--color", COLORS), ("animate", "--color", COLORS),
+            ("plot", "--broken", BROKEN), ("animate", "--broken", BROKEN)]
+
+
+@pytest.mark.parametrize("name, flag, values", _choices())
+def test_help_and_completion_list_the_choices(name, flag, values):
+    """The values come from where the code checks them: the help and the completion list
+    exactly these (a value the code accepts cannot be missing, nor one it refuses offered)."""
+    fydik = [sys.executable, "-m", "fydik_cli"]
+    help_text = subprocess.run(fydik + [name, "--help"], capture_output=True, text=True).stdout
+    assert re.search(re.escape(flag) + r" [<\[]" + re.escape("|".join(values)) + r"[>\]]", help_text), help_text
+    words = f"fydik {name} {flag} "
+    env = {**os.environ, "_FYDIK_COMPLETE": "complete_bash", "COMP_WORDS": words, "COMP_CWORD": "3"}
+    done = subprocess.run(fydik, capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == list(values)
+
+
+@pytest.mark.parametrize("args, named", [
+    (["schema", "--format", "xml"], "'xml' is not one of 'json', 'markdown'"),
+    (["plot", "missing.nc", "--color", "stress"], "'stress' is not one of 'force', 'elongation', 'damage'"),
+    (["animate", "missing.nc", "--broken", "grey"], "'grey' is not one of 'hide', 'mark'"),
+    (["sweep", "missing.yaml", "--sampling", "sobol"], "'sobol' is not one of 'independent', 'latin_hypercube'"),
+    (["sweep", "missing.yaml", "--dask", "remote"], "'remote' is not one of 'local'"),
+])
+def test_a_value_outside_the_choices_exits_2_naming_them(tmp_path, args, named):
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", *args], capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert named in done.stderr  # refused before any file is read
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_choices_reach_the_command_as_plain_values():
+    assert runner.invoke(app, ["schema", "-f", "markdown"]).output == markdown()
+    assert runner.invoke(app, ["schema"]).output == schema_text()
+
+
+def test_accuracy_methods_are_listed_and_completed_one_after_another():
+    from fydik_cli.solvers import METHODS
+
+    fydik = [sys.executable, "-m", "fydik_cli"]
+    help_text = _squeezed(subprocess.run(fydik + ["accuracy", "--help"], capture_output=True, text=True).stdout)
+    assert _squeezed("Comma-separated methods of " + ", ".join(METHODS)) in help_text
+
+    def complete(word):
+        env = {**os.environ, "_FYDIK_COMPLETE": "complete_bash", "COMP_WORDS": f"fydik accuracy --methods {word}",
+               "COMP_CWORD": "3"}
+        return subprocess.run(fydik, capture_output=True, text=True, env=env, check=True).stdout.split()
+
+    assert complete("") == list(METHODS)
+    assert complete("rk4,") == [f"rk4,{m}" for m in METHODS if m != "rk4"]
+    assert complete("rk4,eu") == ["rk4,euler"]

@@ -216,8 +216,6 @@ def test_supports_come_from_the_stored_scenario(files):
     (["--history", "node:19:x"], ["node"]),
     (["--history", "19:x"], ["KIND:ID:QUANTITY"]),
     (["--time", "99"], ["--time 99", "0 to 4"]),
-    (["--color", "stress"], ["stress", "force, elongation"]),
-    (["--broken", "grey"], ["grey", "hide, mark"]),
     (["--scale", "0"], ["--scale"]),
 ])
 def test_plot_errors_exit_2_naming_what_is_missing(files, tmp_path, args, names):
