@@ -495,7 +495,7 @@ def sweep(
     explicit list over any value addressed as by --set.
 
     Every case is validated before any runs. Re-running the same command resumes: finished
-    cases are skipped. Collect the results with `fydik collect FOLDER -o sweep.nc`.
+    cases are skipped. Collect the results with `fydik collect FOLDER` (into <name>-sweep.nc).
     """
     from .errors import InvalidCases, ScenarioError, SweepError
     from .sweep import from_options, make_executor, make_plan, run_sweep, select
@@ -626,10 +626,22 @@ class _SweepProgress:
         self.progress.update(self.task, advance=1, failed=self.failed, running=self.running)
 
 
+def _collected_name(folder: Path) -> Path:
+    """<name>-sweep.nc, the file `fydik sweep` suggests; <folder>.nc for a folder without sweep.json."""
+    from .sweep.manifest import read_plan
+
+    try:
+        name = (read_plan(folder) or {}).get("name")
+    except (OSError, ValueError, AttributeError):
+        name = None  # not a sweep folder: collect says so
+    return Path(f"{name}-sweep.nc" if isinstance(name, str) and name else f"{folder.resolve().name}.nc")
+
+
 @app.command()
 def collect(
     folder: Annotated[Path, typer.Argument(help="Sweep folder (written by fydik sweep).", show_default=False)],
-    output: Annotated[Path, typer.Option("--output", "-o", help="The netCDF file to write.")] = Path("sweep.nc"),
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="The netCDF file to write (default: "
+                      "<name>-sweep.nc, <name> from the folder's sweep.json, as fydik sweep suggests).")] = None,
     summaries: Annotated[bool, typer.Option("--summaries", help="Only the per-case summaries (swept values, "
                                             "status, times, metrics), not the time histories.")] = False,
     quiet: QuietOption = False,
@@ -639,6 +651,7 @@ def collect(
     from .errors import SweepError
     from .sweep.collect import collect as collect_sweep
 
+    output = output or _collected_name(folder)
     try:
         done = collect_sweep(folder, output, summaries)
     except SweepError as exc:

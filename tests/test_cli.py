@@ -292,3 +292,18 @@ def test_accuracy_methods_are_listed_and_completed_one_after_another():
     assert complete("") == list(METHODS)
     assert complete("rk4,") == [f"rk4,{m}" for m in METHODS if m != "rk4"]
     assert complete("rk4,eu") == ["rk4,euler"]
+
+
+def test_collect_writes_by_default_the_file_that_sweep_suggests(made, tmp_path):
+    folder = tmp_path / "results"  # the folder's name says nothing: the name comes from its sweep.json
+    suggested = runner.invoke(app, ["sweep", str(made["scenario"]), "-o", str(folder), "-w", "1", "--grid",
+                                    "parameters.A=0.1,0.2", "--set", "solver.end_time=0.05"])
+    assert suggested.exit_code == 0, suggested.output
+    hint = suggested.output.split("collect: ", 1)[1].split()
+    assert hint[:4] == ["fydik", "collect", str(folder), "-o"] and hint[4] == "oscillator-sweep.nc"
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "collect", str(folder)], capture_output=True,
+                          text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert f"wrote {hint[4]}:" in done.stderr
+    with xr.open_dataset(tmp_path / hint[4], decode_times=False) as ds:
+        assert ds.sizes["case"] == 2
