@@ -82,8 +82,9 @@ def scene_report(name: str, steps: int, levels: int, repeat: int) -> list[str]:
         else:
             r = choice.run
             how = f"rtol {r.rtol:g}" if r.rtol is not None else f"h = {r.step:.4g} s"
-            lines.append(f"- target {target:g} m: fastest {r.method}, {how} (error {r.error_max:.3g} m); "
-                         f"full scenario ≈ {choice.full_run_time:.3g} s for {choice.full_steps:,} steps")
+            lines.append(f"- target {target:g} m: cheapest {r.method}, {how} (error {r.error_max:.3g} m, fewest "
+                         f"{accuracy.COST}); full scenario ≈ {choice.full_run_time:.3g} s for "
+                         f"{choice.full_steps:,} steps")
     return lines + [""]
 
 

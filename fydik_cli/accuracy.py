@@ -4,7 +4,9 @@
 of steps (h0, h0/2, h0/4, ...; dopri5 on a ladder of tolerances), measures the position
 error of each run against a reference (a much finer rk4 run: h_ref = smallest h / refine),
 and returns the numbers; `choose(study, target)` answers which method and step reach a
-target error fastest and predicts the run time of the full scenario. Nothing here prints:
+target error with the fewest force evaluations and predicts the run time of the full scenario.
+The cost is counted, not timed: the wall times of short runs are mostly noise and a fixed
+overhead, and would reorder runs whose cost differs twofold. Nothing here prints:
 the `fydik accuracy` command (cli.py) shows the table, and `write_csv` / `plot` write it.
 """
 from __future__ import annotations
@@ -17,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import RunError
+from .errors import FydikError, RunError
 from .solvers import METHODS
 
 FIXED_METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet")
@@ -30,8 +32,10 @@ DOPRI5_FACTOR = 100.0
 ROUNDOFF = 1.0e3 * np.finfo(float).eps   # errors below this times the size of the scene: at round-off
 
 
-class AccuracyError(ValueError):
+class AccuracyError(FydikError, ValueError):
     """Bad options of a study (unknown method, no levels, ...)."""
+
+    exit_code = 2
 
 
 @dataclass(frozen=True)
@@ -72,6 +76,7 @@ class Study:
     reference_method: str
     reference_step: float
     reference_steps: int
+    reference_evaluations: int
     reference_wall_time: float
     scale: float            # the size of the scene (m): errors below ROUNDOFF * scale are round-off
     runs: list[Run] = field(default_factory=list)
@@ -89,24 +94,41 @@ class Study:
     def method_runs(self, method: str) -> list[Run]:
         return [r for r in self.runs if r.method == method]
 
+    @property
+    def cost_per_evaluation(self) -> float:
+        """Wall time of one force evaluation (s), measured on the reference run: the run with
+        the most evaluations, where the fixed overhead of a run weighs least."""
+        return self.reference_wall_time / self.reference_evaluations
+
 
 @dataclass(frozen=True)
 class Choice:
-    """The fastest run whose error (max over time) is within the target, if any."""
+    """The cheapest run (fewest force evaluations) whose error (max over time) is within the
+    target, if any."""
 
     target: float
     run: Run | None
     full_steps: int | None
     full_run_time: float | None
+    full_evaluations: int | None = None
+
+
+COST = "force evaluations"
+"""What `choose` minimises: counted, so that noise in the wall times cannot reorder the runs."""
 
 
 def predicted_full_time(study: Study, run: Run) -> float:
-    """Wall time per step times the steps of the full scenario (dopri5: scaled by simulated time)."""
-    return run.wall_time * study.full_end_time / study.window if run.failure is None else math.nan
+    """The force evaluations of the full scenario times the measured cost of one."""
+    return full_evaluations(study, run) * study.cost_per_evaluation if run.failure is None else math.nan
 
 
 def full_steps(study: Study, run: Run) -> int:
+    """Steps of the full scenario: the window's, scaled by simulated time (dopri5: its mean step)."""
     return int(round(run.steps * study.full_end_time / study.window))
+
+
+def full_evaluations(study: Study, run: Run) -> int:
+    return int(round(run.evaluations * study.full_end_time / study.window))
 
 
 def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods: list[str] | None = None,
@@ -116,7 +138,7 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
 
     `end_time`: the window (default: min(end time, DEFAULT_WINDOW_STEPS scenario steps));
     `refine`: h_ref = smallest h / refine; `repeat`: time each run this many times, keep the
-    fastest; `progress(text)` is called before each run."""
+    fastest (the wall times are shown, not used to choose); `progress(text)` is called before each run."""
     from .scenario import load_file
 
     methods = list(methods or DEFAULT_METHODS)
@@ -155,6 +177,7 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
     if progress:
         progress(f"reference: {REFERENCE_METHOD}, h = {h_ref:.4g} s")
     ref, ref_result = execute(REFERENCE_METHOD, h_ref, every0 * 2 ** (levels - 1) * refine, repeat=1)
+    ref_evaluations = METHODS[REFERENCE_METHOD].evaluations_per_step * ref_result.steps
     ref_frames = _by_frame(ref, frame_interval)
     scale = float(max(np.nanmax(np.abs(ref.x.values)), np.nanmax(np.abs(ref.y.values)), 1e-300))
     floor = ROUNDOFF * scale
@@ -195,7 +218,7 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
             runs.append(run)
             previous = run
     return Study(base.scenario.name, window, full_end, h0, levels, frame_interval, len(ref_frames),
-                 REFERENCE_METHOD, h_ref, ref_result.steps, ref_result.wall_time, scale, runs)
+                 REFERENCE_METHOD, h_ref, ref_result.steps, ref_evaluations, ref_result.wall_time, scale, runs)
 
 
 def _timed(loaded, repeat: int):
@@ -247,12 +270,14 @@ def _order(coarse: float, fine: float, floor: float) -> float:
 
 
 def choose(result: Study, target: float) -> Choice:
-    """The run with error (max over time) ≤ target and the smallest predicted full run time."""
+    """The run with error (max over time) ≤ target and the fewest force evaluations (of equal
+    counts, the smaller error). Wall times play no part: see the module's docstring."""
     within = [r for r in result.runs if r.failure is None and r.error_max <= target]
     if not within:
         return Choice(target, None, None, None)
-    best = min(within, key=lambda r: predicted_full_time(result, r))
-    return Choice(target, best, full_steps(result, best), predicted_full_time(result, best))
+    best = min(within, key=lambda r: (r.evaluations, r.error_max))
+    return Choice(target, best, full_steps(result, best), predicted_full_time(result, best),
+                  full_evaluations(result, best))
 
 
 COLUMNS = ("method", "level", "step", "rtol", "steps", "evaluations", "wall_time", "time_per_step",
@@ -270,8 +295,8 @@ def write_csv(result: Study, path: str | Path) -> Path:
 
 
 def plot(result: Study, path: str | Path) -> Path:
-    """Work-precision diagram: error (max over time) against wall time, log-log, a line per method.
-    Raises ImportError when matplotlib is missing."""
+    """Work-precision diagram: error (max over time) against force evaluations (the cost `choose`
+    counts), log-log, a line per method. Raises ImportError when matplotlib is missing."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -281,8 +306,8 @@ def plot(result: Study, path: str | Path) -> Path:
     for method in dict.fromkeys(r.method for r in result.runs):
         runs = [r for r in result.method_runs(method) if r.error_max > 0 and math.isfinite(r.error_max)]
         if runs:
-            ax.loglog([r.wall_time for r in runs], [r.error_max for r in runs], marker="o", label=method)
-    ax.set_xlabel("wall time (s)")
+            ax.loglog([r.evaluations for r in runs], [r.error_max for r in runs], marker="o", label=method)
+    ax.set_xlabel("force evaluations")
     ax.set_ylabel("position error, max over points and time (m)")
     ax.set_title(f"{result.name}: work-precision over {result.window:g} s "
                  f"(reference {result.reference_method}, h = {result.reference_step:.3g} s)", fontsize=9)

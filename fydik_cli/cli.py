@@ -368,7 +368,8 @@ def accuracy(
     end_time: Annotated[Optional[float], typer.Option("--end-time", help="Simulated window (s); default "
                         "min(end time, 200 scenario steps).")] = None,
     target: Annotated[Optional[float], typer.Option("--target", help="Target position error (m): which method "
-                      "and step reach it fastest, and the predicted run time of the full scenario.")] = None,
+                      "and step reach it with the fewest force evaluations, and the predicted run time of the "
+                      "full scenario.")] = None,
     csv_: Annotated[Optional[Path], typer.Option("--csv", help="The table as CSV (default "
                     "<name>-accuracy.csv).")] = None,
     plot_: Annotated[Optional[Path], typer.Option("--plot", help="Work-precision diagram, PNG (default "
@@ -392,7 +393,7 @@ def accuracy(
                               progress=None if quiet else lambda text: status.update(f"running {text}"))
     except acc.AccuracyError as exc:
         _err(f"error: {exc}")
-        raise typer.Exit(2) from None
+        raise typer.Exit(exc.exit_code) from None
     except RunError as exc:
         _err(f"error: a run of the study failed: {exc}")
         raise typer.Exit(1) from None
@@ -407,7 +408,7 @@ def accuracy(
               f"({study.reference_steps} steps), compared at {study.frames} common frame times "
               f"every {study.frame_interval:g} s", highlight=False)
     table = Table(title=f"accuracy of {name}")
-    for column in ("method", "h (s)", "rtol", "steps", "wall (s)", "err end (m)", "err max (m)",
+    for column in ("method", "h (s)", "rtol", "steps", "evals", "wall (s)", "err end (m)", "err max (m)",
                    "p end", "p max", "full (s)"):
         table.add_column(column, justify="left" if column == "method" else "right", no_wrap=True)
 
@@ -416,18 +417,20 @@ def accuracy(
 
     for row in study.rows():
         if row["failure"] is not None:
-            table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), "-", "-",
+            table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), "-", "-", "-",
                           "[red]blew up[/]", "[red]blew up[/]", "-", "-", "-")
             continue
         table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), str(row["steps"]),
-                      f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}", f"{row['error_max']:.3g}",
+                      str(row["evaluations"]), f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}", f"{row['error_max']:.3g}",
                       number(row["order_end"], ".2f"), number(row["order_max"], ".2f"),
                       f"{row['full_run_time']:.3g}")
     out.print(table)
     out.print("err end: max over points at the end of the window; err max: also max over the frame times; "
               "p: observed order, log2 of the error ratio to the level before ('-': first level, dopri5, or at "
-              "round-off); full: the wall time scaled to the full end time (short windows include a fixed "
-              "overhead of a few ms per run: lengthen --end-time for a sharper prediction)", highlight=False)
+              "round-off); evals: force evaluations; full: the predicted run time of the full scenario, its "
+              f"force evaluations × {study.cost_per_evaluation * 1e6:.3g} µs, the cost of one evaluation measured "
+              f"on the reference run ({study.reference_evaluations:,} evaluations in "
+              f"{study.reference_wall_time:.3g} s)", highlight=False)
     if target is not None:
         choice = acc.choose(study, target)
         if choice.run is None:
@@ -438,9 +441,11 @@ def accuracy(
         else:
             r = choice.run
             how = f"rtol = {r.rtol:g}" if r.rtol is not None else f"h = {r.step:.4g} s"
-            out.print(f"target {target:g} m: fastest is {r.method} with {how} (error {r.error_max:.3g} m); "
-                      f"the full scenario ({study.full_end_time:g} s, about {choice.full_steps:,} steps) "
-                      f"should take about {choice.full_run_time:.3g} s", highlight=False)
+            out.print(f"target {target:g} m: cheapest is {r.method} with {how} (error {r.error_max:.3g} m, "
+                      f"{r.evaluations:,} {acc.COST} in the window); the full scenario ({study.full_end_time:g} s, "
+                      f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
+                      f"about {choice.full_run_time:.3g} s. Chosen by the count of {acc.COST}, not by wall time: "
+                      "the wall times of short runs are mostly noise", highlight=False)
     csv_path = acc.write_csv(study, csv_ or Path(f"{name}-accuracy.csv"))
     if not quiet:
         _err(f"wrote {csv_path}")
@@ -642,9 +647,9 @@ def collect(
     folder: Annotated[Path, typer.Argument(help="Sweep folder (written by fydik sweep).", show_default=False)],
     output: Annotated[Optional[Path], typer.Option("--output", "-o", help="The netCDF file to write (default: "
                       "<name>-sweep.nc, <name> from the folder's sweep.json, as fydik sweep suggests).")] = None,
+    quiet: QuietOption = False,
     summaries: Annotated[bool, typer.Option("--summaries", help="Only the per-case summaries (swept values, "
                                             "status, times, metrics), not the time histories.")] = False,
-    quiet: QuietOption = False,
 ):
     """Collect a sweep into one netCDF dataset with a `case` dimension, the swept values as
     coordinates, the metrics, and (when the cases share their topology) the time histories."""
@@ -727,10 +732,10 @@ def plot(
                                          "initial value).")] = False,
     events: EventsOption = False,
     scale: ScaleOption = 1.0,
+    quiet: QuietOption = False,
     structure: Annotated[bool, typer.Option("--structure/--no-structure", help="Draw the structure panels "
                                             "(--no-structure: only the histories).")] = True,
     dpi: Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of the PNG.")] = 150,
-    quiet: QuietOption = False,
 ):
     """Draw a result: the structure at chosen times (springs coloured by force, elongation,
     damage or moment), time histories and the energy balance, into one PNG."""
