@@ -421,8 +421,8 @@ def accuracy(
                           "[red]blew up[/]", "[red]blew up[/]", "-", "-", "-")
             continue
         table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), str(row["steps"]),
-                      str(row["evaluations"]), f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}", f"{row['error_max']:.3g}",
-                      number(row["order_end"], ".2f"), number(row["order_max"], ".2f"),
+                      str(row["evaluations"]), f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}",
+                      f"{row['error_max']:.3g}", number(row["order_end"], ".2f"), number(row["order_max"], ".2f"),
                       f"{row['full_run_time']:.3g}")
     out.print(table)
     out.print("err end: max over points at the end of the window; err max: also max over the frame times; "
