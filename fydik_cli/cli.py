@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import sys
+from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -14,8 +15,11 @@ app = typer.Typer(
     help="Simulate 2D structures as discrete dynamical systems (FyDiK2D): mass points, springs "
          "and rotational springs, integrated in time, written to netCDF.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
+    # help as click writes it: no rich markup, so every text shows as written ('points[c]' is
+    # not a markup tag) and docstrings are rewrapped as paragraphs
+    rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
 
@@ -24,6 +28,35 @@ SetOption = Annotated[Optional[list[str]], typer.Option(
     "--set", "-s", metavar="PATH=VALUE",
     help="Override a value of the file, e.g. --set solver.step=1e-4 --set 'points[c].velocity[1]=0.2' "
          "--set parameters.EI=3e3. Repeatable.")]
+QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only errors and warnings (no progress, "
+                                           "no 'wrote ...').")]
+
+
+DEPRECATED_SHORT_FLAGS = {
+    "run": {"-t": "-t for --threads is deprecated and will be removed (in fydik plot, -t is --time): "
+                  "use --threads"},
+}
+"""Short flags that changed meaning, kept working (hidden) where they are unambiguous: the warning each prints."""
+
+
+def _one_of(name: str, *values: str) -> type[Enum]:
+    """The type of an option with a fixed set of values: an Enum, so that help and shell
+    completion list them. Declare the option with callback=_plain: the command receives the
+    value as a plain string."""
+    return Enum(name, {value: value for value in values}, type=str)
+
+
+def _plain(value):
+    return value.value if isinstance(value, Enum) else value
+
+
+SchemaFormat = _one_of("SchemaFormat", "json", "markdown")
+Sampling = _one_of("Sampling", "independent", "latin_hypercube")   # as scenario.sweeps.RandomSamples.method
+DaskCluster = _one_of("DaskCluster", "local")                      # as sweep.make_executor
+Coloring = _one_of("Coloring", "force", "elongation", "damage", "moment", "none")   # plot.COLORS
+BrokenStyle = _one_of("BrokenStyle", "hide", "mark")                                # plot.BROKEN
+# (written out here, not imported: `fydik --help` imports neither pydantic nor matplotlib;
+# tests/test_cli.py checks they equal the values the code accepts)
 
 
 def _version(value: bool):
@@ -66,8 +99,10 @@ def run(
                                                    "(default: output.path of the file, else <name>.nc).")] = None,
     set_: SetOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
-    threads: Annotated[Optional[int], typer.Option("--threads", "-t", min=1, help="Threads for the force "
-                       "evaluation (opt-in parallel engine; same as --set solver.threads=N).")] = None,
+    threads: Annotated[Optional[int], typer.Option("--threads", min=1, help="Threads for the force "
+                       "evaluation (opt-in parallel engine; same as --set solver.threads=N). Its short flag "
+                       "-t is deprecated: -t is --time in fydik plot.")] = None,
+    threads_short: Annotated[Optional[int], typer.Option("-t", min=1, hidden=True)] = None,
     resume: Annotated[bool, typer.Option("--resume", help="Continue an interrupted (or killed) run from its "
                       "checkpoint to the original end time, into the same partial file: the same result as an "
                       "uninterrupted run. Give the same scenario, --set and -o as the first run.")] = False,
@@ -93,6 +128,9 @@ def run(
     from .output import output_path
     from .runner import Interrupted, run as run_scenario
 
+    if threads_short is not None:
+        _warn(DEPRECATED_SHORT_FLAGS["run"]["-t"])
+        threads = threads if threads is not None else threads_short
     if force and not resume:
         _err("error: --force goes with --resume (continue a checkpoint even though the scenario changed)")
         raise typer.Exit(2)
@@ -247,13 +285,11 @@ def validate(scenario: ScenarioArg, set_: SetOption = None):
 def schema(
     output: Annotated[Optional[Path], typer.Option("--output", "-o",
                                                    help="Write to this file instead of standard output.")] = None,
-    format_: Annotated[str, typer.Option("--format", "-f", help="'json' (JSON Schema) or 'markdown' "
-                                         "(the reference of every key, as in docs/scenario-format.md).")] = "json",
+    format_: Annotated[SchemaFormat, typer.Option("--format", "-f", callback=_plain, help="json (JSON Schema) or "
+                       "markdown (the reference of every key, as in docs/scenario-format.md).")] = "json",
+    quiet: QuietOption = False,
 ):
     """Print (or write) the JSON Schema of the scenario format, for editors and validators."""
-    if format_ not in ("json", "markdown"):
-        _err(f"error: --format must be 'json' or 'markdown', not '{format_}'")
-        raise typer.Exit(2)
     if format_ == "json":
         from .schema import schema_text
 
@@ -266,7 +302,8 @@ def schema(
         sys.stdout.write(text)
     else:
         output.write_text(text)
-        _err(f"wrote {output}")
+        if not quiet:
+            _err(f"wrote {output}")
 
 
 # --- expand ------------------------------------------------------------------------------
@@ -277,6 +314,7 @@ def expand(
     output: Annotated[Optional[Path], typer.Option("--output", "-o",
                                                    help="Write to this file instead of standard output.")] = None,
     set_: SetOption = None,
+    quiet: QuietOption = False,
 ):
     """Print the scenario with its generators, supports and selections written out as ordinary
     points, springs, rotational springs and loads (YAML that loads to the same scenario)."""
@@ -303,27 +341,40 @@ def expand(
         except OSError as exc:
             _err(f"error: cannot write {output}: {exc.strerror or exc}")
             raise typer.Exit(1) from None
-        _err(f"wrote {output}")
+        if not quiet:
+            _err(f"wrote {output}")
 
 
 # --- accuracy ----------------------------------------------------------------------------
+
+def _complete_methods(incomplete: str) -> list[str]:
+    """Shell completion of a comma-separated list of methods, from the registry."""
+    from .solvers import METHODS
+
+    done, comma, last = incomplete.rpartition(",")
+    chosen = set(done.split(",")) if comma else set()
+    return [done + comma + name for name in METHODS if name.startswith(last) and name not in chosen]
+
 
 @app.command()
 def accuracy(
     scenario: ScenarioArg,
     set_: SetOption = None,
-    methods: Annotated[Optional[str], typer.Option("--methods", "-m", help="Comma-separated methods (default: "
-                       "euler, modified_euler, heun, rk4, verlet, dopri5; dopri5 on a ladder of rtol).")] = None,
+    methods: Annotated[Optional[str], typer.Option("--methods", "-m", autocompletion=_complete_methods, help=
+                       "Comma-separated methods of euler, modified_euler, heun, rk4, verlet, dopri5 (default: "
+                       "all; dopri5 on a ladder of rtol).")] = None,
     levels: Annotated[int, typer.Option("--levels", "-l", help="Steps per method: h0, h0/2, ... (h0: the "
                                         "scenario's step); dopri5: rtol 1e-3, 1e-5, ...")] = 4,
     end_time: Annotated[Optional[float], typer.Option("--end-time", help="Simulated window (s); default "
                         "min(end time, 200 scenario steps).")] = None,
     target: Annotated[Optional[float], typer.Option("--target", help="Target position error (m): which method "
-                      "and step reach it fastest, and the predicted run time of the full scenario.")] = None,
+                      "and step reach it with the fewest force evaluations, and the predicted run time of the "
+                      "full scenario.")] = None,
     csv_: Annotated[Optional[Path], typer.Option("--csv", help="The table as CSV (default "
                     "<name>-accuracy.csv).")] = None,
     plot_: Annotated[Optional[Path], typer.Option("--plot", help="Work-precision diagram, PNG (default "
                      "<name>-accuracy.png; needs matplotlib).")] = None,
+    quiet: QuietOption = False,
 ):
     """Work-precision on your scenario: the error of each method over a ladder of steps
     against a fine rk4 reference, its wall time (the fastest of 3 runs), its observed order."""
@@ -335,14 +386,14 @@ def accuracy(
 
     loaded = _load(scenario, set_)
     chosen = [m.strip() for m in methods.split(",") if m.strip()] if methods else None
-    console = Console(stderr=True)
+    console = Console(stderr=True, quiet=quiet)
     try:
         with console.status("accuracy") as status:
             study = acc.study(scenario, set_ or [], chosen, levels, end_time, repeat=3,
-                              progress=lambda text: status.update(f"running {text}"))
+                              progress=None if quiet else lambda text: status.update(f"running {text}"))
     except acc.AccuracyError as exc:
         _err(f"error: {exc}")
-        raise typer.Exit(2) from None
+        raise typer.Exit(exc.exit_code) from None
     except RunError as exc:
         _err(f"error: a run of the study failed: {exc}")
         raise typer.Exit(1) from None
@@ -357,7 +408,7 @@ def accuracy(
               f"({study.reference_steps} steps), compared at {study.frames} common frame times "
               f"every {study.frame_interval:g} s", highlight=False)
     table = Table(title=f"accuracy of {name}")
-    for column in ("method", "h (s)", "rtol", "steps", "wall (s)", "err end (m)", "err max (m)",
+    for column in ("method", "h (s)", "rtol", "steps", "evals", "wall (s)", "err end (m)", "err max (m)",
                    "p end", "p max", "full (s)"):
         table.add_column(column, justify="left" if column == "method" else "right", no_wrap=True)
 
@@ -366,18 +417,20 @@ def accuracy(
 
     for row in study.rows():
         if row["failure"] is not None:
-            table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), "-", "-",
+            table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), "-", "-", "-",
                           "[red]blew up[/]", "[red]blew up[/]", "-", "-", "-")
             continue
         table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), str(row["steps"]),
-                      f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}", f"{row['error_max']:.3g}",
-                      number(row["order_end"], ".2f"), number(row["order_max"], ".2f"),
+                      str(row["evaluations"]), f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}",
+                      f"{row['error_max']:.3g}", number(row["order_end"], ".2f"), number(row["order_max"], ".2f"),
                       f"{row['full_run_time']:.3g}")
     out.print(table)
     out.print("err end: max over points at the end of the window; err max: also max over the frame times; "
               "p: observed order, log2 of the error ratio to the level before ('-': first level, dopri5, or at "
-              "round-off); full: the wall time scaled to the full end time (short windows include a fixed "
-              "overhead of a few ms per run: lengthen --end-time for a sharper prediction)", highlight=False)
+              "round-off); evals: force evaluations; full: the predicted run time of the full scenario, its "
+              f"force evaluations × {study.cost_per_evaluation * 1e6:.3g} µs, the cost of one evaluation measured "
+              f"on the reference run ({study.reference_evaluations:,} evaluations in "
+              f"{study.reference_wall_time:.3g} s)", highlight=False)
     if target is not None:
         choice = acc.choose(study, target)
         if choice.run is None:
@@ -388,14 +441,18 @@ def accuracy(
         else:
             r = choice.run
             how = f"rtol = {r.rtol:g}" if r.rtol is not None else f"h = {r.step:.4g} s"
-            out.print(f"target {target:g} m: fastest is {r.method} with {how} (error {r.error_max:.3g} m); "
-                      f"the full scenario ({study.full_end_time:g} s, about {choice.full_steps:,} steps) "
-                      f"should take about {choice.full_run_time:.3g} s", highlight=False)
+            out.print(f"target {target:g} m: cheapest is {r.method} with {how} (error {r.error_max:.3g} m, "
+                      f"{r.evaluations:,} {acc.COST} in the window); the full scenario ({study.full_end_time:g} s, "
+                      f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
+                      f"about {choice.full_run_time:.3g} s. Chosen by the count of {acc.COST}, not by wall time: "
+                      "the wall times of short runs are mostly noise", highlight=False)
     csv_path = acc.write_csv(study, csv_ or Path(f"{name}-accuracy.csv"))
-    _err(f"wrote {csv_path}")
+    if not quiet:
+        _err(f"wrote {csv_path}")
     try:
         plot_path = acc.plot(study, plot_ or Path(f"{name}-accuracy.png"))
-        _err(f"wrote {plot_path}")
+        if not quiet:
+            _err(f"wrote {plot_path}")
     except ImportError:
         _warn("matplotlib is not installed: no plot (pip install 'fydik[plot]')")
 
@@ -420,16 +477,16 @@ def sweep(
                       "PATH=uniform(a,b) | loguniform(a,b) | normal(mean,std); with --samples and --seed.")] = None,
     samples: Annotated[Optional[int], typer.Option(help="Number of random samples.")] = None,
     seed: Annotated[Optional[int], typer.Option(help="Seed of the random samples.")] = None,
-    sampling: Annotated[Optional[str], typer.Option("--sampling", help="How random samples are drawn: "
-                        "independent or latin_hypercube.")] = None,
+    sampling: Annotated[Optional[Sampling], typer.Option("--sampling", callback=_plain, help="How random "
+                        "samples are drawn: independent or latin_hypercube.")] = None,
     cases: Annotated[Optional[Path], typer.Option("--cases", help="Explicit cases: a CSV file with a header "
                                                   "of paths and a row per case.")] = None,
     plan: Annotated[bool, typer.Option("--plan", help="List the cases, their count, output size and run "
                                        "time; run nothing.")] = False,
     workers: Annotated[Optional[int], typer.Option("--workers", "-w", help="Worker processes (default: the "
                                                    "core count; 1 runs in this process).")] = None,
-    dask: Annotated[Optional[str], typer.Option("--dask", help="'local': run on a Dask LocalCluster "
-                                                "of --workers processes.")] = None,
+    dask: Annotated[Optional[DaskCluster], typer.Option("--dask", callback=_plain, help="local: run on a Dask "
+                    "LocalCluster of --workers processes.")] = None,
     scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Run on the Dask cluster at "
                                                      "this address (tcp://host:port).")] = None,
     shard: Annotated[Optional[str], typer.Option("--shard", metavar="K/N", help="Run only the K-th of N "
@@ -443,7 +500,7 @@ def sweep(
     explicit list over any value addressed as by --set.
 
     Every case is validated before any runs. Re-running the same command resumes: finished
-    cases are skipped. Collect the results with `fydik collect FOLDER -o sweep.nc`.
+    cases are skipped. Collect the results with `fydik collect FOLDER` (into <name>-sweep.nc).
     """
     from .errors import InvalidCases, ScenarioError, SweepError
     from .sweep import from_options, make_executor, make_plan, run_sweep, select
@@ -574,10 +631,23 @@ class _SweepProgress:
         self.progress.update(self.task, advance=1, failed=self.failed, running=self.running)
 
 
+def _collected_name(folder: Path) -> Path:
+    """<name>-sweep.nc, the file `fydik sweep` suggests; <folder>.nc for a folder without sweep.json."""
+    from .sweep.manifest import read_plan
+
+    try:
+        name = (read_plan(folder) or {}).get("name")
+    except (OSError, ValueError, AttributeError):
+        name = None  # not a sweep folder: collect says so
+    return Path(f"{name}-sweep.nc" if isinstance(name, str) and name else f"{folder.resolve().name}.nc")
+
+
 @app.command()
 def collect(
     folder: Annotated[Path, typer.Argument(help="Sweep folder (written by fydik sweep).", show_default=False)],
-    output: Annotated[Path, typer.Option("--output", "-o", help="The netCDF file to write.")] = Path("sweep.nc"),
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="The netCDF file to write (default: "
+                      "<name>-sweep.nc, <name> from the folder's sweep.json, as fydik sweep suggests).")] = None,
+    quiet: QuietOption = False,
     summaries: Annotated[bool, typer.Option("--summaries", help="Only the per-case summaries (swept values, "
                                             "status, times, metrics), not the time histories.")] = False,
 ):
@@ -586,6 +656,7 @@ def collect(
     from .errors import SweepError
     from .sweep.collect import collect as collect_sweep
 
+    output = output or _collected_name(folder)
     try:
         done = collect_sweep(folder, output, summaries)
     except SweepError as exc:
@@ -598,20 +669,20 @@ def collect(
     if done.reason and not summaries:
         _err(f"note: {done.reason}: collected the summaries only")
     left = ", ".join(f"{n} {status}" for status, n in done.left_out.items())
-    _err(f"wrote {done.path}: {done.cases} cases, {what}" + (f" (left out: {left})" if left else ""))
+    if not quiet:
+        _err(f"wrote {done.path}: {done.cases} cases, {what}" + (f" (left out: {left})" if left else ""))
 
 
 # --- pictures ----------------------------------------------------------------------------
 
 ResultArg = Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run).", show_default=False)]
-ColorOption = Annotated[Optional[str], typer.Option(
-    "--color", "-c", metavar="QUANTITY",
-    help="force | elongation | damage | moment | none: colour the springs by force (diverging, centred "
-         "on 0), elongation or damage, or the rotational springs by moment; none: plain. Default: damage "
-         "when the file has spring_damage, else force.")]
-BrokenOption = Annotated[Optional[str], typer.Option(
-    "--broken", metavar="hide|mark", help="Broken springs (spring_damage >= 1): hidden, or drawn as faint "
-                                          "dashed lines (default: mark).")]
+ColorOption = Annotated[Optional[Coloring], typer.Option(
+    "--color", "-c", callback=_plain,
+    help="Colour the springs by force (diverging, centred on 0), elongation or damage, or the rotational "
+         "springs by moment; none: plain. Default: damage when the file has spring_damage, else force.")]
+BrokenOption = Annotated[Optional[BrokenStyle], typer.Option(
+    "--broken", callback=_plain, help="Broken springs (spring_damage >= 1): hidden, or drawn as faint "
+                                      "dashed lines (default: mark).")]
 ScaleOption = Annotated[float, typer.Option("--scale", help="Magnify displacements from the initial "
                                             "positions by this factor (small deflections made visible).")]
 EventsOption = Annotated[bool, typer.Option("--events", help="Mark where springs broke (the file's event "
@@ -661,6 +732,7 @@ def plot(
                                          "initial value).")] = False,
     events: EventsOption = False,
     scale: ScaleOption = 1.0,
+    quiet: QuietOption = False,
     structure: Annotated[bool, typer.Option("--structure/--no-structure", help="Draw the structure panels "
                                             "(--no-structure: only the histories).")] = True,
     dpi: Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of the PNG.")] = 150,
@@ -683,7 +755,8 @@ def plot(
     except OSError as exc:
         _err(f"error: cannot write {target}: {exc}")
         raise typer.Exit(1) from None
-    _err(f"wrote {target}")
+    if not quiet:
+        _err(f"wrote {target}")
 
 
 @app.command()
@@ -740,7 +813,7 @@ def animate(
 
 
 def main():
-    app()
+    app(prog_name="fydik")  # also under `python -m fydik_cli`
 
 
 if __name__ == "__main__":
