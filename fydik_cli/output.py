@@ -84,10 +84,14 @@ class NetcdfWriter:
         ds.setncatts(attributes)
         ds.createDimension("time", None)
         ds.createDimension("point", compiled.n_points)
-        ds.createDimension("spring", len(compiled.spring_ids))
-        ds.createDimension("rotational_spring", len(compiled.rotational_ids))
-        ds.createDimension("two", 2)
-        ds.createDimension("three", 3)
+        # netCDF makes a dimension of length 0 unlimited (and xarray then warns on every
+        # re-save): a kind of element the scene lacks has no dimension, and no variables
+        if compiled.spring_ids:
+            ds.createDimension("spring", len(compiled.spring_ids))
+            ds.createDimension("two", 2)
+        if compiled.rotational_ids:
+            ds.createDimension("rotational_spring", len(compiled.rotational_ids))
+            ds.createDimension("three", 3)
 
         time = ds.createVariable("time", "f8", ("time",))
         time.setncatts({"units": TIME_UNITS, "calendar": "standard", "units_metadata": "leap_seconds: none",
@@ -107,19 +111,25 @@ class NetcdfWriter:
         sc = compiled.scene
         n = compiled.n_points
         x0, y0 = compiled.initial_state[:n], compiled.initial_state[n:2 * n]
-        # A UGRID-1.0-style network (points are nodes, springs are edges). The UGRID cf_role
-        # attributes are left out: CF-1.11 allows cf_role only for discrete sampling geometries.
-        mesh = ds.createVariable("network", "i4")
-        mesh.setncatts({"long_name": "spring network of the structure", "ugrid_role": "mesh_topology",
-                        "topology_dimension": np.int32(1), "node_coordinates": "node_x node_y",
-                        "node_dimension": "point", "edge_dimension": "spring",
-                        **({"edge_node_connectivity": "spring_points"} if compiled.spring_ids else {})})
+        if compiled.spring_ids:
+            # The UGRID-1.0 1D network of the structure: points are its nodes, springs its
+            # edges (xugrid and other UGRID tools open it). CF-1.11 takes in UGRID by
+            # reference (§5.9), so cf_role = "mesh_topology" is right; compliance-checker
+            # (6.1) still knows only the discrete-sampling cf_roles and reports this one:
+            # the checker's gap, its one finding on these files (tests/test_output.py).
+            mesh = ds.createVariable("network", "i4")
+            mesh.setncatts({"cf_role": "mesh_topology", "long_name": "spring network of the structure",
+                            "topology_dimension": np.int32(1), "node_coordinates": "node_x node_y",
+                            "node_dimension": "point", "edge_dimension": "spring",
+                            "edge_node_connectivity": "spring_points"})
+        on_node = {"mesh": "network", "location": "node"} if compiled.spring_ids else {}
+        on_edge = {"mesh": "network", "location": "edge"}
         for name, values, what in (("node_x", x0, "x"), ("node_y", y0, "y")):
             var = ds.createVariable(name, "f8", ("point",))
             var[:] = values
             var.setncatts({"units": "m", "long_name": f"initial {what} coordinate of mass point"})
         ds.createVariable("mass", "f8", ("point",))[:] = sc.mass
-        ds["mass"].setncatts({"units": "kg", "long_name": "mass of mass point"})
+        ds["mass"].setncatts({"units": "kg", "long_name": "mass of mass point", **on_node})
         if compiled.spring_ids:
             conn = ds.createVariable("spring_points", "i4", ("spring", "two"))
             conn[:] = np.stack([sc.spring_i, sc.spring_j], axis=1)
@@ -127,7 +137,7 @@ class NetcdfWriter:
                             "long_name": "indices of the two points of each spring (point 1 -> point 2)"})
             rest = ds.createVariable("rest_length", "f8", ("spring",))
             rest[:] = sc.spring_rest
-            rest.setncatts({"units": "m", "long_name": "rest length of translational spring"})
+            rest.setncatts({"units": "m", "long_name": "rest length of translational spring", **on_edge})
         if compiled.rotational_ids:
             conn = ds.createVariable("rotational_spring_points", "i4", ("rotational_spring", "three"))
             conn[:] = np.stack([sc.rot_i, sc.rot_j, sc.rot_k], axis=1)
@@ -139,17 +149,14 @@ class NetcdfWriter:
             if name in POINT_VARIABLES:
                 units, long_name = POINT_VARIABLES[name]
                 var = ds.createVariable(name, dtype, ("time", "point"), chunksizes=self._chunks(n, compiled.n_frames), **comp)
-                var.setncatts({"units": units, "long_name": long_name, "mesh": "network", "location": "node",
-                               "coordinates": "point_id"})
+                var.setncatts({"units": units, "long_name": long_name, **on_node, "coordinates": "point_id"})
             elif name in ELEMENT_VARIABLES:
                 dim, units, long_name = ELEMENT_VARIABLES[name]
                 size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
                 if size == 0:
                     continue
                 var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
-                var.setncatts({"units": units, "long_name": long_name})
-                if dim == "spring":
-                    var.setncatts({"mesh": "network", "location": "edge"})
+                var.setncatts({"units": units, "long_name": long_name, **(on_edge if dim == "spring" else {})})
             elif name in HISTORY_VARIABLES:
                 dim, units, long_name, _ = HISTORY_VARIABLES[name]
                 having = sc.spring_history.shape[0] if dim == "spring" else sc.rot_history.shape[0]
@@ -157,7 +164,7 @@ class NetcdfWriter:
                     continue
                 size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
                 var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
-                var.setncatts({"units": units, "long_name": long_name})
+                var.setncatts({"units": units, "long_name": long_name, **(on_edge if dim == "spring" else {})})
             else:
                 var = ds.createVariable(name, "f8", ("time",))
                 var.setncatts({"units": "J", "long_name": ENERGY_VARIABLES[name]})
@@ -260,8 +267,8 @@ class NetcdfWriter:
         try:
             sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
                      "rotational_spring": len(compiled.rotational_ids)}
-            for dim, size in sizes.items():
-                if dim not in ds.dimensions or ds.dimensions[dim].size != size:
+            for dim, size in sizes.items():  # an absent kind of element has no dimension
+                if (ds.dimensions[dim].size if dim in ds.dimensions else 0) != size:
                     raise ValueError(f"its dimension '{dim}' is not of size {size}")
             self.n_springs, self.n_rotational = sizes["spring"], sizes["rotational_spring"]
             self.vars = {"time": ds.variables["time"]}
@@ -313,7 +320,7 @@ def provenance(loaded, compiled: CompiledScene) -> dict:
 
     sc = loaded.scenario
     return {
-        "Conventions": "CF-1.11 UGRID-1.0",
+        "Conventions": "CF-1.11 UGRID-1.0" if compiled.spring_ids else "CF-1.11",  # no springs: no network
         "title": sc.name,
         "summary": sc.description or f"FyDiK2D simulation '{sc.name}'",
         "source": f"fydik {__version__} (numba {numba.__version__}, numpy {np.__version__})",

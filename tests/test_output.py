@@ -1,9 +1,14 @@
 """The netCDF file: readable by xarray without warnings, CF-compliant, streamed, never half-written."""
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
+import sys
 import warnings
+from pathlib import Path
+
+import netCDF4
 
 import numpy as np
 import pytest
@@ -11,6 +16,7 @@ import xarray as xr
 
 import fydik_cli as fydik
 from fydik_cli.errors import RunError
+from fydik_cli import checkpoint as ck
 from fydik_cli.output import partial_path
 from fydik_cli.runner import Interrupted, run
 
@@ -32,6 +38,45 @@ gravity: [0, -1]
 solver: {method: rk4, step: 1.0e-3, end_time: 0.2}
 output: {every: 20}
 """
+SPRINGS_ONLY = """
+name: springs_only
+points:
+  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: b, x: 1, y: 0, mass: 1, velocity: [0.2, 0]}
+springs:
+  - {id: ab, points: [a, b], function: {type: linear, k: 100}}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.2}
+output: {every: 20}
+"""
+POINTS_ONLY = """
+name: points_only
+points:
+  - {id: a, x: 0, y: 0, mass: 1, velocity: [1, 0]}
+  - {id: b, x: 1, y: 0, mass: 2}
+gravity: [0, -9.81]
+solver: {method: rk4, step: 1.0e-3, end_time: 0.2}
+output: {every: 20}
+"""
+SCENES = {"chain": CHAIN, "springs_only": SPRINGS_ONLY, "points_only": POINTS_ONLY}
+
+
+def fydik_run(folder: Path, text: str, name: str, *options: str) -> Path:
+    """`fydik run` in its own process, as a user runs it; the result's path."""
+    scenario, target = folder / f"{name}.yaml", folder / f"{name}.nc"
+    scenario.write_text(text)
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(target), "-q",
+                           *options], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    return target
+
+
+def open_ugrid(path: Path):
+    import xugrid
+
+    with warnings.catch_warnings():
+        # xugrid says it takes node_x, node_y as projected (planar) coordinates: they are
+        warnings.filterwarnings("ignore", "No (standard_name|CRS)", UserWarning)
+        return xugrid.open_dataset(path, decode_times=False)
 
 
 @pytest.fixture
@@ -74,10 +119,14 @@ def test_cf_compliance(chain_file):
     checker = str(beside) if beside.exists() else shutil.which("compliance-checker")
     if checker is None:
         pytest.fail("compliance-checker is not installed (pip install -e '.[test]')")
-    done = subprocess.run([checker, "--test=cf:1.11", str(chain_file)], capture_output=True, text=True)
-    report = done.stdout + done.stderr
-    assert "Errors" not in report, report
-    assert done.returncode == 0, report
+    done = subprocess.run([checker, "--test=cf:1.11", "--format=json", "--output=-", str(chain_file)],
+                          capture_output=True, text=True)
+    report = json.loads(done.stdout)["cf:1.11"]
+    findings = [message for level in ("high", "medium", "low") for check in report[f"{level}_priorities"]
+                if check["value"][0] < check["value"][1] for message in check["msgs"]]
+    # the one finding is the checker's gap: CF-1.11 takes in UGRID's cf_role by reference (output.py)
+    assert findings == ["mesh_topology is not a valid cf_role value. It must be one of timeseries_id, profile_id, "
+                        "trajectory_id"], findings
 
 
 def test_variable_selection_precision_and_compression(tmp_path):
@@ -197,3 +246,83 @@ def test_unwritten_energies_do_not_trip_the_blow_up_guard(tmp_path):
     loaded = fydik.load_file(path, ["solver.end_time=0.04", "solver.step=3.125e-6", "output.variables=[position]"])
     result = run(loaded, tmp_path / "p.nc")
     assert result.steps == 12800
+
+
+def test_the_network_opens_as_ugrid_in_xugrid(tmp_path):
+    """A `fydik run` result is a UGRID-1.0 1D network: one node per point, one edge per
+    spring, point variables on the nodes and spring variables on the edges; xugrid draws them."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xugrid
+
+    path = fydik_run(tmp_path, CHAIN, "chain")
+    uds = open_ugrid(path)
+    grid = uds.ugrid.grid
+    assert isinstance(grid, xugrid.Ugrid1d) and grid.name == "network"
+    assert (grid.n_node, grid.n_edge) == (3, 2)
+    assert (grid.node_dimension, grid.edge_dimension) == ("point", "spring")
+    np.testing.assert_array_equal(grid.node_x, [0.0, 1.0, 2.0])
+    np.testing.assert_array_equal(grid.edge_node_connectivity, [[0, 1], [1, 2]])
+    with fydik.open_result(path) as ds:
+        for name, location, dim in [("x", "node", "point"), ("vy", "node", "point"), ("mass", "node", "point"),
+                                    ("spring_force", "edge", "spring"), ("rest_length", "edge", "spring")]:
+            assert (ds[name].attrs["mesh"], ds[name].attrs["location"]) == ("network", location), name
+            assert dim in uds[name].dims and isinstance(uds[name], xugrid.UgridDataArray), name
+        force = ds.spring_force.values[-1]
+    figure, axes = plt.subplots()
+    with warnings.catch_warnings():  # the straight chain is flat: matplotlib widens its y limits
+        warnings.filterwarnings("ignore", "Attempting to set identical low and high ylims", UserWarning)
+        drawn = uds["spring_force"].isel(time=-1).ugrid.plot(ax=axes)
+    np.testing.assert_array_equal(drawn.get_array(), force)  # one segment per spring, coloured by its force
+    assert len(drawn.get_segments()) == 2
+    uds["y"].isel(time=-1).ugrid.plot(ax=axes)
+    plt.close(figure)
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_no_empty_dimension_and_xarray_resaves_without_warnings(tmp_path, scene):
+    """netCDF makes a dimension of length 0 unlimited, and xarray warns on every re-save of
+    such a file: an absent kind of element has no dimension. `time` is the one unlimited one."""
+    path = run(fydik.load_text(SCENES[scene]), tmp_path / f"{scene}.nc").path
+    with netCDF4.Dataset(path) as raw:
+        assert [name for name, dim in raw.dimensions.items() if dim.isunlimited()] == ["time"]
+        assert all(dim.size for dim in raw.dimensions.values())
+        assert ("network" in raw.variables) == (scene != "points_only")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with fydik.open_result(path) as ds:
+            ds.to_netcdf(tmp_path / "seconds.nc")
+        with xr.open_dataset(path) as ds:  # decoded to datetimes
+            ds.to_netcdf(tmp_path / "dates.nc")
+    with fydik.open_result(tmp_path / "seconds.nc") as copy, fydik.open_result(path) as ds:
+        assert copy.identical(ds)
+
+
+@pytest.mark.parametrize("scene", ["springs_only", "points_only"])
+def test_scenes_without_elements_plot_animate_and_resume(tmp_path, scene):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    loaded = fydik.load_text(SCENES[scene].replace("end_time: 0.2", "end_time: 2"))
+    reference = run(loaded, tmp_path / "reference.nc").path
+    target = tmp_path / "resumed.nc"
+    settings = ck.settings(loaded.scenario.output, target, "300")
+
+    def stop(t, step):
+        if step >= 1000:
+            raise KeyboardInterrupt
+
+    with pytest.raises(Interrupted):
+        run(loaded, target, progress=stop, checkpoint=settings)
+    result = run(loaded, target, checkpoint=settings, resume=True)
+    assert result.resumed_from is not None
+    with fydik.open_result(target) as a, fydik.open_result(reference) as b:
+        assert set(a.variables) == set(b.variables) and dict(a.sizes) == dict(b.sizes)
+        for name in b.variables:
+            np.testing.assert_array_equal(a[name].values, b[name].values)
+        figure = fydik.plot_result(a, [0, 1], energy=True)
+        assert figure.axes
+        fydik.write_animation(a, tmp_path / "movie.gif", frames=4)
+    assert (tmp_path / "movie.gif").stat().st_size > 0

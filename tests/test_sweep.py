@@ -428,6 +428,63 @@ def test_collect_gives_one_dataset_with_a_case_dimension(sweep_file, tmp_path):
         assert picked.sizes["case"] == 2
 
 
+def test_collected_cases_of_one_geometry_keep_the_ugrid_network(sweep_file, tmp_path):
+    """Cases that share their points, springs and initial coordinates share one network,
+    written once: xugrid opens the collected file and draws any case's springs."""
+    import warnings
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xugrid
+
+    scenario = tmp_path / "chain.yaml"  # two springs (xugrid cannot draw a mesh of one edge)
+    scenario.write_text("""
+name: chain
+parameters: {k: 100.0}
+points:
+  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: b, x: 1, y: 0, mass: 1}
+  - {id: c, x: 2, y: 1, mass: 1, velocity: [0.5, 0]}
+springs:
+  - {points: [a, b], function: {type: linear, k: k}}
+  - {points: [b, c], function: {type: linear, k: k}}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.1}
+output: {every: 10}
+sweep: {grid: {parameters.k: [50, 100, 200]}}
+""")
+    folder = tmp_path / "out"
+    run_sweep(make_plan(scenario), folder, make_executor(1))
+    collect(folder, tmp_path / "all.nc")
+    with warnings.catch_warnings():  # xugrid takes node_x, node_y as planar coordinates: they are
+        warnings.filterwarnings("ignore", "No (standard_name|CRS)", UserWarning)
+        uds = xugrid.open_dataset(tmp_path / "all.nc", decode_times=False)
+    grid = uds.ugrid.grid
+    assert isinstance(grid, xugrid.Ugrid1d) and (grid.n_node, grid.n_edge) == (3, 2)
+    assert uds["node_x"].dims == ("point",) and uds["x"].dims == ("case", "time", "point")
+    force = uds["spring_force"].isel(case=2, time=-1)
+    figure, axes = plt.subplots()
+    drawn = force.ugrid.plot(ax=axes)
+    np.testing.assert_array_equal(drawn.get_array(), force.values)
+    assert force.values.std() > 0  # the springs differ: the colours mean something
+    plt.close(figure)
+
+
+def test_collected_cases_of_different_geometries_have_no_network(sweep_file, tmp_path):
+    """A swept coordinate moves the nodes: node_x is per case, and one UGRID mesh cannot
+    hold several geometries, so the collected file has none (and says why)."""
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file, sweep=from_options(grid=["points[mass].x=1,1.5"])), folder, make_executor(1))
+    collect(folder, tmp_path / "all.nc")
+    with fydik.open_result(tmp_path / "all.nc") as ds:
+        assert "x" in ds and ds.node_x.dims == ("case", "point")
+        np.testing.assert_array_equal(ds.node_x.values[:, 1], [1.0, 1.5])
+        assert "network" not in ds and "coordinates differ" in ds.attrs["fydik_network"]
+        assert not any("mesh" in ds[name].attrs for name in ds.variables)
+        assert "UGRID" not in ds.attrs["Conventions"]
+
+
 def test_cases_of_different_time_axes_collect_summaries_only(sweep_file, tmp_path):
     folder = tmp_path / "out"
     run_sweep(make_plan(sweep_file, sweep=from_options(grid=["solver.end_time=0.5,1"])), folder, make_executor(1))

@@ -7,6 +7,11 @@ times and every metric. When all finished cases share their topology (the same p
 springs, rotational springs) and their time axis, their time histories are stacked too,
 streamed case by case (memory holds one case, whatever the number of cases); otherwise the
 dataset holds the summaries only, and says why.
+
+The cases' UGRID network (output.py) is kept when they also share their initial geometry
+(node_x, node_y, then written once as its node coordinates); where a swept value moves the
+points, node_x and node_y are per case and the dataset has no network (a UGRID mesh has one
+set of node coordinates), as its `fydik_network` attribute says.
 """
 from __future__ import annotations
 
@@ -25,6 +30,8 @@ from .manifest import CaseRecord, read_manifest, read_plan
 TOPOLOGY = ("point_id", "spring_id", "rotational_spring_id", "spring_points", "rotational_spring_points")
 SHARED = (*TOPOLOGY, "network", "time")
 """Variables written once, not per case: they must be the same in every case."""
+GEOMETRY = ("node_x", "node_y")
+"""Written once too when they are the same in every case (the network's node coordinates)."""
 
 
 @dataclass
@@ -68,8 +75,9 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     reason = "asked for summaries only" if summaries_only else None
     if not done and reason is None:
         reason = "no case has finished"
+    network = False
     if reason is None:
-        reason = _mismatch(folder, done)
+        reason, network = _compare(folder, done)
     histories = reason is None
     chosen = done if histories else cases
     left_out = {}
@@ -79,32 +87,36 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     metrics = _metric_names(chosen)
     output.parent.mkdir(parents=True, exist_ok=True)
     partial = output.with_name(output.stem + ".partial" + (output.suffix or ".nc"))
-    _write(partial, folder, plan, chosen, metrics, histories)
+    _write(partial, folder, plan, chosen, metrics, histories, network)
     os.replace(partial, output)
     return Collected(output, len(chosen), histories, reason if not histories else None, left_out)
 
 
-def _mismatch(folder: Path, done: list[_Case]) -> str | None:
-    """Why the finished cases cannot share dimensions (None if they can)."""
+def _compare(folder: Path, done: list[_Case]) -> tuple[str | None, bool]:
+    """Why the finished cases cannot share dimensions (None if they can), and whether they
+    share their network too (its topology and initial geometry: GEOMETRY written once)."""
     import netCDF4
 
-    reference = None
+    reference, network = None, True
     for case in done:
         with netCDF4.Dataset(folder / case.record.file) as ds:
             ds.set_auto_mask(False)
             signature = {name: np.asarray(ds[name][:]) for name in (*TOPOLOGY, "time") if name in ds.variables}
+            geometry = [np.asarray(ds[name][:]) for name in GEOMETRY]
             layout = {name: var.dimensions for name, var in ds.variables.items()}
+            network = network and "network" in ds.variables
         if reference is None:
-            reference, first, first_layout = signature, case, layout
+            reference, first, first_layout, first_geometry = signature, case, layout, geometry
             continue
         if layout != first_layout:
-            return f"cases {first.index} and {case.index} write different variables"
+            return f"cases {first.index} and {case.index} write different variables", False
         for name, values in signature.items():
             other = reference.get(name)
             if other is None or other.shape != values.shape or not np.array_equal(other, values):
                 what = "time axis" if name == "time" else "topology"
-                return f"cases {first.index} and {case.index} differ in their {what} ({name})"
-    return None
+                return f"cases {first.index} and {case.index} differ in their {what} ({name})", False
+        network = network and all(np.array_equal(a, b) for a, b in zip(geometry, first_geometry))
+    return None, network
 
 
 def _metric_names(cases: list[_Case]) -> list[str]:
@@ -139,7 +151,8 @@ def _column(values: list):
     return np.array(["" if v is None else str(v) for v in values], dtype=object), {}
 
 
-def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metrics: list[str], histories: bool):
+def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metrics: list[str], histories: bool,
+           network: bool):
     import netCDF4
 
     paths = list(plan["paths"]) if plan is not None else list(dict.fromkeys(p for c in cases for p in c.parameters))
@@ -175,7 +188,7 @@ def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metr
                        "fydik_sweep": json.dumps({k: v for k, v in (plan or {}).items() if k != "cases"}),
                        "fydik_histories": "yes" if histories else "no (summaries only)"})
         if histories:
-            _histories(out, folder, cases, aux)
+            _histories(out, folder, cases, aux, network)
 
 
 def _strings(out, name: str, values: list[str], long_name: str, aux: list[str] | None = None):
@@ -184,13 +197,19 @@ def _strings(out, name: str, values: list[str], long_name: str, aux: list[str] |
     var.setncatts({"long_name": long_name, **({"coordinates": " ".join(aux)} if aux else {})})
 
 
-def _histories(out, folder: Path, cases: list[_Case], aux: list[str]):
+def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: bool):
     """Stack every case's variables along `case`; the shared ones (time, ids,
-    connectivity) once. One case in memory at a time."""
+    connectivity, and with the network its node coordinates) once. One case in memory at a time."""
     import netCDF4
 
+    shared = (*SHARED, *GEOMETRY) if network else SHARED
     with netCDF4.Dataset(folder / cases[0].record.file) as first:
         first.set_auto_mask(False)
+        if network:
+            out.setncattr("Conventions", "CF-1.11 UGRID-1.0")
+        elif "network" in first.variables:
+            out.setncattr("fydik_network", "none: the cases' initial coordinates differ (node_x, node_y are per "
+                                           "case, and a UGRID mesh has one set of node coordinates)")
         for name, dim in first.dimensions.items():
             out.createDimension(name, dim.size)
         for key in ("source", "fydik_version", "numba_version", "fydik_scenario", "solver_method", "solver_step",
@@ -199,9 +218,12 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str]):
                 out.setncattr(key, first.getncattr(key))
         per_case = []
         for name, var in first.variables.items():
-            attrs = {k: var.getncattr(k) for k in var.ncattrs() if k != "_FillValue"}
+            unmeshed = ("_FillValue",) if network else ("_FillValue", "mesh", "location")
+            attrs = {k: var.getncattr(k) for k in var.ncattrs() if k not in unmeshed}
             kind = str if var.dtype is str else var.dtype
-            if name in SHARED:
+            if name == "network" and not network:
+                continue
+            if name in shared:
                 copy = out.createVariable(name, kind, var.dimensions)
                 copy.setncatts(attrs)
                 copy[...] = var[...]
