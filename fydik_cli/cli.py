@@ -156,6 +156,23 @@ def run(
         history = _history_summary(result.compiled)
         if history:
             _err(history)
+        if result.metrics:
+            _err(_metrics_table(loaded.scenario.metrics, result.metrics))
+
+
+def _metrics_table(metrics, values: dict) -> str:
+    """'metrics:' and one line per metric: name, value and units, what it measures."""
+    from .measure import describe, units
+
+    def value(m):
+        if values.get(m.name) is None:
+            return "no value"
+        return f"{values[m.name]:.6g}" + ("" if units(m) == "1" else f" {units(m)}")
+
+    rows = [(m.name, value(m), describe(m)) for m in metrics]
+    widths = [max(len(row[k]) for row in rows) for k in range(2)]
+    return "metrics:\n" + "\n".join(f"  {name:<{widths[0]}}  {value:<{widths[1]}}  {what}"
+                                      for name, value, what in rows)
 
 
 def _history_summary(compiled) -> str | None:

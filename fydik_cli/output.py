@@ -293,6 +293,25 @@ class NetcdfWriter:
             raise
         return self
 
+    def write_metrics(self, values: dict[str, float | None], attributes: dict[str, dict]):
+        """Store the scenario's metrics as scalar variables, one per metric, named as the
+        metric, and list their names in the global attribute `fydik_metrics`.
+
+        Variables rather than global attributes, because that is where xarray users look for
+        numbers: `ds["midspan"]` is a 0-d DataArray with its `units` and `long_name` (which
+        an attribute cannot carry), a metric without a value (a threshold never crossed) is
+        NaN through `_FillValue` as in any netCDF variable, and the names are those of the
+        variables of a collected sweep, where each metric is a variable along `case`
+        (`xr.concat` of several runs lines them up the same way). Written again, in place,
+        by a run that resumes after them."""
+        for name, value in values.items():
+            var = self.ds.variables.get(name)
+            if var is None:
+                var = self.ds.createVariable(name, "f8", (), fill_value=np.nan)
+            var.setncatts(attributes.get(name, {}))
+            var.assignValue(np.nan if value is None else value)
+        self.ds.setncattr("fydik_metrics", " ".join(values))
+
     def set_status(self, status: str):
         self.ds.setncattr("fydik_status", status)
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import time as wallclock
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +47,8 @@ class RunResult:
     """(time, step) the run resumed from (`--resume`); None for a run from t = 0."""
     checkpoint_seconds: tuple[float, ...] = ()
     """Wall time of each checkpoint written."""
+    metrics: dict[str, float | None] = field(default_factory=dict)
+    """The scenario's metrics, by name (None where one has no value), as stored in the file."""
 
 
 class Frames:
@@ -359,6 +361,7 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
         interrupts.stop()
     _count_steps(writer, integrator)
     try:
+        metrics = _store_metrics(writer, loaded.scenario.metrics)
         final = writer.finish()
     except (OSError, RuntimeError) as exc:
         error = RunError(write_failure(exc, writer.partial))
@@ -372,7 +375,20 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     accepted, rejected = integrator.counts()
     return RunResult(final, writer.frames, step, wallclock.perf_counter() - started, compiled, accepted, rejected,
                      resumed_from=None if saved is None else (saved.time, saved.step),
-                     checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else ())
+                     checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else (),
+                     metrics=metrics)
+
+
+def _store_metrics(writer, metrics) -> dict[str, float | None]:
+    """The scenario's metrics, computed from every frame in the file (those before a resume
+    too) and stored in it (NetcdfWriter.write_metrics says how)."""
+    if not metrics:
+        return {}
+    from .measure import compute_in, describe, units
+
+    values = compute_in(metrics, writer.ds)
+    writer.write_metrics(values, {m.name: {"long_name": describe(m), "units": units(m)} for m in metrics})
+    return values
 
 
 def _count_steps(writer, integrator: _Integrator):

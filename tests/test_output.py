@@ -79,9 +79,17 @@ def open_ugrid(path: Path):
         return xugrid.open_dataset(path, decode_times=False)
 
 
+METRICS = """
+metrics:
+  - {name: tip_final, variable: y, at: %s, reduce: final}
+  - {name: never, variable: y, reduce: first_time_above, threshold: 100}
+"""
+
+
 @pytest.fixture
 def chain_file(tmp_path):
-    return run(fydik.load_text(CHAIN), tmp_path / "chain.nc").path
+    """The chain, with metrics (scalar variables, one of them without a value)."""
+    return run(fydik.load_text(CHAIN + METRICS % "c"), tmp_path / "chain.nc").path
 
 
 def test_opens_without_warnings(chain_file):
@@ -111,22 +119,22 @@ def test_variables_units_labels_and_network(chain_file):
         assert ds.vy.values[0, 2] == 0.5 and ds.x.values[0, 1] == 1.0
 
 
-def test_cf_compliance(chain_file):
-    import sys
-    from pathlib import Path
-
+@pytest.mark.parametrize("scene", ["chain", "points_only"])
+def test_cf_compliance(tmp_path, scene):
+    path = run(fydik.load_text(SCENES[scene] + METRICS % "b"), tmp_path / f"{scene}.nc").path
     beside = Path(sys.executable).with_name("compliance-checker")  # the venv's, even if not activated
     checker = str(beside) if beside.exists() else shutil.which("compliance-checker")
     if checker is None:
         pytest.fail("compliance-checker is not installed (pip install -e '.[test]')")
-    done = subprocess.run([checker, "--test=cf:1.11", "--format=json", "--output=-", str(chain_file)],
+    done = subprocess.run([checker, "--test=cf:1.11", "--format=json", "--output=-", str(path)],
                           capture_output=True, text=True)
     report = json.loads(done.stdout)["cf:1.11"]
     findings = [message for level in ("high", "medium", "low") for check in report[f"{level}_priorities"]
                 if check["value"][0] < check["value"][1] for message in check["msgs"]]
-    # the one finding is the checker's gap: CF-1.11 takes in UGRID's cf_role by reference (output.py)
-    assert findings == ["mesh_topology is not a valid cf_role value. It must be one of timeseries_id, profile_id, "
-                        "trajectory_id"], findings
+    # the one finding is the checker's gap: CF-1.11 takes in UGRID's cf_role by reference
+    # (output.py); a scene without springs has no network, and no finding
+    gap = ["mesh_topology is not a valid cf_role value. It must be one of timeseries_id, profile_id, trajectory_id"]
+    assert findings == (gap if scene == "chain" else []), findings
 
 
 def test_variable_selection_precision_and_compression(tmp_path):

@@ -314,6 +314,25 @@ def test_metrics_added_later_are_computed_from_the_files(sweep_file, tmp_path, o
                for r in read_manifest(folder).values())
 
 
+def test_cases_run_before_their_metrics_were_declared_collect_with_the_others(sweep_file, tmp_path,
+                                                                             oscillator_text):
+    """A case's file stores the metrics its run knew; the manifest holds them all, and the
+    collected dataset takes them from there: files with and without them stack alike."""
+    folder = tmp_path / "out"
+    bare = tmp_path / "bare.yaml"
+    bare.write_text(oscillator_text)
+    run_sweep(make_plan(bare, sweep=from_options(grid=["parameters.k=50,100"])), folder, make_executor(1))
+    outcome = run_sweep(make_plan(sweep_file, sweep=from_options(grid=["parameters.k=50,100,200"])), folder,
+                        make_executor(1))
+    assert len(outcome.records) == 1  # k = 200 ran with the metrics, k = 50 and 100 got them from their files
+    collected = collect(folder, tmp_path / "all.nc")
+    assert collected.histories, collected.reason
+    with fydik.open_result(tmp_path / "all.nc") as ds:
+        assert ds.x.dims == ("case", "time", "point") and list(ds.k.values) == [50, 100, 200]
+        assert ds.amplitude.dims == ("case",) and ds.amplitude.attrs["units"] == "m"
+        np.testing.assert_allclose(ds.amplitude, 1 / np.sqrt(ds.k), rtol=1e-3)
+
+
 def test_a_torn_manifest_line_is_skipped_and_fenced_off(sweep_file, tmp_path):
     plan = make_plan(sweep_file)
     folder = tmp_path / "out"
@@ -422,6 +441,13 @@ def test_collect_gives_one_dataset_with_a_case_dimension(sweep_file, tmp_path):
             assert ds.case_id.values[n] == case.id
             with fydik.open_result(folder / f"{case.id}.nc") as one:
                 np.testing.assert_array_equal(ds.x.values[n], one.x.values)
+                # each case's file holds its metrics as the run stored them: the manifest's values
+                assert one.attrs["fydik_metrics"].split() == [m.name for m in plan.metrics]
+                for metric in plan.metrics:
+                    np.testing.assert_array_equal(ds[metric.name].values[n], one[metric.name].values)
+        assert ds.amplitude.dims == ("case",) and ds.amplitude.attrs["units"] == "m"
+        assert ds.t_peak.attrs["units"] == "s" and ds.max_force.attrs["long_name"] == \
+            "max_abs of spring_force over all springs"
         # summaries answer questions without the histories: the amplitude v0 / sqrt(k)
         np.testing.assert_allclose(ds.amplitude, ds.points_mass_velocity_0 / np.sqrt(ds.k), rtol=1e-3)
         picked = ds.where(ds.k == 100, drop=True)

@@ -1,9 +1,11 @@
 """The `metrics:` section: summary numbers of a run, one per case of a sweep.
 
 Each metric reduces one variable of the written frames (so `output.every` sets how
-finely extremes are seen) to one number: a sweep stores them in its manifest and in the
-collected dataset, so thousands of cases can be compared without opening their time
-histories. Cross-references (ids, written variables) are checked with the topology.
+finely extremes are seen) to one number, at the end of every run (fydik_cli.measure):
+`fydik run` prints them and stores them in its file as scalar variables; a sweep also
+keeps them in its manifest and in the collected dataset, so thousands of cases can be
+compared without opening their time histories. Cross-references (ids, written variables)
+are checked with the topology.
 """
 from __future__ import annotations
 
@@ -35,8 +37,11 @@ RESERVED = {"case", "case_id", "case_index", "status", "error", "wall_time", "co
             "elastic_energy", "damping_dissipation", "load_work", "support_work", "material_dissipation",
             "spring_damage", "node_x", "node_y", "mass",
             "rest_length", "spring_points", "rotational_spring_points", "network", "point_id", "spring_id",
-            "rotational_spring_id"}
-"""Names of the collected dataset's own variables, which a metric cannot take."""
+            "rotational_spring_id", "spring_plastic_elongation", "rotational_damage", "rotational_plastic_rotation",
+            "event_time", "event_kind", "event_element_type", "event_element",
+            "point", "spring", "rotational_spring", "two", "three", "event"}
+"""Names of the variables and dimensions of a run's file and of the collected dataset: a
+metric is a variable of both (named as the metric), so it cannot take one of these."""
 
 
 class Metric(StrictModel):
@@ -51,7 +56,8 @@ class Metric(StrictModel):
     """
 
     name: StrictStr
-    """Name of the metric in the manifest and the collected dataset (letters, digits, _)."""
+    """Name of the metric (letters, digits, _): of its scalar variable in the result file,
+    in a sweep's manifest and in the collected dataset."""
     variable: MetricVariable
     """What to measure (see above); its output.variables group must be written."""
     at: Optional[Id] = None
@@ -69,7 +75,8 @@ class Metric(StrictModel):
         if not self.name.isidentifier():
             raise ValueError(f"metric name '{self.name}' must be letters, digits and _ (not starting with a digit)")
         if self.name in RESERVED:
-            raise ValueError(f"metric name '{self.name}' is taken by the collected dataset; choose another")
+            raise ValueError(f"metric name '{self.name}' is the name of a variable or dimension of the result "
+                             "files; choose another")
         crossing = self.reduce.startswith("first_time")
         if crossing and self.threshold is None:
             raise ValueError(f"reduce '{self.reduce}' needs a threshold")

@@ -295,8 +295,9 @@ class Scenario(StrictModel):
     output: Output = Output()
     """What to write, where and how often."""
     metrics: list[Metric] = []
-    """Summary numbers of a run (extremes, final values, crossing times), stored per case by
-    `fydik sweep`."""
+    """Summary numbers of a run (extremes, final values, crossing times), computed at its end:
+    printed by `fydik run`, stored in the result file as scalar variables (and per case by
+    `fydik sweep`)."""
     sweep: Optional[Sweep] = None
     """Cases that `fydik sweep` runs (grids, paired lists, ranges, random samples, explicit
     cases over any value addressed as by --set); `fydik run` runs the file as it is."""

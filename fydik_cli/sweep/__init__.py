@@ -2,11 +2,10 @@
 
     declare.py    the sweep section or options -> the list of cases (values per path)
     cases.py      each case as overrides on the parsed file: validated, hashed (the plan)
-    worker.py     one case: load, run, measure, move into place
+    worker.py     one case: load, run (which measures the metrics), move into place
     executors.py  where cases run: in process, a local process pool, Dask
     manifest.py   the append-only record of finished cases, and sweep.json
     run.py        resume logic and the loop that feeds an executor and the manifest
-    measure.py    summary metrics from a case's file
     collect.py    every case's file (or summary) into one dataset with a `case` dimension
 """
 from .cases import Plan, PlannedCase, case_id, make_plan

@@ -103,7 +103,7 @@ def _compare(folder: Path, done: list[_Case]) -> tuple[str | None, bool]:
             ds.set_auto_mask(False)
             signature = {name: np.asarray(ds[name][:]) for name in (*TOPOLOGY, "time") if name in ds.variables}
             geometry = [np.asarray(ds[name][:]) for name in GEOMETRY]
-            layout = {name: var.dimensions for name, var in ds.variables.items()}
+            layout = {name: var.dimensions for name, var in ds.variables.items() if name not in _metrics_in(ds)}
             network = network and "network" in ds.variables
         if reference is None:
             reference, first, first_layout, first_geometry = signature, case, layout, geometry
@@ -117,6 +117,12 @@ def _compare(folder: Path, done: list[_Case]) -> tuple[str | None, bool]:
                 return f"cases {first.index} and {case.index} differ in their {what} ({name})", False
         network = network and all(np.array_equal(a, b) for a, b in zip(geometry, first_geometry))
     return None, network
+
+
+def _metrics_in(ds) -> set[str]:
+    """The metric variables of a case's file: their values come from the manifest instead
+    (which also holds those declared after the case ran)."""
+    return set(ds.getncattr("fydik_metrics").split()) if "fydik_metrics" in ds.ncattrs() else set()
 
 
 def _metric_names(cases: list[_Case]) -> list[str]:
@@ -223,6 +229,8 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
             kind = str if var.dtype is str else var.dtype
             if name == "network" and not network:
                 continue
+            if name in _metrics_in(first):  # one value per case, from the manifest (below: its units)
+                continue
             if name in shared:
                 copy = out.createVariable(name, kind, var.dimensions)
                 copy.setncatts(attrs)
@@ -235,8 +243,14 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
             coords = " ".join([*aux, *attrs.pop("coordinates", "").split()])
             copy.setncatts({**attrs, "coordinates": coords})
             per_case.append(name)
+    described: set[str] = set()
     for n, case in enumerate(cases):
         with netCDF4.Dataset(folder / case.record.file) as ds:
             ds.set_auto_mask(False)
             for name in per_case:
                 out[name][n, ...] = ds[name][...]
+            for name in _metrics_in(ds) - described:  # a case that ran after the metric was declared
+                if name in out.variables:
+                    var = ds[name]
+                    out[name].setncatts({k: var.getncattr(k) for k in ("long_name", "units") if k in var.ncattrs()})
+                described.add(name)

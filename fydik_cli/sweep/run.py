@@ -124,7 +124,7 @@ def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int
 
 def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: ManifestWriter):
     """Metrics declared after a case finished are computed from its file (no rerun)."""
-    from .measure import compute
+    from ..measure import compute
 
     names = {m.name for m in plan.metrics}
     for n, record in enumerate(selection.done):

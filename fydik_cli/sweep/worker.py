@@ -58,7 +58,7 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
     or error); only a Ctrl-C of an in-process run escapes, as KeyboardInterrupt."""
     from ..errors import RunError
     from ..runner import Interrupted, run
-    from .measure import compute
+    from ..measure import compute
 
     start = time.perf_counter()
     folder = Path(task.folder)
@@ -79,7 +79,7 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
                     record.metrics = {}
                 os.replace(partial, folder / f"{task.id}.partial.nc")
         else:
-            record.metrics = compute(loaded.scenario.metrics, result.path)
+            record.metrics = dict(result.metrics)  # computed by the run, as it stored them in its file
             os.replace(result.path, folder / f"{task.id}.nc")
             (folder / f"{task.id}.partial.nc").unlink(missing_ok=True)
             record.status, record.file = "done", f"{task.id}.nc"
