@@ -7,7 +7,8 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag, model_validator
+from pydantic import (AfterValidator, ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag,
+                      model_validator)
 
 from .base import Id, NonNegative, Num, Pair, Positive, StrictModel
 from .generators import Generator, Selection, Support
@@ -19,6 +20,23 @@ from .timefunctions import TimeFunction
 StateVariable = Literal["x", "y", "vx", "vy"]
 METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet", "dopri5")
 VARIABLES = ("position", "velocity", "spring_force", "spring_elongation", "moment", "rotation", "energy", "damage")
+
+
+def _distinct_groups(groups: list[str]) -> list[str]:
+    """Each group at most once (a file has one variable of a name), and at least one: an
+    empty list would silently mean the default, all of them."""
+    if not groups:
+        raise ValueError("give at least one variable group, or leave out 'variables' to write all of them")
+    twice = [g for g in dict.fromkeys(groups) if groups.count(g) > 1]
+    if twice:
+        where = "; ".join(f"'{g}' at items {', '.join(str(n) for n, h in enumerate(groups) if h == g)}"
+                          for g in twice)
+        raise ValueError(f"each variable group is written once: {where}")
+    return groups
+
+
+VariableGroups = Annotated[list[Literal[VARIABLES]], AfterValidator(_distinct_groups),
+                           Field(json_schema_extra={"uniqueItems": True, "minItems": 1})]
 
 
 class Damping(StrictModel):
@@ -224,8 +242,8 @@ class Output(StrictModel):
     """Save a frame every N steps; default: about 1000 frames over the run."""
     dt: Optional[Positive] = None
     """Alternatively, save every dt seconds (a whole multiple of the step)."""
-    variables: Optional[list[Literal[VARIABLES]]] = None
-    """Variables to write; default all. The initial positions and connectivity are always written.
+    variables: Optional[VariableGroups] = None
+    """Variables to write (each group once); default all. The initial positions and connectivity are always written.
     'damage' writes the damage and plastic deformation of the elements with history-dependent
     laws (with the event list, always written when there are such elements); 'energy'
     includes the energy they dissipate."""
