@@ -511,6 +511,42 @@ def test_collected_cases_of_different_geometries_have_no_network(sweep_file, tmp
         assert "UGRID" not in ds.attrs["Conventions"]
 
 
+def test_cases_with_different_numbers_of_events_collect_each_its_own(tmp_path):
+    """The event lists of history-dependent laws have a length per case: the collected
+    `event` dimension is the longest, a shorter list's rest is masked (once: a traceback when
+    a case had fewer events than the first, fill values shown as numbers when it had more)."""
+    scenario = tmp_path / "brittle.yaml"
+    scenario.write_text("""
+name: brittle
+parameters: {limit: 0.01}
+points:
+  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: b, x: 1, y: 0, mass: 1, velocity: [0.5, 0]}
+  - {id: c, x: 2, y: 0, mass: 1, velocity: [1.0, 0]}
+springs:
+  - {points: [a, b], function: {type: brittle, k: 100, tension_limit: limit}}
+  - {points: [b, c], function: {type: brittle, k: 100, tension_limit: limit}}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}
+output: {every: 10}
+sweep: {grid: {parameters.limit: [0.04, 10, 0.001]}}
+""")
+    plan = make_plan(scenario)
+    folder = tmp_path / "out"
+    run_sweep(plan, folder, make_executor(1))
+    assert collect(folder, tmp_path / "all.nc").histories
+    counts = []
+    with fydik.open_result(tmp_path / "all.nc") as ds:
+        for n, case in enumerate(plan.cases):
+            with fydik.open_result(folder / f"{case.id}.nc") as one:
+                count = one.sizes["event"]
+                counts.append(count)
+                for name in ("event_time", "event_kind", "event_element_type", "event_element"):
+                    np.testing.assert_array_equal(ds[name].values[n, :count], one[name].values, err_msg=name)
+                    assert np.isnan(ds[name].values[n, count:]).all(), name
+        assert ds.sizes["event"] == max(counts)
+    assert counts[1] == 0 < counts[0] and counts[2] > 0  # the middle case breaks nothing
+
+
 def test_cases_of_different_time_axes_collect_summaries_only(sweep_file, tmp_path):
     folder = tmp_path / "out"
     run_sweep(make_plan(sweep_file, sweep=from_options(grid=["solver.end_time=0.5,1"])), folder, make_executor(1))

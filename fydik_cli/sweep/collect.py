@@ -216,8 +216,9 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
         elif "network" in first.variables:
             out.setncattr("fydik_network", "none: the cases' initial coordinates differ (node_x, node_y are per "
                                            "case, and a UGRID mesh has one set of node coordinates)")
-        for name, dim in first.dimensions.items():
-            out.createDimension(name, dim.size)
+        growing = {name for name, dim in first.dimensions.items() if dim.isunlimited() and name != "time"}
+        for name, dim in first.dimensions.items():  # `event`: as long as the longest case's list
+            out.createDimension(name, None if name in growing else dim.size)
         for key in ("source", "fydik_version", "numba_version", "fydik_scenario", "solver_method", "solver_step",
                     "solver_end_time", "output_every"):
             if key in first.ncattrs():
@@ -239,7 +240,9 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
             dims = ("case", *var.dimensions)
             sizes = [1, *(first.dimensions[d].size for d in var.dimensions)]
             chunks = [max(1, s) for s in sizes] if var.dimensions else None
-            copy = out.createVariable(name, kind, dims, chunksizes=chunks)
+            # a case with fewer events than another leaves the rest of its row empty: masked
+            empty = {"fill_value": np.nan if var.dtype.kind == "f" else -1} if growing & set(var.dimensions) else {}
+            copy = out.createVariable(name, kind, dims, chunksizes=chunks, **empty)
             coords = " ".join([*aux, *attrs.pop("coordinates", "").split()])
             copy.setncatts({**attrs, "coordinates": coords})
             per_case.append(name)
@@ -248,7 +251,8 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
         with netCDF4.Dataset(folder / case.record.file) as ds:
             ds.set_auto_mask(False)
             for name in per_case:
-                out[name][n, ...] = ds[name][...]
+                values = ds[name][...]
+                out[name][(n, *(slice(0, size) for size in np.shape(values)))] = values
             for name in _metrics_in(ds) - described:  # a case that ran after the metric was declared
                 if name in out.variables:
                     var = ds[name]
