@@ -314,6 +314,25 @@ def test_metrics_added_later_are_computed_from_the_files(sweep_file, tmp_path, o
                for r in read_manifest(folder).values())
 
 
+def test_cases_run_before_their_metrics_were_declared_collect_with_the_others(sweep_file, tmp_path,
+                                                                             oscillator_text):
+    """A case's file stores the metrics its run knew; the manifest holds them all, and the
+    collected dataset takes them from there: files with and without them stack alike."""
+    folder = tmp_path / "out"
+    bare = tmp_path / "bare.yaml"
+    bare.write_text(oscillator_text)
+    run_sweep(make_plan(bare, sweep=from_options(grid=["parameters.k=50,100"])), folder, make_executor(1))
+    outcome = run_sweep(make_plan(sweep_file, sweep=from_options(grid=["parameters.k=50,100,200"])), folder,
+                        make_executor(1))
+    assert len(outcome.records) == 1  # k = 200 ran with the metrics, k = 50 and 100 got them from their files
+    collected = collect(folder, tmp_path / "all.nc")
+    assert collected.histories, collected.reason
+    with fydik.open_result(tmp_path / "all.nc") as ds:
+        assert ds.x.dims == ("case", "time", "point") and list(ds.k.values) == [50, 100, 200]
+        assert ds.amplitude.dims == ("case",) and ds.amplitude.attrs["units"] == "m"
+        np.testing.assert_allclose(ds.amplitude, 1 / np.sqrt(ds.k), rtol=1e-3)
+
+
 def test_a_torn_manifest_line_is_skipped_and_fenced_off(sweep_file, tmp_path):
     plan = make_plan(sweep_file)
     folder = tmp_path / "out"
@@ -422,10 +441,110 @@ def test_collect_gives_one_dataset_with_a_case_dimension(sweep_file, tmp_path):
             assert ds.case_id.values[n] == case.id
             with fydik.open_result(folder / f"{case.id}.nc") as one:
                 np.testing.assert_array_equal(ds.x.values[n], one.x.values)
+                # each case's file holds its metrics as the run stored them: the manifest's values
+                assert one.attrs["fydik_metrics"].split() == [m.name for m in plan.metrics]
+                for metric in plan.metrics:
+                    np.testing.assert_array_equal(ds[metric.name].values[n], one[metric.name].values)
+        assert ds.amplitude.dims == ("case",) and ds.amplitude.attrs["units"] == "m"
+        assert ds.t_peak.attrs["units"] == "s" and ds.max_force.attrs["long_name"] == \
+            "max_abs of spring_force over all springs"
         # summaries answer questions without the histories: the amplitude v0 / sqrt(k)
         np.testing.assert_allclose(ds.amplitude, ds.points_mass_velocity_0 / np.sqrt(ds.k), rtol=1e-3)
         picked = ds.where(ds.k == 100, drop=True)
         assert picked.sizes["case"] == 2
+
+
+def test_collected_cases_of_one_geometry_keep_the_ugrid_network(sweep_file, tmp_path):
+    """Cases that share their points, springs and initial coordinates share one network,
+    written once: xugrid opens the collected file and draws any case's springs."""
+    import warnings
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import xugrid
+
+    scenario = tmp_path / "chain.yaml"  # two springs (xugrid cannot draw a mesh of one edge)
+    scenario.write_text("""
+name: chain
+parameters: {k: 100.0}
+points:
+  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: b, x: 1, y: 0, mass: 1}
+  - {id: c, x: 2, y: 1, mass: 1, velocity: [0.5, 0]}
+springs:
+  - {points: [a, b], function: {type: linear, k: k}}
+  - {points: [b, c], function: {type: linear, k: k}}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.1}
+output: {every: 10}
+sweep: {grid: {parameters.k: [50, 100, 200]}}
+""")
+    folder = tmp_path / "out"
+    run_sweep(make_plan(scenario), folder, make_executor(1))
+    collect(folder, tmp_path / "all.nc")
+    with warnings.catch_warnings():  # xugrid takes node_x, node_y as planar coordinates: they are
+        warnings.filterwarnings("ignore", "No (standard_name|CRS)", UserWarning)
+        uds = xugrid.open_dataset(tmp_path / "all.nc", decode_times=False)
+    grid = uds.ugrid.grid
+    assert isinstance(grid, xugrid.Ugrid1d) and (grid.n_node, grid.n_edge) == (3, 2)
+    assert uds["node_x"].dims == ("point",) and uds["x"].dims == ("case", "time", "point")
+    force = uds["spring_force"].isel(case=2, time=-1)
+    figure, axes = plt.subplots()
+    drawn = force.ugrid.plot(ax=axes)
+    np.testing.assert_array_equal(drawn.get_array(), force.values)
+    assert force.values.std() > 0  # the springs differ: the colours mean something
+    plt.close(figure)
+
+
+def test_collected_cases_of_different_geometries_have_no_network(sweep_file, tmp_path):
+    """A swept coordinate moves the nodes: node_x is per case, and one UGRID mesh cannot
+    hold several geometries, so the collected file has none (and says why)."""
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file, sweep=from_options(grid=["points[mass].x=1,1.5"])), folder, make_executor(1))
+    collect(folder, tmp_path / "all.nc")
+    with fydik.open_result(tmp_path / "all.nc") as ds:
+        assert "x" in ds and ds.node_x.dims == ("case", "point")
+        np.testing.assert_array_equal(ds.node_x.values[:, 1], [1.0, 1.5])
+        assert "network" not in ds and "coordinates differ" in ds.attrs["fydik_network"]
+        assert not any("mesh" in ds[name].attrs for name in ds.variables)
+        assert "UGRID" not in ds.attrs["Conventions"]
+
+
+def test_cases_with_different_numbers_of_events_collect_each_its_own(tmp_path):
+    """The event lists of history-dependent laws have a length per case: the collected
+    `event` dimension is the longest, a shorter list's rest is masked (once: a traceback when
+    a case had fewer events than the first, fill values shown as numbers when it had more)."""
+    scenario = tmp_path / "brittle.yaml"
+    scenario.write_text("""
+name: brittle
+parameters: {limit: 0.01}
+points:
+  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: b, x: 1, y: 0, mass: 1, velocity: [0.5, 0]}
+  - {id: c, x: 2, y: 0, mass: 1, velocity: [1.0, 0]}
+springs:
+  - {points: [a, b], function: {type: brittle, k: 100, tension_limit: limit}}
+  - {points: [b, c], function: {type: brittle, k: 100, tension_limit: limit}}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}
+output: {every: 10}
+sweep: {grid: {parameters.limit: [0.04, 10, 0.001]}}
+""")
+    plan = make_plan(scenario)
+    folder = tmp_path / "out"
+    run_sweep(plan, folder, make_executor(1))
+    assert collect(folder, tmp_path / "all.nc").histories
+    counts = []
+    with fydik.open_result(tmp_path / "all.nc") as ds:
+        for n, case in enumerate(plan.cases):
+            with fydik.open_result(folder / f"{case.id}.nc") as one:
+                count = one.sizes["event"]
+                counts.append(count)
+                for name in ("event_time", "event_kind", "event_element_type", "event_element"):
+                    np.testing.assert_array_equal(ds[name].values[n, :count], one[name].values, err_msg=name)
+                    assert np.isnan(ds[name].values[n, count:]).all(), name
+        assert ds.sizes["event"] == max(counts)
+    assert counts[1] == 0 < counts[0] and counts[2] > 0  # the middle case breaks nothing
 
 
 def test_cases_of_different_time_axes_collect_summaries_only(sweep_file, tmp_path):
