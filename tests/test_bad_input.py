@@ -205,25 +205,47 @@ solver: {step: 0.01, end_time: 0.1}
 """
 
 SET_CASES = [
-    (["points[zz].x=1"], ["--set: 'points[zz].x': no entry with id 'zz'"]),
-    (["points[5].x=1"], ["--set: 'points[5].x': index 5 is out of range"]),
-    (["points[b].velocity[2]=1"], ["--set: 'points[b].velocity[2]': index 2 is out of range"]),
+    (["points[zz].x=1"], ["--set: 'points[zz].x': no item of points has the id or name 'zz' (ids: a, b)"]),
+    (["points[5].x=1"], ["--set: 'points[5].x': index 5 is out of range: points has 2 items (indices 0 … 1)"]),
+    (["points[b].velocity[2]=1"], ["--set: 'points[b].velocity[2]': index 2 is out of range: points[b].velocity "
+                                   "has 2 items (indices 0 … 1)"]),
     (["solver.step"], ["--set: 'solver.step' is not of the form path=value"]),
     (["solver..step=1"], ["--set: bad override 'solver..step=1': cannot read 'solver..step' at character 7"]),
     (["points[b.x=1"], ["--set: bad override 'points[b.x=1': cannot read 'points[b.x' at character 7"]),
     (["=1"], ["--set: bad override '=1': '' must start with a key name"]),
     (["[0].x=1"], ["--set: bad override '[0].x=1': '[0].x' must start with a key name"]),
-    (["solver.step.x=1"], ["--set: 'solver.step.x': 'x' is not a key of a mapping"]),
-    (["points[zz].x=1", "points[7].y=2"], ["--set: 'points[zz].x': no entry with id 'zz'",
-                                           "--set: 'points[7].y': index 7 is out of range"]),
+    (["solver.step.x=1"], ["--set: 'solver.step.x': solver.step is a number (0.01), not a mapping: it has no key 'x'"]),
+    (["points[zz].x=1", "points[7].y=2"], ["--set: 'points[zz].x': no item of points has the id or name 'zz' "
+                                           "(ids: a, b)",
+                                           "--set: 'points[7].y': index 7 is out of range: points has 2 items "
+                                           "(indices 0 … 1)"]),
     (["points[b].mass=0"], ["points[1].mass (line 5): must be > 0, got 0.0"]),
-    (["points[b].masss=1"], ["points[1].masss (line 5): unknown key 'masss'"]),
+    (["points[b].masss=1"], ["points[1].masss (line 5): unknown key 'masss' (did you mean 'mass'?)"]),
     (["springs[s].points[1]=zz"], ["springs[0].points[1] (line 7): unknown point 'zz'"]),
     (["solver.method=rk5"], ["solver.method (line 8): input should be 'euler', 'modified_euler', 'heun', "
                              "'rk4', 'verlet' or 'dopri5', got 'rk5'"]),
     (["parameters.k=k"], ["parameters.k (line 2): circular definition among: k"]),
     (["parameters.k=__import__('os')"], ["parameters.k (line 2): unknown function '__import__' (allowed: sqrt, "
                                          "sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)"]),
+    # a name the file does not declare is an error (it would change nothing), with a did-you-mean
+    (["parameters.K=1"], ["--set: 'parameters.K': the file declares no parameter 'K' (did you mean 'k'?); "
+                          "--set changes the parameters it declares (k) and adds none"]),
+    (["functions.soft.k=1"], ["--set: 'functions.soft.k': the file declares no functions; --set changes those a "
+                              "file declares and adds none"]),
+    # list items are addressed by id or index, and the message says so
+    (["points.velocity[1]=0.2"], ["--set: 'points.velocity[1]': points is a list: address its items by id or "
+                                  "index, e.g. points[a].velocity"]),
+    (["points[A].x=1"], ["--set: 'points[A].x': no item of points has the id or name 'A' (did you mean 'a'?) "
+                         "(ids: a, b)"]),
+    (["solver[0]=1"], ["--set: 'solver[0]': [0] addresses a list item, but solver is a mapping "
+                       "(keys: step, end_time)"]),
+    (["solver[rk4].step=1"], ["--set: 'solver[rk4].step': [rk4] selects a list item by id, but solver is a "
+                              "mapping (keys: step, end_time)"]),
+    (["points[b].velocity.x=1"], ["--set: 'points[b].velocity.x': points[b].velocity is a list (default [0.0, 0.0]), "
+                                  "not a mapping: it has no key 'x' (address its items by index, "
+                                  "points[b].velocity[0])"]),
+    (["points[a].fixed.x=1"], ["--set: 'points[a].fixed.x': points[a].fixed is a list of 2 items, not a "
+                               "mapping: it has no key 'x' (address its items by index, points[a].fixed[0])"]),
 ]
 
 
@@ -265,8 +287,8 @@ def test_bad_set(overrides, expected, valid_file, tmp_path, monkeypatch):
     assert_no_output(tmp_path)
 
 
-@pytest.mark.parametrize("overrides, expected", [SET_CASES[0], SET_CASES[4], SET_CASES[10]],
-                         ids=["unknown-id", "bad-path", "bad-value"])
+@pytest.mark.parametrize("overrides, expected", [SET_CASES[0], SET_CASES[4], SET_CASES[10], SET_CASES[16]],
+                         ids=["unknown-id", "bad-path", "bad-value", "undeclared-parameter"])
 def test_bad_set_run(overrides, expected, valid_file, tmp_path):
     code, stdout, stderr, _ = run_cli(["run", str(valid_file), "-o", str(tmp_path / "out.nc"),
                                        *_set_args(overrides)], tmp_path)
@@ -281,6 +303,22 @@ def test_set_value_that_is_bad_yaml(valid_file, tmp_path, monkeypatch):
     lines = problem_lines(stderr)
     assert len(lines) == 1, stderr
     assert lines[0].startswith("--set: bad override 'solver.step=[1': ") and "<unicode string>" not in lines[0]
+
+
+def test_set_adds_keys_the_format_knows_and_addresses_items_by_id_name_or_index(tmp_path):
+    """Keys the file leaves at their default (solver.method, damping) may be set; list items
+    are found by id, by name (generators, metrics) or by index; a declared parameter changes."""
+    from fydik_cli import load_text
+
+    text = VALID + ("generators:\n  - {type: beam, name: b1, start: [0, 1], end: [1, 1], segments: 2, EA: 10, "
+                    "EI: 1, mass_per_length: 1}\n")
+    loaded = load_text(text, ["solver.method=verlet", "damping.c=0.5", "points[b].velocity[1]=0.2",
+                              "generators[b1].segments=4", "generators[0].EI=2", "parameters.k=20"])
+    sc = loaded.scenario
+    assert sc.solver.method == "verlet" and sc.damping.c == 0.5 and sc.points[1].velocity == [0.0, 0.2]
+    assert loaded.parameters == {"k": 20.0} and sc.springs[0].function.k == 20.0
+    assert len([p for p in sc.points if p.id.startswith("b1.")]) == 5
+    assert {r.function.k for r in sc.rotational_springs} == {2 / 0.25}
 
 
 def test_set_unknown_new_key_names_no_file_line(valid_file, tmp_path, monkeypatch):

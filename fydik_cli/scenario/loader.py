@@ -3,16 +3,15 @@ parameters, validate, check cross-references; every problem carries its YAML lin
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import yaml
 from pydantic import ValidationError
 
 from ..errors import Problem, ScenarioError
 from ..expressions import ExpressionError, evaluate, names_in
 from .models import Scenario
+from .overrides import apply_override, did_you_mean, parse_path
 from .topology import Topology, resolve
 from .yamlsource import Source, parse
 
@@ -67,11 +66,11 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
         raise ScenarioError([Problem((), "the scenario must be a mapping of keys (name, points, solver, …)",
                                      source.lines.get(()))])
     data = source.data
-    problems = [problem for item in overrides for problem in _apply_override(data, item)]
+    problems = apply_overrides(data, overrides)
     if problems:
         raise ScenarioError(problems)
     source.created = {key for key in data if (key,) not in source.lines}
-    parameters, problems = _resolve_parameters(data.get("parameters"))
+    parameters, problems = resolve_parameters(data.get("parameters"))
     if problems:
         raise ScenarioError(_with_lines(problems, source))
     from .tables import expand_with_tables, read_tables  # points, springs, rotational springs from files
@@ -83,7 +82,7 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
     try:
         scenario = Scenario.model_validate(data, context={"parameters": parameters})
     except ValidationError as exc:
-        raise ScenarioError(_with_lines(_pydantic_problems(exc, data) + table_problems, source)) from None
+        raise ScenarioError(_with_lines(pydantic_problems(exc, data) + table_problems, source)) from None
     if table_problems:
         raise ScenarioError(_with_lines(table_problems, source))
     topology, problems = resolve(scenario, tables)
@@ -94,70 +93,14 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
 
 # --- --set overrides ---------------------------------------------------------------
 
-_TOKEN = re.compile(r"\s*(?:\.?([A-Za-z_][\w]*)|\[([^\]]+)\])")
-
-
-def parse_path(path: str) -> list[str | int | tuple[str, str]]:
-    """'points[c].velocity[1]' -> ['points', ('id', 'c'), 'velocity', 1]."""
-    parts: list = []
-    pos = 0
-    while pos < len(path):
-        match = _TOKEN.match(path, pos)
-        if not match or match.end() == pos:
-            raise ValueError(f"cannot read '{path}' at character {pos + 1}")
-        key, index = match.groups()
-        if key is not None:
-            parts.append(key)
-        else:
-            index = index.strip()
-            parts.append(int(index) if re.fullmatch(r"-?\d+", index) else ("id", index.strip("'\"")))
-        pos = match.end()
-    if not parts or not isinstance(parts[0], str):
-        raise ValueError(f"'{path}' must start with a key name")
-    return parts
-
-
-def _apply_override(data: dict, item: str) -> list[Problem]:
-    where = ("--set",)
-    if "=" not in item:
-        return [Problem(where, f"'{item}' is not of the form path=value")]
-    path_text, value_text = item.split("=", 1)
-    try:
-        parts = parse_path(path_text.strip())
-        value = yaml.safe_load(value_text) if value_text.strip() else ""
-    except ValueError as exc:
-        return [Problem(where, f"bad override '{item}': {exc}")]
-    except yaml.YAMLError as exc:
-        reason = ", ".join(filter(None, [getattr(exc, "context", None), getattr(exc, "problem", None)]))
-        return [Problem(where, f"bad override '{item}': the value is not valid YAML ({reason or 'syntax error'})")]
-    node = data
-    for n, part in enumerate(parts):
-        last = n == len(parts) - 1
-        shown = path_text.strip()
-        if isinstance(part, tuple):
-            if not isinstance(node, list):
-                return [Problem(where, f"'{shown}': [{part[1]}] selects by id but there is no list there")]
-            matches = [i for i, item_ in enumerate(node) if isinstance(item_, dict) and str(item_.get("id")) == part[1]]
-            if not matches:
-                return [Problem(where, f"'{shown}': no entry with id '{part[1]}'")]
-            part = matches[0]
-        if isinstance(part, int):
-            if not isinstance(node, list) or not -len(node) <= part < len(node):
-                return [Problem(where, f"'{shown}': index {part} is out of range")]
-        elif not isinstance(node, dict):
-            return [Problem(where, f"'{shown}': '{part}' is not a key of a mapping")]
-        if last:
-            node[part] = value
-        else:
-            if isinstance(node, dict) and part not in node:
-                node[part] = {} if isinstance(parts[n + 1], str) else _default_list(part)
-            node = node[part]
-    return []
+def apply_overrides(data: dict, overrides) -> list[Problem]:
+    """Apply each 'path=value' to the parsed YAML `data` in place (overrides.py); the problems."""
+    return [problem for item in overrides for problem in apply_override(data, item)]
 
 
 # --- parameters ----------------------------------------------------------------------
 
-def _resolve_parameters(raw) -> tuple[dict[str, float], list[Problem]]:
+def resolve_parameters(raw) -> tuple[dict[str, float], list[Problem]]:
     """Evaluate parameters in dependency order (a parameter may use others)."""
     if raw is None:
         return {}, []
@@ -213,13 +156,13 @@ def _fits_float(value: int) -> bool:
 
 # --- error reporting ---------------------------------------------------------------
 
-def _pydantic_problems(exc: ValidationError, data) -> list[Problem]:
+def pydantic_problems(exc: ValidationError, data) -> list[Problem]:
     problems = []
     for error in exc.errors(include_url=False):
         path = _data_path(error["loc"], data)
         kind, msg = error["type"], error["msg"]
         if kind == "extra_forbidden":
-            msg = f"unknown key '{path[-1]}'" if path else "unknown key"
+            msg = f"unknown key '{path[-1]}'{_suggestion(path, data)}" if path else "unknown key"
         elif kind == "missing":
             missing = error["loc"][-1]
             msg = f"missing required key '{missing}'"
@@ -239,6 +182,41 @@ def _pydantic_problems(exc: ValidationError, data) -> list[Problem]:
                 msg += f", got {error['input']!r}"
         problems.append(Problem(path, msg))
     return _dedupe(problems)
+
+
+def _suggestion(path: tuple, data) -> str:
+    """' (did you mean 'mass'?)' for an unknown key: the keys of the models that share the
+    most keys with the mapping it is written in."""
+    mapping = data
+    for part in path[:-1]:
+        try:
+            mapping = mapping[part]
+        except (KeyError, IndexError, TypeError):
+            return ""
+    if not isinstance(mapping, dict):
+        return ""
+    written = {key for key in mapping if key != path[-1]}
+    scores: dict[frozenset, int] = {}
+    for model in _strict_models():
+        keys = frozenset(field.alias or name for name, field in model.model_fields.items())
+        scores[keys] = len(keys & written)
+    best = max(scores.values(), default=0)
+    if best == 0:
+        return ""
+    known = set().union(*(keys for keys, score in scores.items() if score == best))
+    return did_you_mean(path[-1], sorted(known))
+
+
+def _strict_models() -> list[type]:
+    from .base import StrictModel
+
+    found, pending = [], [StrictModel]
+    while pending:
+        model = pending.pop()
+        for sub in model.__subclasses__():
+            found.append(sub)
+            pending.append(sub)
+    return found
 
 
 def _data_path(loc: tuple, data) -> tuple:
@@ -261,29 +239,14 @@ def _data_path(loc: tuple, data) -> tuple:
 _UNION_TAGS = {"law-name", "law-inline", "linear", "asymmetric_linear", "polynomial", "table",
                "tension_only", "compression_only", "brittle", "softening", "plastic",
                "constant", "ramp", "harmonic", "linspace", "logspace", "arange", "uniform", "loguniform",
-               "normal", "bool", "list", "range", "yaml-element", "table-file"}
+               "normal", "bool", "list", "range", "yaml-element", "table-file", "gravity-vector",
+               "gravity-with-time"}
 _OWN_TYPE_ERRORS = {"number_type", "id_type", "scalar_type", "values_type"}  # their messages already quote the input
 
 
 def _is_tag(part: str) -> bool:
     return part in _UNION_TAGS or part.startswith(("list[", "function-", "str", "float", "int",
                                                    "tagged-union["))
-
-
-def _default_list(key: str) -> list:
-    """The default of a list-valued field called `key` (e.g. velocity: [0, 0]), so that
-    --set can address one element of a list the file leaves at its default."""
-    from pydantic import BaseModel
-
-    from . import laws, models, timefunctions
-
-    for module in (models, laws, timefunctions):
-        for model in vars(module).values():
-            if isinstance(model, type) and issubclass(model, BaseModel) and key in model.model_fields:
-                default = model.model_fields[key].default
-                if isinstance(default, list):
-                    return list(default)
-    return []
 
 
 def _dedupe(problems: list[Problem]) -> list[Problem]:
