@@ -16,7 +16,7 @@ from .engine.scene import Scene
 from .scenario import LoadedScenario
 from .scenario import laws as law_models
 from .scenario import timefunctions as tf_models
-from .scenario.models import Scenario
+from .scenario.models import Gravity, Scenario
 
 INT = np.int64
 INDEX = np.uint32
@@ -136,9 +136,11 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         tf_start.append(start)
         return len(tf_kind) - 1
 
-    # loads: constant ones (and gravity) fold into one per-point force
-    gx, gy = sc.gravity
-    constant_fx, constant_fy = mass * gx, mass * gy
+    # loads: constant ones (and constant gravity) fold into one per-point force
+    gravity = sc.gravity if isinstance(sc.gravity, Gravity) else Gravity(acceleration=sc.gravity)
+    gx, gy = gravity.acceleration
+    ramped = gravity.time is not None and bool(gx or gy)
+    constant_fx, constant_fy = (np.zeros(n), np.zeros(n)) if ramped else (mass * gx, mass * gy)
     load_point, load_fx, load_fy, load_tf = [], [], [], []
     for load in sc.loads:
         i = index[load.point]
@@ -150,6 +152,14 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
             load_fx.append(load.force[0])
             load_fy.append(load.force[1])
             load_tf.append(time_function(load.time))
+    time_loads = len(load_point)
+    loads = [np.array(load_point, dtype=INT), np.array(load_fx, dtype=FLOAT), np.array(load_fy, dtype=FLOAT),
+             np.array(load_tf, dtype=INT)]
+    if ramped:  # gravity in time: a time-dependent load m·g on every point, all with one time function,
+        # first (as constant gravity is added first, so that f = 1 gives the same sums)
+        tf = time_function(gravity.time)
+        for k, values in enumerate((np.arange(n), mass * gx, mass * gy, np.full(n, tf))):
+            loads[k] = np.concatenate([values.astype(loads[k].dtype), loads[k]])
 
     # damping: linear damping (c2 = c3 = 0) as c·m per point, applied in the acceleration
     # pass; only the points with nonlinear damping are listed and visited
@@ -247,7 +257,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         forced_point=np.flatnonzero(forced), forced_fx=constant_fx[forced], forced_fy=constant_fy[forced],
         track_energy=sc.output.variables is None or "energy" in sc.output.variables,
         mass=mass, inverse_mass=1.0 / mass, constant_fx=constant_fx.astype(FLOAT), constant_fy=constant_fy.astype(FLOAT),
-        load_point=ints(load_point), load_fx=floats(load_fx), load_fy=floats(load_fy), load_tf=ints(load_tf),
+        load_point=loads[0], load_fx=loads[1], load_fy=loads[2], load_tf=loads[3],
         tf_kind=ints(tf_kind), tf_start=ints(tf_start), tf_pool=tf_pool.array(),
         linear_damp_cm=floats(linear_damp_cm),
         damp_point=ints(damp[0]), damp_c=floats(damp[1]), damp_c2=floats(damp[2]), damp_c3=floats(damp[3]),
@@ -289,10 +299,11 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     features = {
         "damping": bool(damp[0].size or linear_point.size),
         "nonlinear_damping": bool(damp[0].size),
-        "time_dependent_loads": bool(load_point),
+        "time_dependent_loads": bool(time_loads),
         "prescribed_motion": bool(np.any(presc[3] >= 0)),
         "supports": bool(len(presc[0])),
-        "gravity": bool(gx or gy),
+        "gravity": bool(gx or gy) and not ramped,
+        "time_dependent_gravity": ramped,
         "rotational_springs": bool(rotational.i.size),
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),

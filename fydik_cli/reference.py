@@ -22,7 +22,7 @@ def _models() -> list[type[BaseModel]]:
 
     return [models.Scenario, models.Point, models.Damping, models.Spring, models.RotationalSpring,
             models.PointsFromTable, models.SpringsFromTable, models.RotationalSpringsFromTable,
-            models.Load, models.Solver, models.Output, models.Checkpoint,
+            models.Load, models.Gravity, models.Solver, models.Output, models.Checkpoint,
             laws.Linear, laws.AsymmetricLinear, laws.Polynomial, laws.Table, laws.TensionOnly,
             laws.CompressionOnly, laws.Brittle, laws.Softening, laws.Plastic,
             timefunctions.Constant, timefunctions.Ramp, timefunctions.Harmonic, timefunctions.TimeTable,
@@ -31,6 +31,10 @@ def _models() -> list[type[BaseModel]]:
 
 
 def _type_name(annotation) -> str:
+    from .scenario.generators import Selection
+
+    if annotation == Selection:
+        return "selection"
     origin = typing.get_origin(annotation)
     args = typing.get_args(annotation)
     if origin is typing.Annotated:
@@ -60,6 +64,8 @@ def _type_name(annotation) -> str:
 
 
 def markdown() -> str:
+    from .scenario.models import REQUIRED_UNLESS, Scenario
+
     lines = [HEADER]
     for model in _models():
         lines.append(f"## {model.__name__}\n")
@@ -73,6 +79,8 @@ def markdown() -> str:
             kind = _type_name(annotation)
             if field.is_required():
                 default = "**required**"
+            elif model is Scenario and name in REQUIRED_UNLESS:
+                default = f"**required** unless `{REQUIRED_UNLESS[name]}`"
             elif field.default is PydanticUndefined or field.default is None:
                 default = "–"
             elif isinstance(field.default, BaseModel):

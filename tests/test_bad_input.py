@@ -228,10 +228,10 @@ SET_CASES = [
     (["parameters.k=__import__('os')"], ["parameters.k (line 2): unknown function '__import__' (allowed: sqrt, "
                                          "sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)"]),
     # a name the file does not declare is an error (it would change nothing), with a did-you-mean
-    (["parameters.K=1"], ["--set: 'parameters.K': the file declares no parameter 'K' (did you mean 'k'?); "
+    (["parameters.K=1"], ["--set: 'parameters.K': the scenario declares no parameter 'K' (did you mean 'k'?); "
                           "--set changes the parameters it declares (k) and adds none"]),
-    (["functions.soft.k=1"], ["--set: 'functions.soft.k': the file declares no functions; --set changes those a "
-                              "file declares and adds none"]),
+    (["functions.soft.k=1"], ["--set: 'functions.soft.k': the scenario declares no functions; --set changes those a "
+                              "scenario declares and adds none"]),
     # list items are addressed by id or index, and the message says so
     (["points.velocity[1]=0.2"], ["--set: 'points.velocity[1]': points is a list: address its items by id or "
                                   "index, e.g. points[a].velocity"]),

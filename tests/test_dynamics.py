@@ -250,6 +250,56 @@ def test_energy_balance_of_a_cantilever_under_a_ramped_load():
     assert np.abs(balance_residual(ds)).max() < 1e-8 * work
 
 
+# --- gravity that changes in time ----------------------------------------------------
+
+GRAVITY_IN_TIME = "gravity={acceleration: [0, -9.81], time: {type: harmonic, frequency: 1.0, offset: 1.0}}"
+
+
+def test_gravity_with_a_constant_time_function_is_plain_gravity_bit_for_bit():
+    """A time-dependent gravity is a load m·g·f(t) on every point; with f = 1 it adds the
+    same numbers in the same order as constant gravity (which the chain has)."""
+    plain = simulate(CHAIN, ["output.every=10"])
+    timed = simulate(CHAIN, ["output.every=10", "gravity={acceleration: [0, -9.81], "
+                                                "time: {type: constant, value: 1.0}}"])
+    for name in ("x", "y", "vx", "vy", "load_work", "support_work", "damping_dissipation"):
+        np.testing.assert_array_equal(timed[name].values, plain[name].values, err_msg=name)
+
+
+@pytest.mark.parametrize("method", ORDERS)
+def test_energy_balance_closes_with_gravity_changing_in_time(method):
+    """g(t) = g (1 + sin 2πt): its work ∫ m g(t)·v dt goes into load_work, integrated with the
+    motion (there is no potential −m g·x to balance: with g changing, m g'(t)·x is work too),
+    so the balance of the chain (every other term active as well) closes to O(h^p)."""
+    steps = [ENERGY_STEP[method] / 2**i for i in range(3)]
+    runs = [simulate(CHAIN, [f"solver.method={method}", f"solver.step={h!r}", "output.every=5", GRAVITY_IN_TIME])
+            for h in steps]
+    constant = simulate(CHAIN, [f"solver.method={method}", f"solver.step={steps[0]!r}", "output.every=5"])
+    scale = float(np.abs(runs[0].kinetic_energy).max())
+    # the time function matters: the work differs from constant gravity's by a sizeable amount
+    assert np.abs(runs[0].load_work.values - constant.load_work.values).max() > 0.05 * scale
+    residual = [float(np.abs(balance_residual(r)).max()) for r in runs]
+    order = log2_slope(steps, residual)
+    assert ORDERS[method] - 0.3 < order < ORDERS[method] + 1.5, (method, residual, order)
+    assert residual[-1] < 0.02 * scale
+
+
+def test_ramped_gravity_settles_without_the_overshoot_of_sudden_gravity():
+    """The cantilever (no tip load) under its own weight μ g: switched on at once, the tip
+    overshoots to about twice the static deflection; ramped over 2 s (about 11 first-mode
+    periods, T1 = 0.18 s) the overshoot of an undamped oscillator is at most
+    2 / (ω1 T) = 3 % of the static value. Static: the chain's q L⁴/(8 EI) with q = μ g
+    (within 1 % for N = 10)."""
+    base = ["parameters.P=0", "parameters.c=0", "solver.end_time=2.5", "output.every=20"]
+    static = 1.0 * 9.81 / (8 * 100.0)
+    sudden = simulate(SCENARIOS / "cantilever.yaml", base + ["gravity=[0, -9.81]"])
+    ramped = simulate(SCENARIOS / "cantilever.yaml", base + [
+        "gravity={acceleration: [0, -9.81], time: {type: ramp, duration: 2.0}}"])
+    tip = list(sudden.point_id.values).index("p10")
+    drop = lambda ds: -(ds.y.values[:, tip] - ds.y.values[0, tip])  # noqa: E731
+    assert drop(sudden).max() == pytest.approx(2 * static, rel=0.05)
+    assert drop(ramped).max() < 1.04 * static and drop(ramped).max() > 0.99 * static
+
+
 # --- the ring: rest angles of a closed loop ------------------------------------------
 
 RING = SCENARIOS / "ring.yaml"

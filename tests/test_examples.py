@@ -18,7 +18,7 @@ import fydik_cli as fydik
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 FILES = sorted(SCENARIOS.glob("*.yaml"))
 EXPECTED = {"oscillator", "pendulum", "cantilever", "column", "ring", "lattice", "frame", "shallow_arch",
-            "double_pendulum"}
+            "double_pendulum", "simply_supported"}
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
 # element-steps take a fraction of a second on one core, so 5e6 keeps every example
@@ -165,6 +165,27 @@ def test_cantilever_tip_goes_down_to_the_static_deflection(results):
     assert -tip[-1] == pytest.approx(chain, rel=1e-4)
     # and the beam theory value is approached as the comments say (N = 10: 0.5 % above)
     assert -tip[-1] / beam == pytest.approx(1.005, abs=1e-3)
+
+
+def test_simply_supported_beam_settles_at_its_line_load_and_self_weight_deflection(results):
+    """The line load and the ramped self weight together: w = q + mu g on a pinned-roller
+    beam, the chain's 5 w L^4 / (384 EI) (1 + 0.8 / N^2) (derived in tests/test_generators.py);
+    w L^4 / EI = 2.4e-2: geometric nonlinearity is O((delta / L)^2) ~ 1e-5 relative."""
+    from fydik_cli.sweep.measure import compute
+
+    result, ds = results["simply_supported"]
+    L, N, EI, w = 2.0, 10, 2000.0, 10.0 + 2.0 * 9.81
+    chain = 5 * w * L**4 / (384 * EI) * (1 + 0.8 / N**2)
+    mid = list(ds.point_id.values).index("beam.5")
+    drop = ds.y.values[0, mid] - ds.y.values[:, mid]
+    assert drop[-1] == pytest.approx(chain, rel=1e-4)
+    assert drop.max() < 1.01 * chain  # ramped: no dynamic overshoot (sudden loads would nearly double it)
+    loaded = fydik.load_file(SCENARIOS / "simply_supported.yaml")
+    assert loaded.scenario.metrics[0].at == "beam.5"
+    assert compute(loaded.scenario.metrics, result.path)["midspan"] == pytest.approx(-chain, rel=1e-4)
+    # the metric follows the mesh: at N = 20 mid-span is beam.10
+    assert fydik.load_file(SCENARIOS / "simply_supported.yaml", ["parameters.N=20"]).scenario.metrics[0].at == \
+        "beam.10"
 
 
 def test_cantilever_large_load_deflects_less_than_linear():

@@ -654,7 +654,7 @@ metrics:
 def test_selection_errors_name_their_place():
     assert problems(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
                     + "springs:\n  - {points: [b, b.start], function: {type: linear, k: 1}}\n") == \
-        ["springs[0].points[0] (line 5): 'b' selects 9 points; one point belongs here"]
+        ["springs[0].points[0] (line 5): 'b' selects 9 points (b.0, b.1, b.2, b.3, b.4, …); one point belongs here"]
     (line,) = problems("points: [{id: a, x: 0, y: 0, mass: 1}]\nsupports: [{at: {near: [0, 0], of: zz}, fixed: [x]}]\n")
     assert line == "supports[0].at (line 3): of: unknown generator 'zz' (generators: none)"
     (line,) = problems("points: [{id: a, x: 0, y: 0, mass: 1}]\nsupports: [{at: {region: {x: [0]}}, fixed: [x]}]\n")
@@ -668,6 +668,141 @@ def test_supports_without_generators_use_region_selections():
               "loads: [{points: {near: [0.9, 0.8]}, force: [0, -1]}]\n").scenario
     assert [p.fixed for p in sc.points] == [["x", "y"], ["x", "y"], []]
     assert sc.loads[0].point == "c"
+
+
+# --- one-point selections: loads[].point and metrics[].at --------------------------------------
+
+MIDSPAN = ("parameters: {N: 8, L: 2.0}\n"
+           "generators:\n  - {type: beam, name: b, start: [0, 0], end: [L, 0], segments: N, EA: 1.0e4, EI: 50, "
+           "mass_per_length: 3, supports: {start: pinned, end: roller_x}}\n")
+
+
+@pytest.mark.parametrize("segments", [8, 12])
+def test_one_point_selections_follow_the_mesh_after_overrides(segments):
+    """{near: [L/2, 0]} is resolved after --set, so a metric and a load at mid-span stay at
+    mid-span when N changes (an id such as b.4 would be mid-span only for N = 8)."""
+    sc = load(MIDSPAN + "loads: [{point: {near: [L / 2, 0]}, force: [0, -1]}]\n"
+              "metrics:\n  - {name: mid, variable: y, at: {near: [L / 2, 0], of: b}, reduce: min}\n"
+              "  - {name: end, variable: x, at: {region: {x: [1.9, 2.1]}}, reduce: final}\n",
+              [f"parameters.N={segments}"]).scenario
+    assert sc.loads[0].point == f"b.{segments // 2}"
+    assert [m.at for m in sc.metrics] == [f"b.{segments // 2}", f"b.{segments}"]
+
+
+def test_one_point_selections_on_points_without_generators():
+    sc = load("points:\n  - {id: a, x: 0, y: 0, mass: 1}\n  - {id: c, x: 1, y: 1, mass: 1}\n"
+              "loads: [{point: {near: [0.9, 0.8]}, force: [0, -1]}]\n"
+              "metrics: [{name: top, variable: y, at: [c], reduce: max}]\n").scenario
+    assert sc.loads[0].point == "c" and sc.metrics[0].at == "c"
+
+
+def test_a_one_point_selection_of_several_points_is_an_error_naming_them():
+    """A tie (N odd: two points equally near mid-span) is an error, not an arbitrary choice."""
+    odd = MIDSPAN.replace("N: 8", "N: 5")
+    assert problems(odd + "loads: [{point: {near: [L / 2, 0]}, force: [0, -1]}]\n"
+                          "metrics: [{name: m, variable: y, at: {region: {x: [0.4, 1.1]}}, reduce: min}]\n") == [
+        "loads[0].point (line 5): 2 points are equally near [1, 0] (b.2, b.3); one point belongs here "
+        "(a load takes a selection as `points:`)",
+        "metrics[0].at (line 6): the region selects 2 points (b.1, b.2); one point belongs here"]
+    # where a selection of several points belongs, near still takes the first of a tie
+    assert by_id(load(odd + "supports: [{at: {near: [L / 2, 0]}, fixed: [x]}]\n")
+                 .scenario.points)["b.2"].fixed == ["x"]
+    (line,) = problems(MIDSPAN + "metrics: [{name: s, variable: spring_force, at: {near: [0, 0]}, reduce: max}]\n")
+    assert line == "metrics[0] (line 5): 'spring_force' is measured at a spring: 'at' takes its id (a selection " \
+                   "chooses points)"
+
+
+# --- line loads ----------------------------------------------------------------------------------
+
+def line_loads(body: str, overrides=()) -> dict[str, tuple]:
+    """Point id -> (Fx, Fy) summed over the scenario's loads."""
+    out: dict[str, list] = {}
+    for ld in load(body, overrides).scenario.loads:
+        total = out.setdefault(ld.point, [0.0, 0.0])
+        total[0] += ld.force[0]
+        total[1] += ld.force[1]
+    return {pid: tuple(f) for pid, f in out.items()}
+
+
+def test_line_load_on_a_beam_is_lumped_by_tributary_length():
+    """q = [1, -4] N/m on 8 segments of 0.25 m: q l / 2 at the ends (the supports too), q l
+    inside, q L = [2, -8] N in all (binary fractions: the values are exact)."""
+    forces = line_loads(BEAM.replace("SUPPORT_START", "pinned").replace("SUPPORT_END", "clamped")
+                        + "loads: [{beam: b, line_load: [1, -4], time: {type: ramp, duration: 0.1}}]\n")
+    assert forces == {f"b.{k}": ((0.125, -0.5) if k in (0, 8) else (0.25, -1.0)) for k in range(9)}
+    sc = load(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
+              + "loads: [{beam: b, line_load: [0, -4], time: {type: ramp, duration: 0.1}}]\n").scenario
+    assert all(ld.time is not None for ld in sc.loads) and len(sc.loads) == 9
+
+
+def test_line_load_on_polylines_arcs_rings_and_frames():
+    """Each point gets q times half of each segment next to it (the segments' initial lengths)."""
+    forces = line_loads("generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], "
+                        "segments: [2, 2], EA: 10, EI: 1, mass_per_length: 1}\n"
+                        "loads: [{beam: p, line_load: [0, -2]}]\n")
+    assert forces == {"p.0": (0, -0.5), "p.1": (0, -1.0), "p.2": (0, -1.5), "p.3": (0, -2.0), "p.4": (0, -1.0)}
+    chord = 2 * math.sin(math.pi / 16)  # a quarter circle in 4 chords
+    forces = line_loads("generators:\n  - {type: arc, name: a, centre: [0, 0], radius: 1, start_angle: 0, "
+                        "end_angle: pi / 2, segments: 4, EA: 10, EI: 1, mass_per_length: 1}\n"
+                        "  - {type: ring, name: r, centre: [5, 0], radius: 1, segments: 6, EA: 10, EI: 1, "
+                        "mass_per_length: 1}\n"
+                        "loads: [{beam: a, line_load: [0, -1]}, {beam: r, line_load: [3, 0]}]\n")
+    assert [forces[f"a.{k}"][1] for k in range(5)] == pytest.approx([-chord / 2, -chord, -chord, -chord, -chord / 2])
+    assert np.allclose([forces[f"r.{k}"] for k in range(6)], [(3.0, 0.0)] * 6, rtol=1e-15)  # chords of 1 m
+    frame = ("generators:\n  - {type: frame, name: f, nodes: {A: [0, 0], B: [0, 2], C: [1, 2]}, "
+             "members: [{from: A, to: B, segments: 2}, {from: B, to: C, segments: 2, name: beam}], "
+             "EA: 10, EI: 1, mass_per_length: 1}\nloads: [{beam: BEAM, line_load: [0, -4]}]\n")
+    assert line_loads(frame.replace("BEAM", "f.beam")) == {"f.B": (0, -1.0), "f.beam.1": (0, -2.0), "f.C": (0, -1.0)}
+    whole = line_loads(frame.replace("BEAM", "f"))
+    assert whole["f.B"] == (0, -3.0) and sum(f[1] for f in whole.values()) == -12.0
+
+
+def test_line_load_errors_name_their_place():
+    lattice_ = ("generators:\n  - {type: lattice, name: blk, size: [1, 1], spacing: 0.5, young_modulus: 1, "
+                "density: 1}\n")
+    beam_ = BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
+    assert problems(lattice_ + "loads: [{beam: blk, line_load: [0, -1]}]\n") == [
+        "loads[0].beam (line 4): 'blk' is a lattice: a line_load acts along a beam, polyline, arc, ring or frame "
+        "(or a frame member)"]
+    assert problems(beam_ + "loads: [{beam: B, line_load: [0, -1]}]\n") == [
+        "loads[0].beam (line 4): unknown beam 'B' (did you mean 'b'?) (lines that take a line_load: b)"]
+    assert problems(beam_ + "loads: [{beam: b, force: [0, -1]}, {point: b.0, line_load: [0, 1]}]\n") == [
+        "loads[0] (line 4): a 'beam' carries a line_load [qx, qy] (N/m): give line_load, not force",
+        "loads[1] (line 4): a line_load (N/m) acts along a 'beam': give 'beam' (a beam, polyline, arc, ring or "
+        "frame)"]
+
+
+def test_simply_supported_beam_under_a_line_load_settles_at_5qL4_over_384EI():
+    """A pinned–roller beam under q: the damped run settles at the chain's linear statics, and
+    the chain's mid-span deflection is 5 q L⁴/(384 EI) · (1 + 0.8/N²) exactly.
+
+    Why (1 + 0.8/N²): the lumped loads (q l inside, q l/2 at the supports) give the nodal
+    bending moments of the uniform load exactly, M_k = q x_k (L − x_k)/2 (statically
+    determinate), so each joint (kr = EI/l) kinks by θ_k = M_k l / EI, the curvature M/EI
+    sampled at the nodes times l. The mid-span deflection Σ θ_k G(x_k) (G the influence of a
+    kink, piecewise linear) is the trapezoid rule of ∫ G M/EI dx, whose integrand is cubic on
+    each half: its error is exactly (l²/12)[f']_0^{L/2} per half, q L² l²/(96 EI) in all,
+    i.e. 0.8/N² of 5 q L⁴/(384 EI): second order in 1/N, 1.25 % at N = 8.
+    The run: c = 2 ω₁ (ω₁ = π² √(EI/μL⁴)) damps the first mode critically and every other at
+    exp(−c t/2): at t = 3 s the transient is below 1e-9 of the deflection. Geometric
+    nonlinearity (w/L = 1.3e-4; the roller lets the axis shorten freely) is O((w/L)²):
+    measured 6e-8 (7e-10 at q/10). Tolerances: 1e-6 for the run, round-off for the two
+    discrete formulas."""
+    N, L, EI, mu, q = 8, 1.0, 1.0, 1.0, -0.01
+    c = 2 * math.pi ** 2 * math.sqrt(EI / (mu * L ** 4))
+    loaded = fydik.load_text(
+        f"name: ss\ngenerators:\n  - {{type: beam, name: b, start: [0, 0], end: [{L}, 0], segments: {N}, EA: 100, "
+        f"EI: {EI}, mass_per_length: {mu}, supports: {{start: pinned, end: roller_x}}}}\n"
+        f"loads: [{{beam: b, line_load: [0, {q}]}}]\ndamping: {{c: {c!r}}}\n"
+        "solver: {method: rk4, step: 1.0e-3, end_time: 3.0}\noutput: {every: 100, variables: [position]}\n")
+    static = static_displacement(loaded)[loaded.topology.point_index[f"b.{N // 2}"], 1]
+    continuum = 5 * q * L ** 4 / (384 * EI)
+    assert static == pytest.approx(continuum * (1 + 0.8 / N ** 2), rel=1e-12)
+    ds = fydik.simulate(loaded)
+    mid = list(ds.point_id.values).index(f"b.{N // 2}")
+    settled = ds.y.values[-1, mid] - ds.y.values[0, mid]
+    assert settled == pytest.approx(static, rel=1e-6)
+    assert abs(settled - ds.y.values[-2, mid] + ds.y.values[0, mid]) < 1e-9 * abs(static)  # at rest
 
 
 def test_files_without_generators_are_left_as_they_are():

@@ -179,6 +179,37 @@ def test_rhs_matches_naive(network):
         assert np.all(err_aux <= RTOL * ref["aux_scale"] + 1e-300), (err_aux, ref["aux_scale"])
 
 
+def test_gravity_in_time_is_a_load_per_point_and_matches_naive():
+    """Gravity with a time function compiles to one time-dependent load m·g per point, all
+    with one time function (evaluated once per right-hand side by the engine), before the
+    scenario's own; the right-hand side matches naive.py's, which evaluates it per load."""
+    data = naive.random_network(3)
+    g = data["gravity"]
+    data["gravity"] = {"acceleration": g, "time": {"type": "harmonic", "frequency": 1.3, "amplitude": 0.7,
+                                                   "offset": 0.4}}
+    compiled = compile_data(data)
+    sc = compiled.scene
+    n = compiled.n_points
+    masses = np.array([p["mass"] for p in data["points"]])
+    np.testing.assert_array_equal(sc.load_point[:n], np.arange(n))
+    np.testing.assert_array_equal(np.c_[sc.load_fx[:n], sc.load_fy[:n]], np.outer(masses, g))
+    assert len(set(sc.load_tf[:n].tolist())) == 1 and sc.load_tf[n:].size == sum("time" in ld for ld in data["loads"])
+    constant = np.zeros((n, 2))
+    index = {p["id"]: m for m, p in enumerate(data["points"])}
+    for load in data["loads"]:
+        if "time" not in load:
+            constant[index[load["point"]]] += load["force"]
+    np.testing.assert_allclose(np.c_[sc.constant_fx, sc.constant_fy], constant, rtol=0, atol=1e-12)
+    rng = np.random.default_rng(7)
+    for _ in range(SAMPLES):
+        t, state, committed = random_sample(compiled, rng)
+        status, _, deriv = engine_rhs(compiled, t, state, committed)
+        ref = naive.rhs(sc, t, state, committed)
+        accel_scale = np.maximum(np.tile(ref["scale"] / sc.mass, 2), np.abs(ref["deriv"][2 * n:4 * n]))
+        assert np.all(np.abs(deriv[2 * n:4 * n] - ref["deriv"][2 * n:4 * n]) <= RTOL * accel_scale + 1e-300)
+        assert np.all(np.abs(deriv[4 * n:] - ref["deriv"][4 * n:]) <= RTOL * ref["aux_scale"] + 1e-300)
+
+
 def test_rhs_is_nontrivial(network):
     """Guard against a vacuous oracle: the rotational springs, dampers and loads of the
     random network all produce forces of the same order as the springs."""

@@ -557,6 +557,9 @@ class _Built:
     rotational: list[dict] = field(default_factory=list)
     selections: dict[str, list[str]] = field(default_factory=dict)
     ghosts: set[str] = field(default_factory=set)
+    lines: dict[str, list[tuple[str, str, float]]] = field(default_factory=dict)
+    """The segments (point, point, initial length) of each beam-like line a line_load can act
+    along: chains, rings, frames and their members."""
 
     def point(self, pid: str, x: float, y: float, mass: float, fixed=()) -> str:
         entry = {"id": pid, "x": float(x), "y": float(y), "mass": float(mass)}
@@ -636,6 +639,7 @@ def _chain(b: _Built, name: str, coords: list[tuple[float, float]], lengths: lis
     b.selections[name] = list(ids)
     b.selections[f"{name}.start"] = [ids[0]]
     b.selections[f"{name}.end"] = [ids[-1]]
+    b.lines[name] = [(ids[k], ids[k + 1], lengths[k]) for k in range(n)]
     return ids
 
 
@@ -707,6 +711,7 @@ def _build_ring(gen: Ring) -> _Built:
             b.rotational_spring(f"{gen.name}.r{k}", springs[k - 1], springs[k], gen.EI / l,
                                 rest_angle=2 * math.pi / n, correct_angle=True)
     b.selections[gen.name] = list(ids)
+    b.lines[gen.name] = [(ids[k], ids[(k + 1) % n], l) for k in range(n)]
     return b
 
 
@@ -781,6 +786,7 @@ def _build_frame(gen: Frame) -> _Built:
         ends[a].append((springs[0], 2 * EI / l, EA / l, direction, l))
         ends[c].append((springs[-1], 2 * EI / l, EA / l, (-direction[0], -direction[1]), l))
         b.selections[f"{name}.{mname}"] = list(ids)
+        b.lines[f"{name}.{mname}"] = [(ids[k], ids[k + 1], l) for k in range(n)]
     for node in nodes:
         here = ends[node]
         if gen.supports.get(node) == "clamped":
@@ -812,6 +818,7 @@ def _build_frame(gen: Frame) -> _Built:
                         q += 1
         b.selections[f"{name}.{node}"] = [node_points[node]]
     b.selections[name] = [p["id"] for p in b.points if p["id"] not in b.ghosts]
+    b.lines[name] = [segment for member, *_ in members for segment in b.lines[f"{name}.{member}"]]
     return b
 
 
@@ -1239,17 +1246,22 @@ _BUILDERS = {"beam": _build_beam, "polyline": _build_polyline, "arc": _build_arc
 # --- expansion -------------------------------------------------------------------------------
 
 def _problems_of(exc: ValidationError, raw, prefix: tuple) -> list[Problem]:
-    from .loader import _pydantic_problems
+    from .loader import pydantic_problems
 
-    return [Problem(prefix + p.path, p.message) for p in _pydantic_problems(exc, raw)]
+    return [Problem(prefix + p.path, p.message) for p in pydantic_problems(exc, raw)]
 
 
-def _needs_expansion(data: dict) -> bool:
+def needs_expansion(data: dict) -> bool:
+    """Whether the data has anything `expand` rewrites: generators, supports, loads on
+    selections or along beams, or a selection where one point belongs."""
     if "generators" in data or "supports" in data:
         return True
-    loads = data.get("loads")
-    return isinstance(loads, list) and any(isinstance(load, dict) and ("points" in load or "total_force" in load)
-                                           for load in loads)
+    loads, metrics = data.get("loads"), data.get("metrics")
+    return (isinstance(loads, list) and any(isinstance(load, dict) and (
+        any(key in load for key in ("points", "total_force", "beam", "line_load"))
+        or isinstance(load.get("point"), (dict, list))) for load in loads)) or \
+        (isinstance(metrics, list) and any(isinstance(m, dict) and isinstance(m.get("at"), (dict, list))
+                                           for m in metrics))
 
 
 def _validate_generator(entry, n: int, data: dict, context: dict) -> tuple[object, list[Problem]]:
@@ -1337,8 +1349,10 @@ class _Selector:
     def __init__(self, points: _Points, selections: dict[str, list[str]], generator_names: list[str]):
         self.points, self.selections, self.names = points, selections, generator_names
 
-    def select(self, selection) -> list[str]:
-        """The point ids of a validated selection; raises ValueError with the reason."""
+    def select(self, selection, one: bool = False) -> list[str]:
+        """The point ids of a validated selection; raises ValueError with the reason. `one`:
+        for a place that takes one point, {near: ...} gives every point equally near (so
+        that a tie is an error there, not an arbitrary choice)."""
         if isinstance(selection, str):
             return self._named(selection)
         if isinstance(selection, list):
@@ -1346,7 +1360,7 @@ class _Selector:
             for item in selection:
                 ids.extend(pid for pid in self._named(item) if pid not in ids)
             return ids
-        return self._query(selection)
+        return self._query(selection, ties=one)
 
     def _named(self, name: str) -> list[str]:
         if name in self.selections:
@@ -1359,7 +1373,7 @@ class _Selector:
             raise ValueError(f"unknown point or selection '{name}' (selections of {prefix}: {', '.join(own)})")
         raise ValueError(f"unknown point or selection '{name}'")
 
-    def _query(self, query: SelectionQuery) -> list[str]:
+    def _query(self, query: SelectionQuery, ties: bool = False) -> list[str]:
         pts = self.points
         if query.of is not None and query.of not in self.names:
             known = ", ".join(self.names) or "none"
@@ -1370,8 +1384,12 @@ class _Selector:
             if not pool:
                 raise ValueError("near: there is no point to choose from")
             x, y = query.near
-            best = min(pool, key=lambda n: math.hypot(pts.xy[n][0] - x, pts.xy[n][1] - y))
-            return [pts.ids[best]]
+            distance = {n: math.hypot(pts.xy[n][0] - x, pts.xy[n][1] - y) for n in pool}
+            best = min(pool, key=distance.__getitem__)
+            if not ties:
+                return [pts.ids[best]]
+            tolerance = 1e-9 * max(abs(x), abs(y), distance[best])
+            return [pts.ids[n] for n in pool if distance[n] <= distance[best] + tolerance]
         box = query.region
         selected = []
         for n in pool:
@@ -1402,7 +1420,7 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
     rotational springs and loads keep their places (so that later problems point at the
     right lines); generated ones follow them. An entry that nothing changed is the same
     object in the result (tables.expand_with_tables relies on both)."""
-    if not isinstance(data, dict) or not _needs_expansion(data):
+    if not isinstance(data, dict) or not needs_expansion(data):
         return data, []
     context = {"parameters": parameters}
     problems: list[Problem] = []
@@ -1558,7 +1576,9 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
             more = f" (and {more} more point{'s' if more > 1 else ''})" if more else ""
             problems.append(Problem(("supports", k), conflicts[0] + more))
 
-    # loads on selections, and one-point selections where a point id belongs
+    # loads on selections and along lines, and one-point selections where a point id belongs
+    lines = {name: segments for b in built for name, segments in b.lines.items()}
+    kinds = {gen.name: gen.type for gen, _ in validated}
     loads = lists["loads"]
     extra_loads = []
     from .models import Load
@@ -1566,27 +1586,37 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
     for n, entry in enumerate(list(loads)):
         if not isinstance(entry, dict):
             continue
-        if "points" in entry or "total_force" in entry:
+        if any(key in entry for key in ("points", "total_force", "beam", "line_load")):
             try:
                 load = Load.model_validate(entry, context=context)
             except ValidationError as exc:
                 problems.extend(_problems_of(exc, entry, ("loads", n)))
                 continue
-            try:
-                ids = selector.select(load.points)
-            except ValueError as exc:
-                problems.append(Problem(("loads", n, "points"), str(exc)))
-                continue
-            if load.total_force is not None:
-                force = [load.total_force[0] / len(ids), load.total_force[1] / len(ids)]
+            if load.beam is not None:
+                shares, problem = _tributary(load.beam, lines, kinds, ("loads", n, "beam"))
+                if problem:
+                    problems.append(problem)
+                    continue
+                (qx, qy), ids = load.line_load, list(shares)
+                forces = [[qx * shares[pid], qy * shares[pid]] for pid in ids]
             else:
-                force = entry["force"]
-            rest = {key: value for key, value in entry.items() if key not in ("points", "force", "total_force")}
-            expanded = [{"point": pid, "force": list(force), **rest} for pid in ids]
+                try:
+                    ids = selector.select(load.points)
+                except ValueError as exc:
+                    problems.append(Problem(("loads", n, "points"), str(exc)))
+                    continue
+                if load.total_force is not None:
+                    force = [load.total_force[0] / len(ids), load.total_force[1] / len(ids)]
+                else:
+                    force = entry["force"]
+                forces = [list(force) for _ in ids]
+            rest = {key: value for key, value in entry.items()
+                    if key not in ("points", "force", "total_force", "beam", "line_load")}
+            expanded = [{"point": pid, "force": force, **rest} for pid, force in zip(ids, forces)]
             loads[n] = expanded[0]
             extra_loads.extend(expanded[1:])
-        elif isinstance(entry.get("point"), str):
-            pid, problem = _one_point(entry["point"], points, selections, ("loads", n, "point"))
+        elif "point" in entry:
+            pid, problem = _one_point(entry["point"], selector, ("loads", n, "point"), context)
             if problem:
                 problems.append(problem)
             elif pid != entry["point"]:
@@ -1598,7 +1628,7 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
                 refs = list(entry["points"])
                 for m, ref in enumerate(refs):
                     if isinstance(ref, str):
-                        pid, problem = _one_point(ref, points, selections, (key, n, "points", m))
+                        pid, problem = _one_point(ref, selector, (key, n, "points", m), context)
                         if problem:
                             problems.append(problem)
                         refs[m] = pid
@@ -1607,8 +1637,8 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
     from .metrics import POINT_METRICS
 
     for n, entry in enumerate(lists["metrics"]):
-        if isinstance(entry, dict) and entry.get("variable") in POINT_METRICS and isinstance(entry.get("at"), str):
-            pid, problem = _one_point(entry["at"], points, selections, ("metrics", n, "at"))
+        if isinstance(entry, dict) and entry.get("variable") in POINT_METRICS and "at" in entry:
+            pid, problem = _one_point(entry["at"], selector, ("metrics", n, "at"), context)
             if problem:
                 problems.append(problem)
             elif pid != entry["at"]:
@@ -1637,15 +1667,54 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
     return out, []
 
 
-def _one_point(ref: str, points: _Points, selections: dict, path: tuple) -> tuple[str, Optional[Problem]]:
-    """A point id as it is, or the point of a one-point selection."""
-    if ref in points.index or ref not in selections:
-        return ref, None
-    ids = selections[ref]
+def _one_point(ref, selector: "_Selector", path: tuple, context: dict) -> tuple[object, Optional[Problem]]:
+    """A point id as it is, or the point of a selection that selects exactly one point."""
+    hint = " (a load takes a selection as `points:`)" if path[0] == "loads" else ""
+    if isinstance(ref, (str, int)) and not isinstance(ref, bool):
+        name = str(ref)
+        if name in selector.points.index or name not in selector.selections:
+            return ref, None  # a point id, or an unknown one (the topology reports it)
+        ids, what = selector.selections[name], f"'{name}' selects {{count}} points"
+    elif isinstance(ref, (dict, list)):
+        try:
+            selection = TypeAdapter(Selection).validate_python(ref, context=context)
+            ids = selector.select(selection, one=True)
+        except ValidationError as exc:
+            return ref, Problem(path, exc.errors(include_url=False)[0]["msg"])
+        except ValueError as exc:
+            return ref, Problem(path, str(exc))
+        if isinstance(selection, list):
+            what = "the list selects {count} points"
+        elif selection.near is not None:
+            what = f"{{count}} points are equally near [{selection.near[0]:g}, {selection.near[1]:g}]"
+        else:
+            what = "the region selects {count} points"
+    else:
+        return ref, None  # not an id: the model's validation says so
     if len(ids) == 1:
         return ids[0], None
-    return ref, Problem(path, f"'{ref}' selects {len(ids)} points; one point belongs here"
-                              + (" (a load takes a selection as `points:`)" if path[0] == "loads" else ""))
+    from .overrides import listing
+
+    shown = listing(ids, 5, count=False)
+    return ref, Problem(path, f"{what.format(count=len(ids))} ({shown}); one point belongs here{hint}")
+
+
+def _tributary(name: str, lines: dict, kinds: dict, path: tuple) -> tuple[dict[str, float], Optional[Problem]]:
+    """Each point's tributary length along a line: half of each segment next to it."""
+    if name not in lines:
+        from .overrides import did_you_mean, listing
+
+        if name in kinds:
+            return {}, Problem(path, f"'{name}' is a {kinds[name]}: a line_load acts along a beam, polyline, "
+                                     "arc, ring or frame (or a frame member)")
+        known = listing(lines) if lines else "none: the scenario has no beam, polyline, arc, ring or frame"
+        return {}, Problem(path, f"unknown beam '{name}'{did_you_mean(name, lines)} (lines that take a "
+                                 f"line_load: {known})")
+    shares: dict[str, float] = {}
+    for first, second, length in lines[name]:
+        for pid in (first, second):
+            shares[pid] = shares.get(pid, 0.0) + length / 2
+    return shares, None
 
 
 def _support_conflict(fixed: list, prescribed: dict, support: Support) -> str:
@@ -1676,13 +1745,13 @@ def expanded_data(text: str, overrides=()) -> dict:
     supports and selections expanded (what `fydik expand` prints). The text must be a
     valid scenario (load it first to report its problems)."""
     from ..errors import ScenarioError
-    from .loader import _apply_override, _resolve_parameters
+    from .loader import apply_overrides, resolve_parameters
     from .yamlsource import parse
 
     source = parse(text)
     data = source.data
-    problems = [p for item in overrides for p in _apply_override(data, item)]
-    parameters, found = _resolve_parameters(data.get("parameters"))
+    problems = apply_overrides(data, overrides)
+    parameters, found = resolve_parameters(data.get("parameters"))
     data, more = expand(data, parameters, source)
     if problems or found or more:
         raise ScenarioError(problems + found + more)

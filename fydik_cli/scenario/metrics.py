@@ -12,7 +12,8 @@ from typing import Literal, Optional
 from pydantic import StrictStr, model_validator
 
 from ..errors import Problem
-from .base import Id, Num, StrictModel
+from .base import Num, StrictModel
+from .generators import Selection
 
 POINT_METRICS = {"x": "position", "y": "position", "displacement": "position", "displacement_x": "position",
                  "displacement_y": "position", "vx": "velocity", "vy": "velocity", "speed": "velocity"}
@@ -54,9 +55,12 @@ class Metric(StrictModel):
     """Name of the metric in the manifest and the collected dataset (letters, digits, _)."""
     variable: MetricVariable
     """What to measure (see above); its output.variables group must be written."""
-    at: Optional[Id] = None
-    """Id of the point, spring or rotational spring (by the kind of `variable`); omitted:
-    the extreme over all of them (not for final, initial and mean). Not for global variables."""
+    at: Optional[Selection] = None
+    """Id of the point, spring or rotational spring (by the kind of `variable`); for a point
+    variable also a selection of exactly one point: a one-point selection name ('beam1.end'),
+    {near: [x, y]} (the nearest point, found after --set overrides, so that 'mid-span' stays
+    mid-span when the mesh changes) or a region or list that holds one point. Omitted: the
+    extreme over all of them (not for final, initial and mean). Not for global variables."""
     reduce: Reduction
     """final, initial, mean (over frames), max, min, max_abs (largest |value|), time_of_max,
     time_of_min, time_of_max_abs (s), first_time_above, first_time_below (first frame time
@@ -77,6 +81,10 @@ class Metric(StrictModel):
             raise ValueError(f"threshold is only for first_time_above and first_time_below, not '{self.reduce}'")
         if self.variable in GLOBAL_METRICS and self.at is not None:
             raise ValueError(f"'{self.variable}' is a global quantity: leave out 'at'")
+        if self.at is not None and not isinstance(self.at, str):  # point selections are resolved by the loader
+            kind = "spring" if self.variable in SPRING_METRICS else "rotational spring"
+            raise ValueError(f"'{self.variable}' is measured at a {kind}: 'at' takes its id (a selection "
+                             "chooses points)")
         if self.variable not in GLOBAL_METRICS and self.at is None and self.reduce in NEEDS_ELEMENT:
             raise ValueError(f"reduce '{self.reduce}' of '{self.variable}' needs 'at' (which element)")
         return self

@@ -7,7 +7,9 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag, model_validator
+from pydantic import (AfterValidator, ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag,
+                      model_validator)
+from pydantic_core import PydanticCustomError
 
 from .base import Id, NonNegative, Num, Pair, Positive, StrictModel
 from .generators import Generator, Selection, Support
@@ -154,31 +156,68 @@ RotationalSpringItem = _or_table(RotationalSpring, RotationalSpringsFromTable)
 
 
 class Load(StrictModel):
-    """A force on a point (or on each point of a selection), optionally scaled by a function of time."""
+    """A force on a point (or on each point of a selection, or along a beam), optionally scaled
+    by a function of time."""
 
-    point: Optional[Id] = None
-    """Id of the loaded point (or a one-point selection such as 'beam1.end')."""
+    point: Optional[Selection] = None
+    """The loaded point: its id, or a selection of exactly one point: a one-point selection
+    name ('beam1.end'), {near: [x, y]} (the nearest point, found after --set overrides, so it
+    follows a changed mesh) or a region or list that holds one point."""
     points: Optional[Selection] = None
     """Alternatively a selection of points: a list of ids, a selection name ('block.top'),
     {region: {x: [a, b], y: [c, d]}} or {near: [x, y]}; each gets `force`, or an equal share
     of `total_force` (the loader writes one load per point)."""
+    # beam and line_load are expanded into point loads before the scenario is validated, so
+    # they are always None here: left out of the dump, they leave case ids and checkpoint
+    # hashes as they were
+    beam: Optional[StrictStr] = Field(default=None, exclude=True)
+    """Alternatively the name of a beam, polyline, arc or ring generator, a frame (all its
+    members) or one frame member ('frame1.m0'), which carries `line_load`."""
     force: Optional[Pair] = None
     """Force [Fx, Fy] (N) on the point (on each point of `points`)."""
     total_force: Optional[Pair] = None
-    """With `points`: the force [Fx, Fy] (N) shared equally by the selected points."""
+    """With `points`: the force [Fx, Fy] (N) divided equally among the selected points, whatever
+    their spacing and supports included (a point on a support passes its share to the
+    support). For a load per length along a beam, use `beam` and `line_load`."""
+    line_load: Optional[Pair] = Field(default=None, exclude=True)
+    """With `beam`: a distributed load [qx, qy] (N/m) per length of the initial segments, of
+    fixed direction, lumped by tributary length: each point gets q times half of each segment
+    next to it (half a segment at the ends, supports included; q L in all)."""
     time: Optional[TimeFunction] = None
     """Time factor f(t) multiplying the force; default: constant 1."""
 
     @model_validator(mode="after")
     def _point_and_force(self):
-        if (self.point is None) == (self.points is None):
-            raise ValueError("give exactly one of 'point' (a point id) or 'points' (a selection)")
-        if (self.force is None) == (self.total_force is None):
-            raise ValueError("give exactly one of 'force' or 'total_force'")
+        if sum(where is not None for where in (self.point, self.points, self.beam)) != 1:
+            raise ValueError("give exactly one of 'point' (a point id), 'points' (a selection) or 'beam' "
+                             "(with a line_load)")
+        if sum(force is not None for force in (self.force, self.total_force, self.line_load)) != 1:
+            raise ValueError("give exactly one of 'force', 'total_force' or 'line_load'")
         if self.total_force is not None and self.points is None:
             raise ValueError("total_force is shared by the points of a selection: give 'points', "
                              "or 'force' for one point")
+        if (self.line_load is None) != (self.beam is None):
+            raise ValueError("a line_load (N/m) acts along a 'beam': give 'beam' (a beam, polyline, arc, ring "
+                             "or frame)" if self.beam is None else
+                             "a 'beam' carries a line_load [qx, qy] (N/m): give line_load, not force")
         return self
+
+
+class Gravity(StrictModel):
+    """Gravity that changes in time: g(t) = acceleration · f(t), on every point (m·g(t)).
+    Its work is in `load_work`, as the loads' (with g changing in time there is no potential
+    energy that would balance it)."""
+
+    acceleration: Pair
+    """Gravitational acceleration [gx, gy] (m/s²) where f = 1."""
+    time: Optional[TimeFunction] = None
+    """Time factor f(t), as a load's `time`; default: constant 1. A ramp from 0 brings a
+    structure into its self-weight state without the dynamic overshoot of gravity switched on
+    at once (which doubles the static deflection at first)."""
+
+
+def _vector_or_gravity(value) -> str:
+    return "gravity-with-time" if isinstance(value, (dict, Gravity)) else "gravity-vector"
 
 
 class Solver(StrictModel):
@@ -246,11 +285,20 @@ class Output(StrictModel):
         return self
 
 
+REQUIRED_UNLESS = {"points": "generators"}
+"""Scenario keys that may be left out when another key is given (generators make points)."""
+
+
 def _points_or_generators(schema: dict) -> None:
-    """JSON Schema: `points` may be left out when `generators` make them."""
-    if "points" in schema.get("required", []):
-        schema["required"].remove("points")
-        schema["anyOf"] = [{"required": ["points"]}, {"required": ["generators"]}]
+    """JSON Schema: each key of REQUIRED_UNLESS, or the key that stands in for it."""
+    schema["anyOf"] = [{"required": [key]} for pair in REQUIRED_UNLESS.items() for key in pair]
+
+
+def _some_points(points: list) -> list:
+    if not points:
+        raise PydanticCustomError("no_points", "the scenario has no points: give `points` (at least one), or "
+                                               "`generators` that make them", {})
+    return points
 
 
 class Scenario(StrictModel):
@@ -272,9 +320,9 @@ class Scenario(StrictModel):
     rotational springs after those declared here, with named selections ('beam1.end',
     'block.top', 'frame1.A') usable wherever points are chosen (docs/generators.md; `fydik
     expand` prints the result)."""
-    points: Annotated[list[PointItem], Field(min_length=1)]
-    """The mass points (at least one, or generators that make them); an item `{table: FILE}`
-    stands for the points of a table file, one per row (docs/tables.md)."""
+    points: Annotated[list[PointItem], AfterValidator(_some_points)] = Field(default=[], validate_default=True)
+    """The mass points: required (at least one) unless `generators` make them; an item
+    `{table: FILE}` stands for the points of a table file, one per row (docs/tables.md)."""
     springs: list[SpringItem] = []
     """Translational springs between pairs of points; an item `{table: FILE, function: ...}`
     stands for the springs of a table file."""
@@ -286,8 +334,10 @@ class Scenario(StrictModel):
     supports: list[Support] = []
     """Supports of selected points: {at: <point id or selection>, fixed: [x, y], prescribed:
     {...}}, added to the points' own `fixed` and `prescribed`."""
-    gravity: Pair = [0.0, 0.0]
-    """Gravitational acceleration [gx, gy] (m/s²), acting on every point."""
+    gravity: Annotated[Union[Annotated[Pair, Tag("gravity-vector")], Annotated[Gravity, Tag("gravity-with-time")]],
+                       Discriminator(_vector_or_gravity)] = [0.0, 0.0]
+    """Gravitational acceleration [gx, gy] (m/s²), acting on every point; or
+    {acceleration: [gx, gy], time: <time function>} for gravity that changes in time."""
     damping: Optional[Damping] = None
     """Default damping of every point that does not give its own."""
     solver: Solver

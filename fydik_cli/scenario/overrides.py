@@ -121,9 +121,9 @@ def _walk(data: dict, parts: list):
                 if n == 1 and parts[0] in DECLARATIONS:
                     kind = DECLARATIONS[parts[0]]
                     if not node:
-                        raise _PathError(f"the file declares no {kind}s; --set changes those a file declares "
+                        raise _PathError(f"the scenario declares no {kind}s; --set changes those a scenario declares "
                                          "and adds none")
-                    raise _PathError(f"the file declares no {kind} '{part}'{did_you_mean(part, node)}; --set "
+                    raise _PathError(f"the scenario declares no {kind} '{part}'{did_you_mean(part, node)}; --set "
                                      f"changes the {kind}s it declares ({listing(node)}) and adds none")
                 if not last:
                     default = _default_list(part)

@@ -587,13 +587,6 @@ def _rotational(base: _Table, columns: dict, report: _Report) -> RotationalTable
 
 # --- generators, supports and selections over table points ---------------------------------
 
-def _needs_expansion(data: dict) -> bool:
-    loads = data.get("loads")
-    return "generators" in data or "supports" in data or (
-        isinstance(loads, list) and any(isinstance(load, dict) and ("points" in load or "total_force" in load)
-                                        for load in loads))
-
-
 def expand_with_tables(data: dict, parameters: dict, source, tables: Tables) -> tuple[dict, list[Problem]]:
     """`generators.expand` with the table points visible to supports and selections.
 
@@ -601,10 +594,10 @@ def expand_with_tables(data: dict, parameters: dict, source, tables: Tables) -> 
     minimal entries {id, x, y, fixed} after the user's points (only when there is something to
     expand: generators, supports or loads on selections); afterwards they are taken out again
     and what the supports added to them (fixed, prescribed) goes back to the tables."""
-    from .generators import expand
+    from .generators import expand, needs_expansion
 
     points = data.get("points")
-    if not tables.points or not isinstance(points, list) or not _needs_expansion(data):
+    if not tables.points or not isinstance(points, list) or not needs_expansion(data):
         return expand(data, parameters, source)
     stubs, owners = [], []
     for n, table in tables.points.items():

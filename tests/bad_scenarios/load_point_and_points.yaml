@@ -1,6 +1,6 @@
 # loads that mix a point and a selection, or a force and a total force
-# expect: loads[0] (line 9): give exactly one of 'point' (a point id) or 'points' (a selection)
-# expect: loads[1] (line 10): give exactly one of 'force' or 'total_force'
+# expect: loads[0] (line 9): give exactly one of 'point' (a point id), 'points' (a selection) or 'beam' (with a line_load)
+# expect: loads[1] (line 10): give exactly one of 'force', 'total_force' or 'line_load'
 # expect: loads[2] (line 11): total_force is shared by the points of a selection: give 'points', or 'force' for one point
 name: t
 generators:

@@ -1,7 +1,7 @@
 # selections that select no point, or several where one belongs
 # expect: supports[0].at (line 11): unknown point or selection 'beam1.middle' (selections of beam1: beam1, beam1.start, beam1.end)
 # expect: supports[1].at (line 12): the region (x 2..3, any y) selects no point
-# expect: loads[0].point (line 14): 'beam1' selects 5 points; one point belongs here (a load takes a selection as `points:`)
+# expect: loads[0].point (line 14): 'beam1' selects 5 points (beam1.0, beam1.1, beam1.2, beam1.3, beam1.4); one point belongs here (a load takes a selection as `points:`)
 # expect: loads[1].points (line 15): of: unknown generator 'beam2' (generators: beam1)
 # expect: loads[2].points (line 16): unknown point or selection 'nowhere'
 name: t
