@@ -669,13 +669,18 @@ def _advice(compiled: CompiledScene, predicted) -> str:
             f"stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
 
 
-def simulate(loaded: LoadedScenario):
+def simulate(loaded: LoadedScenario, progress: bool | Callable[[float, int], None] = False):
     """Run in a temporary folder and return the time history as an in-memory xarray.Dataset
-    (time in plain seconds, as `open_result` gives it)."""
+    (time in plain seconds, as `open_result` gives it). `progress=True` shows a progress bar
+    (in a terminal or a Jupyter notebook); a function is called as `progress(t, step)`."""
     import tempfile
+    from contextlib import nullcontext
 
     import xarray as xr
 
-    with tempfile.TemporaryDirectory(prefix="fydik-") as folder:
-        result = run(loaded, Path(folder) / "result.nc")
+    from .progress import run_progress
+
+    bar = run_progress(loaded.scenario.solver.end_time) if progress is True else nullcontext(progress or None)
+    with tempfile.TemporaryDirectory(prefix="fydik-") as folder, bar as update:
+        result = run(loaded, Path(folder) / "result.nc", progress=update)
         return xr.load_dataset(result.path, decode_times=False)

@@ -3,9 +3,11 @@ parameters, validate, check cross-references; every problem carries its YAML lin
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+import yaml
 from pydantic import ValidationError
 
 from ..errors import Problem, ScenarioError
@@ -45,8 +47,51 @@ def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
 
 def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
               folder: str | Path | None = None) -> LoadedScenario:
-    """`folder`: where the tables' relative paths start (default: the working directory)."""
+    """`folder`: where the tables' relative paths start (default: the working directory).
+    A mapping instead of text is loaded as by `load_data`."""
+    if isinstance(text, Mapping):
+        return load_data(text, overrides, folder)
+    if not isinstance(text, str):
+        raise TypeError(f"load_text takes YAML text (or a mapping, as load_data), not {type(text).__name__}")
     return _load(parse(text), overrides, Path(folder) if folder is not None else None)
+
+
+def load_data(data: Mapping, overrides: list[str] | tuple[str, ...] = (),
+              folder: str | Path | None = None) -> LoadedScenario:
+    """A scenario given as data (a dict of lists, numbers and text, as YAML would give it),
+    checked exactly as a file is: the same errors, with paths but no line numbers. Tuples
+    count as lists and numpy numbers and arrays as numbers and lists; `data` is not changed.
+    The scenario's `text` (kept in the output file) is the data written as YAML."""
+    problems: list[Problem] = []
+    plain = _plain(data, (), problems)
+    if problems:
+        raise ScenarioError(problems)
+    text = yaml.safe_dump(plain, sort_keys=False, allow_unicode=True)
+    return _load(Source(plain, {}, text), overrides, Path(folder) if folder is not None else None)
+
+
+def _plain(value, path: tuple, problems: list[Problem]):
+    """A copy of `value` in the types YAML gives (dict, list, str, int, float, bool, None)."""
+    if value is None or type(value) in (bool, int, float, str):
+        return value
+    if type(value).__module__ == "numpy":  # numpy scalars and arrays (np.float64 is a float subclass)
+        return _plain(value.tolist(), path, problems) if hasattr(value, "tolist") else value
+    for kind in (bool, int, float, str):  # subclasses (enums, ...) as their plain type
+        if isinstance(value, kind):
+            return kind(value)
+    if isinstance(value, Mapping):
+        out = {}
+        for key, item in value.items():
+            if not isinstance(key, (str, int, float, bool)):
+                problems.append(Problem(path, f"a key must be text or a number, got {key!r}"))
+                continue
+            out[key] = _plain(item, path + (key,), problems)
+        return out
+    if isinstance(value, (list, tuple)):
+        return [_plain(item, path + (n,), problems) for n, item in enumerate(value)]
+    problems.append(Problem(path, f"must be a number, text, true/false, null, a list or a mapping, "
+                                  f"got {type(value).__name__} {value!r}"))
+    return None
 
 
 def load_parsed(source: Source, overrides: list[str] | tuple[str, ...] = (),
@@ -66,10 +111,11 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
         raise ScenarioError([Problem((), "the scenario must be a mapping of keys (name, points, solver, …)",
                                      source.lines.get(()))])
     data = source.data
+    written = set(data)
     problems = apply_overrides(data, overrides)
     if problems:
         raise ScenarioError(problems)
-    source.created = {key for key in data if (key,) not in source.lines}
+    source.created = set(data) - written
     parameters, problems = resolve_parameters(data.get("parameters"))
     if problems:
         raise ScenarioError(_with_lines(problems, source))
