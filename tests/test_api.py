@@ -94,3 +94,41 @@ def test_simulate_shows_progress_when_asked(capsys):
     assert calls[0] == (0.0, 0) and calls[-1] == (pytest.approx(0.2), 200)
     assert all(a[1] <= b[1] for a, b in zip(calls, calls[1:]))
     np.testing.assert_array_equal(again.x.values, ds.x.values)
+
+
+def test_the_progress_bar_updates_one_notebook_output_in_place(monkeypatch):
+    """In Jupyter the bar is one output updated through IPython's display_id (rich's own live
+    display there needs ipywidgets). IPython is faked: the test checks what fydik asks of it."""
+    import sys
+    import types
+
+    from rich.console import Console
+
+    from fydik_cli.progress import run_progress
+
+    shown = []
+
+    class Handle:
+        def update(self, renderable):
+            shown.append(renderable)
+
+    def display(renderable, display_id=False):
+        assert display_id is True
+        shown.append(renderable)
+        return Handle()
+
+    ipython = types.ModuleType("IPython")
+    ipython.display = types.ModuleType("IPython.display")
+    ipython.display.display = display
+    monkeypatch.setitem(sys.modules, "IPython", ipython)
+    monkeypatch.setitem(sys.modules, "IPython.display", ipython.display)
+    console = Console(force_jupyter=True, width=100)
+    with run_progress(2.0, console) as update:
+        for step in range(0, 201, 50):
+            update(step / 100, step)
+    import io
+
+    recorder = Console(width=100, record=True, file=io.StringIO())
+    recorder.print(shown[-1])
+    last = recorder.export_text()
+    assert len(shown) >= 3 and "t = 2 / 2 s" in last and "100.0%" in last, last

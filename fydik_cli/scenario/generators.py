@@ -5,9 +5,10 @@ selections; the `supports:` section; loads on selections.
 `expand(data, parameters, source)` rewrites the parsed YAML data (after --set overrides
 and parameters, before `Scenario.model_validate`): generated points, springs and
 rotational springs are appended after the user's own, supports are written into the
-points' `fixed`/`prescribed`, loads on selections become one load per point, and a
-one-point selection name (`beam1.end`) used where a point id belongs is replaced by the
-id. What reaches the Scenario model is an ordinary scenario (`fydik expand` prints it).
+points' `fixed`/`prescribed`, loads on selections and line loads along beams become one
+load per point, and a one-point selection (`beam1.end`, `{near: [x, y]}`) used where a
+point id belongs is replaced by the id. What reaches the Scenario model is an ordinary
+scenario (`fydik expand` prints it).
 
 Ids. Chains (beam, polyline, arc, ring): points `<name>.<k>`, springs `<name>.s<k>` (point k
 to k+1), rotational springs `<name>.r<k>` (at point k). Frames: node points `<name>.<node>`,
