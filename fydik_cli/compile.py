@@ -156,7 +156,11 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     loads = [np.array(load_point, dtype=INT), np.array(load_fx, dtype=FLOAT), np.array(load_fy, dtype=FLOAT),
              np.array(load_tf, dtype=INT)]
     if ramped:  # gravity in time: a time-dependent load m·g on every point, all with one time function,
-        # first (as constant gravity is added first, so that f = 1 gives the same sums)
+        # first (as constant gravity is added first, so that f = 1 gives the same sums). The engine
+        # evaluates f(t) per load, as for any load: a kernel that evaluated it once for all would
+        # change the machine code of every scene (measured ~2 % slower on the lattice), while
+        # this costs only the scenes that have it (+16 % for a ramp, +45 % for a harmonic f on
+        # the benchmark lattice, against once per evaluation)
         tf = time_function(gravity.time)
         for k, values in enumerate((np.arange(n), mass * gx, mass * gy, np.full(n, tf))):
             loads[k] = np.concatenate([values.astype(loads[k].dtype), loads[k]])

@@ -181,8 +181,7 @@ def test_rhs_matches_naive(network):
 
 def test_gravity_in_time_is_a_load_per_point_and_matches_naive():
     """Gravity with a time function compiles to one time-dependent load m·g per point, all
-    with one time function (evaluated once per right-hand side by the engine), before the
-    scenario's own; the right-hand side matches naive.py's, which evaluates it per load."""
+    with one time function, before the scenario's own; the right-hand side matches naive.py's."""
     data = naive.random_network(3)
     g = data["gravity"]
     data["gravity"] = {"acceleration": g, "time": {"type": "harmonic", "frequency": 1.3, "amplitude": 0.7,

@@ -274,8 +274,7 @@ def point_forces(sc, t, state, fx, fy):
 @njit(cache=True, error_model="numpy", inline="always")
 def add_point_forces(sc, t, state, fx, fy):
     """Add the forces that act on listed points (gravity and constant loads where they are
-    non-zero, time-dependent loads and gravity, nonlinear damping); returns (load power,
-    dissipated power)."""
+    non-zero, time-dependent loads, nonlinear damping); returns (load power, dissipated power)."""
     n = sc.mass.size
     vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
     load_power = 0.0
@@ -285,12 +284,9 @@ def add_point_forces(sc, t, state, fx, fy):
         fx[i] += cfx[q]
         fy[i] += cfy[q]
         load_power += cfx[q] * vx[i] + cfy[q] * vy[i]  # always: the blow-up guard needs it
-    last_tf, f = -1, 0.0
     for q in range(sc.load_point.size):
         tf = sc.load_tf[q]
-        if tf != last_tf:  # loads that share a time function (time-dependent gravity) in a row: one evaluation
-            f, _, _ = time_value(sc.tf_kind[tf], sc.tf_pool, sc.tf_start[tf], t)
-            last_tf = tf
+        f, _, _ = time_value(sc.tf_kind[tf], sc.tf_pool, sc.tf_start[tf], t)
         i = sc.load_point[q]
         lx, ly = sc.load_fx[q] * f, sc.load_fy[q] * f
         fx[i] += lx

@@ -11,7 +11,7 @@ SCENE_FIELDS = (
     "forced_point", "forced_fx", "forced_fy",
     # whether the dissipated energy is integrated (only when energies are written)
     "track_energy",
-    # time-dependent loads (n_loads): gravity in time (one per point, one time function), then the scenario's
+    # time-dependent loads (n_loads)
     "load_point", "load_fx", "load_fy", "load_tf",
     # time functions (n_tf) and their pool
     "tf_kind", "tf_start", "tf_pool",
