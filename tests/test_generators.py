@@ -867,3 +867,15 @@ def test_schema_documents_the_new_keys():
     assert schema["anyOf"] == [{"required": ["points"]}, {"required": ["generators"]}]
     for kind in ("Beam", "Polyline", "Arc", "Ring", "Frame", "Lattice", "RandomLattice"):
         assert schema["$defs"][kind]["description"]
+    assert {"beam", "line_load"} <= set(schema["$defs"]["Load"]["properties"])
+    assert "points" not in schema.get("required", [])
+
+
+def test_reference_does_not_mark_points_required_when_generators_make_them():
+    """docs/scenario-format.md is generated from the models: `points` may be left out."""
+    from fydik_cli.reference import markdown
+
+    (row,) = [line for line in markdown().splitlines() if line.startswith("| `points` | list of Point")]
+    assert row.split(" | ")[2] == "**required** unless `generators`"
+    assert [p.id for p in load(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free"))
+            .scenario.points][:2] == ["b.0", "b.1"]

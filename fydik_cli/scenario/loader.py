@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from functools import cache
 from pathlib import Path
 
 import yaml
@@ -242,10 +243,7 @@ def _suggestion(path: tuple, data) -> str:
     if not isinstance(mapping, dict):
         return ""
     written = {key for key in mapping if key != path[-1]}
-    scores: dict[frozenset, int] = {}
-    for model in _strict_models():
-        keys = frozenset(field.alias or name for name, field in model.model_fields.items())
-        scores[keys] = len(keys & written)
+    scores = {keys: len(keys & written) for keys in _model_keys()}
     best = max(scores.values(), default=0)
     if best == 0:
         return ""
@@ -253,14 +251,16 @@ def _suggestion(path: tuple, data) -> str:
     return did_you_mean(path[-1], sorted(known))
 
 
-def _strict_models() -> list[type]:
+@cache
+def _model_keys() -> list[frozenset]:
+    """The keys of every scenario model (StrictModel and its subclasses, recursively)."""
     from .base import StrictModel
 
     found, pending = [], [StrictModel]
     while pending:
         model = pending.pop()
         for sub in model.__subclasses__():
-            found.append(sub)
+            found.append(frozenset(field.alias or name for name, field in sub.model_fields.items()))
             pending.append(sub)
     return found
 
