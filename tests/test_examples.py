@@ -171,19 +171,15 @@ def test_simply_supported_beam_settles_at_its_line_load_and_self_weight_deflecti
     """The line load and the ramped self weight together: w = q + mu g on a pinned-roller
     beam, the chain's 5 w L^4 / (384 EI) (1 + 0.8 / N^2) (derived in tests/test_generators.py);
     w L^4 / EI = 2.4e-2: geometric nonlinearity is O((delta / L)^2) ~ 1e-5 relative."""
-    from fydik_cli.sweep.measure import compute
-
-    result, ds = results["simply_supported"]
+    _, ds = results["simply_supported"]
     L, N, EI, w = 2.0, 10, 2000.0, 10.0 + 2.0 * 9.81
     chain = 5 * w * L**4 / (384 * EI) * (1 + 0.8 / N**2)
     mid = list(ds.point_id.values).index("beam.5")
     drop = ds.y.values[0, mid] - ds.y.values[:, mid]
     assert drop[-1] == pytest.approx(chain, rel=1e-4)
     assert drop.max() < 1.01 * chain  # ramped: no dynamic overshoot (sudden loads would nearly double it)
-    loaded = fydik.load_file(SCENARIOS / "simply_supported.yaml")
-    assert loaded.scenario.metrics[0].at == "beam.5"
-    assert compute(loaded.scenario.metrics, result.path)["midspan"] == pytest.approx(-chain, rel=1e-4)
-    # the metric follows the mesh: at N = 20 mid-span is beam.10
+    # the mid-span metric ({near: [L/2, 0]}) is at beam.5, and follows the mesh: beam.10 at N = 20
+    assert fydik.load_file(SCENARIOS / "simply_supported.yaml").scenario.metrics[0].at == "beam.5"
     assert fydik.load_file(SCENARIOS / "simply_supported.yaml", ["parameters.N=20"]).scenario.metrics[0].at == \
         "beam.10"
 

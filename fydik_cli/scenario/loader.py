@@ -14,7 +14,7 @@ from pydantic import ValidationError
 from ..errors import Problem, ScenarioError
 from ..expressions import ExpressionError, evaluate, names_in
 from .models import Scenario
-from .overrides import apply_override, did_you_mean, parse_path
+from .overrides import apply_override, did_you_mean, parse_path  # noqa: F401 (parse_path: also imported from here)
 from .topology import Topology, resolve
 from .yamlsource import Source, parse
 

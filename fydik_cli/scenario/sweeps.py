@@ -216,7 +216,7 @@ class Sweep(StrictModel):
 
     @model_validator(mode="after")
     def _paths(self):
-        from .loader import parse_path
+        from .overrides import parse_path
 
         seen: dict[str, str] = {}
         blocks = [("grid", self.grid), ("zip", self.zip),
@@ -247,7 +247,7 @@ class Sweep(StrictModel):
 
 def normal_path(path: str) -> str:
     """One spelling of a path: 'points[ c ].velocity [1]' -> 'points[c].velocity[1]'."""
-    from .loader import parse_path
+    from .overrides import parse_path
 
     text = ""
     for part in parse_path(path):
