@@ -466,3 +466,19 @@ def test_random_sweep_from_the_command_line(sweep_file, tmp_path):
     assert cli.invoke(app, args).exit_code == 0 and len(read_manifest(folder)) == 4  # same seed: same cases
     bad = cli.invoke(app, ["sweep", str(sweep_file), "--samples", "4", "--plan"])
     assert bad.exit_code == 2 and "--samples, --seed and --sampling go with --sample" in bad.output
+
+
+@pytest.mark.parametrize("header, message", [
+    ("parameters.k,parameters.m,parameters.k", r"names 'parameters.k' twice \(columns 1 and 3\)"),
+    ("parameters.k,parameters .k", r"names 'parameters .k' twice \(columns 1 \('parameters.k'\) and 2\)"),
+    ("parameters.k,,parameters.m", "column 2 of the header is empty"),
+])
+def test_a_cases_file_with_a_repeated_or_empty_column_is_an_error(sweep_file, tmp_path, header, message):
+    csv = tmp_path / "cases.csv"
+    csv.write_text(header + "\n" + ",".join(["1"] * (header.count(",") + 1)) + "\n")
+    with pytest.raises(ScenarioError, match=message):
+        from_options(cases_file=csv)
+    result = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--cases", str(csv),
+                             "--plan"], capture_output=True, text=True)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert f"--cases: {csv}: " in result.stderr and re.search(message, result.stderr)

@@ -233,6 +233,7 @@ def read_cases(path: str | Path) -> list[dict]:
     if not rows:
         raise ValueError("the file is empty (expected a header of paths and a row per case)")
     header = [cell.strip() for cell in rows[0]]
+    _check_header(header)
     cases = []
     for n, row in enumerate(rows[1:], 2):
         if len(row) != len(header):
@@ -241,3 +242,19 @@ def read_cases(path: str | Path) -> list[dict]:
     if not cases:
         raise ValueError("no cases below the header")
     return cases
+
+
+def _check_header(header: list[str]):
+    """Every column names a path, once (a repeated path would silently take the last column)."""
+    seen: dict[str, int] = {}
+    for column, path in enumerate(header, 1):
+        if not path:
+            raise ValueError(f"column {column} of the header is empty (each column names a path)")
+        try:
+            key = normal_path(path)
+        except ValueError:
+            key = path  # not a path: the sweep reports it with its place
+        if key in seen:
+            same = "" if path == header[seen[key] - 1] else f" ('{header[seen[key] - 1]}')"
+            raise ValueError(f"the header names '{path}' twice (columns {seen[key]}{same} and {column})")
+        seen[key] = column
