@@ -482,3 +482,27 @@ def test_a_cases_file_with_a_repeated_or_empty_column_is_an_error(sweep_file, tm
                              "--plan"], capture_output=True, text=True)
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert f"--cases: {csv}: " in result.stderr and re.search(message, result.stderr)
+
+
+def test_a_failed_case_has_no_metrics_and_its_status_says_why(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    unstable = from_options(grid=["parameters.k=1,1e12"], zips=["solver.step=0.01"])  # 1e12 blows up with euler
+    outcome = run_sweep(make_plan(sweep_file, ["solver.method=euler"], unstable), folder, make_executor(1))
+    failed = next(r for r in outcome.records if r.status == "failed")
+    assert failed.metrics == dict.fromkeys(["amplitude", "x_end", "t_peak", "crossing", "max_force", "energy_end"])
+    assert "non-finite" in failed.error or "blew up" in failed.error or "energy" in failed.error, failed.error
+    with netCDF4.Dataset(folder / f"{failed.case}.partial.nc") as partial:  # its frames are still there to look at
+        assert len(partial["time"]) > 1
+    # a folder written before, whose failed record carries metrics of the partial frames
+    manifest = folder / "manifest.jsonl"
+    manifest.write_text(manifest.read_text().replace('"amplitude":null', '"amplitude":0.001'))
+    assert read_manifest(folder)[failed.case].metrics["amplitude"] == 0.001
+    result = subprocess.run([sys.executable, "-m", "fydik_cli", "collect", str(folder), "-o", str(tmp_path / "c.nc"),
+                             "--summaries"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    with xr.open_dataset(tmp_path / "c.nc") as ds:
+        row = list(ds.status.values).index("failed")
+        assert ds.error.values[row] == failed.error
+        assert all(np.isnan(ds[m].values[row]) for m in failed.metrics)
+        assert not np.isnan(ds.amplitude.values[1 - row])  # the done case keeps its metrics

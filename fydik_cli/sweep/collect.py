@@ -168,9 +168,11 @@ def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metr
             var.setncatts({"units": unit, "long_name": what, "coordinates": " ".join(aux)})
         for name in metrics:
             var = out.createVariable(name, "f8", ("case",), fill_value=np.nan)
-            values = [c.record.metrics.get(name) if c.record else None for c in cases]
+            values = [c.record.metrics.get(name) if c.status == "done" else None for c in cases]
             var[:] = np.array([np.nan if v is None else v for v in values])
-            var.setncatts({"long_name": f"metric {name}", "coordinates": " ".join(aux)})
+            var.setncatts({"long_name": f"metric {name}", "coordinates": " ".join(aux),
+                           "comment": "NaN where the case is not done (see status and error) or where the "
+                                      "metric has no value (a threshold never crossed)"})
         out.setncatts({"Conventions": "CF-1.11", "title": f"sweep {plan['name'] if plan else folder.name}",
                        "fydik_sweep": json.dumps({k: v for k, v in (plan or {}).items() if k != "cases"}),
                        "fydik_histories": "yes" if histories else "no (summaries only)"})

@@ -70,13 +70,12 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
         try:
             result = run(loaded, own)
         except RunError as exc:
+            # no metrics from the frames before the failure: a maximum or a final value of a run
+            # that stopped part-way looks like a real outcome and is not one (NaN in `collect`)
             record.status, record.error = "failed", str(exc)
+            record.metrics = dict.fromkeys(m.name for m in loaded.scenario.metrics)
             partial = getattr(exc, "partial", None)
-            if partial is not None and Path(partial).exists():
-                try:  # the metrics of the frames before the failure are still an outcome
-                    record.metrics = compute(loaded.scenario.metrics, Path(partial))
-                except Exception:  # noqa: BLE001 - a torn partial file has no metrics
-                    record.metrics = {}
+            if partial is not None and Path(partial).exists():  # kept to look at, not measured
                 os.replace(partial, folder / f"{task.id}.partial.nc")
         else:
             record.metrics = compute(loaded.scenario.metrics, result.path)
