@@ -424,10 +424,12 @@ def sweep(
                         "independent or latin_hypercube.")] = None,
     cases: Annotated[Optional[Path], typer.Option("--cases", help="Explicit cases: a CSV file with a header "
                                                   "of paths and a row per case.")] = None,
-    plan: Annotated[bool, typer.Option("--plan", help="List the cases, their count, output size and run "
-                                       "time; run nothing.")] = False,
+    plan: Annotated[bool, typer.Option("--plan", help="Show the cases (a summary when there are many), their "
+                                       "count, output size and run time; run nothing.")] = False,
+    list_: Annotated[bool, typer.Option("--list", help="With --plan: every case, however many.")] = False,
     workers: Annotated[Optional[int], typer.Option("--workers", "-w", help="Worker processes (default: the "
-                                                   "core count; 1 runs in this process).")] = None,
+                       "CPUs allocated to the job (SLURM_CPUS_PER_TASK, PBS_NUM_PPN, NCPUS, NSLOTS) or else "
+                       "that this process may use; 1 runs in this process).")] = None,
     dask: Annotated[Optional[str], typer.Option("--dask", help="'local': run on a Dask LocalCluster "
                                                 "of --workers processes.")] = None,
     scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Run on the Dask cluster at "
@@ -437,24 +439,37 @@ def sweep(
     retry_failed: Annotated[bool, typer.Option("--retry-failed", help="Rerun cases that failed before "
                                                "(errors and unfinished cases are rerun anyway).")] = False,
     force: Annotated[bool, typer.Option("--force", help="Rerun every case, even finished ones.")] = False,
+    replan: Annotated[bool, typer.Option("--replan", help="Plan the sweep anew from the inputs as they are now, "
+                                         "though the folder was planned from others (finished cases still in "
+                                         "the new plan are kept).")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
 ):
     """Run many cases of a scenario: a grid, paired lists, ranges, random samples or an
     explicit list over any value addressed as by --set.
 
-    Every case is validated before any runs. Re-running the same command resumes: finished
-    cases are skipped. Collect the results with `fydik collect FOLDER -o sweep.nc`.
+    Every case is validated before any runs, and the plan is kept in the folder: re-running
+    the same command (or another --shard) runs the planned cases and resumes (finished
+    cases are skipped); a changed scenario is refused unless --replan. Collect the results
+    with `fydik collect FOLDER -o NAME-sweep.nc`.
     """
+    import signal
+
     from .errors import InvalidCases, ScenarioError, SweepError
-    from .sweep import from_options, make_executor, make_plan, run_sweep, select
+    from .sweep import from_options, make_executor, run_sweep, select
     from .sweep.cases import calibrate
+    from .sweep.executors import default_workers
     from .sweep.report import failure_line, failures, invalid_lines, plan_lines, summary_rows
+    from .sweep.snapshot import plan_in, read_snapshot, refusal, same_cases
 
     try:
         declared = from_options(grid or (), zip_ or (), sample or (), samples, seed, sampling, cases)
         shard_pair = _shard(shard)
         executor = make_executor(workers, dask, scheduler)
-        the_plan = make_plan(scenario, set_ or [], declared)
+        if list_ and not plan:
+            raise SweepError("--list goes with --plan (it lists the planned cases)")
+        base = _load(scenario, set_)
+        folder = output or Path(f"{base.scenario.name}-sweep")
+        the_plan, changed = plan_in(folder, scenario, set_ or [], declared, base)
     except InvalidCases as exc:
         for line in invalid_lines(exc):
             _err(line)
@@ -467,30 +482,45 @@ def sweep(
     except SweepError as exc:
         _err(f"error: {exc}")
         raise typer.Exit(exc.exit_code) from None
-    folder = output or Path(f"{the_plan.name}-sweep")
     if plan:
+        try:
+            selection = select(the_plan, folder, shard_pair, retry_failed, force) if folder.is_dir() else None
+            snapshot = read_snapshot(folder) if changed else None
+        except SweepError as exc:
+            _err(f"error: {exc}")
+            raise typer.Exit(exc.exit_code) from None
         rate = calibrate(the_plan)
-        selection = select(the_plan, folder, shard_pair, retry_failed, force) if folder.is_dir() else None
-        for line in plan_lines(the_plan, selection, rate, executor.workers, shard_pair):
+        why = default_workers()[1] if workers is None and dask is None and scheduler is None else None
+        for line in plan_lines(the_plan, selection, rate, executor.workers, shard_pair, list_, why):
             typer.echo(line)
+        if snapshot is not None and not same_cases(snapshot, the_plan):
+            _warn(f"{refusal(folder, snapshot, the_plan)}".replace("running this one", "a run of this plan", 1))
+        elif snapshot is not None:
+            _err("note: the inputs changed since the folder's plan, but none of its cases did")
         return
     from rich.console import Console
 
     console = Console(stderr=True)
     events = None if quiet else _SweepProgress(console)
-    try:
-        if events is None:
-            outcome = run_sweep(the_plan, folder, executor, shard=shard_pair, retry_failed=retry_failed, force=force)
-        else:
-            with events:
-                outcome = run_sweep(the_plan, folder, executor, shard=shard_pair, retry_failed=retry_failed,
-                                    force=force, events=events)
-    except KeyboardInterrupt:
-        _err(f"interrupted; finished cases are in {folder}/manifest*.jsonl: run the same command to resume")
-        raise typer.Exit(130) from None
-    except SweepError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
+    options = dict(shard=shard_pair, retry_failed=retry_failed, force=force, replan=replan)
+    with _terminate_as_interrupt():  # SIGTERM (scancel, a walltime limit) stops the sweep as Ctrl-C does
+        try:
+            if events is None:
+                outcome = run_sweep(the_plan, folder, executor, **options)
+            else:
+                with events:
+                    outcome = run_sweep(the_plan, folder, executor, events=events, **options)
+        except KeyboardInterrupt as exc:
+            signum = getattr(exc, "signum", None)
+            how = f" by {signal.Signals(signum).name}" if signum else ""
+            _err(f"interrupted{how}: the running cases were stopped; finished cases are in "
+                 f"{folder}/manifest*.jsonl: run the same command to resume")
+            raise typer.Exit(128 + signum if signum else 130) from None
+        except SweepError as exc:
+            _err(f"error: {exc}")
+            raise typer.Exit(exc.exit_code) from None
+    for note in outcome.notes:
+        _err(f"note: {note}")
     if quiet:
         for record in failures(outcome):
             _err(failure_line(record))
@@ -595,6 +625,9 @@ def collect(
         _err(f"error: cannot write {output}: {exc}")
         raise typer.Exit(1) from None
     what = "time histories and summaries" if done.histories else "summaries only"
+    for manifest, line in done.torn:
+        _err(f"note: {manifest} line {line} is an unfinished record (the last write of a killed driver): "
+             "skipped; its case counts as not run, and the next `fydik sweep` runs it again")
     if done.reason and not summaries:
         _err(f"note: {done.reason}: collected the summaries only")
     left = ", ".join(f"{n} {status}" for status, n in done.left_out.items())

@@ -55,8 +55,24 @@ class CompiledScene:
 
     @property
     def n_frames(self) -> int:
-        """Frames written: the initial state, every `every` steps, and the end."""
-        return 1 + self.total_steps // self.every + (1 if self.total_steps % self.every else 0)
+        return frame_count(self.total_steps, self.every)
+
+
+def frame_count(total_steps: int, every: int) -> int:
+    """Frames written: the initial state, every `every` steps, and the end."""
+    return 1 + total_steps // every + (1 if total_steps % every else 0)
+
+
+def schedule(solver, output) -> tuple[int, int]:
+    """(steps of the run, steps between frames) of a scenario's solver and output settings."""
+    total_steps = max(1, math.ceil(solver.end_time / solver.step - 1e-9))
+    if output.every is not None:
+        every = output.every
+    elif output.dt is not None:
+        every = max(1, round(output.dt / solver.step))
+    else:
+        every = max(1, math.ceil(total_steps / DEFAULT_FRAMES))
+    return total_steps, every
 
 
 class _Pool:
@@ -279,13 +295,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
 
     state = np.concatenate([x0, y0, vx0, vy0, np.zeros(codes.N_AUX)])
     solver = sc.solver
-    total_steps = max(1, math.ceil(solver.end_time / solver.step - 1e-9))
-    if sc.output.every is not None:
-        every = sc.output.every
-    elif sc.output.dt is not None:
-        every = max(1, round(sc.output.dt / solver.step))
-    else:
-        every = max(1, math.ceil(total_steps / DEFAULT_FRAMES))
+    total_steps, every = schedule(solver, sc.output)
     features = {
         "damping": bool(damp[0].size or linear_point.size),
         "nonlinear_damping": bool(damp[0].size),

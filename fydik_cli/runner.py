@@ -74,7 +74,12 @@ class Frames:
 
     @staticmethod
     def bytes_per_frame(compiled: CompiledScene) -> int:
-        return 8 * (4 * compiled.n_points + 4 * len(compiled.spring_ids) + 4 * len(compiled.rotational_ids) + 7)
+        return frame_bytes(compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids))
+
+
+def frame_bytes(points: int, springs: int, rotational_springs: int) -> int:
+    """Bytes of one frame in float64 (state, forces, elongations, moments, rotations, energies)."""
+    return 8 * (4 * points + 4 * springs + 4 * rotational_springs + 7)
 
 
 class _Integrator:

@@ -22,6 +22,11 @@ from .base import StrictModel
 
 FORBIDDEN_ROOTS = ("sweep", "metrics")
 """Sweeping these would change the sweep itself or only what is measured."""
+EXECUTION = (("solver", "threads"), ("output", "compression"))
+"""Settings of how a case runs, not of what it computes: the parallel engine sums the same
+forces in another order (results agree to round-off), zlib is lossless. They are no part of
+a case's identity, so they cannot be swept (nor can `output.checkpoint`, which `fydik sweep`
+does not write); `--set` gives them to every case."""
 
 
 def _scalar(value: object) -> bool | int | float | str:
@@ -228,6 +233,9 @@ class Sweep(StrictModel):
                     parts = parse_path(path)
                 except ValueError as exc:
                     raise ValueError(f"{block}: '{path}' is not a --set path: {exc}") from None
+                if tuple(parts[:2]) in (*EXECUTION, ("output", "checkpoint")):
+                    raise ValueError(f"{block}: '{path}' cannot be swept: it sets how a case runs, not what it "
+                                     "computes (give it to every case with --set)")
                 if parts[0] in FORBIDDEN_ROOTS or parts[:2] == ["output", "path"]:
                     raise ValueError(f"{block}: '{path}' cannot be swept (each case's output path is set by the sweep)"
                                      if parts[0] == "output" else f"{block}: '{path}' cannot be swept")

@@ -2,9 +2,10 @@
 and named by a hash of its normalised scenario.
 
 The case id is the sha256 of the validated scenario's JSON (every expression already a
-number, every default filled in), leaving out only what does not change the result: the
-output path, the `sweep:` section and the `metrics:`. So the same case declared twice, or
-in two spellings, has one id, and a changed model gives a new one.
+number, every default filled in), leaving out what does not change the result: the
+output path, the `sweep:` section, the `metrics:`, the checkpoints, and the settings of
+how a case runs (EXECUTION). So the same case declared twice, or in two spellings, or run
+on another number of threads, has one id, and a changed model gives a new one.
 """
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ from pathlib import Path
 
 from ..errors import InvalidCases, Problem, ScenarioError, SweepError
 from ..scenario import LoadedScenario, load_file, parse_path
-from ..scenario.sweeps import Sweep
+from ..scenario.sweeps import EXECUTION, Sweep
 from .declare import expand, override, show
 
 ID_LENGTH = 16
@@ -26,8 +27,12 @@ _EXCLUDE = {"output": {"path"}, "sweep": True, "metrics": True}
 
 def case_id(loaded: LoadedScenario) -> str:
     """Stable id of a validated scenario (hex)."""
-    dump = loaded.scenario.model_dump(mode="json", exclude=_EXCLUDE)
-    if _reads_tables(loaded.scenario):  # the table files' content is not in the text
+    scenario = loaded.scenario
+    dump = scenario.model_dump(mode="json", exclude=_EXCLUDE)
+    for section, key in EXECUTION:  # their defaults, not their values: the ids of sweeps that never
+        model = getattr(scenario, section)  # set them stay what they were before they were left out
+        dump[section][key] = type(model).model_fields[key].default
+    if _reads_tables(scenario):  # the table files' content is not in the text
         dump["structure"] = loaded.topology.digest()
     text = json.dumps(dump, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(_HASH_SALT + text.encode()).hexdigest()[:ID_LENGTH]
@@ -36,6 +41,27 @@ def case_id(loaded: LoadedScenario) -> str:
 def _reads_tables(scenario) -> bool:
     return any(hasattr(item, "table") for key in ("points", "springs", "rotational_springs")
                for item in getattr(scenario, key))
+
+
+def table_files(scenario) -> set[str]:
+    """The table files a scenario reads, as written in it."""
+    return {item.table for key in ("points", "springs", "rotational_springs") for item in getattr(scenario, key)
+            if hasattr(item, "table")}
+
+
+def file_digest(name: str, folder: Path | None) -> str | None:
+    """sha256 of a table file (relative names from the scenario's folder), None if unreadable."""
+    path = Path(name).expanduser()
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    digest = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            for block in iter(lambda: handle.read(1 << 20), b""):
+                digest.update(block)
+    except OSError:
+        return None
+    return digest.hexdigest()
 
 
 @dataclass
@@ -95,6 +121,10 @@ class Plan:
     name: str
     metrics: list = field(default_factory=list)
     """The scenario's metrics (the same for every case: they cannot be swept)."""
+    sweep_from: str = "file"
+    """Where the sweep was declared: 'file' (its `sweep:` section) or 'options' (the command line)."""
+    tables: dict[str, str | None] = field(default_factory=dict)
+    """Table file (as the scenario names it) -> sha256 of its content, for every table a case reads."""
 
     @property
     def total_bytes(self) -> int:
@@ -107,23 +137,14 @@ class Plan:
             raise SweepError(f"shard {k}/{n}: need 0 <= K < N (K counts from 0)")
         return self.cases[k::n]
 
-    def description(self) -> dict:
-        """What sweep.json records: deterministic (no times), so every shard writes the same."""
-        return {"format": "fydik-sweep-1", "name": self.name, "scenario": self.template.path,
-                "overrides": list(self.template.overrides), "paths": self.paths,
-                "sweep": self.sweep.model_dump(mode="json", exclude_defaults=True),
-                "cases": [{"index": c.index, "id": c.id, "parameters": c.values} for c in self.cases]}
-
 
 def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
-              sweep: Sweep | None = None) -> Plan:
+              sweep: Sweep | None = None, base: LoadedScenario | None = None) -> Plan:
     """Expand and validate every case (raise InvalidCases listing the bad ones: then
-    nothing may run). `sweep` (from the command line) replaces the file's section."""
-    from ..compile import compile_scene
-    from ..runner import Frames
-    from ..solvers import METHODS
-
-    base = load_file(scenario, list(overrides))
+    nothing may run). `sweep` (from the command line) replaces the file's section; `base`
+    is the file loaded with `overrides` already, if it was."""
+    base = base if base is not None else load_file(scenario, list(overrides))
+    sweep_from = "options" if sweep is not None else "file"
     sweep = sweep if sweep is not None else base.scenario.sweep
     if sweep is None:
         raise SweepError(f"{scenario} declares no sweep: add a `sweep:` section or give --grid, --zip, "
@@ -138,6 +159,7 @@ def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
     cases: list[PlannedCase] = []
     invalid: list[tuple[int, dict, list[Problem]]] = []
     seen: dict[str, PlannedCase] = {}
+    tables = table_files(base.scenario)
     for index, values in enumerate(values_list):
         case_overrides = tuple(override(p, v) for p, v in values.items())
         try:
@@ -151,16 +173,31 @@ def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
             invalid.append((index, values, [Problem((), f"the same scenario as case {first.index} "
                                                           f"({first.label()}): every case must differ")]))
             continue
-        compiled = compile_scene(loaded)
-        per_frame = Frames.bytes_per_frame(compiled) * (0.5 if loaded.scenario.output.precision == "float32" else 1)
-        elements = compiled.n_points + len(compiled.spring_ids) + len(compiled.rotational_ids)
-        stages = getattr(METHODS.get(compiled.method), "stages", 4)
-        seen[cid] = case = PlannedCase(index, values, cid, case_overrides, compiled.n_frames,
-                                       int(compiled.n_frames * per_frame), compiled.total_steps * stages * elements)
+        seen[cid] = case = planned_case(index, values, cid, case_overrides, loaded)
         cases.append(case)
+        tables |= table_files(loaded.scenario)
     if invalid:
         raise InvalidCases(invalid, len(values_list))
-    return Plan(template, sweep, list(values_list[0]), cases, base.scenario.name, list(base.scenario.metrics))
+    folder = Path(scenario).parent
+    return Plan(template, sweep, list(values_list[0]), cases, base.scenario.name, list(base.scenario.metrics),
+                sweep_from, {name: file_digest(name, folder) for name in sorted(tables)})
+
+
+def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...], loaded: LoadedScenario) -> PlannedCase:
+    """A case's frames, size and work from its validated scenario (counted, not compiled: the
+    plan costs the same whatever the size of the scene's arrays)."""
+    from ..compile import frame_count, schedule
+    from ..runner import frame_bytes
+    from ..solvers import METHODS
+
+    sc, topology = loaded.scenario, loaded.topology
+    counts = len(topology.point_ids), len(topology.spring_ids), len(topology.rotational_ids)
+    total_steps, every = schedule(sc.solver, sc.output)
+    frames = frame_count(total_steps, every)
+    per_frame = frame_bytes(*counts) * (0.5 if sc.output.precision == "float32" else 1)
+    stages = getattr(METHODS.get(sc.solver.method), "stages", 4)
+    return PlannedCase(index, values, cid, overrides, frames, int(frames * per_frame),
+                       total_steps * stages * sum(counts))
 
 
 def _is_new_parameter(path: str, base: LoadedScenario) -> bool:

@@ -20,7 +20,9 @@ import numpy as np
 
 from ..errors import SweepError
 from ..scenario.metrics import RESERVED
-from .manifest import CaseRecord, read_manifest, read_plan
+from .declare import show
+from .manifest import CaseRecord, scan_manifests
+from .snapshot import read_snapshot
 
 TOPOLOGY = ("point_id", "spring_id", "rotational_spring_id", "spring_points", "rotational_spring_points")
 SHARED = (*TOPOLOGY, "network", "time")
@@ -38,6 +40,8 @@ class Collected:
     """Why only summaries, when so."""
     left_out: dict[str, int] = field(default_factory=dict)
     """Cases without a time history, by status (failed, error, not run)."""
+    torn: list[tuple[str, int]] = field(default_factory=list)
+    """(manifest, line) of unfinished records (a killed driver's last write), skipped."""
 
 
 @dataclass(frozen=True)
@@ -57,7 +61,8 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     folder, output = Path(folder), Path(output)
     if not folder.is_dir():
         raise SweepError(f"{folder} is not a folder")
-    plan, records = read_plan(folder), read_manifest(folder)
+    plan, manifests = read_snapshot(folder), scan_manifests(folder)
+    records = manifests.records
     if plan is not None:
         cases = [_Case(c["index"], c["id"], c["parameters"], records.get(c["id"])) for c in plan["cases"]]
     elif records:
@@ -79,21 +84,52 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     metrics = _metric_names(chosen)
     output.parent.mkdir(parents=True, exist_ok=True)
     partial = output.with_name(output.stem + ".partial" + (output.suffix or ".nc"))
-    _write(partial, folder, plan, chosen, metrics, histories)
+    try:
+        _write(partial, folder, plan, chosen, metrics, histories)
+    except BaseException:
+        partial.unlink(missing_ok=True)  # never a half-written dataset
+        raise
     os.replace(partial, output)
-    return Collected(output, len(chosen), histories, reason if not histories else None, left_out)
+    return Collected(output, len(chosen), histories, reason if not histories else None, left_out, manifests.torn)
+
+
+class UnreadableCase(SweepError):
+    """A finished case's file cannot be read (damaged, truncated)."""
+
+
+def _unreadable(folder: Path, cases: list[tuple["_Case", Exception]]) -> UnreadableCase:
+    lines = [f"{'a case file is' if len(cases) == 1 else f'{len(cases)} case files are'} unreadable, so the "
+             "sweep cannot be collected:"]
+    for case, exc in cases[:20]:
+        lines.append(f"  case {case.index} ({show(case.parameters)}): {folder / case.record.file}: {exc}")
+    if len(cases) > 20:
+        lines.append(f"  ... and {len(cases) - 20} more")
+    lines.append("remove " + ("it" if len(cases) == 1 else "them") + " and run the sweep again (a finished case "
+                 "whose file is missing runs again), or collect the summaries only (--summaries), which reads "
+                 "the manifest and not the case files")
+    return UnreadableCase("\n".join(lines))
+
+
+def _read_failure(exc: Exception) -> str:
+    return getattr(exc, "strerror", None) or str(exc) or type(exc).__name__
 
 
 def _mismatch(folder: Path, done: list[_Case]) -> str | None:
     """Why the finished cases cannot share dimensions (None if they can)."""
     import netCDF4
 
-    reference = None
+    reference, unreadable = None, []
     for case in done:
-        with netCDF4.Dataset(folder / case.record.file) as ds:
-            ds.set_auto_mask(False)
-            signature = {name: np.asarray(ds[name][:]) for name in (*TOPOLOGY, "time") if name in ds.variables}
-            layout = {name: var.dimensions for name, var in ds.variables.items()}
+        try:
+            with netCDF4.Dataset(folder / case.record.file) as ds:
+                ds.set_auto_mask(False)
+                signature = {name: np.asarray(ds[name][:]) for name in (*TOPOLOGY, "time") if name in ds.variables}
+                layout = {name: var.dimensions for name, var in ds.variables.items()}
+        except (OSError, RuntimeError, KeyError, IndexError, ValueError) as exc:  # netCDF4 raises these for damage
+            unreadable.append((case, _read_failure(exc)))
+            continue
+        if unreadable:
+            continue  # only the list of unreadable files matters now
         if reference is None:
             reference, first, first_layout = signature, case, layout
             continue
@@ -104,6 +140,8 @@ def _mismatch(folder: Path, done: list[_Case]) -> str | None:
             if other is None or other.shape != values.shape or not np.array_equal(other, values):
                 what = "time axis" if name == "time" else "topology"
                 return f"cases {first.index} and {case.index} differ in their {what} ({name})"
+    if unreadable:
+        raise _unreadable(folder, unreadable)
     return None
 
 
@@ -215,8 +253,21 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str]):
             coords = " ".join([*aux, *attrs.pop("coordinates", "").split()])
             copy.setncatts({**attrs, "coordinates": coords})
             per_case.append(name)
+    unreadable = []
     for n, case in enumerate(cases):
-        with netCDF4.Dataset(folder / case.record.file) as ds:
+        try:
+            ds = netCDF4.Dataset(folder / case.record.file)
+        except OSError as exc:
+            unreadable.append((case, _read_failure(exc)))
+            continue
+        with ds:
             ds.set_auto_mask(False)
             for name in per_case:
-                out[name][n, ...] = ds[name][...]
+                try:
+                    values = ds[name][...]
+                except (OSError, RuntimeError, KeyError, IndexError, ValueError) as exc:  # damage inside the file
+                    unreadable.append((case, f"{name}: {_read_failure(exc)}"))
+                    break
+                out[name][n, ...] = values  # a failure here is one of writing the output
+    if unreadable:
+        raise _unreadable(folder, unreadable)

@@ -26,12 +26,30 @@ def share_cores():
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
-def core_count() -> int:
-    """Cores this process may use (the affinity mask, e.g. a SLURM allocation)."""
+ALLOCATIONS = (("SLURM_CPUS_PER_TASK", "SLURM"), ("PBS_NUM_PPN", "PBS/Torque"), ("NCPUS", "PBS Pro"),
+               ("NSLOTS", "SGE"))
+"""Environment variables in which batch systems give a job's CPU count."""
+
+
+def default_workers() -> tuple[int, str]:
+    """How many worker processes to start when not told, and why: the fewest of the CPUs a
+    batch system allocated (SLURM, PBS, SGE) and the CPUs this process may run on (its
+    affinity mask, which a cgroup or `taskset` narrows; else the machine's core count)."""
     try:
-        return len(os.sched_getaffinity(0))
+        cores, where = len(os.sched_getaffinity(0)), "the CPU affinity mask"
     except AttributeError:  # not Linux
-        return os.cpu_count() or 1
+        cores, where = os.cpu_count() or 1, "the core count"
+    count, why = max(1, cores), f"{where}: {cores}"
+    for variable, system in ALLOCATIONS:
+        text = os.environ.get(variable, "").strip()
+        if text.isdigit() and int(text) >= 1 and int(text) < count:
+            count, why = int(text), f"{variable}={text} ({system})"
+    return count, why
+
+
+def core_count() -> int:
+    """Cores this process may use (default_workers, without the why)."""
+    return default_workers()[0]
 
 
 class Serial:
@@ -63,6 +81,9 @@ class ProcessPool:
 
     def __init__(self, workers: int):
         self.workers = max(1, workers)
+        self.startup: list[float] = []
+        """Seconds from starting each worker process to its being ready for its first case
+        (measured: its first record's arrival less the time that case took)."""
 
     def run(self, template: Template, tasks: list[CaseTask], started: Started | None = None) -> Iterator[CaseRecord]:
         import multiprocessing as mp
@@ -79,11 +100,13 @@ class ProcessPool:
         pending = deque(tasks)
         busy: dict[object, list] = {}  # connection -> [process, task, start time]
         retired = []
+        born: dict[object, float] = {}  # connection -> when its worker was started, until its first record
 
         def start_worker():
             here, there = context.Pipe()
             process = context.Process(target=_serve, args=(there, template, tasks[0]), daemon=True,
                                       name="fydik-sweep-worker")
+            born[here] = time.perf_counter()
             process.start()
             there.close()
             return here, process
@@ -116,6 +139,8 @@ class ProcessPool:
                         if pending:
                             give(*start_worker())
                         continue
+                    if connection in born:
+                        self.startup.append(time.perf_counter() - born.pop(connection) - record.wall_time)
                     yield record
                     if pending:
                         give(connection, process)

@@ -14,6 +14,8 @@ import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..errors import SweepError
+
 MANIFEST = "manifest.jsonl"
 PLAN = "sweep.json"
 STATUSES = ("done", "failed", "error")
@@ -98,35 +100,69 @@ class ManifestWriter:
         self.close()
 
 
+@dataclass
+class Manifests:
+    """What the manifest files of a folder hold."""
+
+    records: dict[str, CaseRecord]
+    """The latest record of each case id."""
+    torn: list[tuple[str, int]] = field(default_factory=list)
+    """(file, line) of each line that is not JSON: the unfinished last write of a killed driver,
+    skipped (its case counts as not run, and runs again)."""
+
+
+_FIELDS = {"case": str, "index": int, "parameters": dict, "status": str, "wall_time": (int, float),
+           "compute_time": (int, float, type(None)), "steps": (int, type(None)), "frames": (int, type(None)),
+           "file": (str, type(None)), "error": (str, type(None)), "metrics": dict, "finished": (int, float),
+           "worker": str}
+_REQUIRED = ("case", "index", "parameters", "status", "wall_time")
+
+
+def scan_manifests(folder: Path) -> Manifests:
+    """Every manifest file of the folder, merged (the latest record of a case wins). A line
+    that is JSON but not a case record is damage that no kill leaves behind: an error naming
+    the file and the line."""
+    found = Manifests({})
+    for path in sorted(Path(folder).glob("manifest*.jsonl")):
+        try:
+            with open(path, "rb") as handle:
+                lines = list(handle)
+        except OSError as exc:
+            raise SweepError(f"cannot read the manifest {path}: {exc.strerror or exc}") from None
+        for number, line in enumerate(lines, 1):
+            if not line.strip():
+                continue
+            try:
+                data = json.loads(line)
+            except ValueError:
+                found.torn.append((str(path), number))
+                continue
+            problem = _record_problem(data)
+            if problem:
+                raise SweepError(f"{path} line {number} is not a case record: {problem}. The manifest was "
+                                 "changed by hand or damaged: restore it, or remove that line (its case then "
+                                 "runs again)")
+            record = CaseRecord.from_dict(data)
+            old = found.records.get(record.case)
+            if old is None or record.finished >= old.finished:
+                found.records[record.case] = record
+    return found
+
+
+def _record_problem(data) -> str | None:
+    if not isinstance(data, dict):
+        return f"expected an object, got {type(data).__name__}"
+    missing = [key for key in _REQUIRED if key not in data]
+    if missing:
+        return "missing " + ", ".join(f"'{key}'" for key in missing)
+    for key, kind in _FIELDS.items():
+        if key in data and (not isinstance(data[key], kind) or isinstance(data[key], bool) and kind is not dict):
+            return f"'{key}' is {json.dumps(data[key])[:40]}"
+    if data["status"] not in STATUSES:
+        return f"'status' is '{data['status']}', not one of {', '.join(STATUSES)}"
+    return None
+
+
 def read_manifest(folder: Path) -> dict[str, CaseRecord]:
     """The latest record of each case id over all manifest files of the folder."""
-    latest: dict[str, CaseRecord] = {}
-    for path in sorted(Path(folder).glob("manifest*.jsonl")):
-        with open(path, "rb") as handle:
-            for line in handle:
-                try:
-                    record = CaseRecord.from_dict(json.loads(line))
-                except (ValueError, TypeError):
-                    continue  # a torn line
-                old = latest.get(record.case)
-                if old is None or record.finished >= old.finished:
-                    latest[record.case] = record
-    return latest
-
-
-def write_plan(folder: Path, description: dict):
-    """sweep.json, atomically (a temporary file moved into place)."""
-    path = Path(folder) / PLAN
-    text = json.dumps(description, indent=1, allow_nan=False) + "\n"
-    if path.exists() and path.read_text(encoding="utf-8") == text:
-        return
-    temporary = path.with_name(f".{PLAN}.{os.getpid()}.tmp")
-    temporary.write_text(text, encoding="utf-8")
-    os.replace(temporary, path)
-
-
-def read_plan(folder: Path) -> dict | None:
-    path = Path(folder) / PLAN
-    if not path.exists():
-        return None
-    return json.loads(path.read_text(encoding="utf-8"))
+    return scan_manifests(folder).records

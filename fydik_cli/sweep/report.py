@@ -13,19 +13,26 @@ MAX_LISTED = 20
 
 
 def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, workers: int,
-               shard: tuple[int, int] | None = None) -> list[str]:
-    """The plan: what varies, how many cases, their cost, and every case."""
+               shard: tuple[int, int] | None = None, every_case: bool = False, workers_why: str | None = None) \
+        -> list[str]:
+    """The plan: what varies, how many cases, their cost; every case when there are few or
+    `every_case`, else a summary (one line per swept path, the counts by status)."""
     cases = plan.shard(*shard) if shard else plan.cases
-    axes = " x ".join(f"{p} ({len({repr(c.values[p]) for c in plan.cases})} values)" for p in plan.paths)
+    distinct = {p: _distinct([c.values[p] for c in plan.cases]) for p in plan.paths}
+    axes = " x ".join(f"{p} ({len(distinct[p])} values)" for p in plan.paths)
     lines = [f"{plan.name}: {len(plan.cases):,} cases over {axes}"]
     if shard:
         lines.append(f"shard {shard[0]}/{shard[1]}: {len(cases):,} of them")
     size = sum(c.bytes for c in cases)
-    lines.append(f"output: about {_size(size)} uncompressed, one file per case")
+    frames = sorted({c.frames for c in cases})
+    shown = f"{frames[0]:,}" if len(frames) == 1 else f"{frames[0]:,} to {frames[-1]:,}"
+    lines.append(f"output: about {_size(size)} uncompressed, one file per case of {shown} frames")
     if rate:
         compute = sum(c.work for c in cases) / rate
+        why = f" ({workers_why})" if workers_why else ""
         lines.append(f"run time: about {_duration(compute)} of compute, {_duration(compute / max(1, workers))} "
-                     f"on {workers} worker{'s' if workers != 1 else ''} (plus ~0.5 s to start each worker)")
+                     f"on {workers} worker{'s' if workers != 1 else ''}{why}, plus the start-up of the workers (not "
+                     "measured here; the run's summary gives it)")
     if selection is not None and (selection.done or selection.failed):
         lines.append(f"already in the folder: {len(selection.done):,} done, {len(selection.failed):,} failed "
                      f"(kept; --retry-failed reruns them); {len(selection.to_run):,} to run")
@@ -33,6 +40,11 @@ def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, work
     if selection is not None:
         status.update({r.case: "done" for r in selection.done})
         status.update({r.case: "failed" for r in selection.failed})
+    if not every_case and len(cases) > MAX_LISTED:
+        lines.append("")
+        lines.extend(f"  {p}: {_values_line(distinct[p])}" for p in plan.paths)
+        lines.append(f"({len(cases):,} cases: --list shows every one)")
+        return lines
     header = ["case", "id", *plan.paths, "frames", "size", "status"]
     rows = [[str(c.index), c.id, *(_value(c.values[p]) for p in plan.paths), f"{c.frames:,}", _size(c.bytes),
              status.get(c.id, "to run")] for c in cases]
@@ -41,6 +53,19 @@ def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, work
     lines.append("  ".join(h.ljust(w) for h, w in zip(header, widths)).rstrip())
     lines.extend("  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip() for row in rows)
     return lines
+
+
+def _distinct(values: list) -> list:
+    """The distinct values, in order of first appearance (1 and 1.0 and True kept apart)."""
+    return list({(type(v).__name__, v): v for v in values}.values())
+
+
+def _values_line(values: list) -> str:
+    numbers = [v for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    if len(values) > 6 and len(numbers) == len(values):
+        return f"{len(values):,} values from {_value(min(numbers))} to {_value(max(numbers))}"
+    shown = ", ".join(_value(v) for v in values[:6])
+    return shown + (f", ... ({len(values):,} values)" if len(values) > 6 else "")
 
 
 def invalid_lines(exc: InvalidCases) -> list[str]:
@@ -69,8 +94,10 @@ def summary_rows(outcome: Outcome) -> list[tuple[str, str]]:
     if outcome.records:
         n = len(outcome.records)
         overhead = (outcome.wall_time * outcome.workers - outcome.compute_time) / n
-        rows += [("engine warm-up", _duration(outcome.warm_time)),
-                 ("wall time", _duration(outcome.wall_time)),
+        rows += [("engine warm-up", _duration(outcome.warm_time))]
+        if outcome.worker_start is not None:
+            rows.append(("worker start-up", f"{_duration(outcome.worker_start)} each (measured)"))
+        rows += [("wall time", _duration(outcome.wall_time)),
                  ("compute time, summed", _duration(outcome.compute_time)),
                  ("executor", f"{outcome.executor}, {outcome.workers} worker{'s' if outcome.workers != 1 else ''}"),
                  ("overhead per case", f"{overhead * 1e3:,.1f} ms (worker time not spent in the time loop)")]

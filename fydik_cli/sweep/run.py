@@ -17,7 +17,9 @@ from typing import Protocol
 
 from ..errors import SweepError
 from .cases import Plan, PlannedCase
-from .manifest import CaseRecord, ManifestWriter, manifest_name, read_manifest, write_plan
+from .lock import FolderLock
+from .manifest import CaseRecord, ManifestWriter, manifest_name, read_manifest
+from .snapshot import FORMAT, differences, read_snapshot, refusal, same_cases, save_snapshot
 from .worker import CaseTask, warm
 
 
@@ -53,6 +55,10 @@ class Outcome:
     workers: int
     warm_time: float = 0.0
     """Seconds to compile the engine (or load it from the cache) before the cases, not in wall_time."""
+    notes: list[str] = field(default_factory=list)
+    """Things the user should know (a folder that could not be locked, a plan updated)."""
+    worker_start: float | None = None
+    """Mean seconds a worker process took to start (import, load the compiled engine), when measured."""
 
     def count(self, status: str) -> int:
         return sum(r.status == status for r in self.records)
@@ -86,8 +92,12 @@ def select(plan: Plan, folder: Path, shard: tuple[int, int] | None = None, retry
 
 
 def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int] | None = None,
-              retry_failed: bool = False, force: bool = False, events: Events | None = None) -> Outcome:
-    """Run what the folder does not hold yet; the manifest is appended as cases finish."""
+              retry_failed: bool = False, force: bool = False, replan: bool = False,
+              events: Events | None = None) -> Outcome:
+    """Run what the folder does not hold yet; the manifest is appended as cases finish.
+
+    The folder is locked for the cases this driver runs (FolderBusy if another driver runs
+    them), and its plan must be this one (PlanChanged if its cases differ, unless `replan`)."""
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
         raise SweepError(f"{folder} is a file; the sweep needs a folder")
@@ -95,7 +105,40 @@ def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise SweepError(f"cannot create the sweep folder {folder}: {exc.strerror or exc}") from None
-    write_plan(folder, plan.description())
+    with FolderLock(folder, shard, exclusive=replan) as lock:
+        notes = [lock.note] if lock.note else []
+        notes += claim(folder, plan, replan)
+        return _run(plan, folder, executor, shard, retry_failed, force, events, notes)
+
+
+def claim(folder: Path, plan: Plan, replan: bool = False) -> list[str]:
+    """Make the folder's snapshot this plan's: written if there is none; kept (or brought up
+    to date) if its cases are this plan's; replaced on `replan`; else PlanChanged."""
+    snapshot = read_snapshot(folder)
+    if snapshot is None and save_snapshot(folder, plan):
+        return []
+    snapshot = snapshot or read_snapshot(folder)  # another driver's, written a moment ago
+    if snapshot is None:
+        raise SweepError(f"the plan of the sweep in {folder} ({folder / 'sweep.json'}) vanished while it was written")
+    if same_cases(snapshot, plan):
+        current = differences(snapshot, plan.template.text, plan.template.overrides,
+                              plan.sweep.model_dump(mode="json", exclude_defaults=True)
+                              if plan.sweep_from == "options" else None, plan.tables)
+        if current or snapshot["format"] != FORMAT:
+            save_snapshot(folder, plan, replace=True)  # the same cases: the inputs as they are now
+            return ["the inputs changed since the sweep was planned, but none of its cases did (a comment, a "
+                    "metric, an execution setting): the plan in the folder now records them"] if current else []
+        return []
+    if not replan:
+        raise refusal(folder, snapshot, plan)
+    save_snapshot(folder, plan, replace=True)
+    before = {c["id"] for c in snapshot["cases"]}
+    kept = sum(c.id in before for c in plan.cases)
+    return [f"replanned: {len(plan.cases):,} cases, {kept:,} of them planned before (their finished runs are "
+            f"kept); {len(before) - kept:,} cases of the old plan are no longer in the sweep"]
+
+
+def _run(plan: Plan, folder: Path, executor, shard, retry_failed: bool, force: bool, events, notes) -> Outcome:
     selection = select(plan, folder, shard, retry_failed, force)
     writer = ManifestWriter(folder, manifest_name(shard))
     started = warmed = time.perf_counter()
@@ -118,8 +161,9 @@ def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int
                 events.finished(record)
     finally:
         writer.close()
+    startup = getattr(executor, "startup", None)
     return Outcome(selection, records, time.perf_counter() - warmed, executor.name, executor.workers,
-                   warmed - started)
+                   warmed - started, notes, sum(startup) / len(startup) if startup else None)
 
 
 def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: ManifestWriter):

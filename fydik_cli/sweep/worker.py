@@ -57,7 +57,7 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
     """Run one case into its folder and return its manifest record (status done, failed
     or error); only a Ctrl-C of an in-process run escapes, as KeyboardInterrupt."""
     from ..errors import RunError
-    from ..runner import Interrupted, run
+    from ..runner import Interrupted, SignalInterrupt, run
     from .measure import compute
 
     start = time.perf_counter()
@@ -83,9 +83,9 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
             (folder / f"{task.id}.partial.nc").unlink(missing_ok=True)
             record.status, record.file = "done", f"{task.id}.nc"
             record.compute_time, record.steps, record.frames = result.wall_time, result.steps, result.frames
-    except Interrupted:
+    except Interrupted as exc:
         _remove(own)
-        raise KeyboardInterrupt from None
+        raise (SignalInterrupt(exc.signum) if exc.signum else KeyboardInterrupt()) from None
     except Exception as exc:  # noqa: BLE001 - reported in the record, the sweep goes on
         record.status, record.error = "error", f"{type(exc).__name__}: {exc}"
         _remove(own)
