@@ -506,3 +506,48 @@ def test_a_failed_case_has_no_metrics_and_its_status_says_why(sweep_file, tmp_pa
         assert ds.error.values[row] == failed.error
         assert all(np.isnan(ds[m].values[row]) for m in failed.metrics)
         assert not np.isnan(ds.amplitude.values[1 - row])  # the done case keeps its metrics
+
+
+# --- clusters: workers, snapshots, locks, signals -------------------------------------
+
+@pytest.mark.parametrize("variable", ["SLURM_CPUS_PER_TASK", "PBS_NUM_PPN", "NCPUS", "NSLOTS"])
+def test_the_default_workers_follow_the_batch_systems_allocation(monkeypatch, variable):
+    from fydik_cli.sweep.executors import ALLOCATIONS, default_workers
+
+    for name, _ in ALLOCATIONS:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(8)), raising=False)
+    assert default_workers() == (8, "the CPU affinity mask: 8")
+    monkeypatch.setenv(variable, "3")
+    count, why = default_workers()
+    assert count == 3 and why.startswith(f"{variable}=3")
+    assert make_executor().workers == 3
+    monkeypatch.setenv(variable, "1")
+    assert make_executor().name == "serial"  # a 1-CPU task runs in the driver, not in 2 processes
+    monkeypatch.setenv(variable, "64")  # more than this process may use: the mask wins
+    assert default_workers()[0] == 8
+    for bad in ("", "0", "two", "-4"):
+        monkeypatch.setenv(variable, bad)
+        assert default_workers()[0] == 8
+
+
+def test_the_default_workers_follow_the_affinity_mask(monkeypatch):
+    from fydik_cli.sweep.executors import ALLOCATIONS, default_workers
+
+    for name, _ in ALLOCATIONS:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {5}, raising=False)
+    assert default_workers() == (1, "the CPU affinity mask: 1")
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2, 3}, raising=False)
+    monkeypatch.setenv("SLURM_CPUS_PER_TASK", "2")
+    monkeypatch.setenv("NSLOTS", "3")
+    assert default_workers() == (2, "SLURM_CPUS_PER_TASK=2 (SLURM)")  # the fewest of every source
+
+
+def test_plan_says_how_many_workers_a_one_cpu_task_gets(sweep_file, tmp_path):
+    env = {**os.environ, "SLURM_CPUS_PER_TASK": "1"}
+    result = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--plan", "-o",
+                             str(tmp_path / "out")], capture_output=True, text=True, env=env)
+    assert result.returncode == 0, result.stderr
+    assert "on 1 worker (SLURM_CPUS_PER_TASK=1 (SLURM))" in result.stdout
+    assert "0.5 s" not in result.stdout  # no made-up start-up constant
