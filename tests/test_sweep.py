@@ -551,3 +551,23 @@ def test_plan_says_how_many_workers_a_one_cpu_task_gets(sweep_file, tmp_path):
     assert result.returncode == 0, result.stderr
     assert "on 1 worker (SLURM_CPUS_PER_TASK=1 (SLURM))" in result.stdout
     assert "0.5 s" not in result.stdout  # no made-up start-up constant
+
+
+def test_how_a_case_runs_is_not_what_it_is(oscillator_text):
+    base = fydik.load_text(oscillator_text)
+    for setting in ("solver.threads=4", "output.compression=5", "output.checkpoint=false"):
+        assert case_id(fydik.load_text(oscillator_text, [setting])) == case_id(base), setting
+    for result in ("output.precision=float32", "output.every=20", "solver.method=heun"):
+        assert case_id(fydik.load_text(oscillator_text, [result])) != case_id(base), result
+    for path in ("solver.threads", "output.compression", "output.checkpoint"):
+        with pytest.raises(ScenarioError, match=f"'{re.escape(path)}' cannot be swept: it sets how a case runs"):
+            fydik.load_text(oscillator_text + f"sweep:\n  grid:\n    {path}: [1, 2]\n")
+
+
+def test_compression_changes_no_value(tmp_path, oscillator_text):
+    """Why compression is an execution setting: zlib is lossless (and why threads are one:
+    the parallel engine agrees with the serial one to round-off, test_parallel.py)."""
+    plain, packed = tmp_path / "plain.nc", tmp_path / "packed.nc"
+    fydik.simulate(fydik.load_text(oscillator_text), plain)
+    fydik.simulate(fydik.load_text(oscillator_text, ["output.compression=4"]), packed)
+    assert datasets_equal(plain, packed)
