@@ -568,6 +568,6 @@ def test_compression_changes_no_value(tmp_path, oscillator_text):
     """Why compression is an execution setting: zlib is lossless (and why threads are one:
     the parallel engine agrees with the serial one to round-off, test_parallel.py)."""
     plain, packed = tmp_path / "plain.nc", tmp_path / "packed.nc"
-    fydik.simulate(fydik.load_text(oscillator_text), plain)
-    fydik.simulate(fydik.load_text(oscillator_text, ["output.compression=4"]), packed)
+    fydik.run(fydik.load_text(oscillator_text), plain)
+    fydik.run(fydik.load_text(oscillator_text, ["output.compression=4"]), packed)
     assert datasets_equal(plain, packed)
