@@ -571,3 +571,105 @@ def test_compression_changes_no_value(tmp_path, oscillator_text):
     fydik.run(fydik.load_text(oscillator_text), plain)
     fydik.run(fydik.load_text(oscillator_text, ["output.compression=4"]), packed)
     assert datasets_equal(plain, packed)
+
+
+def _fydik(*args, **kwargs) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "fydik_cli", *map(str, args)], capture_output=True, text=True,
+                          **kwargs)
+
+
+def test_a_shard_after_the_file_changed_is_refused_unless_replanned(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    first = _fydik("sweep", sweep_file, "-o", folder, "--shard", "0/2", "-w", "1", "-q")
+    assert first.returncode == 0, first.stderr
+    snapshot = json.loads((folder / "sweep.json").read_text())
+    assert snapshot["text"] == sweep_file.read_text() and len(snapshot["cases"]) == 6
+    assert all({"frames", "bytes", "work"} <= set(c) for c in snapshot["cases"])
+    sweep_file.write_text(sweep_file.read_text().replace("end_time: 1}", "end_time: 0.5}"))  # edited meanwhile
+    refused = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q")
+    assert refused.returncode == 2, refused.stderr
+    assert f"the sweep in {folder} was planned from other inputs" in refused.stderr
+    assert "the scenario file changed" in refused.stderr and "+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}" \
+        in refused.stderr and "-solver: {method: rk4, step: 1.0e-3, end_time: 1}" in refused.stderr
+    assert "6 of the 6 planned cases are not in the new plan" in refused.stderr and "--replan" in refused.stderr
+    assert not (folder / "manifest.shard-1-of-2.jsonl").exists()  # nothing of the new version ran
+    plan = _fydik("sweep", sweep_file, "--plan", "-o", folder)  # --plan says so too, and runs nothing
+    assert plan.returncode == 0 and "a run of this plan into it would mix" in plan.stderr
+    replanned = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q", "--replan")
+    assert replanned.returncode == 0, replanned.stderr
+    assert "replanned: 6 cases, 0 of them planned before" in replanned.stderr
+    assert json.loads((folder / "sweep.json").read_text())["text"] == sweep_file.read_text()
+
+
+def test_an_edit_that_changes_no_case_runs_on(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    assert _fydik("sweep", sweep_file, "-o", folder, "--shard", "0/2", "-w", "1", "-q").returncode == 0
+    sweep_file.write_text("# a comment\n" + sweep_file.read_text())
+    again = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q", "--set", "solver.threads=2")
+    assert again.returncode == 0, again.stderr
+    assert "none of its cases did" in again.stderr
+    assert len(read_manifest(folder)) == 6 and all(r.status == "done" for r in read_manifest(folder).values())
+
+
+def test_a_resume_with_the_same_inputs_validates_no_case(sweep_file, tmp_path, monkeypatch):
+    from fydik_cli.sweep import snapshot
+
+    folder = tmp_path / "out"
+    planned = make_plan(sweep_file)
+    run_sweep(planned, folder, make_executor(1))
+    base = fydik.load_file(sweep_file)
+    monkeypatch.setattr(snapshot, "make_plan", lambda *a, **k: pytest.fail("validated the cases again"))
+    again, changed = snapshot.plan_in(folder, sweep_file, [], None, base)
+    assert changed == [] and again.cases == planned.cases and again.paths == planned.paths
+    assert [m.name for m in again.metrics] == [m.name for m in planned.metrics]
+    assert again.template.text == planned.template.text and again.sweep == planned.sweep
+    monkeypatch.undo()
+    _, changed = snapshot.plan_in(folder, sweep_file, ["solver.step=5e-4"], None, fydik.load_file(
+        sweep_file, ["solver.step=5e-4"]))
+    assert changed == ["the --set overrides changed: none -> ['solver.step=5e-4']"]
+
+
+def test_a_changed_table_file_is_refused(tmp_path):
+    import shutil
+
+    shutil.copytree(Path(__file__).parents[1] / "scenarios" / "tables", tmp_path / "tables")
+    scenario = tmp_path / "t.yaml"
+    text = (Path(__file__).parents[1] / "scenarios" / "table_lattice.yaml").read_text()
+    scenario.write_text(text.replace("end_time: 20.0", "end_time: 0.02").replace("path: table_lattice.nc, ", "")
+                        + "sweep:\n  grid:\n    parameters.kr: [5, 10]\n")
+    folder = tmp_path / "out"
+    assert _fydik("sweep", scenario, "-o", folder, "--shard", "0/2", "-w", "1", "-q").returncode == 0
+    snapshot = json.loads((folder / "sweep.json").read_text())
+    assert set(snapshot["tables"]) == {"tables/lattice_points.csv", "tables/lattice_springs.csv",
+                                       "tables/lattice_bending.csv"}
+    points = tmp_path / "tables" / "lattice_points.csv"
+    assert points.read_text().endswith("19,4,3,1,0.1,\n")
+    points.write_text(points.read_text().replace("19,4,3,1,0.1,", "19,4,3,1.5,0.1,"))  # a heavier corner
+    refused = _fydik("sweep", scenario, "-o", folder, "--shard", "1/2", "-w", "1", "-q")
+    assert refused.returncode == 2 and "the table tables/lattice_points.csv changed" in refused.stderr, refused.stderr
+
+
+def test_two_drivers_planning_at_once_keep_one_snapshot(sweep_file, tmp_path):
+    from fydik_cli.sweep.snapshot import read_snapshot, save_snapshot
+
+    tmp_path.joinpath("out").mkdir()
+    plan = make_plan(sweep_file)
+    assert save_snapshot(tmp_path / "out", plan) is True
+    other = make_plan(sweep_file, ["solver.end_time=0.5"])
+    assert save_snapshot(tmp_path / "out", other) is False  # the first one's stays
+    assert read_snapshot(tmp_path / "out")["overrides"] == []
+    assert not list((tmp_path / "out").glob(".*tmp"))
+
+
+def test_a_folder_planned_before_snapshots_resumes(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    plan = make_plan(sweep_file)
+    run_sweep(plan, folder, make_executor(1))
+    old = json.loads((folder / "sweep.json").read_text())
+    (folder / "sweep.json").write_text(json.dumps({  # what fydik wrote before snapshots
+        "format": "fydik-sweep-1", "name": old["name"], "scenario": old["scenario"], "overrides": [],
+        "paths": old["paths"], "sweep": old["sweep"],
+        "cases": [{"index": c["index"], "id": c["id"], "parameters": c["parameters"]} for c in old["cases"]]}))
+    again = run_sweep(make_plan(sweep_file), folder, make_executor(1))
+    assert again.records == [] and len(again.selection.done) == 6
+    assert json.loads((folder / "sweep.json").read_text())["format"] == "fydik-sweep-2"
