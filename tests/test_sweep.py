@@ -327,10 +327,10 @@ def test_a_torn_manifest_line_is_skipped_and_fenced_off(sweep_file, tmp_path):
     assert all(json.loads(line) for line in manifest.read_text().splitlines() if not line.startswith(lines[-1][:30]))
 
 
-def _slow_sweep(tmp_path, oscillator_text) -> Path:
+def _slow_sweep(tmp_path, oscillator_text, end_time: int = 60) -> Path:
     path = tmp_path / "slow.yaml"
-    text = oscillator_text.replace("end_time: 1", "end_time: 60").replace("output: {every: 10}",
-                                                                           "output: {every: 5000}")
+    text = oscillator_text.replace("end_time: 1", f"end_time: {end_time}").replace("output: {every: 10}",
+                                                                                    "output: {every: 5000}")
     path.write_text(text + METRICS + "sweep:\n  grid:\n    parameters.k: {type: linspace, start: 50, stop: 150, "
                                      "num: 10}\n")
     return path
@@ -673,3 +673,73 @@ def test_a_folder_planned_before_snapshots_resumes(sweep_file, tmp_path):
     again = run_sweep(make_plan(sweep_file), folder, make_executor(1))
     assert again.records == [] and len(again.selection.done) == 6
     assert json.loads((folder / "sweep.json").read_text())["format"] == "fydik-sweep-2"
+
+
+def test_locks_let_shards_side_by_side_and_refuse_a_second_driver_of_the_same_cases(tmp_path):
+    from fydik_cli.sweep.lock import FolderBusy, FolderLock
+
+    me = f"pid {os.getpid()} on {__import__('socket').gethostname()}"
+    zero = FolderLock(tmp_path, (0, 2)).acquire()
+    one = FolderLock(tmp_path, (1, 2)).acquire()  # another shard: side by side
+    with pytest.raises(FolderBusy, match=f"in use by another fydik sweep \\({me}, shard 0/2 since"):
+        FolderLock(tmp_path, (0, 2)).acquire()
+    with pytest.raises(FolderBusy, match=f"{me}, shard 0/2 since .*; {me}, shard 1/2 since"):
+        FolderLock(tmp_path, None).acquire()  # the whole sweep beside its shards
+    with pytest.raises(FolderBusy):
+        FolderLock(tmp_path, (1, 2), exclusive=True).acquire()  # a replan beside a running shard
+    zero.release()
+    one.release()
+    with FolderLock(tmp_path, None):
+        with pytest.raises(FolderBusy, match=f"\\({me}, the whole sweep since"):
+            FolderLock(tmp_path, (1, 2)).acquire()
+    assert (tmp_path / "sweep.lock").read_text() == ""  # nobody named once free
+    FolderLock(tmp_path, (1, 2)).acquire().release()
+
+
+def _driver(scenario: Path, folder: Path, *extra) -> subprocess.Popen:
+    command = [sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-q", *extra]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def test_a_second_driver_is_refused_and_sigterm_stops_the_first_with_its_workers(tmp_path, oscillator_text):
+    psutil = pytest.importorskip("psutil")
+    scenario = _slow_sweep(tmp_path, oscillator_text, end_time=600)  # seconds a case: still running when asked
+    folder = tmp_path / "out"
+    driver = _driver(scenario, folder, "-w", "2")
+    try:
+        assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 1), "no case finished"
+        second = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-q"],
+                                capture_output=True, text=True, timeout=300)
+        assert second.returncode == 1, second.stderr
+        assert f"is in use by another fydik sweep (pid {driver.pid} on " in second.stderr
+        workers = psutil.Process(driver.pid).children(recursive=True)  # the fork server and its workers
+        assert len(workers) >= 3
+        done_before = len(read_manifest(folder))
+        driver.send_signal(signal.SIGTERM)  # what scancel and a walltime limit send
+        _, stderr = driver.communicate(timeout=120)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+    assert driver.returncode == 143, stderr
+    assert "interrupted by SIGTERM" in stderr and "run the same command to resume" in stderr
+    _, alive = psutil.wait_procs(workers, timeout=60)
+    assert alive == [], f"still running after the driver stopped: {alive}"
+    assert 1 <= done_before <= len(read_manifest(folder)) < 10
+    assert all(r.status == "done" for r in read_manifest(folder).values())  # the stopped cases have no record
+
+
+def test_sigterm_stops_a_sweep_in_the_drivers_process(tmp_path, oscillator_text):
+    scenario = _slow_sweep(tmp_path, oscillator_text, end_time=600)
+    folder = tmp_path / "out"
+    driver = _driver(scenario, folder, "-w", "1")
+    try:
+        assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 1), "no case finished"
+        driver.send_signal(signal.SIGTERM)
+        _, stderr = driver.communicate(timeout=120)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+    assert driver.returncode == 143, stderr
+    assert "interrupted by SIGTERM" in stderr and "Traceback" not in stderr
+    assert not list(folder.glob(f"*.{driver.pid}-*")), "the stopped case's own files are left"
+    assert len(read_manifest(folder)) < 10
