@@ -743,3 +743,59 @@ def test_sigterm_stops_a_sweep_in_the_drivers_process(tmp_path, oscillator_text)
     assert "interrupted by SIGTERM" in stderr and "Traceback" not in stderr
     assert not list(folder.glob(f"*.{driver.pid}-*")), "the stopped case's own files are left"
     assert len(read_manifest(folder)) < 10
+
+
+@pytest.mark.parametrize("name, content, message", [
+    ("sweep.json", "{}", r"sweep.json is not a fydik sweep plan: 'format' is null"),
+    ("sweep.json", '{"format": "fydik-sweep-2", "name": "osc"}', r"sweep.json is not a fydik sweep plan: 'paths' is missing"),
+    ("sweep.json", '{"format": "fydik-sweep-1", "name": "osc", "paths": [], "overrides": [], "sweep": {}, '
+                   '"cases": [{"index": 0, "id": 7}]}', r"cases\[0\].id is not valid"),
+    ("sweep.json", '{"format": "fydik-sweep-2", "cases": [', r"sweep.json is not valid JSON"),
+    ("manifest.jsonl", '{"case": "abc"}\n', r"manifest.jsonl line 1 is not a case record: missing 'index', "
+                                           r"'parameters', 'status', 'wall_time'"),
+    ("manifest.shard-0-of-2.jsonl", '[1, 2]\n', r"manifest.shard-0-of-2.jsonl line 1 is not a case record: "
+                                               r"expected an object, got list"),
+    ("manifest.jsonl", '{"case": "a", "index": 0, "parameters": {}, "status": "fine", "wall_time": 1}\n',
+     r"'status' is 'fine', not one of done, failed, error"),
+])
+def test_a_malformed_sweep_folder_file_is_an_error_naming_it(sweep_file, tmp_path, name, content, message):
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file), folder, make_executor(1))
+    (folder / name).write_text(content)
+    for command in (["collect", folder, "-o", tmp_path / "c.nc"], ["sweep", sweep_file, "-o", folder, "-w", "1"],
+                    ["sweep", sweep_file, "-o", folder, "--plan"]):
+        result = _fydik(*command)
+        assert result.returncode == 2, (command, result.stderr)
+        assert "Traceback" not in result.stderr and re.search(message, result.stderr), (command, result.stderr)
+        assert str(folder / name) in result.stderr
+    assert not (tmp_path / "c.nc").exists() and not list(tmp_path.glob("c.partial*"))
+
+
+def test_a_torn_manifest_line_is_named_by_collect(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file), folder, make_executor(1))
+    manifest = folder / "manifest.jsonl"
+    lines = manifest.read_text().splitlines()
+    manifest.write_text("\n".join(lines[:-1]) + "\n" + lines[-1][:30])  # a driver killed while writing
+    result = _fydik("collect", folder, "-o", tmp_path / "c.nc")
+    assert result.returncode == 0, result.stderr
+    assert f"note: {manifest} line 6 is an unfinished record" in result.stderr and "5 cases" in result.stderr
+
+
+def test_collect_names_an_unreadable_case_file_and_what_to_do(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    plan = make_plan(sweep_file)
+    run_sweep(plan, folder, make_executor(1))
+    damaged = folder / f"{plan.cases[3].id}.nc"
+    damaged.write_bytes(damaged.read_bytes()[: damaged.stat().st_size // 2])  # truncated
+    result = _fydik("collect", folder, "-o", tmp_path / "c.nc")
+    assert result.returncode == 2, result.stderr
+    assert "cannot write" not in result.stderr and "Traceback" not in result.stderr
+    assert f"case 3 ({plan.cases[3].label()}): {damaged}: " in result.stderr
+    assert "remove it and run the sweep again" in result.stderr
+    assert not (tmp_path / "c.nc").exists() and not list(tmp_path.glob("c.partial*"))
+    assert _fydik("collect", folder, "-o", tmp_path / "s.nc", "--summaries").returncode == 0
+    damaged.unlink()
+    again = run_sweep(plan, folder, make_executor(1))  # the advice works: that case, and only it, runs again
+    assert [r.index for r in again.records] == [3]
+    assert _fydik("collect", folder, "-o", tmp_path / "c.nc").returncode == 0
