@@ -649,6 +649,9 @@ ScaleOption = Annotated[float, typer.Option("--scale", help="Magnify displacemen
                                             "positions by this factor (small deflections made visible).")]
 EventsOption = Annotated[bool, typer.Option("--events", help="Mark where springs broke (the file's event "
                                             "list, written by scenarios with fracture).")]
+CaseOption = Annotated[Optional[str], typer.Option("--case", metavar="CASE", help="Of a collected sweep (fydik "
+                       "collect): the case to draw, by its index in the sweep (3), its case_id, or its swept "
+                       "values (EI=3e3, or load_factor=1.2,w0=0.001).")]
 
 
 def _pictures():
@@ -697,17 +700,18 @@ def plot(
     structure: Annotated[bool, typer.Option("--structure/--no-structure", help="Draw the structure panels "
                                             "(--no-structure: only the histories).")] = True,
     dpi: Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of the PNG.")] = 150,
+    case: CaseOption = None,
 ):
     """Draw a result: the structure at chosen times (springs coloured by force, elongation,
     damage or moment), time histories and the energy balance, into one PNG."""
     _pictures()
-    from .plot import PlotError, plot_result
+    from .plot import PlotError, one_case, plot_result
 
     ds = _open_result(result)
     target = output or result.with_suffix(".png")
     try:
         with ds:
-            figure = plot_result(ds, time_, color=color, broken=broken, scale=scale, events=events,
+            figure = plot_result(one_case(ds, case, str(result)), time_, color=color, broken=broken, scale=scale, events=events,
                                  histories=history or (), energy=energy, structure=structure, dpi=dpi)
             figure.savefig(target)
     except PlotError as exc:
@@ -734,18 +738,19 @@ def animate(
     scale: ScaleOption = 1.0,
     dpi: Annotated[int, typer.Option("--dpi", min=20, max=600, help="Resolution of the frames.")] = 100,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    case: CaseOption = None,
 ):
     """Make a movie of a result: the structure over time, with fixed axis limits and one
     colour scale covering every frame."""
     _pictures()
     from .animate import Movie
-    from .plot import PlotError
+    from .plot import PlotError, one_case
 
     ds = _open_result(result)
     target = output or result.with_suffix(".gif")
     try:
         with ds:
-            movie = Movie(ds, target, fps=fps, frames=frames, color=color, broken=broken, scale=scale,
+            movie = Movie(one_case(ds, case, str(result)), target, fps=fps, frames=frames, color=color, broken=broken, scale=scale,
                           events=events, dpi=dpi)
             if quiet:
                 movie.write()

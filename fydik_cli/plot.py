@@ -98,6 +98,87 @@ def seconds(ds) -> np.ndarray:
     return t.astype(float)
 
 
+def one_case(ds, case: str | None = None, name: str = "the file"):
+    """The dataset of one case of a collected sweep (`fydik collect`, dimension `case`),
+    chosen by `case`: its index in the sweep (`3`), its case id, or its swept values
+    (`EI=3e3`, `load_factor=1.2,w0=0.001`, by coordinate name or path); a plain result
+    is returned as it is. Without `case`, a sweep is a PlotError that says how to choose."""
+    if "case" not in ds.dims:
+        if case is not None:
+            raise PlotError(f"--case {case}: {name} is one run, not a collected sweep (fydik collect)")
+        return ds
+    count = ds.sizes["case"]
+    swept = [c for c in ds.coords if "fydik_path" in ds[c].attrs]
+    how = (f"choose one with --case: its index in the sweep ({_index_range(ds)}), its case_id, or its swept "
+           f"values ({', '.join(swept) or 'none'}), e.g. --case {int(ds['case'].values[0])}"
+           + (f" or --case {_example(ds, swept)}" if swept else ""))
+    if "x" not in ds.variables:
+        raise PlotError(f"{name} holds the summaries of {count} cases only (no time histories): draw a case from "
+                        "its own file in the sweep folder (<case_id>.nc)")
+    if case is None:
+        raise PlotError(f"{name} is a collected sweep of {count} case{'s' if count != 1 else ''}: {how}")
+    matches = _matching_cases(ds, case.strip(), swept)
+    if len(matches) != 1:
+        if matches:
+            shown = ", ".join(str(int(ds["case"].values[k])) for k in matches[:10])
+            raise PlotError(f"--case {case} matches {len(matches)} cases ({shown}{', ...' if len(matches) > 10 else ''})"
+                            f": give more swept values, e.g. --case {_example(ds, swept, matches[0])}")
+        raise PlotError(f"--case {case}: no such case in {name}; {how}")
+    k = matches[0]
+    chosen = ds.isel(case=k)
+    label = ", ".join(f"{c}={_shown(chosen[c].values.item())}" for c in swept)
+    chosen.attrs["title"] = f"{ds.attrs.get('title', '') or 'sweep'}, case {int(chosen['case'])}" + \
+        (f" ({label})" if label else "")
+    return chosen
+
+
+def _index_range(ds) -> str:
+    index = [int(v) for v in ds["case"].values]
+    return ", ".join(map(str, index)) if len(index) <= 6 else f"{index[0]} ... {index[-1]}"
+
+
+def _shown(value) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
+
+def _example(ds, swept: list[str], k: int = 0) -> str:
+    return ",".join(f"{c}={_shown(ds[c].values[k].item())}" for c in swept)
+
+
+def _matching_cases(ds, case: str, swept: list[str]) -> list[int]:
+    positions = range(ds.sizes["case"])
+    if case.lstrip("+-").isdigit():
+        return [k for k in positions if int(ds["case"].values[k]) == int(case)]
+    if "=" not in case:
+        ids = [str(v) for v in ds["case_id"].values] if "case_id" in ds.variables else []
+        return [k for k in positions if ids[k] == case]
+    by_path = {ds[c].attrs["fydik_path"]: c for c in swept}
+    chosen = list(positions)
+    for condition in case.split(","):
+        key, _, text = (part.strip() for part in condition.partition("="))
+        coordinate = key if key in swept else by_path.get(key)
+        if coordinate is None:
+            raise PlotError(f"--case {case}: '{key}' is not a swept value of the sweep (swept: "
+                            f"{', '.join(swept) or 'none'})")
+        values = ds[coordinate].values
+        chosen = [k for k in chosen if _equal(values[k].item(), text)]
+    return chosen
+
+
+def _equal(value, text: str) -> bool:
+    """A swept value against its text: numbers to 1e-9 (3e3 is 3000.0), true/false for flags."""
+    word = text.lower()
+    if word in ("true", "false") and isinstance(value, (bool, int)):
+        return bool(value) == (word == "true")
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        try:
+            wanted = float(text)
+        except ValueError:
+            return False
+        return value == wanted or math.isclose(value, wanted, rel_tol=1e-9)
+    return str(value) == text
+
+
 def time_variables(ds) -> list[str]:
     return [name for name, var in ds.data_vars.items() if "time" in var.dims]
 

@@ -27,7 +27,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from fydik_cli.animate import animation_frames  # noqa: E402
-from fydik_cli.plot import PlotError, default_color, energy_balance, history, supports  # noqa: E402
+from fydik_cli.plot import PlotError, default_color, energy_balance, history, one_case, supports  # noqa: E402
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 runner = CliRunner()
@@ -405,3 +405,89 @@ def test_decoded_cf_times_are_accepted(files, tmp_path):
     with xr.open_dataset(files["lattice"]) as ds:
         figure = fydik.plot_structure(ds, [2.0])
         assert figure.axes[0].get_title() == "t = 2 s"
+
+
+# --- a collected sweep -----------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def collected(tmp_path_factory):
+    from fydik_cli.sweep import from_options, make_executor, make_plan, run_sweep
+    from fydik_cli.sweep.collect import collect
+
+    folder = tmp_path_factory.mktemp("sweep")
+    scenario = folder / "osc.yaml"
+    scenario.write_text("""
+name: osc
+parameters: {k: 100.0}
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: mass, x: 1, y: 0, mass: 1, velocity: [1.0, 0]}
+springs:
+  - {points: [wall, mass], function: {type: linear, k: k}}
+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}
+output: {every: 10}
+""")
+    plan = make_plan(scenario, [], from_options(grid=["parameters.k=50,100,200", "points[mass].velocity[0]=0.5,1.5"]))
+    run_sweep(plan, folder / "out", make_executor(1))
+    collect(folder / "out", folder / "all.nc")
+    collect(folder / "out", folder / "summaries.nc", summaries_only=True)
+    return folder, plan
+
+
+def _fydik(*args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "fydik_cli", *map(str, args)], capture_output=True, text=True)
+
+
+@pytest.mark.parametrize("command", ["plot", "animate"])
+def test_a_collected_sweep_needs_a_case_and_says_how_to_choose(collected, command):
+    folder, _ = collected
+    result = _fydik(command, folder / "all.nc", "-o", folder / f"none.{'png' if command == 'plot' else 'gif'}")
+    assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr
+    assert f"{folder / 'all.nc'} is a collected sweep of 6 cases: choose one with --case: its index in the sweep " \
+           "(0, 1, 2, 3, 4, 5), its case_id, or its swept values (k, points_mass_velocity_0), e.g. --case 0 or " \
+           "--case k=50,points_mass_velocity_0=0.5" in result.stderr
+    assert not list(folder.glob("none.*"))
+
+
+def test_plot_and_animate_one_case_of_a_sweep(collected, tmp_path):
+    folder, plan = collected
+    case = plan.cases[3]
+    with fydik.open_result(folder / "all.nc") as ds, fydik.open_result(folder / "out" / f"{case.id}.nc") as own:
+        for spec in ("3", case.id, "k=100,points_mass_velocity_0=1.5", "parameters.k=1e2,points_mass_velocity_0=1.5",
+                     " points[mass].velocity[0] = 1.5 , k = 100 "):
+            chosen = one_case(ds, spec)
+            assert int(chosen.case) == 3 and str(chosen.case_id.values) == case.id, spec
+            np.testing.assert_array_equal(chosen.x.values, own.x.values)
+        assert one_case(ds, "3").attrs["title"].endswith("case 3 (k=100, points_mass_velocity_0=1.5)")
+    out = tmp_path / "three.png"
+    result = _fydik("plot", folder / "all.nc", "--case", "k=100,points_mass_velocity_0=1.5", "-o", out,
+                    "-H", "point:mass:x")
+    assert result.returncode == 0, result.stderr
+    image(out)
+    movie = tmp_path / "three.gif"
+    result = _fydik("animate", folder / "all.nc", "--case", "3", "-o", movie, "-n", "4", "-q")
+    assert result.returncode == 0, result.stderr
+    with Image.open(movie) as gif:
+        assert gif.n_frames == 4
+
+
+@pytest.mark.parametrize("spec, message", [
+    ("k=100", r"--case k=100 matches 2 cases \(2, 3\): give more swept values, e.g. --case "
+              r"k=100,points_mass_velocity_0=0.5"),
+    ("7", r"--case 7: no such case in .*all.nc; choose one with --case"),
+    ("k=75", r"--case k=75: no such case"),
+    ("m=1", r"--case m=1: 'm' is not a swept value of the sweep \(swept: k, points_mass_velocity_0\)"),
+])
+def test_a_case_that_is_not_one_case_of_the_sweep_is_an_error(collected, spec, message):
+    folder, _ = collected
+    result = _fydik("plot", folder / "all.nc", "--case", spec, "-o", folder / "bad.png")
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert __import__("re").search(message, result.stderr), result.stderr
+
+
+def test_case_of_a_plain_result_or_a_summaries_file_is_an_error(collected, files):
+    folder, _ = collected
+    plain = _fydik("plot", files["short"], "--case", "1")
+    assert plain.returncode == 2 and "is one run, not a collected sweep" in plain.stderr
+    summaries = _fydik("plot", folder / "summaries.nc", "--case", "1", "-o", folder / "s.png")
+    assert summaries.returncode == 2 and "holds the summaries of 6 cases only (no time histories)" in summaries.stderr
