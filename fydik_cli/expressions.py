@@ -7,6 +7,7 @@ exp, log, abs, min, max.
 from __future__ import annotations
 
 import ast
+import functools
 import math
 from collections.abc import Mapping
 
@@ -35,19 +36,30 @@ def names_in(text: str) -> set[str]:
     """The parameter names an expression refers to (functions and constants excluded).
 
     Checks the syntax first, so a forbidden construct is reported as such, not as a name."""
+    return set(_names(text))
+
+
+@functools.lru_cache(maxsize=4096)
+def _names(text: str) -> frozenset[str]:
+    return frozenset(n.id for n in ast.walk(_checked(text)) if isinstance(n, ast.Name)
+                     and n.id not in CONSTANTS and n.id not in FUNCTIONS)
+
+
+@functools.lru_cache(maxsize=4096)
+def _checked(text: str) -> ast.Expression:
+    """The parsed and checked tree of an expression, kept: a sweep evaluates the same few
+    expressions of its file with the parameters of every case (read only by _eval)."""
     tree = _parse(text)
     _check(tree.body)
-    return {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)
-            and n.id not in CONSTANTS and n.id not in FUNCTIONS}
+    return tree
 
 
 def evaluate(text: str, parameters: Mapping[str, float]) -> float:
     """Value of `text` with `parameters` bound; raises ExpressionError with the reason.
 
     All arithmetic is in floats, so no expression can build huge exact integers."""
-    tree = _parse(text)
     try:
-        _check(tree.body)
+        tree = _checked(text)
         value = _eval(tree.body, parameters)
     except ExpressionError:
         raise

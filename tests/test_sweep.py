@@ -799,3 +799,60 @@ def test_collect_names_an_unreadable_case_file_and_what_to_do(sweep_file, tmp_pa
     again = run_sweep(plan, folder, make_executor(1))  # the advice works: that case, and only it, runs again
     assert [r.index for r in again.records] == [3]
     assert _fydik("collect", folder, "-o", tmp_path / "c.nc").returncode == 0
+
+
+def test_plan_of_many_cases_is_a_summary_and_list_shows_every_one(sweep_file, tmp_path):
+    many = ["--grid", "parameters.k=linspace(50,150,15)", "--grid", "solver.method=rk4,heun"]
+    summary = _fydik("sweep", sweep_file, "--plan", "-o", tmp_path / "out", *many)
+    assert summary.returncode == 0, summary.stderr
+    out = summary.stdout
+    assert "osc: 30 cases over parameters.k (15 values) x solver.method (2 values)" in out
+    assert "  parameters.k: 15 values from 50 to 150\n" in out and "  solver.method: rk4, heun\n" in out
+    assert "(30 cases: --list shows every one)" in out
+    assert len(out.splitlines()) < 12 and "to run" not in out
+    listed = _fydik("sweep", sweep_file, "--plan", "--list", "-o", tmp_path / "out", *many)
+    assert listed.returncode == 0, listed.stderr
+    assert len([line for line in listed.stdout.splitlines() if line.endswith("to run")]) == 30
+    assert _fydik("sweep", sweep_file, "--list").returncode == 2  # --list goes with --plan
+
+
+def test_planning_compiles_nothing_and_parses_each_expression_once(tmp_path, monkeypatch):
+    """The plan's work per case is the validation of its scenario: no scene is compiled (the
+    sizes and costs are counted from the topology) and the file's expressions are parsed
+    once, not once per case."""
+    import fydik_cli.compile
+    import fydik_cli.expressions as expressions
+
+    scenario = tmp_path / "column.yaml"
+    text = (Path(__file__).parents[1] / "scenarios" / "column_sweep.yaml").read_text()
+    scenario.write_text(text[:text.rindex("\nsweep:")] + "\nsweep:\n  grid:\n    parameters.load_factor: "
+                        "{type: linspace, start: 0.5, stop: 1.5, num: 40}\n    parameters.w0: [0.001, 0.002, 0.005]\n")
+    calls = {"compile": 0, "parse": 0}
+    real_parse = expressions._parse
+
+    def parse(text):
+        calls["parse"] += 1
+        return real_parse(text)
+
+    monkeypatch.setattr(fydik_cli.compile, "compile_scene", lambda *a, **k: calls.__setitem__(
+        "compile", calls["compile"] + 1))
+    monkeypatch.setattr(expressions, "_parse", parse)
+    expressions._checked.cache_clear()
+    expressions._names.cache_clear()
+    plan = make_plan(scenario)
+    assert len(plan.cases) == 120 and calls["compile"] == 0
+
+    def texts(node):
+        if isinstance(node, dict):
+            return set().union(*map(texts, node.values())) if node else set()
+        if isinstance(node, list):
+            return set().union(*map(texts, node)) if node else set()
+        return {node} if isinstance(node, str) else set()
+
+    assert 0 < calls["parse"] <= len(texts(yaml.safe_load(scenario.read_text()))), calls  # not x 120
+    monkeypatch.undo()
+    real = fydik_cli.compile.compile_scene(fydik.load_file(scenario, list(plan.cases[7].overrides)))
+    from fydik_cli.runner import Frames
+
+    assert plan.cases[7].frames == real.n_frames  # the counted sizes are the compiled ones
+    assert plan.cases[7].bytes == real.n_frames * Frames.bytes_per_frame(real)
