@@ -236,6 +236,8 @@ def test_dask_process_pool_and_serial_give_identical_results(sweep_file, tmp_pat
         folders[name] = tmp_path / name
         outcome = run_sweep(plan, folders[name], executor)
         assert outcome.complete and len(outcome.records) == 6, [r.error for r in outcome.records]
+        if name == "pool":  # measured, not assumed: from starting a worker to its being ready
+            assert outcome.worker_start is not None and outcome.worker_start > 0
     assert {r.worker for r in read_manifest(folders["pool"]).values()} != {r.worker for r in
                                                                            read_manifest(folders["serial"]).values()}
     reference = results(folders["serial"])
