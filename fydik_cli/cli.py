@@ -494,7 +494,7 @@ def sweep(
         for line in plan_lines(the_plan, selection, rate, executor.workers, shard_pair, list_, why):
             typer.echo(line)
         if snapshot is not None and not same_cases(snapshot, the_plan):
-            _warn(f"{refusal(folder, snapshot, the_plan)}".replace("running this one", "a run of this plan", 1))
+            _warn(str(refusal(folder, snapshot, the_plan, doing="a run of this plan")))
         elif snapshot is not None:
             _err("note: the inputs changed since the folder's plan, but none of its cases did")
         return
@@ -711,8 +711,8 @@ def plot(
     target = output or result.with_suffix(".png")
     try:
         with ds:
-            figure = plot_result(one_case(ds, case, str(result)), time_, color=color, broken=broken, scale=scale, events=events,
-                                 histories=history or (), energy=energy, structure=structure, dpi=dpi)
+            figure = plot_result(one_case(ds, case, str(result)), time_, color=color, broken=broken, scale=scale,
+                                 events=events, histories=history or (), energy=energy, structure=structure, dpi=dpi)
             figure.savefig(target)
     except PlotError as exc:
         _err(f"error: {exc}")
@@ -750,8 +750,8 @@ def animate(
     target = output or result.with_suffix(".gif")
     try:
         with ds:
-            movie = Movie(one_case(ds, case, str(result)), target, fps=fps, frames=frames, color=color, broken=broken, scale=scale,
-                          events=events, dpi=dpi)
+            movie = Movie(one_case(ds, case, str(result)), target, fps=fps, frames=frames, color=color,
+                          broken=broken, scale=scale, events=events, dpi=dpi)
             if quiet:
                 movie.write()
             else:

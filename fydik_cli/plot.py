@@ -121,8 +121,9 @@ def one_case(ds, case: str | None = None, name: str = "the file"):
     if len(matches) != 1:
         if matches:
             shown = ", ".join(str(int(ds["case"].values[k])) for k in matches[:10])
-            raise PlotError(f"--case {case} matches {len(matches)} cases ({shown}{', ...' if len(matches) > 10 else ''})"
-                            f": give more swept values, e.g. --case {_example(ds, swept, matches[0])}")
+            more = ", ..." if len(matches) > 10 else ""
+            raise PlotError(f"--case {case} matches {len(matches)} cases ({shown}{more}): give more swept values, "
+                            f"e.g. --case {_example(ds, swept, matches[0])}")
         raise PlotError(f"--case {case}: no such case in {name}; {how}")
     k = matches[0]
     chosen = ds.isel(case=k)

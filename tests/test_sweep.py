@@ -749,7 +749,8 @@ def test_sigterm_stops_a_sweep_in_the_drivers_process(tmp_path, oscillator_text)
 
 @pytest.mark.parametrize("name, content, message", [
     ("sweep.json", "{}", r"sweep.json is not a fydik sweep plan: 'format' is null"),
-    ("sweep.json", '{"format": "fydik-sweep-2", "name": "osc"}', r"sweep.json is not a fydik sweep plan: 'paths' is missing"),
+    ("sweep.json", '{"format": "fydik-sweep-2", "name": "osc"}',
+     r"sweep.json is not a fydik sweep plan: 'paths' is missing"),
     ("sweep.json", '{"format": "fydik-sweep-1", "name": "osc", "paths": [], "overrides": [], "sweep": {}, '
                    '"cases": [{"index": 0, "id": 7}]}', r"cases\[0\].id is not valid"),
     ("sweep.json", '{"format": "fydik-sweep-2", "cases": [', r"sweep.json is not valid JSON"),

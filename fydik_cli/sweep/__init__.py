@@ -4,7 +4,9 @@
     cases.py      each case as overrides on the parsed file: validated, hashed (the plan)
     worker.py     one case: load, run, measure, move into place
     executors.py  where cases run: in process, a local process pool, Dask
-    manifest.py   the append-only record of finished cases, and sweep.json
+    manifest.py   the append-only record of finished cases
+    snapshot.py   sweep.json: the plan kept in the folder, and the check that it is still the one
+    lock.py       one driver per set of cases: locks in the folder that name their holder
     run.py        resume logic and the loop that feeds an executor and the manifest
     measure.py    summary metrics from a case's file
     collect.py    every case's file (or summary) into one dataset with a `case` dimension

@@ -5,6 +5,7 @@ had finished; a torn last line is skipped on reading and fenced off by a newline
 the next append. Each writer has its own file (`manifest.jsonl`, or
 `manifest.shard-K-of-N.jsonl` for a job-array task), so concurrent shards on a shared
 file system never interleave; readers merge them all, the latest record of a case winning.
+A line that is JSON but no case record is damage no kill leaves: an error naming the file.
 """
 from __future__ import annotations
 
@@ -17,7 +18,6 @@ from pathlib import Path
 from ..errors import SweepError
 
 MANIFEST = "manifest.jsonl"
-PLAN = "sweep.json"
 STATUSES = ("done", "failed", "error")
 """done: the file is written. failed: the run stopped with a reason (a blow-up, a
 degenerate element): an outcome of that case, kept on resume unless --retry-failed.

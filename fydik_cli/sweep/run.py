@@ -5,8 +5,9 @@ Resume is the default: a case whose latest record is `done` (and whose file is t
 is skipped; `failed` cases (the run stopped for a reason of the model: a blow-up, a
 degenerate element) are outcomes and are kept unless `retry_failed`; `error` cases (a
 worker died, a disk filled) and cases without a record (running when the sweep was
-killed) are run again. `force` reruns everything. Progress goes to an `events` object;
-nothing here prints.
+killed) are run again. `force` reruns everything. A driver first locks the folder for
+its cases (lock.py) and makes sure the folder's plan is its own (snapshot.py). Progress
+goes to an `events` object; nothing here prints.
 """
 from __future__ import annotations
 

@@ -163,15 +163,15 @@ def _shown(overrides) -> str:
     return "[" + ", ".join(f"'{o}'" for o in overrides) + "]" if overrides else "none"
 
 
-def refusal(folder: Path, snapshot: dict, plan: Plan) -> PlanChanged:
+def refusal(folder: Path, snapshot: dict, plan: Plan, doing: str = "running this one") -> PlanChanged:
     """The error of a plan whose cases differ from the folder's: what changed, how many cases."""
     changed = differences(snapshot, plan.template.text, plan.template.overrides,
                           plan.sweep.model_dump(mode="json", exclude_defaults=True)
                           if plan.sweep_from == "options" else None, plan.tables)
     before = {c["id"] for c in snapshot["cases"]}
     now = {c.id for c in plan.cases}
-    lines = [f"the sweep in {folder} was planned from other inputs; running this one into it would mix two "
-             "versions of the sweep in one folder:"]
+    lines = [f"the sweep in {folder} was planned from other inputs; {doing} into it would mix two versions "
+             "of the sweep in one folder:"]
     lines += [f"  - {what}" for what in changed or ["the cases are in another order"]]
     lines.append(f"  so {len(before - now):,} of the {len(before):,} planned cases are not in the new plan, "
                  f"which has {len(now - before):,} cases that were not planned")

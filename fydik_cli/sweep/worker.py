@@ -37,7 +37,7 @@ def warm(template: Template, task: CaseTask):
     the case and not the compiler."""
     import tempfile
 
-    from ..runner import run
+    from ..runner import Interrupted, SignalInterrupt, run
     from .declare import override
 
     loaded = template.load(task.overrides)
@@ -48,6 +48,8 @@ def warm(template: Template, task: CaseTask):
         short = template.load((*task.overrides, override("solver.end_time", 2 * solver.step)))
         with tempfile.TemporaryDirectory(prefix="fydik-warm-") as folder:
             run(short, Path(folder) / "warm.nc")
+    except Interrupted as exc:  # a Ctrl-C or SIGTERM stops the sweep, not only its warm-up
+        raise (SignalInterrupt(exc.signum) if exc.signum else KeyboardInterrupt()) from None
     except Exception:  # noqa: BLE001 - only a warm-up: the case itself will report any problem
         return
     _WARMED.add(solver.method)
