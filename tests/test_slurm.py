@@ -85,3 +85,53 @@ def test_dask_workers_from_slurmcluster(scenario, tmp_path):
     collect(folder, tmp_path / "dask.nc")
     collect(local, tmp_path / "local.nc")
     xr.testing.assert_identical(_comparable(tmp_path / "dask.nc"), _comparable(tmp_path / "local.nc"))
+
+
+def test_shards_of_a_one_cpu_array_plan_once_and_run_in_their_driver(scenario, tmp_path):
+    """No -w: inside a 1-CPU task the default is one worker (SLURM_CPUS_PER_TASK), in the
+    driver's process; the tasks start together and keep one plan (sweep.json)."""
+    folder = tmp_path / "array"
+    command = f"{sys.executable} -m fydik_cli sweep {scenario} -o {folder} --shard $SLURM_ARRAY_TASK_ID/3 -q"
+    done = subprocess.run(["sbatch", "--wait", "--array=0-2", "--cpus-per-task=1", f"--chdir={tmp_path}",
+                           f"--output={tmp_path}/slurm-%A_%a.out", "--wrap", command],
+                          capture_output=True, text=True, timeout=300)
+    logs = "".join(p.read_text() for p in tmp_path.glob("slurm-*.out"))
+    assert done.returncode == 0, done.stderr + logs
+    records = read_manifest(folder)
+    assert len(records) == 10
+    drivers = {}
+    for shard in range(3):
+        lines = (folder / f"manifest.shard-{shard}-of-3.jsonl").read_text().splitlines()
+        drivers[shard] = {__import__("json").loads(line)["worker"] for line in lines}
+    assert all(len(workers) == 1 for workers in drivers.values()), drivers  # each shard: its driver alone
+    snapshot = __import__("json").loads((folder / "sweep.json").read_text())
+    assert [c["id"] for c in snapshot["cases"]] == [c.id for c in make_plan(scenario).cases]
+
+
+def test_scancel_stops_a_sweep_as_ctrl_c_does(scenario, tmp_path, oscillator_text):
+    import time
+
+    slow = tmp_path / "slow.yaml"
+    slow.write_text(oscillator_text.replace("end_time: 1", "end_time: 600").replace("every: 10", "every: 50000")
+                    + SWEEP)
+    folder = tmp_path / "out"
+    log = tmp_path / "job.out"
+    submitted = subprocess.run(["sbatch", "--parsable", "--cpus-per-task=2", f"--chdir={tmp_path}", f"--output={log}",
+                                "--wrap", f"exec {sys.executable} -m fydik_cli sweep {slow} -o {folder} -q"],
+                               capture_output=True, text=True, timeout=60)
+    assert submitted.returncode == 0, submitted.stderr
+    job = submitted.stdout.strip().split(";")[0]
+    try:
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline and not (folder / "manifest.jsonl").is_file():
+            time.sleep(0.5)
+        assert (folder / "manifest.jsonl").is_file(), log.read_text() if log.exists() else "the job did not start"
+        subprocess.run(["scancel", job], check=True, timeout=60)
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and "resume" not in (log.read_text() if log.exists() else ""):
+            time.sleep(0.5)
+    finally:
+        subprocess.run(["scancel", job], timeout=60)
+    text = log.read_text()
+    assert "interrupted by SIGTERM" in text and "run the same command to resume" in text, text
+    assert "Traceback" not in text
