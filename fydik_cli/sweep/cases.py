@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..errors import InvalidCases, Problem, ScenarioError, SweepError
 from ..scenario import LoadedScenario, load_file, parse_path
+from ..scenario.models import PointsFromTable, RotationalSpringsFromTable, SpringsFromTable
 from ..scenario.sweeps import EXECUTION, Sweep
 from .declare import expand, override, show
 
@@ -38,15 +39,17 @@ def case_id(loaded: LoadedScenario) -> str:
     return hashlib.sha256(_HASH_SALT + text.encode()).hexdigest()[:ID_LENGTH]
 
 
+_TABLE_ITEMS = (PointsFromTable, SpringsFromTable, RotationalSpringsFromTable)
+
+
 def _reads_tables(scenario) -> bool:
-    return any(hasattr(item, "table") for key in ("points", "springs", "rotational_springs")
-               for item in getattr(scenario, key))
+    return bool(table_files(scenario))
 
 
 def table_files(scenario) -> set[str]:
     """The table files a scenario reads, as written in it."""
-    return {item.table for key in ("points", "springs", "rotational_springs") for item in getattr(scenario, key)
-            if hasattr(item, "table")}
+    return {item.table for items in (scenario.points, scenario.springs, scenario.rotational_springs)
+            for item in items if isinstance(item, _TABLE_ITEMS)}
 
 
 def file_digest(name: str, folder: Path | None) -> str | None:
