@@ -681,21 +681,37 @@ def test_locks_let_shards_side_by_side_and_refuse_a_second_driver_of_the_same_ca
     from fydik_cli.sweep.lock import FolderBusy, FolderLock
 
     me = f"pid {os.getpid()} on {__import__('socket').gethostname()}"
-    zero = FolderLock(tmp_path, (0, 2)).acquire()
-    one = FolderLock(tmp_path, (1, 2)).acquire()  # another shard: side by side
+    zero = FolderLock(tmp_path, (0, 2)).hold()
+    one = FolderLock(tmp_path, (1, 2)).hold()  # another shard: side by side
     with pytest.raises(FolderBusy, match=f"in use by another fydik sweep \\({me}, shard 0/2 since"):
-        FolderLock(tmp_path, (0, 2)).acquire()
+        FolderLock(tmp_path, (0, 2)).hold()
     with pytest.raises(FolderBusy, match=f"{me}, shard 0/2 since .*; {me}, shard 1/2 since"):
-        FolderLock(tmp_path, None).acquire()  # the whole sweep beside its shards
-    with pytest.raises(FolderBusy):
-        FolderLock(tmp_path, (1, 2), exclusive=True).acquire()  # a replan beside a running shard
+        FolderLock(tmp_path, None).hold()  # the whole sweep beside its shards
+    assert f"{me}, shard 1/2 since" in FolderLock(tmp_path, (1, 2)).others()  # what a replan asks
     zero.release()
     one.release()
-    with FolderLock(tmp_path, None):
+    assert FolderLock(tmp_path, (1, 2)).others() is None
+    with FolderLock(tmp_path, None).hold():
         with pytest.raises(FolderBusy, match=f"\\({me}, the whole sweep since"):
-            FolderLock(tmp_path, (1, 2)).acquire()
+            FolderLock(tmp_path, (1, 2)).hold()
     assert (tmp_path / "sweep.lock").read_text() == ""  # nobody named once free
-    FolderLock(tmp_path, (1, 2)).acquire().release()
+    FolderLock(tmp_path, (1, 2)).hold().release()
+
+
+def test_a_replan_is_refused_while_a_driver_of_the_current_plan_runs(sweep_file, tmp_path):
+    from fydik_cli.sweep.lock import FolderBusy, FolderLock
+
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file), folder, make_executor(1), shard=(0, 2))
+    running = FolderLock(folder, (1, 2)).hold()  # shard 1 of the current plan, running
+    other = make_plan(sweep_file, ["solver.end_time=0.5"])
+    with pytest.raises(FolderBusy, match="cannot replan the sweep .* while drivers of its current plan run"):
+        run_sweep(other, folder, make_executor(1), shard=(0, 2), replan=True)
+    running.release()
+    outcome = run_sweep(other, folder, make_executor(1), shard=(0, 2), replan=True)
+    assert outcome.notes and outcome.notes[0].startswith("replanned: 6 cases, 0 of them planned before")
+    again = run_sweep(other, folder, make_executor(1), shard=(1, 2), replan=True)  # the array's next task
+    assert not any(n.startswith("replanned") for n in again.notes)  # the plan is already this one
 
 
 def _driver(scenario: Path, folder: Path, *extra) -> subprocess.Popen:

@@ -18,7 +18,7 @@ from typing import Protocol
 
 from ..errors import SweepError
 from .cases import Plan, PlannedCase
-from .lock import FolderLock
+from .lock import FolderBusy, FolderLock
 from .manifest import CaseRecord, ManifestWriter, manifest_name, read_manifest
 from .snapshot import FORMAT, differences, read_snapshot, refusal, same_cases, save_snapshot
 from .worker import CaseTask, warm
@@ -106,15 +106,18 @@ def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise SweepError(f"cannot create the sweep folder {folder}: {exc.strerror or exc}") from None
-    with FolderLock(folder, shard, exclusive=replan) as lock:
-        notes = [lock.note] if lock.note else []
-        notes += claim(folder, plan, replan)
+    with FolderLock(folder, shard) as lock:
+        with lock.planning():  # drivers starting together settle the plan one after the other
+            notes = claim(folder, plan, replan, lock)
+            lock.hold()
+        notes = ([lock.note] if lock.note else []) + notes
         return _run(plan, folder, executor, shard, retry_failed, force, events, notes)
 
 
-def claim(folder: Path, plan: Plan, replan: bool = False) -> list[str]:
+def claim(folder: Path, plan: Plan, replan: bool = False, lock: FolderLock | None = None) -> list[str]:
     """Make the folder's snapshot this plan's: written if there is none; kept (or brought up
-    to date) if its cases are this plan's; replaced on `replan`; else PlanChanged."""
+    to date) if its cases are this plan's; replaced on `replan` if no other driver runs the
+    folder (FolderBusy if one does); else PlanChanged."""
     snapshot = read_snapshot(folder)
     if snapshot is None and save_snapshot(folder, plan):
         return []
@@ -132,6 +135,11 @@ def claim(folder: Path, plan: Plan, replan: bool = False) -> list[str]:
         return []
     if not replan:
         raise refusal(folder, snapshot, plan)
+    running = lock.others() if lock is not None else None
+    if running:
+        raise FolderBusy(f"cannot replan the sweep in {folder} while drivers of its current plan run ({running}): "
+                         "a new plan under them would mix two versions of the sweep in one folder. Wait for them "
+                         "to finish, or stop them, and run again")
     save_snapshot(folder, plan, replace=True)
     before = {c["id"] for c in snapshot["cases"]}
     kept = sum(c.id in before for c in plan.cases)

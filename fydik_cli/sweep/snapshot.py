@@ -92,7 +92,7 @@ def save_snapshot(folder: Path, plan: Plan, replace: bool = False) -> bool:
     """Write the plan's snapshot: only if there is none (False if another driver's came
     first), or in place of the old one (`replace`)."""
     path = Path(folder) / PLAN
-    text = json.dumps(describe(plan), indent=1, allow_nan=False) + "\n"
+    text = _dumps(describe(plan))
     temporary = path.with_name(f".{PLAN}.{os.getpid()}.tmp")
     temporary.write_text(text, encoding="utf-8")
     try:
@@ -112,6 +112,13 @@ def save_snapshot(folder: Path, plan: Plan, replace: bool = False) -> bool:
         return True
     finally:
         temporary.unlink(missing_ok=True)
+
+
+def _dumps(description: dict) -> str:
+    """Indented, but one line per case (a sweep of 10^5 cases stays a file one can page through)."""
+    head = json.dumps({k: v for k, v in description.items() if k != "cases"}, indent=1, allow_nan=False)
+    cases = ",\n  ".join(json.dumps(c, separators=(",", ":"), allow_nan=False) for c in description["cases"])
+    return f'{head[:-2]},\n "cases": [\n  {cases}\n ]\n}}\n'
 
 
 def same_cases(snapshot: dict, plan: Plan) -> bool:
