@@ -875,3 +875,17 @@ def test_planning_compiles_nothing_and_parses_each_expression_once(tmp_path, mon
 
     assert plan.cases[7].frames == real.n_frames  # the counted sizes are the compiled ones
     assert plan.cases[7].bytes == real.n_frames * Frames.bytes_per_frame(real)
+
+
+def test_a_folder_whose_cases_another_fydik_named_is_refused_saying_so(sweep_file, tmp_path):
+    from fydik_cli.sweep.snapshot import PlanChanged
+
+    folder = tmp_path / "out"
+    plan = make_plan(sweep_file)
+    run_sweep(plan, folder, make_executor(1))
+    old = json.loads((folder / "sweep.json").read_text())
+    old["cases"][0]["id"] = "0" * 16  # as a fydik that hashed cases otherwise would have named it
+    (folder / "sweep.json").write_text(json.dumps(old))
+    with pytest.raises(PlanChanged, match=r"no input differs that the plan records, but the cases do: this fydik "
+                                          r"identifies cases differently(.|\n)*so 1 of the 6 planned cases"):
+        run_sweep(plan, folder, make_executor(1))

@@ -179,7 +179,12 @@ def refusal(folder: Path, snapshot: dict, plan: Plan, doing: str = "running this
     now = {c.id for c in plan.cases}
     lines = [f"the sweep in {folder} was planned from other inputs; {doing} into it would mix two versions "
              "of the sweep in one folder:"]
-    lines += [f"  - {what}" for what in changed or ["the cases are in another order"]]
+    if not changed and before == now:
+        changed = ["the cases are in another order"]
+    elif not changed:
+        changed = ["no input differs that the plan records, but the cases do: this fydik identifies cases "
+                   "differently from the one that planned the sweep (another version)"]
+    lines += [f"  - {what}" for what in changed]
     lines.append(f"  so {len(before - now):,} of the {len(before):,} planned cases are not in the new plan, "
                  f"which has {len(now - before):,} cases that were not planned")
     lines.append("run with --replan to plan the sweep anew as it is now (finished cases that are still in the "
