@@ -236,6 +236,8 @@ def test_dask_process_pool_and_serial_give_identical_results(sweep_file, tmp_pat
         folders[name] = tmp_path / name
         outcome = run_sweep(plan, folders[name], executor)
         assert outcome.complete and len(outcome.records) == 6, [r.error for r in outcome.records]
+        if name == "pool":  # measured, not assumed: from starting a worker to its being ready
+            assert outcome.worker_start is not None and outcome.worker_start > 0
     assert {r.worker for r in read_manifest(folders["pool"]).values()} != {r.worker for r in
                                                                            read_manifest(folders["serial"]).values()}
     reference = results(folders["serial"])
@@ -346,10 +348,10 @@ def test_a_torn_manifest_line_is_skipped_and_fenced_off(sweep_file, tmp_path):
     assert all(json.loads(line) for line in manifest.read_text().splitlines() if not line.startswith(lines[-1][:30]))
 
 
-def _slow_sweep(tmp_path, oscillator_text) -> Path:
+def _slow_sweep(tmp_path, oscillator_text, end_time: int = 60) -> Path:
     path = tmp_path / "slow.yaml"
-    text = oscillator_text.replace("end_time: 1", "end_time: 60").replace("output: {every: 10}",
-                                                                           "output: {every: 5000}")
+    text = oscillator_text.replace("end_time: 1", f"end_time: {end_time}").replace("output: {every: 10}",
+                                                                                    "output: {every: 5000}")
     path.write_text(text + METRICS + "sweep:\n  grid:\n    parameters.k: {type: linspace, start: 50, stop: 150, "
                                      "num: 10}\n")
     return path
@@ -585,3 +587,424 @@ def test_random_sweep_from_the_command_line(sweep_file, tmp_path):
     assert cli.invoke(app, args).exit_code == 0 and len(read_manifest(folder)) == 4  # same seed: same cases
     bad = cli.invoke(app, ["sweep", str(sweep_file), "--samples", "4", "--plan"])
     assert bad.exit_code == 2 and "--samples, --seed and --sampling go with --sample" in bad.output
+
+
+@pytest.mark.parametrize("header, message", [
+    ("parameters.k,parameters.m,parameters.k", r"names 'parameters.k' twice \(columns 1 and 3\)"),
+    ("parameters.k,parameters .k", r"names 'parameters .k' twice \(columns 1 \('parameters.k'\) and 2\)"),
+    ("parameters.k,,parameters.m", "column 2 of the header is empty"),
+])
+def test_a_cases_file_with_a_repeated_or_empty_column_is_an_error(sweep_file, tmp_path, header, message):
+    csv = tmp_path / "cases.csv"
+    csv.write_text(header + "\n" + ",".join(["1"] * (header.count(",") + 1)) + "\n")
+    with pytest.raises(ScenarioError, match=message):
+        from_options(cases_file=csv)
+    result = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--cases", str(csv),
+                             "--plan"], capture_output=True, text=True)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert f"--cases: {csv}: " in result.stderr and re.search(message, result.stderr)
+
+
+def test_a_failed_case_has_no_metrics_and_its_status_says_why(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    unstable = from_options(grid=["parameters.k=1,1e12"], zips=["solver.step=0.01"])  # 1e12 blows up with euler
+    outcome = run_sweep(make_plan(sweep_file, ["solver.method=euler"], unstable), folder, make_executor(1))
+    failed = next(r for r in outcome.records if r.status == "failed")
+    assert failed.metrics == dict.fromkeys(["amplitude", "x_end", "t_peak", "crossing", "max_force", "energy_end"])
+    assert "non-finite" in failed.error or "blew up" in failed.error or "energy" in failed.error, failed.error
+    with netCDF4.Dataset(folder / f"{failed.case}.partial.nc") as partial:  # its frames are still there to look at
+        assert len(partial["time"]) > 1
+    # a folder written before, whose failed record carries metrics of the partial frames
+    manifest = folder / "manifest.jsonl"
+    manifest.write_text(manifest.read_text().replace('"amplitude":null', '"amplitude":0.001'))
+    assert read_manifest(folder)[failed.case].metrics["amplitude"] == 0.001
+    result = subprocess.run([sys.executable, "-m", "fydik_cli", "collect", str(folder), "-o", str(tmp_path / "c.nc"),
+                             "--summaries"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    with xr.open_dataset(tmp_path / "c.nc") as ds:
+        row = list(ds.status.values).index("failed")
+        assert ds.error.values[row] == failed.error
+        assert all(np.isnan(ds[m].values[row]) for m in failed.metrics)
+        assert not np.isnan(ds.amplitude.values[1 - row])  # the done case keeps its metrics
+
+
+# --- clusters: workers, snapshots, locks, signals -------------------------------------
+
+@pytest.mark.parametrize("variable", ["SLURM_CPUS_PER_TASK", "PBS_NUM_PPN", "NCPUS", "NSLOTS"])
+def test_the_default_workers_follow_the_batch_systems_allocation(monkeypatch, variable):
+    from fydik_cli.sweep.executors import ALLOCATIONS, default_workers
+
+    for name, _ in ALLOCATIONS:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: set(range(8)), raising=False)
+    assert default_workers() == (8, "the CPU affinity mask: 8")
+    monkeypatch.setenv(variable, "3")
+    count, why = default_workers()
+    assert count == 3 and why.startswith(f"{variable}=3")
+    assert make_executor().workers == 3
+    monkeypatch.setenv(variable, "1")
+    assert make_executor().name == "serial"  # a 1-CPU task runs in the driver, not in 2 processes
+    monkeypatch.setenv(variable, "64")  # more than this process may use: the mask wins
+    assert default_workers()[0] == 8
+    for bad in ("", "0", "two", "-4"):
+        monkeypatch.setenv(variable, bad)
+        assert default_workers()[0] == 8
+
+
+def test_the_default_workers_follow_the_affinity_mask(monkeypatch):
+    from fydik_cli.sweep.executors import ALLOCATIONS, default_workers
+
+    for name, _ in ALLOCATIONS:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {5}, raising=False)
+    assert default_workers() == (1, "the CPU affinity mask: 1")
+    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2, 3}, raising=False)
+    monkeypatch.setenv("SLURM_CPUS_PER_TASK", "2")
+    monkeypatch.setenv("NSLOTS", "3")
+    assert default_workers() == (2, "SLURM_CPUS_PER_TASK=2 (SLURM)")  # the fewest of every source
+
+
+def test_plan_says_how_many_workers_a_one_cpu_task_gets(sweep_file, tmp_path):
+    env = {**os.environ, "SLURM_CPUS_PER_TASK": "1"}
+    result = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--plan", "-o",
+                             str(tmp_path / "out")], capture_output=True, text=True, env=env)
+    assert result.returncode == 0, result.stderr
+    assert "on 1 worker (SLURM_CPUS_PER_TASK=1 (SLURM))" in result.stdout
+    assert "0.5 s" not in result.stdout  # no made-up start-up constant
+
+
+def test_how_a_case_runs_is_not_what_it_is(oscillator_text):
+    base = fydik.load_text(oscillator_text)
+    for setting in ("solver.threads=4", "output.compression=5", "output.checkpoint=false"):
+        assert case_id(fydik.load_text(oscillator_text, [setting])) == case_id(base), setting
+    for result in ("output.precision=float32", "output.every=20", "solver.method=heun"):
+        assert case_id(fydik.load_text(oscillator_text, [result])) != case_id(base), result
+    for path in ("solver.threads", "output.compression", "output.checkpoint"):
+        with pytest.raises(ScenarioError, match=f"'{re.escape(path)}' cannot be swept: it sets how a case runs"):
+            fydik.load_text(oscillator_text + f"sweep:\n  grid:\n    {path}: [1, 2]\n")
+
+
+def test_compression_changes_no_value(tmp_path, oscillator_text):
+    """Why compression is an execution setting: zlib is lossless (and why threads are one:
+    the parallel engine agrees with the serial one to round-off, test_parallel.py)."""
+    plain, packed = tmp_path / "plain.nc", tmp_path / "packed.nc"
+    fydik.run(fydik.load_text(oscillator_text), plain)
+    fydik.run(fydik.load_text(oscillator_text, ["output.compression=4"]), packed)
+    assert datasets_equal(plain, packed)
+
+
+def _fydik(*args, **kwargs) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "fydik_cli", *map(str, args)], capture_output=True, text=True,
+                          **kwargs)
+
+
+def test_a_shard_after_the_file_changed_is_refused_unless_replanned(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    first = _fydik("sweep", sweep_file, "-o", folder, "--shard", "0/2", "-w", "1", "-q")
+    assert first.returncode == 0, first.stderr
+    snapshot = json.loads((folder / "sweep.json").read_text())
+    assert snapshot["text"] == sweep_file.read_text() and len(snapshot["cases"]) == 6
+    assert all({"frames", "bytes", "work"} <= set(c) for c in snapshot["cases"])
+    sweep_file.write_text(sweep_file.read_text().replace("end_time: 1}", "end_time: 0.5}"))  # edited meanwhile
+    refused = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q")
+    assert refused.returncode == 2, refused.stderr
+    assert f"the sweep in {folder} was planned from other inputs" in refused.stderr
+    assert "the scenario file changed" in refused.stderr and "+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}" \
+        in refused.stderr and "-solver: {method: rk4, step: 1.0e-3, end_time: 1}" in refused.stderr
+    assert "6 of the 6 planned cases are not in the new plan" in refused.stderr and "--replan" in refused.stderr
+    assert not (folder / "manifest.shard-1-of-2.jsonl").exists()  # nothing of the new version ran
+    plan = _fydik("sweep", sweep_file, "--plan", "-o", folder)  # --plan says so too, and runs nothing
+    assert plan.returncode == 0 and "a run of this plan into it would mix" in plan.stderr
+    replanned = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q", "--replan")
+    assert replanned.returncode == 0, replanned.stderr
+    assert "replanned: 6 cases, 0 of them planned before" in replanned.stderr
+    assert json.loads((folder / "sweep.json").read_text())["text"] == sweep_file.read_text()
+
+
+def test_an_edit_that_changes_no_case_runs_on(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    assert _fydik("sweep", sweep_file, "-o", folder, "--shard", "0/2", "-w", "1", "-q").returncode == 0
+    sweep_file.write_text("# a comment\n" + sweep_file.read_text())
+    again = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q", "--set", "solver.threads=2")
+    assert again.returncode == 0, again.stderr
+    assert "none of its cases did" in again.stderr
+    assert len(read_manifest(folder)) == 6 and all(r.status == "done" for r in read_manifest(folder).values())
+
+
+def test_a_resume_with_the_same_inputs_validates_no_case(sweep_file, tmp_path, monkeypatch):
+    from fydik_cli.sweep import snapshot
+
+    folder = tmp_path / "out"
+    planned = make_plan(sweep_file)
+    run_sweep(planned, folder, make_executor(1))
+    base = fydik.load_file(sweep_file)
+    monkeypatch.setattr(snapshot, "make_plan", lambda *a, **k: pytest.fail("validated the cases again"))
+    again, changed = snapshot.plan_in(folder, sweep_file, [], None, base)
+    assert changed == [] and again.cases == planned.cases and again.paths == planned.paths
+    assert [m.name for m in again.metrics] == [m.name for m in planned.metrics]
+    assert again.template.text == planned.template.text and again.sweep == planned.sweep
+    monkeypatch.undo()
+    _, changed = snapshot.plan_in(folder, sweep_file, ["solver.step=5e-4"], None, fydik.load_file(
+        sweep_file, ["solver.step=5e-4"]))
+    assert changed == ["the --set overrides changed: none -> ['solver.step=5e-4']"]
+
+
+def test_a_changed_table_file_is_refused(tmp_path):
+    import shutil
+
+    shutil.copytree(Path(__file__).parents[1] / "scenarios" / "tables", tmp_path / "tables")
+    scenario = tmp_path / "t.yaml"
+    text = (Path(__file__).parents[1] / "scenarios" / "table_lattice.yaml").read_text()
+    scenario.write_text(text.replace("end_time: 20.0", "end_time: 0.02").replace("path: table_lattice.nc, ", "")
+                        + "sweep:\n  grid:\n    parameters.kr: [5, 10]\n")
+    folder = tmp_path / "out"
+    assert _fydik("sweep", scenario, "-o", folder, "--shard", "0/2", "-w", "1", "-q").returncode == 0
+    snapshot = json.loads((folder / "sweep.json").read_text())
+    assert set(snapshot["tables"]) == {"tables/lattice_points.csv", "tables/lattice_springs.csv",
+                                       "tables/lattice_bending.csv"}
+    points = tmp_path / "tables" / "lattice_points.csv"
+    assert points.read_text().endswith("19,4,3,1,0.1,\n")
+    points.write_text(points.read_text().replace("19,4,3,1,0.1,", "19,4,3,1.5,0.1,"))  # a heavier corner
+    refused = _fydik("sweep", scenario, "-o", folder, "--shard", "1/2", "-w", "1", "-q")
+    assert refused.returncode == 2 and "the table tables/lattice_points.csv changed" in refused.stderr, refused.stderr
+
+
+def test_two_drivers_planning_at_once_keep_one_snapshot(sweep_file, tmp_path):
+    from fydik_cli.sweep.snapshot import read_snapshot, save_snapshot
+
+    tmp_path.joinpath("out").mkdir()
+    plan = make_plan(sweep_file)
+    assert save_snapshot(tmp_path / "out", plan) is True
+    other = make_plan(sweep_file, ["solver.end_time=0.5"])
+    assert save_snapshot(tmp_path / "out", other) is False  # the first one's stays
+    assert read_snapshot(tmp_path / "out")["overrides"] == []
+    assert not list((tmp_path / "out").glob(".*tmp"))
+
+
+def test_a_folder_planned_before_snapshots_resumes(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    plan = make_plan(sweep_file)
+    run_sweep(plan, folder, make_executor(1))
+    old = json.loads((folder / "sweep.json").read_text())
+    (folder / "sweep.json").write_text(json.dumps({  # what fydik wrote before snapshots
+        "format": "fydik-sweep-1", "name": old["name"], "scenario": old["scenario"], "overrides": [],
+        "paths": old["paths"], "sweep": old["sweep"],
+        "cases": [{"index": c["index"], "id": c["id"], "parameters": c["parameters"]} for c in old["cases"]]}))
+    again = run_sweep(make_plan(sweep_file), folder, make_executor(1))
+    assert again.records == [] and len(again.selection.done) == 6
+    assert json.loads((folder / "sweep.json").read_text())["format"] == "fydik-sweep-2"
+
+
+def test_locks_let_shards_side_by_side_and_refuse_a_second_driver_of_the_same_cases(tmp_path):
+    from fydik_cli.sweep.lock import FolderBusy, FolderLock
+
+    me = f"pid {os.getpid()} on {__import__('socket').gethostname()}"
+    zero = FolderLock(tmp_path, (0, 2)).hold()
+    one = FolderLock(tmp_path, (1, 2)).hold()  # another shard: side by side
+    with pytest.raises(FolderBusy, match=f"in use by another fydik sweep \\({me}, shard 0/2 since"):
+        FolderLock(tmp_path, (0, 2)).hold()
+    with pytest.raises(FolderBusy, match=f"{me}, shard 0/2 since .*; {me}, shard 1/2 since"):
+        FolderLock(tmp_path, None).hold()  # the whole sweep beside its shards
+    assert f"{me}, shard 1/2 since" in FolderLock(tmp_path, (1, 2)).others()  # what a replan asks
+    zero.release()
+    one.release()
+    assert FolderLock(tmp_path, (1, 2)).others() is None
+    with FolderLock(tmp_path, None).hold():
+        with pytest.raises(FolderBusy, match=f"\\({me}, the whole sweep since"):
+            FolderLock(tmp_path, (1, 2)).hold()
+    assert (tmp_path / "sweep.lock").read_text() == ""  # nobody named once free
+    FolderLock(tmp_path, (1, 2)).hold().release()
+
+
+def test_a_replan_is_refused_while_a_driver_of_the_current_plan_runs(sweep_file, tmp_path):
+    from fydik_cli.sweep.lock import FolderBusy, FolderLock
+
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file), folder, make_executor(1), shard=(0, 2))
+    running = FolderLock(folder, (1, 2)).hold()  # shard 1 of the current plan, running
+    other = make_plan(sweep_file, ["solver.end_time=0.5"])
+    with pytest.raises(FolderBusy, match="cannot replan the sweep .* while drivers of its current plan run"):
+        run_sweep(other, folder, make_executor(1), shard=(0, 2), replan=True)
+    running.release()
+    outcome = run_sweep(other, folder, make_executor(1), shard=(0, 2), replan=True)
+    assert outcome.notes and outcome.notes[0].startswith("replanned: 6 cases, 0 of them planned before")
+    again = run_sweep(other, folder, make_executor(1), shard=(1, 2), replan=True)  # the array's next task
+    assert not any(n.startswith("replanned") for n in again.notes)  # the plan is already this one
+
+
+def _driver(scenario: Path, folder: Path, *extra) -> subprocess.Popen:
+    command = [sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-q", *extra]
+    return subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def test_a_second_driver_is_refused_and_sigterm_stops_the_first_with_its_workers(tmp_path, oscillator_text):
+    psutil = pytest.importorskip("psutil")
+    scenario = _slow_sweep(tmp_path, oscillator_text, end_time=600)  # seconds a case: still running when asked
+    folder = tmp_path / "out"
+    driver = _driver(scenario, folder, "-w", "2")
+    try:
+        assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 1), "no case finished"
+        second = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-q"],
+                                capture_output=True, text=True, timeout=300)
+        assert second.returncode == 1, second.stderr
+        assert f"is in use by another fydik sweep (pid {driver.pid} on " in second.stderr
+        workers = psutil.Process(driver.pid).children(recursive=True)  # the fork server and its workers
+        assert len(workers) >= 3
+        done_before = len(read_manifest(folder))
+        driver.send_signal(signal.SIGTERM)  # what scancel and a walltime limit send
+        _, stderr = driver.communicate(timeout=120)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+    assert driver.returncode == 143, stderr
+    assert "interrupted by SIGTERM" in stderr and "run the same command to resume" in stderr
+    _, alive = psutil.wait_procs(workers, timeout=60)
+    assert alive == [], f"still running after the driver stopped: {alive}"
+    assert 1 <= done_before <= len(read_manifest(folder)) < 10
+    assert all(r.status == "done" for r in read_manifest(folder).values())  # the stopped cases have no record
+
+
+def test_sigterm_stops_a_sweep_in_the_drivers_process(tmp_path, oscillator_text):
+    scenario = _slow_sweep(tmp_path, oscillator_text, end_time=600)
+    folder = tmp_path / "out"
+    driver = _driver(scenario, folder, "-w", "1")
+    try:
+        assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 1), "no case finished"
+        driver.send_signal(signal.SIGTERM)
+        _, stderr = driver.communicate(timeout=120)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+    assert driver.returncode == 143, stderr
+    assert "interrupted by SIGTERM" in stderr and "Traceback" not in stderr
+    assert not list(folder.glob(f"*.{driver.pid}-*")), "the stopped case's own files are left"
+    assert len(read_manifest(folder)) < 10
+
+
+@pytest.mark.parametrize("name, content, message", [
+    ("sweep.json", "{}", r"sweep.json is not a fydik sweep plan: 'format' is null"),
+    ("sweep.json", '{"format": "fydik-sweep-2", "name": "osc"}',
+     r"sweep.json is not a fydik sweep plan: 'paths' is missing"),
+    ("sweep.json", '{"format": "fydik-sweep-1", "name": "osc", "paths": [], "overrides": [], "sweep": {}, '
+                   '"cases": [{"index": 0, "id": 7}]}', r"cases\[0\].id is not valid"),
+    ("sweep.json", '{"format": "fydik-sweep-2", "cases": [', r"sweep.json is not valid JSON"),
+    ("manifest.jsonl", '{"case": "abc"}\n', r"manifest.jsonl line 1 is not a case record: missing 'index', "
+                                           r"'parameters', 'status', 'wall_time'"),
+    ("manifest.shard-0-of-2.jsonl", '[1, 2]\n', r"manifest.shard-0-of-2.jsonl line 1 is not a case record: "
+                                               r"expected an object, got list"),
+    ("manifest.jsonl", '{"case": "a", "index": 0, "parameters": {}, "status": "fine", "wall_time": 1}\n',
+     r"'status' is 'fine', not one of done, failed, error"),
+])
+def test_a_malformed_sweep_folder_file_is_an_error_naming_it(sweep_file, tmp_path, name, content, message):
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file), folder, make_executor(1))
+    (folder / name).write_text(content)
+    for command in (["collect", folder, "-o", tmp_path / "c.nc"], ["sweep", sweep_file, "-o", folder, "-w", "1"],
+                    ["sweep", sweep_file, "-o", folder, "--plan"]):
+        result = _fydik(*command)
+        assert result.returncode == 2, (command, result.stderr)
+        assert "Traceback" not in result.stderr and re.search(message, result.stderr), (command, result.stderr)
+        assert str(folder / name) in result.stderr
+    assert not (tmp_path / "c.nc").exists() and not list(tmp_path.glob("c.partial*"))
+
+
+def test_a_torn_manifest_line_is_named_by_collect(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    run_sweep(make_plan(sweep_file), folder, make_executor(1))
+    manifest = folder / "manifest.jsonl"
+    lines = manifest.read_text().splitlines()
+    manifest.write_text("\n".join(lines[:-1]) + "\n" + lines[-1][:30])  # a driver killed while writing
+    result = _fydik("collect", folder, "-o", tmp_path / "c.nc")
+    assert result.returncode == 0, result.stderr
+    assert f"note: {manifest} line 6 is an unfinished record" in result.stderr and "5 cases" in result.stderr
+
+
+def test_collect_names_an_unreadable_case_file_and_what_to_do(sweep_file, tmp_path):
+    folder = tmp_path / "out"
+    plan = make_plan(sweep_file)
+    run_sweep(plan, folder, make_executor(1))
+    damaged = folder / f"{plan.cases[3].id}.nc"
+    damaged.write_bytes(damaged.read_bytes()[: damaged.stat().st_size // 2])  # truncated
+    result = _fydik("collect", folder, "-o", tmp_path / "c.nc")
+    assert result.returncode == 2, result.stderr
+    assert "cannot write" not in result.stderr and "Traceback" not in result.stderr
+    assert f"case 3 ({plan.cases[3].label()}): {damaged}: " in result.stderr
+    assert "remove it and run the sweep again" in result.stderr
+    assert not (tmp_path / "c.nc").exists() and not list(tmp_path.glob("c.partial*"))
+    assert _fydik("collect", folder, "-o", tmp_path / "s.nc", "--summaries").returncode == 0
+    damaged.unlink()
+    again = run_sweep(plan, folder, make_executor(1))  # the advice works: that case, and only it, runs again
+    assert [r.index for r in again.records] == [3]
+    assert _fydik("collect", folder, "-o", tmp_path / "c.nc").returncode == 0
+
+
+def test_plan_of_many_cases_is_a_summary_and_list_shows_every_one(sweep_file, tmp_path):
+    many = ["--grid", "parameters.k=linspace(50,150,15)", "--grid", "solver.method=rk4,heun"]
+    summary = _fydik("sweep", sweep_file, "--plan", "-o", tmp_path / "out", *many)
+    assert summary.returncode == 0, summary.stderr
+    out = summary.stdout
+    assert "osc: 30 cases over parameters.k (15 values) x solver.method (2 values)" in out
+    assert "  parameters.k: 15 values from 50 to 150\n" in out and "  solver.method: rk4, heun\n" in out
+    assert "(30 cases: --list shows every one)" in out
+    assert len(out.splitlines()) < 12 and "to run" not in out
+    listed = _fydik("sweep", sweep_file, "--plan", "--list", "-o", tmp_path / "out", *many)
+    assert listed.returncode == 0, listed.stderr
+    assert len([line for line in listed.stdout.splitlines() if line.endswith("to run")]) == 30
+    assert _fydik("sweep", sweep_file, "--list").returncode == 2  # --list goes with --plan
+
+
+def test_planning_compiles_nothing_and_parses_each_expression_once(tmp_path, monkeypatch):
+    """The plan's work per case is the validation of its scenario: no scene is compiled (the
+    sizes and costs are counted from the topology) and the file's expressions are parsed
+    once, not once per case."""
+    import fydik_cli.compile
+    import fydik_cli.expressions as expressions
+
+    scenario = tmp_path / "column.yaml"
+    text = (Path(__file__).parents[1] / "scenarios" / "column_sweep.yaml").read_text()
+    scenario.write_text(text[:text.rindex("\nsweep:")] + "\nsweep:\n  grid:\n    parameters.load_factor: "
+                        "{type: linspace, start: 0.5, stop: 1.5, num: 40}\n    parameters.w0: [0.001, 0.002, 0.005]\n")
+    calls = {"compile": 0, "parse": 0}
+    real_parse = expressions._parse
+
+    def parse(text):
+        calls["parse"] += 1
+        return real_parse(text)
+
+    monkeypatch.setattr(fydik_cli.compile, "compile_scene", lambda *a, **k: calls.__setitem__(
+        "compile", calls["compile"] + 1))
+    monkeypatch.setattr(expressions, "_parse", parse)
+    expressions._checked.cache_clear()
+    expressions._names.cache_clear()
+    plan = make_plan(scenario)
+    assert len(plan.cases) == 120 and calls["compile"] == 0
+
+    def texts(node):
+        if isinstance(node, dict):
+            return set().union(*map(texts, node.values())) if node else set()
+        if isinstance(node, list):
+            return set().union(*map(texts, node)) if node else set()
+        return {node} if isinstance(node, str) else set()
+
+    assert 0 < calls["parse"] <= len(texts(yaml.safe_load(scenario.read_text()))), calls  # not x 120
+    monkeypatch.undo()
+    real = fydik_cli.compile.compile_scene(fydik.load_file(scenario, list(plan.cases[7].overrides)))
+    from fydik_cli.runner import Frames
+
+    assert plan.cases[7].frames == real.n_frames  # the counted sizes are the compiled ones
+    assert plan.cases[7].bytes == real.n_frames * Frames.bytes_per_frame(real)
+
+
+def test_a_folder_whose_cases_another_fydik_named_is_refused_saying_so(sweep_file, tmp_path):
+    from fydik_cli.sweep.snapshot import PlanChanged
+
+    folder = tmp_path / "out"
+    plan = make_plan(sweep_file)
+    run_sweep(plan, folder, make_executor(1))
+    old = json.loads((folder / "sweep.json").read_text())
+    old["cases"][0]["id"] = "0" * 16  # as a fydik that hashed cases otherwise would have named it
+    (folder / "sweep.json").write_text(json.dumps(old))
+    with pytest.raises(PlanChanged, match=r"no input differs that the plan records, but the cases do: this fydik "
+                                          r"identifies cases differently(.|\n)*so 1 of the 6 planned cases"):
+        run_sweep(plan, folder, make_executor(1))

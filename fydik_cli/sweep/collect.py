@@ -25,7 +25,9 @@ import numpy as np
 
 from ..errors import SweepError
 from ..scenario.metrics import RESERVED
-from .manifest import CaseRecord, read_manifest, read_plan
+from .declare import show
+from .manifest import CaseRecord, scan_manifests
+from .snapshot import read_snapshot
 
 TOPOLOGY = ("point_id", "spring_id", "rotational_spring_id", "spring_points", "rotational_spring_points")
 SHARED = (*TOPOLOGY, "network", "time")
@@ -45,6 +47,8 @@ class Collected:
     """Why only summaries, when so."""
     left_out: dict[str, int] = field(default_factory=dict)
     """Cases without a time history, by status (failed, error, not run)."""
+    torn: list[tuple[str, int]] = field(default_factory=list)
+    """(manifest, line) of unfinished records (a killed driver's last write), skipped."""
 
 
 @dataclass(frozen=True)
@@ -64,7 +68,8 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     folder, output = Path(folder), Path(output)
     if not folder.is_dir():
         raise SweepError(f"{folder} is not a folder")
-    plan, records = read_plan(folder), read_manifest(folder)
+    plan, manifests = read_snapshot(folder), scan_manifests(folder)
+    records = manifests.records
     if plan is not None:
         cases = [_Case(c["index"], c["id"], c["parameters"], records.get(c["id"])) for c in plan["cases"]]
     elif records:
@@ -87,9 +92,34 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     metrics = _metric_names(chosen)
     output.parent.mkdir(parents=True, exist_ok=True)
     partial = output.with_name(output.stem + ".partial" + (output.suffix or ".nc"))
-    _write(partial, folder, plan, chosen, metrics, histories, network)
+    try:
+        _write(partial, folder, plan, chosen, metrics, histories, network)
+    except BaseException:
+        partial.unlink(missing_ok=True)  # never a half-written dataset
+        raise
     os.replace(partial, output)
-    return Collected(output, len(chosen), histories, reason if not histories else None, left_out)
+    return Collected(output, len(chosen), histories, reason if not histories else None, left_out, manifests.torn)
+
+
+class UnreadableCase(SweepError):
+    """A finished case's file cannot be read (damaged, truncated)."""
+
+
+def _unreadable(folder: Path, cases: list[tuple["_Case", Exception]]) -> UnreadableCase:
+    lines = [f"{'a case file is' if len(cases) == 1 else f'{len(cases)} case files are'} unreadable, so the "
+             "sweep cannot be collected:"]
+    for case, exc in cases[:20]:
+        lines.append(f"  case {case.index} ({show(case.parameters)}): {folder / case.record.file}: {exc}")
+    if len(cases) > 20:
+        lines.append(f"  ... and {len(cases) - 20} more")
+    lines.append("remove " + ("it" if len(cases) == 1 else "them") + " and run the sweep again (a finished case "
+                 "whose file is missing runs again), or collect the summaries only (--summaries), which reads "
+                 "the manifest and not the case files")
+    return UnreadableCase("\n".join(lines))
+
+
+def _read_failure(exc: Exception) -> str:
+    return getattr(exc, "strerror", None) or str(exc) or type(exc).__name__
 
 
 def _compare(folder: Path, done: list[_Case]) -> tuple[str | None, bool]:
@@ -97,14 +127,20 @@ def _compare(folder: Path, done: list[_Case]) -> tuple[str | None, bool]:
     share their network too (its topology and initial geometry: GEOMETRY written once)."""
     import netCDF4
 
-    reference, network = None, True
+    reference, network, unreadable = None, True, []
     for case in done:
-        with netCDF4.Dataset(folder / case.record.file) as ds:
-            ds.set_auto_mask(False)
-            signature = {name: np.asarray(ds[name][:]) for name in (*TOPOLOGY, "time") if name in ds.variables}
-            geometry = [np.asarray(ds[name][:]) for name in GEOMETRY]
-            layout = {name: var.dimensions for name, var in ds.variables.items() if name not in _metrics_in(ds)}
-            network = network and "network" in ds.variables
+        try:
+            with netCDF4.Dataset(folder / case.record.file) as ds:
+                ds.set_auto_mask(False)
+                signature = {name: np.asarray(ds[name][:]) for name in (*TOPOLOGY, "time") if name in ds.variables}
+                geometry = [np.asarray(ds[name][:]) for name in GEOMETRY]
+                layout = {name: var.dimensions for name, var in ds.variables.items() if name not in _metrics_in(ds)}
+                network = network and "network" in ds.variables
+        except (OSError, RuntimeError, KeyError, IndexError, ValueError) as exc:  # netCDF4 raises these for damage
+            unreadable.append((case, _read_failure(exc)))
+            continue
+        if unreadable:
+            continue  # only the list of unreadable files matters now
         if reference is None:
             reference, first, first_layout, first_geometry = signature, case, layout, geometry
             continue
@@ -116,6 +152,8 @@ def _compare(folder: Path, done: list[_Case]) -> tuple[str | None, bool]:
                 what = "time axis" if name == "time" else "topology"
                 return f"cases {first.index} and {case.index} differ in their {what} ({name})", False
         network = network and all(np.array_equal(a, b) for a, b in zip(geometry, first_geometry))
+    if unreadable:
+        raise _unreadable(folder, unreadable)
     return None, network
 
 
@@ -187,9 +225,11 @@ def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metr
             var.setncatts({"units": unit, "long_name": what, "coordinates": " ".join(aux)})
         for name in metrics:
             var = out.createVariable(name, "f8", ("case",), fill_value=np.nan)
-            values = [c.record.metrics.get(name) if c.record else None for c in cases]
+            values = [c.record.metrics.get(name) if c.status == "done" else None for c in cases]
             var[:] = np.array([np.nan if v is None else v for v in values])
-            var.setncatts({"long_name": f"metric {name}", "coordinates": " ".join(aux)})
+            var.setncatts({"long_name": f"metric {name}", "coordinates": " ".join(aux),
+                           "comment": "NaN where the case is not done (see status and error) or where the "
+                                      "metric has no value (a threshold never crossed)"})
         out.setncatts({"Conventions": "CF-1.11", "title": f"sweep {plan['name'] if plan else folder.name}",
                        "fydik_sweep": json.dumps({k: v for k, v in (plan or {}).items() if k != "cases"}),
                        "fydik_histories": "yes" if histories else "no (summaries only)"})
@@ -247,14 +287,27 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
             copy.setncatts({**attrs, "coordinates": coords})
             per_case.append(name)
     described: set[str] = set()
+    unreadable = []
     for n, case in enumerate(cases):
-        with netCDF4.Dataset(folder / case.record.file) as ds:
+        try:
+            ds = netCDF4.Dataset(folder / case.record.file)
+        except OSError as exc:
+            unreadable.append((case, _read_failure(exc)))
+            continue
+        with ds:
             ds.set_auto_mask(False)
             for name in per_case:
-                values = ds[name][...]
+                try:
+                    values = ds[name][...]
+                except (OSError, RuntimeError, KeyError, IndexError, ValueError) as exc:  # damage inside the file
+                    unreadable.append((case, f"{name}: {_read_failure(exc)}"))
+                    break
+                # a failure here is one of writing the output
                 out[name][(n, *(slice(0, size) for size in np.shape(values)))] = values
             for name in _metrics_in(ds) - described:  # a case that ran after the metric was declared
                 if name in out.variables:
                     var = ds[name]
                     out[name].setncatts({k: var.getncattr(k) for k in ("long_name", "units") if k in var.ncattrs()})
                 described.add(name)
+    if unreadable:
+        raise _unreadable(folder, unreadable)

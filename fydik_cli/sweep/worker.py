@@ -37,7 +37,7 @@ def warm(template: Template, task: CaseTask):
     the case and not the compiler."""
     import tempfile
 
-    from ..runner import run
+    from ..runner import Interrupted, SignalInterrupt, run
     from .declare import override
 
     loaded = template.load(task.overrides)
@@ -48,6 +48,8 @@ def warm(template: Template, task: CaseTask):
         short = template.load((*task.overrides, override("solver.end_time", 2 * solver.step)))
         with tempfile.TemporaryDirectory(prefix="fydik-warm-") as folder:
             run(short, Path(folder) / "warm.nc")
+    except Interrupted as exc:  # a Ctrl-C or SIGTERM stops the sweep, not only its warm-up
+        raise (SignalInterrupt(exc.signum) if exc.signum else KeyboardInterrupt()) from None
     except Exception:  # noqa: BLE001 - only a warm-up: the case itself will report any problem
         return
     _WARMED.add(solver.method)
@@ -57,8 +59,7 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
     """Run one case into its folder and return its manifest record (status done, failed
     or error); only a Ctrl-C of an in-process run escapes, as KeyboardInterrupt."""
     from ..errors import RunError
-    from ..runner import Interrupted, run
-    from ..measure import compute
+    from ..runner import Interrupted, SignalInterrupt, run
 
     start = time.perf_counter()
     folder = Path(task.folder)
@@ -70,13 +71,12 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
         try:
             result = run(loaded, own)
         except RunError as exc:
+            # no metrics from the frames before the failure: a maximum or a final value of a run
+            # that stopped part-way looks like a real outcome and is not one (NaN in `collect`)
             record.status, record.error = "failed", str(exc)
+            record.metrics = dict.fromkeys(m.name for m in loaded.scenario.metrics)
             partial = getattr(exc, "partial", None)
-            if partial is not None and Path(partial).exists():
-                try:  # the metrics of the frames before the failure are still an outcome
-                    record.metrics = compute(loaded.scenario.metrics, Path(partial))
-                except Exception:  # noqa: BLE001 - a torn partial file has no metrics
-                    record.metrics = {}
+            if partial is not None and Path(partial).exists():  # kept to look at, not measured
                 os.replace(partial, folder / f"{task.id}.partial.nc")
         else:
             record.metrics = dict(result.metrics)  # computed by the run, as it stored them in its file
@@ -84,9 +84,9 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
             (folder / f"{task.id}.partial.nc").unlink(missing_ok=True)
             record.status, record.file = "done", f"{task.id}.nc"
             record.compute_time, record.steps, record.frames = result.wall_time, result.steps, result.frames
-    except Interrupted:
+    except Interrupted as exc:
         _remove(own)
-        raise KeyboardInterrupt from None
+        raise (SignalInterrupt(exc.signum) if exc.signum else KeyboardInterrupt()) from None
     except Exception as exc:  # noqa: BLE001 - reported in the record, the sweep goes on
         record.status, record.error = "error", f"{type(exc).__name__}: {exc}"
         _remove(own)
