@@ -680,11 +680,12 @@ class _SweepProgress:
 
 def _collected_name(folder: Path) -> Path:
     """<name>-sweep.nc, the file `fydik sweep` suggests; <folder>.nc for a folder without sweep.json."""
-    from .sweep.manifest import read_plan
+    from .errors import SweepError
+    from .sweep.snapshot import read_snapshot
 
     try:
-        name = (read_plan(folder) or {}).get("name")
-    except (OSError, ValueError, AttributeError):
+        name = (read_snapshot(folder) or {}).get("name")
+    except SweepError:
         name = None  # not a sweep folder: collect says so
     return Path(f"{name}-sweep.nc" if isinstance(name, str) and name else f"{folder.resolve().name}.nc")
 

@@ -325,7 +325,7 @@ def test_cases_run_before_their_metrics_were_declared_collect_with_the_others(sw
     bare.write_text(oscillator_text)
     run_sweep(make_plan(bare, sweep=from_options(grid=["parameters.k=50,100"])), folder, make_executor(1))
     outcome = run_sweep(make_plan(sweep_file, sweep=from_options(grid=["parameters.k=50,100,200"])), folder,
-                        make_executor(1))
+                        make_executor(1), replan=True)  # a new plan (metrics, a case more) into the folder
     assert len(outcome.records) == 1  # k = 200 ran with the metrics, k = 50 and 100 got them from their files
     collected = collect(folder, tmp_path / "all.nc")
     assert collected.histories, collected.reason
