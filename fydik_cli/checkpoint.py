@@ -9,17 +9,20 @@ A checkpoint holds, as variables (saved as they are, float64 or integer):
                                                  (engine.scene.STATE_FIELDS: element history)
 
 and, as attributes: the step reached and its time, how far the output file is written
-(`fydik_counters`: frames, events), the time of its last frame,
-a hash of the validated scenario (with the JSON of each of its top-level sections, or a
-hash of the large ones, to say what changed), the software versions and a checksum of
+(`fydik_counters`: frames, events), the time of its last frame, the checksums of what the
+partial output holds up to there (`fydik_partial_checksums`, digest.py: a resume verifies
+them), a hash of the validated scenario (with the JSON of each of its top-level sections,
+or a hash of the large ones, to say what changed), the software versions and a checksum of
 everything above. It is taken between blocks of steps only (the engine's state is then
-complete: no stage is half-done), and written atomically: a temporary file beside the
-target, fsync, os.replace, fsync of the folder, so the path holds the previous complete
-checkpoint or the new one, never a mix.
+complete: no stage is half-done), after the partial file is synced and fsynced (what the
+checkpoint counts is on disk before the checkpoint says so), and written atomically: a
+temporary file beside the target, fsync, os.replace, fsync of the folder, so the path holds
+the previous complete checkpoint or the new one, never a mix.
 """
 from __future__ import annotations
 
 import errno
+import glob
 import hashlib
 import json
 import os
@@ -35,7 +38,8 @@ import numpy as np
 from . import __version__
 from .errors import RunError
 
-FORMAT = 1
+FORMAT = 2
+"""2: with the checksums of the partial output, and a checksum of every attribute."""
 SUFFIX = ".checkpoint.nc"
 DEFAULT_SECONDS = 30.0
 _HASH_SALT = b"fydik-checkpoint-1\n"
@@ -68,8 +72,10 @@ class Settings:
 
 
 def default_path(output: Path) -> Path:
-    """'<output stem>.checkpoint.nc' beside the output file."""
-    return Path(output).with_name(Path(output).stem + SUFFIX)
+    """'<output stem>.checkpoint.nc' beside the output file (inside it for a path with no
+    file name, such as '.': which the run then refuses as an output, runfiles.check)."""
+    output = Path(output)
+    return output.with_name(output.stem + SUFFIX) if output.name else output / SUFFIX.lstrip(".")
 
 
 _EVERY = re.compile(r"^\s*(?P<number>\d+(\.\d*)?|\.\d+)\s*(?P<unit>steps?|s|sec|min|m|h)?\s*$")
@@ -109,20 +115,6 @@ def settings(output_settings, output_path: Path, every: str | None = None) -> Se
         if parsed is not None:
             steps, seconds = parsed
     return Settings(Path(path) if path else default_path(output_path), steps, seconds, enabled)
-
-
-def check_folder(path: Path, what: str):
-    """Before anything runs: `path` can be created (its folder exists and is writable, it is
-    not a folder itself). Raises RunError saying which."""
-    if path.is_dir():
-        raise RunError(f"{what} path {path} is a folder; give a file name")
-    folder = path.parent
-    if not folder.exists():
-        raise RunError(f"{what} folder {folder} does not exist")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        elsewhere = "with -o" if what == "output" else "with output.checkpoint.path"
-        raise RunError(f"cannot write the {what} in {folder}: permission denied (choose another folder, e.g. "
-                       f"{elsewhere}, or make it writable)")
 
 
 def write_failure(exc: BaseException, path: Path) -> str:
@@ -222,6 +214,8 @@ class Checkpoint:
     total_steps: int
     output: str = ""
     """The output file of the run (for messages)."""
+    checksums: dict[str, int] = field(default_factory=dict)
+    """CRC-32s of the partial output up to here (NetcdfWriter.checksums; digest.py)."""
     scenario_text: str = ""
     overrides: tuple[str, ...] = ()
     software: dict[str, str] = field(default_factory=versions)
@@ -229,12 +223,16 @@ class Checkpoint:
 
 
 def _checksum(checkpoint: Checkpoint) -> str:
+    """sha256 of everything the checkpoint holds but the checksum itself."""
     digest = hashlib.sha256(_HASH_SALT)
     head = {"step": int(checkpoint.step), "time": float(checkpoint.time).hex(),
             "counters": {k: int(v) for k, v in checkpoint.counters.items()},
             "last_frame_time": float(checkpoint.last_frame_time).hex(), "scenario": checkpoint.scenario_hash,
-            "method": checkpoint.method, "total_steps": int(checkpoint.total_steps)}
-    digest.update(json.dumps(head, sort_keys=True).encode())
+            "method": checkpoint.method, "total_steps": int(checkpoint.total_steps),
+            "checksums": {k: int(v) for k, v in checkpoint.checksums.items()}, "sections": checkpoint.sections,
+            "output": checkpoint.output, "scenario_text": checkpoint.scenario_text,
+            "overrides": list(checkpoint.overrides), "software": checkpoint.software, "created": checkpoint.created}
+    digest.update(json.dumps(head, sort_keys=True).encode("utf-8", "surrogatepass"))
     for name in sorted(checkpoint.arrays):
         values = np.ascontiguousarray(checkpoint.arrays[name])
         digest.update(f"\n{name} {values.dtype.str} {values.shape}\n".encode())
@@ -249,7 +247,7 @@ def write(path: Path, checkpoint: Checkpoint) -> int:
     import netCDF4
 
     path = Path(path)
-    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    temporary = path.with_name(f".{path.name}.{os.getpid()}{_TEMPORARY}")
     checkpoint.created = datetime.now(timezone.utc).isoformat(timespec="seconds")
     try:
         ds = netCDF4.Dataset(temporary, "w", format="NETCDF4")
@@ -265,6 +263,7 @@ def write(path: Path, checkpoint: Checkpoint) -> int:
                 "fydik_method": checkpoint.method,
                 "fydik_last_frame_time": float(checkpoint.last_frame_time),
                 "fydik_counters": json.dumps({k: int(v) for k, v in checkpoint.counters.items()}),
+                "fydik_partial_checksums": json.dumps({k: int(v) for k, v in checkpoint.checksums.items()}),
                 "fydik_scenario_hash": checkpoint.scenario_hash,
                 "fydik_scenario_sections": json.dumps(checkpoint.sections, sort_keys=True),
                 "fydik_scenario": checkpoint.scenario_text,
@@ -303,6 +302,22 @@ def write(path: Path, checkpoint: Checkpoint) -> int:
     return path.stat().st_size
 
 
+_TEMPORARY = ".tmp"
+
+
+def remove_temporaries(path: Path):
+    """Remove the temporary files of checkpoints of `path` that were being written when
+    their run was killed ('.<name>.<pid>.tmp'); only for a run that claims `path`
+    (runfiles.claim: no other run is writing one)."""
+    path = Path(path)
+    for stale in path.parent.glob(f".{glob.escape(path.name)}.*{_TEMPORARY}"):
+        if stale.name[len(path.name) + 2:-len(_TEMPORARY)].isdigit():
+            try:
+                stale.unlink()
+            except OSError:
+                pass
+
+
 def _fsync_folder(folder: Path):
     try:
         fd = os.open(folder, os.O_RDONLY)
@@ -328,15 +343,15 @@ def read(path: Path) -> Checkpoint:
     advice = "run without --resume to start over"
     try:
         ds = netCDF4.Dataset(path, "r")
-    except (OSError, RuntimeError) as exc:
-        raise CheckpointError(f"the checkpoint {path} is unreadable ({exc}): it is corrupt or not a checkpoint; "
-                              f"{advice}") from None
+    except Exception as exc:  # noqa: BLE001 - netCDF raises OSError, RuntimeError, AttributeError, ... on damage
+        raise CheckpointError(f"the checkpoint {path} is unreadable ({_reason(exc)}): it is corrupt or not a "
+                              f"checkpoint; {advice}") from None
     try:
         ds.set_auto_mask(False)
         attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
         if attrs.get("title") != "fydik checkpoint" or "fydik_checkpoint_format" not in attrs:
             raise CheckpointError(f"{path} is not a fydik checkpoint; {advice}")
-        if int(attrs["fydik_checkpoint_format"]) != FORMAT:
+        if int(np.asarray(attrs["fydik_checkpoint_format"]).reshape(-1)[0]) != FORMAT:
             raise CheckpointError(f"the checkpoint {path} has format {attrs['fydik_checkpoint_format']}, this "
                                   f"fydik reads format {FORMAT}; {advice}")
         arrays = {}
@@ -351,6 +366,7 @@ def read(path: Path) -> Checkpoint:
             step=int(attrs["fydik_step"]), time=float(attrs["fydik_time"]),
             counters={k: int(v) for k, v in json.loads(attrs["fydik_counters"]).items()},
             last_frame_time=float(attrs["fydik_last_frame_time"]), arrays=arrays,
+            checksums={k: int(v) for k, v in json.loads(attrs["fydik_partial_checksums"]).items()},
             scenario_hash=str(attrs["fydik_scenario_hash"]),
             sections=json.loads(attrs["fydik_scenario_sections"]), method=str(attrs["fydik_method"]),
             total_steps=int(attrs["fydik_total_steps"]), output=str(attrs.get("fydik_output", "")),
@@ -360,14 +376,26 @@ def read(path: Path) -> Checkpoint:
         expected = str(attrs["fydik_checksum"])
     except CheckpointError:
         raise
-    except (KeyError, ValueError, TypeError, OSError, RuntimeError) as exc:
-        raise CheckpointError(f"the checkpoint {path} is corrupt ({type(exc).__name__}: {exc}); {advice}") from None
+    except Exception as exc:  # noqa: BLE001 - any damage (netCDF's errors, bad JSON, shapes, types)
+        raise CheckpointError(f"the checkpoint {path} is corrupt ({_reason(exc)}); {advice}") from None
     finally:
-        ds.close()
-    if _checksum(checkpoint) != expected:
+        try:
+            ds.close()
+        except Exception:  # noqa: BLE001 - already reported, or read in full
+            pass
+    try:
+        matches = _checksum(checkpoint) == expected
+    except Exception:  # noqa: BLE001 - values no checkpoint holds (the checksum cannot even be computed)
+        matches = False
+    if not matches:
         raise CheckpointError(f"the checkpoint {path} is corrupt (its checksum does not match its contents); "
                               f"{advice}")
     return checkpoint
+
+
+def _reason(exc: BaseException) -> str:
+    text = str(exc)
+    return f"{type(exc).__name__}: {text[:200]}" if text else type(exc).__name__
 
 
 def peek(path: Path) -> tuple[int, float, int] | None:
@@ -482,11 +510,12 @@ class Checkpointer:
             step=step, time=integrator.time(step), counters=writer.counters(), last_frame_time=last_frame_time,
             arrays=integrator.snapshot(), scenario_hash=self.identity[0], sections=self.identity[1],
             method=self.compiled.method, total_steps=self.compiled.total_steps, output=str(self.output),
-            scenario_text=text, overrides=tuple(self.loaded.overrides))
-        try:  # the frames the checkpoint counts reach the disk first (a crash of the machine)
+            checksums=writer.checksums(), scenario_text=text, overrides=tuple(self.loaded.overrides))
+        try:  # what the checkpoint counts reaches the file (a killed process), then the disk (a crash)
+            writer.sync()
             with open(writer.partial, "rb") as handle:
                 os.fsync(handle.fileno())
-        except OSError as exc:
+        except (OSError, RuntimeError) as exc:
             raise CheckpointError(f"cannot save the checkpoint {self.settings.path}: "
                                   f"{write_failure(exc, writer.partial)}") from None
         write(self.settings.path, checkpoint)

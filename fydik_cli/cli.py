@@ -62,8 +62,8 @@ def _load(path: Path, overrides: list[str] | None):
 @app.command()
 def run(
     scenario: ScenarioArg,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Output netCDF file "
-                                                   "(default: output.path of the file, else <name>.nc).")] = None,
+    output: Annotated[Optional[str], typer.Option("--output", "-o", help="Output netCDF file "
+                                                  "(default: output.path of the file, else <name>.nc).")] = None,
     set_: SetOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
     threads: Annotated[Optional[int], typer.Option("--threads", "-t", min=1, help="Threads for the force "
@@ -84,12 +84,15 @@ def run(
     interrupted run (Ctrl-C, or SIGTERM) keeps the partial file, readable, saves a
     checkpoint and exits with code 130 (143 for SIGTERM). Checkpoints (every 30 s of wall
     time by default, to <name>.checkpoint.nc) let `fydik run SCENARIO --resume` continue an
-    interrupted or killed run (docs/checkpoints.md).
+    interrupted or killed run (docs/checkpoints.md). A run owns its files while it runs:
+    a second run (or --resume) to the same output is refused (exit code 1); an output or
+    checkpoint path the run must not use (a folder, the scenario, a file fydik did not
+    write) is refused before anything runs (exit code 2).
     """
     import signal
 
     from .checkpoint import parse_every, settings as checkpoint_settings
-    from .errors import RunError
+    from .errors import FydikError, RunError
     from .output import output_path
     from .runner import Interrupted, run as run_scenario
 
@@ -137,6 +140,9 @@ def run(
             saved = getattr(exc, "checkpoint", None)
             if saved is not None and Path(saved).exists():
                 _err(f"{_checkpoint_line(saved)}: once that is fixed, run the same command with --resume")
+            raise typer.Exit(exc.exit_code) from None
+        except FydikError as exc:  # an output or checkpoint path the run must not use (runfiles.check)
+            _err(f"error: {exc}")
             raise typer.Exit(exc.exit_code) from None
         except OSError as exc:
             _err(f"error: cannot write the output: {exc}")

@@ -2,7 +2,10 @@
 
 The file is written beside the target as '<stem>.partial.nc' and moved into place only
 when complete, so the requested path never holds a half-written file. An interrupted or
-failed run leaves the partial file, readable, with its `fydik_status` saying why.
+failed run leaves the partial file, readable, with its `fydik_status` saying why. The
+writer syncs when the runner says (after each block of frames and its events: what a
+checkpoint then counts is on disk), and, when given a `digest.Digest`, keeps the checksums
+of what it wrote that a checkpoint stores and a resume verifies (`verify_partial`).
 """
 from __future__ import annotations
 
@@ -14,6 +17,7 @@ import numpy as np
 
 from . import __version__
 from .compile import CompiledScene
+from .digest import STATIC, Digest, differences, read_back, slab
 from .engine.codes import ENERGIES
 
 # CF time coordinates need a reference time; the run starts at this arbitrary epoch.
@@ -65,14 +69,18 @@ def output_path(loaded, output: str | Path | None = None) -> Path:
 
 
 class NetcdfWriter:
-    """Creates the file, appends frames, and finishes (rename) or abandons (keep partial)."""
+    """Creates the file, appends frames, and finishes (rename) or abandons (keep partial).
+    `partial`: where to write instead of '<stem>.partial.nc' (a rebuild of a damaged one)."""
+
+    digest: Digest | None = None
+    """The checksums of what is appended (None: none kept; a run with checkpoints sets it)."""
 
     def __init__(self, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
-                 precision: str = "float64", compression: int = 0, mesh_positions=None):
+                 precision: str = "float64", compression: int = 0, mesh_positions=None, partial: Path | None = None):
         import netCDF4
 
         self.path = Path(path)
-        self.partial = partial_path(self.path)
+        self.partial = Path(partial) if partial is not None else partial_path(self.path)
         self.partial.unlink(missing_ok=True)
         self.variables = [name for group in variables for name in GROUPS[group]]
         self.frames = 0
@@ -194,7 +202,7 @@ class NetcdfWriter:
         a, b = self.events, self.events + times.size
         for name, values in (("event_time", times), ("event_kind", kinds), ("event_element_type", types),
                              ("event_element", elements)):
-            self.event_vars[name][a:b] = values
+            self._put(name, self.event_vars[name], a, b, values)
         self.events = b
         if dropped:
             self.ds.setncattr("fydik_events_dropped", np.int64(self.ds.getncattr("fydik_events_dropped") + dropped))
@@ -205,8 +213,19 @@ class NetcdfWriter:
         allocated whole, so an oversized one bloats a short file)."""
         return (max(1, min(frames, (1 << 18) // max(size, 1))), max(size, 1))
 
+    def _put(self, name: str, var, a: int, b: int, values):
+        """Write values a:b of a growing variable, as the file stores them (cast here, not by
+        netCDF, so that the checksum is of the stored bytes: the same rounding)."""
+        values = np.asarray(values)
+        if values.dtype != var.dtype:
+            with np.errstate(over="ignore"):  # float64 beyond float32's range: inf, as netCDF casts
+                values = values.astype(var.dtype)
+        if self.digest is not None:
+            self.digest.add(name, values)
+        var[a:b] = values
+
     def append(self, times, state, spring_force, spring_elongation, moment, rotation, history, energy):
-        """Append a block of frames (arrays with the frame index first)."""
+        """Append a block of frames (arrays with the frame index first); `sync` makes them durable."""
         count = times.size
         if count == 0:
             return
@@ -220,18 +239,22 @@ class NetcdfWriter:
         }
         ns, nr = self.n_springs, self.n_rotational
         blocks = (0, ns, 2 * ns, 2 * ns + nr, 2 * ns + 2 * nr)
-        self.vars["time"][a:b] = times
+        self._put("time", self.vars["time"], a, b, times)
         for name, var in self.vars.items():
             if name == "time":
                 continue
             if name in HISTORY_VARIABLES:
                 block = HISTORY_VARIABLES[name][3]
-                var[a:b, :] = history[:, blocks[block]:blocks[block + 1]]
+                self._put(name, var, a, b, history[:, blocks[block]:blocks[block + 1]])
             elif name in columns:
-                var[a:b, :] = columns[name]()
+                self._put(name, var, a, b, columns[name]())
             else:
-                var[a:b] = energy[:, ENERGIES.index(name)]
+                self._put(name, var, a, b, energy[:, ENERGIES.index(name)])
         self.frames = b
+
+    def sync(self):
+        """Hand everything written so far from HDF5's caches to the file (a killed process
+        then leaves it readable, with all of it; an fsync makes it survive the machine)."""
         self.ds.sync()
 
     def counters(self) -> dict[str, int]:
@@ -243,19 +266,30 @@ class NetcdfWriter:
             counters["events_dropped"] = int(self.ds.getncattr("fydik_events_dropped"))
         return counters
 
+    def checksums(self) -> dict[str, int]:
+        """The digest's sums of what is written (empty without a digest); the first call
+        reads back what the file was created with (digest.STATIC)."""
+        if self.digest is None:
+            return {}
+        if STATIC not in self.digest.sums:
+            self.digest.add_static(self.ds)
+        return dict(self.digest.sums)
+
     @classmethod
     def reopen(cls, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
-               counters: dict[str, int]) -> "NetcdfWriter":
+               counters: dict[str, int], digest: Digest | None = None) -> "NetcdfWriter":
         """Continue the partial file of an interrupted run (`fydik run --resume`): appending
-        starts at the checkpoint's counters, over anything written after the checkpoint.
-        Raises OSError or RuntimeError when the file cannot be opened, ValueError when it
-        does not fit the run."""
+        starts at the checkpoint's counters, over anything written after the checkpoint
+        (`verify_partial` first: it checks what the checkpoint vouches for and gives the
+        `digest` to go on with). Raises ValueError when the file does not fit the run, and
+        whatever netCDF raises when it cannot be opened or written (`rebuild` then)."""
         import netCDF4
 
         self = cls.__new__(cls)
         self.path = Path(path)
         self.partial = partial_path(self.path)
         self.variables = [name for group in variables for name in GROUPS[group]]
+        self.digest = digest
         ds = self.ds = netCDF4.Dataset(self.partial, "a")
         try:
             sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
@@ -282,9 +316,58 @@ class NetcdfWriter:
             self.set_status("running")
             ds.sync()
         except BaseException:
-            ds.close()
+            _close(ds)
             raise
         return self
+
+    @classmethod
+    def rebuild(cls, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
+                counters: dict[str, int], precision: str = "float64", compression: int = 0) -> Digest:
+        """Write the partial file again, with its frames and events up to the checkpoint
+        (verified before: `verify_partial`), when it cannot be continued in place (its
+        metadata was damaged after the checkpoint, by a full disk say): a new file beside
+        it, those values copied in, then moved over it (fsync, os.replace), so that the
+        partial path holds the damaged file or the rebuilt one, never less. Returns the
+        digest of what was copied; `reopen` continues the rebuilt file."""
+        import netCDF4
+
+        partial = partial_path(Path(path))
+        temporary = partial.with_name(f".{partial.name}.rebuild")
+        frames, events = int(counters["frames"]), int(counters.get("events", 0))
+        new = cls(path, compiled, variables, {k: v for k, v in attributes.items() if k != "history"}, precision,
+                  compression, partial=temporary)
+        new.digest = Digest()
+        try:
+            with netCDF4.Dataset(partial, "r") as source:
+                source.set_auto_mask(False)
+                for name, var in [*new.vars.items(), *(getattr(new, "event_vars", None) or {}).items()]:
+                    count = frames if var.dimensions[0] == "time" else events
+                    step = slab(var)
+                    for start in range(0, count, step):
+                        stop = min(count, start + step)
+                        new._put(name, var, start, stop, np.asarray(source.variables[name][start:stop]))
+                try:
+                    history = str(source.getncattr("history"))
+                except Exception:  # noqa: BLE001 - a damaged attribute: the history is what is lost
+                    history = "(the history of the run before this resume was lost with the damaged partial file)"
+            new.frames, new.events = frames, events
+            if "events_dropped" in counters:
+                new.ds.setncattr("fydik_events_dropped", np.int64(counters["events_dropped"]))
+            new.ds.setncattr("history", history)
+            new.ds.close()
+            with open(temporary, "rb") as handle:
+                os.fsync(handle.fileno())
+            os.replace(temporary, partial)
+        except BaseException:
+            _close(new.ds)
+            temporary.unlink(missing_ok=True)
+            raise
+        return Digest({name: value for name, value in new.digest.sums.items() if name != STATIC})
+
+    def add_history(self, line: str):
+        """Add a line to the `history` attribute (a resumed run)."""
+        old = self.ds.getncattr("history") if "history" in self.ds.ncattrs() else ""
+        self.ds.setncattr("history", f"{old}\n{line}" if old else line)
 
     def set_status(self, status: str):
         self.ds.setncattr("fydik_status", status)
@@ -305,6 +388,63 @@ class NetcdfWriter:
         finally:
             self.ds.close()
         return self.partial
+
+
+def _close(ds):
+    """Close a dataset whose file may be damaged (its close fails too): never over the
+    error being reported."""
+    try:
+        ds.close()
+    except Exception:  # noqa: BLE001 - the file is already reported damaged
+        pass
+
+
+class PartialMismatch(ValueError):
+    """The partial file is readable but does not hold what the checkpoint vouches for."""
+
+
+def verify_partial(partial: Path, compiled: CompiledScene, counters: dict[str, int], checksums: dict[str, int],
+                   last_frame_time: float) -> Digest:
+    """Read the partial file of an interrupted run (read-only) and check what its
+    checkpoint vouches for: this scene's dimensions, at least the frames and events it
+    counts, its last frame at the checkpoint's time, and the same checksums of all of it
+    (digest.py). Returns the digest to continue from. PartialMismatch says what differs;
+    anything else raised (by netCDF: OSError, RuntimeError, AttributeError, ...) means the
+    file cannot be read."""
+    import netCDF4
+
+    frames, events = int(counters["frames"]), int(counters.get("events", 0))
+    ds = netCDF4.Dataset(partial, "r")
+    try:
+        ds.set_auto_mask(False)
+        sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
+                 "rotational_spring": len(compiled.rotational_ids)}
+        for dim, size in sizes.items():
+            if dim not in ds.dimensions or ds.dimensions[dim].size != size:
+                raise PartialMismatch(f"its dimension '{dim}' is not of size {size}")
+        written = ds.dimensions["time"].size if "time" in ds.dimensions else 0
+        if written < frames:
+            raise PartialMismatch(f"it has {written} frames, fewer than the {frames} the checkpoint counts")
+        if written > compiled.n_frames:
+            raise PartialMismatch(f"it has {written} frames, more than this run writes ({compiled.n_frames})")
+        if events and ("event" not in ds.dimensions or ds.dimensions["event"].size < events):
+            raise PartialMismatch(f"it has fewer than the {events} events the checkpoint counts")
+        found_time = float(ds.variables["time"][frames - 1]) if frames else last_frame_time
+        if found_time != last_frame_time:
+            raise PartialMismatch(f"its frame {frames} is at t = {found_time:g} s, the checkpoint's last at "
+                                  f"t = {last_frame_time:g} s")
+        try:
+            found = read_back(ds, checksums, frames, events)
+        except KeyError as exc:
+            raise PartialMismatch(f"it has no variable '{exc.args[0]}'") from None
+        wrong = differences(checksums, found)
+        if wrong:
+            what = ", ".join("what it was created with" if name == STATIC else name for name in wrong)
+            raise PartialMismatch(f"its values up to the checkpoint differ from those the checkpoint recorded "
+                                  f"(checksums of {what}): the file was changed or damaged since")
+    finally:
+        _close(ds)
+    return found
 
 
 def provenance(loaded, compiled: CompiledScene) -> dict:

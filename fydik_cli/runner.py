@@ -230,20 +230,38 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     `checkpoint` (fydik_cli.checkpoint.Settings; None: none, as for sweeps and `simulate`)
     saves the run's complete state between blocks; `resume` continues the run saved at its
     path into the same partial file, `force` even when the scenario changed since
-    (docs/checkpoints.md)."""
-    from .checkpoint import CheckpointError, Checkpointer, check_folder, settings as checkpoint_settings, \
-        write_failure
+    (docs/checkpoints.md).
+
+    Before anything runs, the paths are checked (runfiles.check: PathError, exit code 2,
+    for one the run must not use) and the run claims its output, partial file and
+    checkpoint for as long as it lives (runfiles.claim: Busy, naming the process, if
+    another run has one of them)."""
+    from .checkpoint import remove_temporaries, settings as checkpoint_settings
+    from .output import output_path, partial_path
+    from .runfiles import check, claim
+
+    path = output_path(loaded, output)
+    if resume and checkpoint is None:
+        checkpoint = checkpoint_settings(loaded.scenario.output, path)
+    check(loaded, output, path, checkpoint)
+    files = {path: "output", partial_path(path): "partial output"}
+    if checkpoint is not None:
+        files[Path(checkpoint.path)] = "checkpoint"
+    with claim(files, notice):
+        if checkpoint is not None:
+            remove_temporaries(checkpoint.path)
+        return _run(loaded, path, progress, notice, checkpoint, resume, force)
+
+
+def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resume: bool, force: bool) -> RunResult:
+    """`run`, once its files are checked and claimed."""
+    from .checkpoint import CheckpointError, Checkpointer, write_failure
+    from .digest import Digest
     from .engine.rhs import measure
-    from .output import NetcdfWriter, output_path, provenance
+    from .output import NetcdfWriter, provenance
     from .stability import estimate, step_warning
 
     out = loaded.scenario.output
-    path = output_path(loaded, output)
-    check_folder(path, "output")
-    if resume and checkpoint is None:
-        checkpoint = checkpoint_settings(out, path)
-    if checkpoint is not None and checkpoint.enabled:
-        check_folder(checkpoint.path, "checkpoint")
     saved = _resumable(loaded, path, checkpoint, force, notice) if resume else None
     compiled = compile_scene(loaded)
     variables = list(out.variables or VARIABLES)
@@ -273,12 +291,16 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
         _storage_notice(path, compiled, variables, out.precision, checkpoint, notice)
         writer = NetcdfWriter(path, compiled, variables, attributes, out.precision, out.compression)
     else:
-        writer = _continue(integrator, saved, path, compiled, variables, attributes)
+        writer = _continue(integrator, saved, path, compiled, variables, attributes, out, notice)
     started = wallclock.perf_counter()
     step = 0 if saved is None else saved.step
     last_frame = 0.0 if saved is None else saved.last_frame_time
     checkpoints = (Checkpointer(checkpoint, loaded, compiled, path, step, started)
                    if checkpoint is not None and checkpoint.enabled else None)
+    if checkpoints is None:
+        writer.digest = None  # nothing will vouch for the file: no checksums to keep
+    elif saved is None:
+        writer.digest = Digest()
     consistent = saved is not None  # the state and the files agree: true between blocks
     interrupts = _DeferredInterrupts()
     try:
@@ -289,6 +311,7 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
             frames.state[0] = state[:frames.state.shape[1]]
             measure(sc, state, committed, integrator.work[0], *(a[0] for a in frames.arrays()[2:]))
             writer.append(*frames.head(1))
+            writer.sync()
             consistent = True
         if progress is not None:
             progress(integrator.time(step), step)
@@ -303,6 +326,7 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
             elapsed = wallclock.perf_counter() - tick
             writer.append(*frames.head(recorded))
             integrator.drain_events(writer)
+            writer.sync()  # the block's frames and events together, before a checkpoint counts them
             step += taken
             if status not in (0, EVENTS_FULL):  # EVENTS_FULL: drained, go on
                 raise _failure(integrator, predicted, status, step, element)
@@ -488,15 +512,21 @@ def _resumable(loaded: LoadedScenario, path: Path, settings, force: bool, notice
     return saved
 
 
-def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScene, variables, attributes: dict):
-    """Restore the checkpoint into the integrator and reopen the partial file after it."""
+def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScene, variables, attributes: dict,
+              output, notice=None):
+    """Restore the checkpoint into the integrator and reopen the partial file after it,
+    once what the checkpoint vouches for is verified (output.verify_partial); a partial
+    file that cannot be continued in place (damaged after the checkpoint) is rebuilt from
+    its verified frames (`output`: the scenario's output settings, for the new file).
+    CheckpointError, saying what to do, when neither can be done."""
     from datetime import datetime, timezone
 
     from .checkpoint import CheckpointError
-    from .output import NetcdfWriter, partial_path
+    from .output import NetcdfWriter, PartialMismatch, partial_path, verify_partial
 
     partial = partial_path(path)
     again = "run without --resume to start over"
+    frames = saved.counters.get("frames", 0)
     if saved.step > compiled.total_steps:
         raise CheckpointError(f"the checkpoint is at step {saved.step}, beyond the end of this run "
                               f"({compiled.total_steps} steps); {again}")
@@ -505,42 +535,64 @@ def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScen
     except ValueError as exc:
         raise CheckpointError(f"the checkpoint does not fit this scenario ({exc}): its structure or method "
                               f"changed, which even --force cannot continue; {again}") from None
-    attributes = dict(attributes)
-    now = attributes.pop("history", "")
     try:
-        writer = NetcdfWriter.reopen(path, compiled, variables, attributes, saved.counters)
-    except ValueError as exc:
-        raise CheckpointError(f"the partial output {partial} does not belong to the checkpoint ({exc}); "
-                              f"{again}") from None
-    except (OSError, RuntimeError) as exc:
+        verified = verify_partial(partial, compiled, saved.counters, saved.checksums, saved.last_frame_time)
+    except PartialMismatch as exc:
+        raise CheckpointError(f"the partial output {partial} does not hold what the checkpoint vouches for "
+                              f"({exc}); {again}") from None
+    except Exception as exc:  # noqa: BLE001 - netCDF's errors on a damaged file are of many types
         if _in_use(partial):
             raise CheckpointError(f"the partial output {partial} is in use by another process (is the run still "
                                   "going?): stop it or let it finish, then --resume") from None
         raise CheckpointError(
-            f"the partial output {partial} is unreadable ({exc}): a run killed while writing can leave it so, and "
-            f"its {saved.counters.get('frames', 0)} frames up to the checkpoint (t = {saved.time:g} s) cannot be "
+            f"the partial output {partial} is unreadable ({type(exc).__name__}: {exc}): a run killed while writing "
+            f"can leave it so, and its {frames} frames up to the checkpoint (t = {saved.time:g} s) cannot be "
             f"rebuilt from the checkpoint. If `h5clear -s {partial}` (HDF5 tools) makes it readable, --resume "
             f"again; else {again}") from None
+    attributes = dict(attributes)
+    now = attributes.pop("history", "")
+    stamp = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    resumed = now.split(" ", 1)[1] if " " in now else "fydik run"
+    line = f"{stamp} {resumed} --resume (from t = {saved.time:g} s, step {saved.step})"
+    writer = None
     try:
-        n = writer.frames
-        found = float(writer.vars["time"][n - 1]) if n else saved.last_frame_time
-        written = writer.ds.dimensions["time"].size
-        if found != saved.last_frame_time:
-            raise CheckpointError(f"the partial output {partial} does not belong to the checkpoint (its frame {n} "
-                                  f"is at t = {found:g} s, the checkpoint's last at t = "
-                                  f"{saved.last_frame_time:g} s); {again}")
-        if written > compiled.n_frames:
-            raise CheckpointError(f"the partial output {partial} has {written} frames, more than this run writes "
-                                  f"({compiled.n_frames}); {again}")
-        stamp = datetime.now(timezone.utc).isoformat(timespec="seconds")
-        history = (writer.ds.getncattr("history") + "\n") if "history" in writer.ds.ncattrs() else ""
-        resumed = now.split(" ", 1)[1] if " " in now else "fydik run"
-        writer.ds.setncattr("history", f"{history}{stamp} {resumed} --resume (from t = {saved.time:g} s, "
-                                       f"step {saved.step})")
-    except BaseException:
-        writer.ds.close()
-        raise
+        writer = NetcdfWriter.reopen(path, compiled, variables, attributes, saved.counters, verified)
+        writer.add_history(line)
+        return writer
+    except ValueError as exc:
+        _close_quietly(writer)
+        raise CheckpointError(f"the partial output {partial} does not belong to the checkpoint ({exc}); "
+                              f"{again}") from None
+    except Exception as exc:  # noqa: BLE001 - readable, verified, but not writable in place: rebuilt
+        _close_quietly(writer)
+        if _in_use(partial):
+            raise CheckpointError(f"the partial output {partial} is in use by another process (is the run still "
+                                  "going?): stop it or let it finish, then --resume") from None
+        damage = f"{type(exc).__name__}: {exc}"
+    try:
+        copied = NetcdfWriter.rebuild(path, compiled, variables, attributes, saved.counters, output.precision,
+                                      output.compression)
+        wrong = sorted(name for name, value in copied.sums.items() if verified.sums.get(name, value) != value)
+        if wrong:  # read differently from the verification: the failed attempt to append changed them
+            raise ValueError(f"{', '.join(wrong)} read back differently")
+        writer = NetcdfWriter.reopen(path, compiled, variables, attributes, saved.counters, copied)
+        writer.add_history(line)
+    except Exception as exc:  # noqa: BLE001 - reported with what can be done
+        _close_quietly(writer)
+        raise CheckpointError(f"the partial output {partial} cannot be continued ({damage}) nor written again from "
+                              f"its {frames} verified frames ({type(exc).__name__}: {exc}); {again}") from None
+    if notice is not None:
+        notice(f"the partial output {partial} was damaged after the checkpoint ({damage}): written again from its "
+               f"{frames} frames up to the checkpoint, verified against the checkpoint's checksums")
     return writer
+
+
+def _close_quietly(writer):
+    if writer is not None:
+        try:
+            writer.ds.close()
+        except Exception:  # noqa: BLE001 - a damaged file: its error is the one reported
+            pass
 
 
 def _in_use(path: Path) -> bool:

@@ -76,9 +76,12 @@ def _scenario(folder: Path, method: str = "rk4") -> Path:
     return path
 
 
-def _same(resumed: Path, reference: Path):
-    """Every variable bit for bit, every attribute but the time-stamped `history`."""
+def _same(resumed: Path, reference: Path, was_resumed: bool = True):
+    """Every variable bit for bit (as stored: masked values too), every attribute but the
+    time-stamped `history`."""
     with netCDF4.Dataset(resumed) as a, netCDF4.Dataset(reference) as b:
+        a.set_auto_mask(False)
+        b.set_auto_mask(False)
         assert set(a.variables) == set(b.variables)
         assert {k: len(v) for k, v in a.dimensions.items()} == {k: len(v) for k, v in b.dimensions.items()}
         for name in b.variables:
@@ -86,11 +89,21 @@ def _same(resumed: Path, reference: Path):
             assert x.dtype == y.dtype and x.shape == y.shape, name
             assert np.array_equal(x, y), f"{name} differs"
             assert a[name].ncattrs() == b[name].ncattrs(), name
+            for key in b[name].ncattrs():
+                assert np.array_equal(a[name].getncattr(key), b[name].getncattr(key)), f"{name}.{key}"
         attributes = set(b.ncattrs()) - {"history"}
         assert set(a.ncattrs()) - {"history"} == attributes
         for key in attributes:
             assert np.array_equal(a.getncattr(key), b.getncattr(key)), key
-        assert "--resume (from t =" in a.getncattr("history")
+        assert ("--resume (from t =" in a.getncattr("history")) == was_resumed
+
+
+def _equal(resumed: Path, reference: Path, was_resumed: bool = True) -> bool:
+    try:
+        _same(resumed, reference, was_resumed)
+    except AssertionError:
+        return False
+    return True
 
 
 def _resume(scenario: Path, target: Path, *extra: str):
@@ -272,10 +285,10 @@ def test_corrupt_checkpoint_is_a_clear_error(tmp_path):
         ds["state"][1] = np.nextafter(ds["state"][1], np.inf)
     result = _resume(scenario, target)
     assert result.exit_code == 1 and "checksum does not match" in result.output
-    saved.write_text("not a netCDF file")
+    saved.write_text("not a netCDF file")  # not fydik's: refused as a checkpoint path (a run would delete it)
     result = _resume(scenario, target)
-    assert result.exit_code == 1 and "is unreadable" in result.output
-    assert partial_path(target).exists()
+    assert result.exit_code == 2 and "holds a file that is not a fydik checkpoint" in result.output
+    assert saved.read_text() == "not a netCDF file" and partial_path(target).exists()
 
 
 def test_corrupt_partial_is_refused_with_advice(tmp_path):
@@ -290,14 +303,6 @@ def test_corrupt_partial_is_refused_with_advice(tmp_path):
     partial.unlink()
     result = _resume(scenario, target)
     assert result.exit_code == 1 and "is missing" in result.output
-
-
-def test_output_path_that_is_a_folder(tmp_path, oscillator_text):
-    scenario = tmp_path / "osc.yaml"
-    scenario.write_text(oscillator_text)
-    (tmp_path / "out.nc").mkdir()
-    result = cli.invoke(app, ["run", str(scenario), "-o", str(tmp_path / "out.nc"), "-q"])
-    assert result.exit_code == 1 and "is a folder" in result.output and "Traceback" not in result.output
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root ignores file permissions")
@@ -399,10 +404,9 @@ def test_checkpoint_file_describes_itself(tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))  # no temporary file left behind
 
 
-def _notched(method: str) -> str:
+def _notched(method: str, nx: int = 8, ny: int = 4, every: int = 50) -> str:
     """A damped lattice with softening springs pulled apart: springs yield and break (per-
     element history in the scene, events in the file) during the run."""
-    nx, ny = 8, 4
     points, springs = [], []
     for j in range(ny):
         for i in range(nx):
@@ -420,7 +424,7 @@ def _notched(method: str) -> str:
     return "\n".join([
         "name: notched", "functions:", "  weak: {type: softening, k: 2000, limit: 0.002, fracture_energy: 0.01}",
         "  stiff: {type: linear, k: 2000}", "points:", *points, "springs:", *springs, "damping: {c: 20}",
-        f"solver: {{method: {method}, step: 2.0e-4, end_time: 0.6}}", "output: {every: 50}", ""])
+        f"solver: {{method: {method}, step: 2.0e-4, end_time: 0.6}}", f"output: {{every: {every}}}", ""])
 
 
 @pytest.mark.parametrize("method", ["rk4", "dopri5"])
@@ -443,3 +447,464 @@ def test_element_history_and_events_resume_bit_for_bit(tmp_path, method):
     assert later["events"] > ck.read(early).counters["events"]  # springs broke in between
     run(loaded, target, checkpoint=settings, resume=True)
     _same(target, reference)
+
+
+# --- a run owns its files ------------------------------------------------------------------
+
+def _start(scenario: Path, target: Path, *extra: str, program: str | None = None) -> subprocess.Popen:
+    """`fydik run` in a process of its own (`program`: python code that runs the CLI)."""
+    head = [sys.executable, "-c", program] if program else [sys.executable, "-m", "fydik_cli"]
+    return subprocess.Popen([*head, "run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", EVERY,
+                             *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def _wait_for(path: Path, process: subprocess.Popen, timeout: float = 120.0):
+    deadline = time.monotonic() + timeout
+    while not path.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.002)
+
+
+def test_a_second_run_to_the_same_files_is_refused(tmp_path, references):
+    """While a run holds its files (here: stopped by SIGSTOP after its first checkpoint), a
+    second run to the same output, a --resume of it, and a run elsewhere sharing its
+    checkpoint path are refused, naming its pid, and touch nothing; the first then
+    completes as if it had been alone."""
+    scenario, target = _scenario(tmp_path), tmp_path / "chain.nc"
+    partial, saved = partial_path(target), ck.default_path(target)
+    first = _start(scenario, target)
+    try:
+        _wait_for(saved, first)
+        first.send_signal(signal.SIGSTOP)
+        assert first.poll() is None and saved.exists(), "the first run ended before its first checkpoint"
+        held = {path: path.read_bytes() for path in (partial, saved)}
+        for extra, output in (([], target), (["--resume"], target),
+                              (["--set", f"output.checkpoint={{path: {saved}}}"], tmp_path / "other.nc")):
+            second = _start(scenario, output, *extra)
+            out, err = second.communicate(timeout=300)
+            assert second.returncode == 1, err
+            assert f"is in use by another fydik run (pid {first.pid} since " in err, err
+            assert "Traceback" not in err
+            assert {path: path.read_bytes() for path in held} == held
+    finally:
+        first.send_signal(signal.SIGCONT)
+    out, err = first.communicate(timeout=300)
+    assert first.returncode == 0, err
+    _same(target, references("rk4"), was_resumed=False)
+    assert not partial.exists() and not saved.exists() and not (tmp_path / "other.nc").exists()
+    assert not list(tmp_path.glob(".*.lock"))  # a finished run leaves no lock file
+
+
+def test_two_runs_started_together_leave_one_complete_result(tmp_path, references):
+    """Two runs to one output started at the same moment: each completes or is refused as
+    busy; the output is the complete result of one of them, never a mix."""
+    scenario, target = _scenario(tmp_path), tmp_path / "chain.nc"
+    other = run(fydik.load_text(_text("rk4"), ["gravity=[0, -2]"]), tmp_path / "other.nc").path
+    runs = [_start(scenario, target), _start(scenario, target, "--set", "gravity=[0, -2]")]
+    ended = [process.communicate(timeout=300) for process in runs]
+    codes = [process.returncode for process in runs]
+    for code, (out, err) in zip(codes, ended):
+        assert code == 0 or (code == 1 and "is in use by another fydik run" in err), err
+        assert "Traceback" not in err
+    assert 0 in codes
+    results = [references("rk4"), other]
+    if codes.count(0) == 1:  # overlapped: the one that ran wrote the file
+        _same(target, results[codes.index(0)], was_resumed=False)
+    else:  # one after the other: the file is the later one's
+        assert _equal(target, results[0], False) or _equal(target, results[1], False)
+    assert not partial_path(target).exists() and not ck.default_path(target).exists()
+
+
+def test_a_lock_left_by_a_killed_run_claims_nothing(tmp_path, references):
+    """SIGKILL leaves the lock files; the kernel released their locks: --resume goes on."""
+    scenario, target = _scenario(tmp_path), tmp_path / "chain.nc"
+    process = _start(scenario, target)
+    _wait_for(ck.default_path(target), process)
+    process.kill()
+    process.communicate(timeout=60)
+    assert list(tmp_path.glob(".*.lock"))
+    result = _resume(scenario, target)
+    assert result.exit_code == 0, result.output
+    _same(target, references("rk4"))
+    assert not list(tmp_path.glob(".*.lock"))
+
+
+def test_checkpoint_path_must_be_the_runs_own(tmp_path, monkeypatch):
+    """output.checkpoint.path on a file the run does not own (it would delete it when it
+    completes): refused before anything runs, exit code 2, naming the key, nothing touched."""
+    monkeypatch.chdir(tmp_path)
+    scenario, target = _scenario(tmp_path), tmp_path / "chain.nc"
+    notes = tmp_path / "notes.txt"
+    notes.write_text("my notes")
+    other = run(fydik.load_text(CHAIN, ["solver.end_time=0.1"]), tmp_path / "other.nc").path  # netCDF, not a checkpoint
+    cases = {notes: "holds a file that is not a fydik checkpoint", other: "holds a file that is not a fydik checkpoint",
+             scenario: "is the scenario file", target: "is the output of the run",
+             partial_path(target): "is the partial output of the run", tmp_path: "is a folder"}
+    before = {path: path.read_bytes() for path in tmp_path.iterdir() if path.is_file()}
+    for path, says in cases.items():
+        result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q", "--set",
+                                  f"output.checkpoint={{path: '{path}'}}"])
+        assert result.exit_code == 2, result.output
+        assert "output.checkpoint.path: " in result.output and says in result.output, result.output
+        assert "(set by --set)" in result.output and "Traceback" not in result.output
+        assert {p: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
+    # in the file: the key and its line
+    scenario.write_text(CHAIN.replace("output: {every: 20}", "output:\n  every: 20\n  checkpoint:\n"
+                                                             "    path: notes.txt"))
+    line = scenario.read_text().splitlines().index("    path: notes.txt") + 1
+    result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q"])
+    assert result.exit_code == 2 and f"output.checkpoint.path (line {line}): the checkpoint path notes.txt holds a " \
+                                      "file that is not a fydik checkpoint" in result.output, result.output
+    assert notes.read_text() == "my notes"
+
+
+def test_output_path_must_not_destroy_a_checkpoint(tmp_path):
+    """-o on an interrupted run's checkpoint is refused (exit 2); the checkpoint is kept."""
+    scenario, target, saved = _interrupted_run(tmp_path)
+    held = saved.read_bytes()
+    result = cli.invoke(app, ["run", str(scenario), "-o", str(saved), "-q"])
+    assert result.exit_code == 2 and "is a fydik checkpoint" in result.output, result.output
+    assert saved.read_bytes() == held
+    # and the default checkpoint path of an output on a file fydik did not write
+    notes = tmp_path / "notes.checkpoint.nc"
+    notes.write_text("not mine")
+    result = cli.invoke(app, ["run", str(scenario), "-o", str(tmp_path / "notes.nc"), "-q"])
+    assert result.exit_code == 2 and f"-o '{tmp_path / 'notes.nc'}': its checkpoint path {notes} holds a file " \
+                                      "that is not a fydik checkpoint" in result.output, result.output
+    assert "set output.checkpoint.path" in result.output and notes.read_text() == "not mine"
+
+
+# --- what a checkpoint vouches for is on disk, and verified on resume ----------------------
+
+KILL_AT_CHECKPOINT = """
+import os, signal, sys
+from fydik_cli import checkpoint, output
+
+write, append, append_events, fresh = checkpoint.write, output.NetcdfWriter.append, \\
+    output.NetcdfWriter.append_events, []
+
+def appending(self, *arrays):  # a block's frames: the events after them are the block's
+    fresh.clear()
+    return append(self, *arrays)
+
+def appending_events(self, times, *rest, **options):
+    fresh.append(times.size)
+    return append_events(self, times, *rest, **options)
+
+def write_then_die(path, saved):  # SIGKILL right after a checkpoint that counts the last block's events
+    size = write(path, saved)
+    if sum(fresh):
+        os.kill(os.getpid(), signal.SIGKILL)
+    return size
+
+output.NetcdfWriter.append, output.NetcdfWriter.append_events = appending, appending_events
+checkpoint.write = write_then_die
+from fydik_cli.cli import app
+app(sys.argv[1:], prog_name="fydik")
+"""
+
+
+@pytest.mark.parametrize("method", ["rk4", "dopri5"])
+def test_kill_right_after_a_checkpoint_loses_no_event(tmp_path, method):
+    """SIGKILL at the instant a checkpoint is written, after a block in which springs broke:
+    the resumed file has every event (and every frame) of an uninterrupted run."""
+    text = _notched(method)
+    reference = run(fydik.load_text(text), tmp_path / "reference.nc").path
+    scenario, target = tmp_path / "notched.yaml", tmp_path / "notched.nc"
+    scenario.write_text(text)
+    process = _start(scenario, target, "--checkpoint-every", "10", program=KILL_AT_CHECKPOINT)
+    out, err = process.communicate(timeout=300)
+    assert process.returncode == -signal.SIGKILL, err
+    assert ck.read(ck.default_path(target)).counters["events"] > 0
+    result = _resume(scenario, target)
+    assert result.exit_code == 0, result.output
+    _same(target, reference)
+
+
+BOUNDARY_TRIALS = int(os.environ.get("FYDIK_BOUNDARY_TRIALS", "2"))
+
+
+def _kill_at_checkpoint_changes(tmp_path, references_of, trials: int, seed: str):
+    """Start real runs of a scene with events and SIGKILL each as soon as its checkpoint
+    file changes for the k-th time (k random), resume, compare bit for bit."""
+    rng = random.Random(seed)
+    done = []
+    for trial in range(trials):
+        method = rng.choice(["rk4", "dopri5", "verlet"])
+        folder = tmp_path / f"trial{trial}"
+        folder.mkdir()
+        scenario, target = folder / "notched.yaml", folder / "notched.nc"
+        scenario.write_text(_notched(method))
+        saved, changes = ck.default_path(target), rng.randint(1, 100)
+        process = _start(scenario, target, "--checkpoint-every", "25")
+        seen, last = 0, None
+        while process.poll() is None and seen < changes:
+            try:
+                stat = os.stat(saved)
+                now = (stat.st_ino, stat.st_mtime_ns)
+            except FileNotFoundError:
+                now = None
+            if now is not None and now != last:
+                seen, last = seen + 1, now
+            time.sleep(0.0005)
+        process.kill()
+        process.communicate(timeout=60)
+        where = f"trial {trial} ({method}, killed at checkpoint change {seen} of {changes}, seed {seed})"
+        if target.exists():  # finished first: no trial
+            done.append(f"{where}: finished before the kill")
+            continue
+        result = _resume(scenario, target)
+        assert result.exit_code == 0, f"{where}: {result.output}"
+        _same(target, references_of(method))
+        done.append(f"{where}: identical")
+    print("\n" + "\n".join(done))
+    return done
+
+
+@pytest.fixture(scope="module")
+def notched_references(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("notched")
+    made = {}
+
+    def get(method: str) -> Path:
+        if method not in made:
+            made[method] = run(fydik.load_text(_notched(method)), folder / f"{method}.nc").path
+        return made[method]
+    return get
+
+
+def test_kill_as_the_checkpoint_changes_resumes_bit_for_bit(tmp_path, notched_references):
+    _kill_at_checkpoint_changes(tmp_path, notched_references, BOUNDARY_TRIALS, f"{SEED}-boundary")
+
+
+@pytest.mark.slow
+def test_kill_as_the_checkpoint_changes_many_times(tmp_path, notched_references):
+    _kill_at_checkpoint_changes(tmp_path, notched_references, 30, f"{SEED}-boundary-slow")
+
+
+def test_frames_changed_since_the_checkpoint_are_refused(tmp_path):
+    """64 bytes overwritten inside frames the checkpoint vouches for: --resume refuses,
+    naming the variable, rather than finishing with wrong values."""
+    scenario, target, saved = _interrupted_run(tmp_path)
+    partial = partial_path(target)
+    with netCDF4.Dataset(partial) as ds:
+        pattern = np.asarray(ds["x"][5, 1:3]).tobytes()
+    data = bytearray(partial.read_bytes())
+    at = data.find(pattern)
+    assert at > 0 and data.count(pattern) == 1
+    data[at:at + 64] = np.full(8, 0.5).tobytes()
+    partial.write_bytes(bytes(data))
+    result = _resume(scenario, target)
+    assert result.exit_code == 1, result.output
+    assert "does not hold what the checkpoint vouches for" in result.output
+    assert "checksums of x)" in result.output and "run without --resume" in result.output
+    assert partial.read_bytes() == data and saved.exists()  # nothing changed: it is the user's to inspect
+
+
+def test_partial_that_cannot_be_appended_to_is_written_again(tmp_path, monkeypatch, references):
+    """A partial file whose frames verify but which cannot be opened for appending (its
+    metadata damaged after the checkpoint): rebuilt from its verified frames, with a notice."""
+    scenario, target, saved = _interrupted_run(tmp_path)
+    reopen, calls = NetcdfWriter.reopen.__func__, []
+
+    def damaged_once(cls, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 1:
+            raise AttributeError("NetCDF: Can't open HDF5 attribute")
+        return reopen(cls, *args, **kwargs)
+
+    monkeypatch.setattr(NetcdfWriter, "reopen", classmethod(damaged_once))
+    result = _resume(scenario, target)
+    assert result.exit_code == 0, result.output
+    assert "was damaged after the checkpoint (AttributeError: NetCDF: Can't open HDF5 attribute): written again " \
+           "from its 151 frames up to the checkpoint" in result.output
+    _same(target, references("rk4"))
+    assert not list(tmp_path.glob(".*.rebuild"))
+
+
+# --- damaged files: reported, never trusted ------------------------------------------------
+
+FUZZ_TRIALS = int(os.environ.get("FYDIK_FUZZ_TRIALS", "16"))
+SHORT_CHAIN = CHAIN.replace("end_time: 20", "end_time: 4")
+
+
+@pytest.fixture(scope="module")
+def interrupted_chain(tmp_path_factory):
+    """An interrupted run's checkpoint and partial file (bytes), and the uninterrupted result."""
+    folder = tmp_path_factory.mktemp("interrupted")
+    loaded = fydik.load_text(SHORT_CHAIN)
+    reference = run(loaded, folder / "reference.nc").path
+    target = folder / "chain.nc"
+    with pytest.raises(Interrupted):
+        run(loaded, target, progress=_stop_after(2000), checkpoint=ck.settings(loaded.scenario.output, target, EVERY))
+    return ck.default_path(target).read_bytes(), partial_path(target).read_bytes(), reference
+
+
+def _damage(data: bytes, rng: random.Random) -> tuple[bytes, str]:
+    data = bytearray(data)
+    how = rng.choice(["flip", "flip", "flips", "overwrite", "truncate"])
+    at = rng.randrange(len(data))
+    if how == "flip":
+        data[at] ^= rng.randrange(1, 256)
+    elif how == "flips":
+        for _ in range(8):
+            data[rng.randrange(len(data))] ^= rng.randrange(1, 256)
+    elif how == "overwrite":
+        data[at:at + 64] = bytes(rng.randrange(256) for _ in range(64))
+    else:
+        del data[at:]
+    return bytes(data), f"{how} at {at}"
+
+
+def _fuzz_resume(tmp_path, interrupted_chain, which: str, trials: int, seed: str):
+    """Damage the checkpoint or the partial file at random, resume: the result is the
+    uninterrupted run's, bit for bit, or a clear refusal saying what to do; never a
+    traceback, never other values."""
+    checkpoint_bytes, partial_bytes, reference = interrupted_chain
+    rng = random.Random(seed)
+    tally: dict[str, int] = {}
+    for trial in range(trials):
+        folder = tmp_path / f"trial{trial}"
+        folder.mkdir()
+        scenario, target = folder / "chain.yaml", folder / "chain.nc"
+        scenario.write_text(SHORT_CHAIN)
+        saved, partial = ck.default_path(target), partial_path(target)
+        saved.write_bytes(checkpoint_bytes)
+        partial.write_bytes(partial_bytes)
+        damaged, how = _damage(checkpoint_bytes if which == "checkpoint" else partial_bytes, rng)
+        (saved if which == "checkpoint" else partial).write_bytes(damaged)
+        result = _resume(scenario, target)
+        where = f"{which} {how} (trial {trial}, seed {seed}): {result.output}"
+        assert result.exception is None or isinstance(result.exception, SystemExit), where
+        assert "Traceback" not in result.output, where
+        if result.exit_code == 0:
+            _same(target, reference)
+            outcome = "resumed, identical"
+        else:
+            assert result.exit_code in (1, 2), where
+            assert str(saved if which == "checkpoint" else partial) in result.output, where
+            assert any(advice in result.output for advice in ("run without --resume", "remove it")), where
+            outcome = f"refused ({result.exit_code})"
+        tally[outcome] = tally.get(outcome, 0) + 1
+        shutil.rmtree(folder)
+    print(f"\n{which} (seed {seed}): {tally}")
+
+
+@pytest.mark.parametrize("which", ["checkpoint", "partial"])
+def test_damaged_files_are_reported_never_trusted(tmp_path, interrupted_chain, which):
+    _fuzz_resume(tmp_path, interrupted_chain, which, FUZZ_TRIALS, f"{SEED}-{which}")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("which", ["checkpoint", "partial"])
+def test_damaged_files_many_times(tmp_path, interrupted_chain, which):
+    _fuzz_resume(tmp_path, interrupted_chain, which, 300, f"{SEED}-{which}-slow")
+
+
+# --- a full disk, for real: a small tmpfs ----------------------------------------------------
+
+FILL_DISK = """
+import os, sys
+from pathlib import Path
+from fydik_cli import checkpoint, output
+
+where, count = os.environ["FYDIK_TEST_FILL"].split(":")
+count, calls = int(count), []
+owner = checkpoint if where == "write" else output.NetcdfWriter
+original = getattr(owner, where)
+
+def fill_first(*args, **kwargs):  # the disk fills just before this call: its writes fail
+    calls.append(1)
+    if len(calls) == count:
+        with open(Path(sys.argv[sys.argv.index("-o") + 1]).parent / "filler", "wb") as handle:
+            for size in (1 << 16, 512, 1):
+                try:
+                    while True:
+                        handle.write(b"\\0" * size)
+                        handle.flush()
+                except OSError:
+                    pass
+    return original(*args, **kwargs)
+
+setattr(owner, where, fill_first)
+from fydik_cli.cli import app
+app(sys.argv[1:], prog_name="fydik")
+"""
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """mount(megabytes): a tmpfs of that size at tmp_path/'disk' (mounted again if it is;
+    root only)."""
+    if os.geteuid() != 0:
+        pytest.skip("mounting a tmpfs needs root")
+    folder = tmp_path / "disk"
+    folder.mkdir()
+
+    def mount(megabytes: int) -> Path:
+        subprocess.run(["umount", str(folder)], capture_output=True)
+        done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={megabytes}m", "tmpfs", str(folder)],
+                              capture_output=True, text=True)
+        if done.returncode:
+            pytest.skip(f"cannot mount a tmpfs: {done.stderr.strip()}")
+        return folder
+    try:
+        yield mount
+    finally:
+        subprocess.run(["umount", "-l", str(folder)], capture_output=True)
+
+
+@pytest.mark.parametrize("fill", [None, "append:30", "write:4", "append_events:5", "finish:1"])
+def test_resume_after_the_disk_filled(small_disk, tmp_path, monkeypatch, fill):
+    """The disk fills while the run writes (on its own: the frames outgrow a small disk; or
+    just before a block of frames, a checkpoint, a block of events, the final status
+    attribute and close); once there is space, --resume completes the run bit for bit.
+    (On its own, with these relative paths, the failed run leaves the partial file's
+    attributes unreadable, as in issue 13: the resume writes it again.)"""
+    text = _notched("rk4", nx=20, ny=5, every=1)  # 3001 frames of 11 kB
+    reference = run(fydik.load_text(text), tmp_path / "reference.nc").path
+    monkeypatch.chdir(tmp_path)
+    scenario = Path("notched.yaml")
+    scenario.write_text(text)
+    env = dict(os.environ, FYDIK_TEST_FILL=fill or "none:0")
+    program = FILL_DISK if fill else "from fydik_cli.cli import app; app()"
+    for megabytes in ([64] if fill else [18, 20, 24, 28]):  # on its own: the first disk that fills after a checkpoint
+        target = small_disk(megabytes).relative_to(tmp_path) / "notched.nc"
+        process = subprocess.Popen([sys.executable, "-c", program, "run", str(scenario), "-o", str(target), "-q",
+                                    "--checkpoint-every", "100"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                   text=True, env=env)
+        out, err = process.communicate(timeout=300)
+        if ck.default_path(target).exists() or process.returncode == 0:
+            break
+    assert process.returncode == 1, err
+    assert "no space left on device" in err and "Traceback" not in err, err
+    assert ck.default_path(target).exists(), err
+    (target.parent / "filler").unlink(missing_ok=True)
+    subprocess.run(["mount", "-o", "remount,size=64m", str(target.parent)], check=True)
+    result = _resume(scenario, target)
+    assert result.exit_code == 0, f"{err}\n{result.output}"
+    _same(target, reference)
+    print(f"\n{fill or 'on its own'}: {result.output.strip() or 'resumed in place'}")
+
+
+def test_a_resumed_sweep_spares_the_files_of_a_worker_still_running(tmp_path, oscillator_text):
+    """A sweep clears what killed runs of a case left (partial files, lock files), but not
+    the partial file of a worker that still runs it (an orphan of a killed sweep driver):
+    that one claims its files and goes on to finish."""
+    from fydik_cli.runfiles import claim, lock_path
+    from fydik_cli.sweep import make_executor, make_plan, run_sweep
+
+    scenario = tmp_path / "osc.yaml"
+    scenario.write_text(oscillator_text + "sweep:\n  grid:\n    parameters.k: [50, 100]\n")
+    plan = make_plan(scenario)
+    folder = tmp_path / "out"
+    folder.mkdir()
+    case = plan.cases[0].id
+    live, dead = folder / f"{case}.4242-abcdef.partial.nc", folder / f"{case}.4243-abcdef.partial.nc"
+    dead_lock = lock_path(folder / f"{case}.4243-abcdef.nc")
+    for path in (live, dead, dead_lock):
+        path.write_text("left by a worker")
+    with claim({live: "partial output"}):  # as the live worker's run claims it
+        run_sweep(plan, folder, make_executor(1))
+        assert live.read_text() == "left by a worker"
+    assert not dead.exists() and not dead_lock.exists() and not lock_path(dead).exists()
+    assert not list(folder.glob(".*.lock"))

@@ -197,3 +197,50 @@ def test_unwritten_energies_do_not_trip_the_blow_up_guard(tmp_path):
     loaded = fydik.load_file(path, ["solver.end_time=0.04", "solver.step=3.125e-6", "output.variables=[position]"])
     result = run(loaded, tmp_path / "p.nc")
     assert result.steps == 12800
+
+
+@pytest.mark.parametrize("given, says", [
+    ("", "the output path is empty"),
+    (".", "is a folder: give a file name"),
+    ("./", "ends with a slash, so it names a folder"),
+    ("{folder}", "is a folder: give a file name"),
+    ("{folder}/", "ends with a slash, so it names a folder"),
+    ("{folder}/out.nc", "is a folder: give a file name"),  # an existing folder named like a file
+    ("{folder}/missing/run.nc", "folder {folder}/missing does not exist"),
+    ("{folder}/missing/", "ends with a slash"),
+    ("{folder}/notes.txt/run.nc", "which is a file, not a folder"),
+    ("{folder}/chain.yaml", "would overwrite the scenario file"),
+])
+def test_unusable_output_paths_are_refused_before_anything_runs(tmp_path, monkeypatch, given, says):
+    """`-o` that names no file the run may write: a clear message, exit code 2, and nothing
+    written or removed (the scenario file above all)."""
+    from typer.testing import CliRunner
+
+    from fydik_cli.cli import app
+
+    monkeypatch.chdir(tmp_path)
+    scenario = tmp_path / "chain.yaml"
+    scenario.write_text(CHAIN)
+    (tmp_path / "out.nc").mkdir()
+    (tmp_path / "notes.txt").write_text("my notes")
+    before = {p: p.read_bytes() if p.is_file() else None for p in tmp_path.rglob("*")}
+    given, says = given.format(folder=tmp_path), says.format(folder=tmp_path)
+    result = CliRunner().invoke(app, ["run", str(scenario), "-o", given, "-q"])
+    assert result.exit_code == 2, result.output
+    assert f"error: -o {given!r}: " in result.output and says in result.output, result.output
+    assert "Traceback" not in result.output and isinstance(result.exception, SystemExit)
+    assert {p: p.read_bytes() if p.is_file() else None for p in tmp_path.rglob("*")} == before
+
+
+def test_unusable_output_path_in_the_scenario_names_its_line(tmp_path):
+    """output.path from the file: the message names the key and its line (a real process)."""
+    import sys
+
+    scenario = tmp_path / "chain.yaml"
+    scenario.write_text(CHAIN.replace("output: {every: 20}", f"output:\n  every: 20\n  path: {tmp_path}/runs/\n"))
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-q"], capture_output=True,
+                          text=True, cwd=tmp_path)
+    line = scenario.read_text().splitlines().index(f"  path: {tmp_path}/runs/") + 1
+    assert done.returncode == 2, done.stderr
+    assert f"output.path (line {line}): the output path '{tmp_path}/runs/' ends with a slash" in done.stderr
+    assert "Traceback" not in done.stderr and sorted(p.name for p in tmp_path.iterdir()) == ["chain.yaml"]

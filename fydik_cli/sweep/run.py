@@ -10,12 +10,15 @@ nothing here prints.
 """
 from __future__ import annotations
 
+import glob
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
 
 from ..errors import SweepError
+from ..runfiles import remove_unless_claimed
 from .cases import Plan, PlannedCase
 from .manifest import CaseRecord, ManifestWriter, manifest_name, read_manifest, write_plan
 from .worker import CaseTask, warm
@@ -102,9 +105,8 @@ def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int
     records: list[CaseRecord] = []
     try:
         _refresh_metrics(plan, folder, selection, writer)
-        for case in selection.to_run:  # what killed runs of these cases left behind
-            for stale in folder.glob(f"{case.id}.*.partial.nc"):
-                stale.unlink(missing_ok=True)
+        for case in selection.to_run:  # what killed runs of these cases left behind (not a live worker's files)
+            _clear_leftovers(folder, case.id)
         tasks = [CaseTask(c.index, c.id, c.values, c.overrides, str(folder)) for c in selection.to_run]
         if tasks:  # compile the engine (or load it from the disk cache) once, before any worker starts
             warm(plan.template, tasks[0])
@@ -120,6 +122,18 @@ def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int
         writer.close()
     return Outcome(selection, records, time.perf_counter() - warmed, executor.name, executor.workers,
                    warmed - started)
+
+
+def _clear_leftovers(folder: Path, case: str):
+    """Remove what killed runs of `case` left: their partial files and the lock files of
+    their outputs ('<id>.<pid>-<hex>.nc', worker.run_case). A worker still running (an
+    orphan of a killed sweep) claims its files: they are left alone, and it finishes."""
+    for stale in folder.glob(f"{glob.escape(case)}.*.partial.nc"):
+        remove_unless_claimed(stale)
+    own = re.compile(rf"\.{re.escape(case)}\.\d+-[0-9a-f]+\.nc\.lock")
+    for lock in folder.glob(f".{glob.escape(case)}.*.lock"):
+        if own.fullmatch(lock.name):
+            remove_unless_claimed(lock.with_name(lock.name[1:-len(".lock")]), keep=True)
 
 
 def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: ManifestWriter):
