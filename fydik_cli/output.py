@@ -63,6 +63,11 @@ def partial_path(path: Path) -> Path:
     return path.with_name(path.stem + ".partial" + (path.suffix or ".nc"))
 
 
+def rebuild_path(partial: Path) -> Path:
+    """Where `NetcdfWriter.rebuild` writes a partial file again before moving it over it."""
+    return partial.with_name(f".{partial.name}.rebuild")
+
+
 def output_path(loaded, output: str | Path | None = None) -> Path:
     """Where a run writes: `output` (-o), else the scenario's output.path, else '<name>.nc'."""
     return Path(output if output is not None else (loaded.scenario.output.path or f"{loaded.scenario.name}.nc"))
@@ -332,7 +337,7 @@ class NetcdfWriter:
         import netCDF4
 
         partial = partial_path(Path(path))
-        temporary = partial.with_name(f".{partial.name}.rebuild")
+        temporary = rebuild_path(partial)
         frames, events = int(counters["frames"]), int(counters.get("events", 0))
         new = cls(path, compiled, variables, {k: v for k, v in attributes.items() if k != "history"}, precision,
                   compression, partial=temporary)

@@ -64,7 +64,7 @@ def check(loaded, given, output: Path, checkpoint=None) -> None:
     if output.exists() and file_kind(output) == "checkpoint":
         raise PathError(out_where.say(f"{output} is a fydik checkpoint (the state of an interrupted run): "
                                       "writing the output there would destroy it; give another output file"))
-    if partial.exists() and not _starts_with(partial, HDF5_SIGNATURE):
+    if partial.exists() and not _may_be_partial(partial):
         raise PathError(out_where.say(f"the partial output {partial} exists and is not a netCDF file fydik wrote: "
                                       "a run replaces it; remove it yourself or give another output file"))
     if checkpoint is not None:
@@ -165,6 +165,17 @@ def _same_file(a: Path, b: Path) -> bool:
         return Path(os.path.abspath(a)) == Path(os.path.abspath(b))
 
 
+def _may_be_partial(path: Path) -> bool:
+    """An HDF5 file, or what a run killed as it created one leaves (an empty file, or one
+    whose first bytes were never written)."""
+    try:
+        with open(path, "rb") as handle:
+            head = handle.read(512)
+    except OSError:
+        return False
+    return head.startswith(HDF5_SIGNATURE) or not head.strip(b"\0")
+
+
 def _starts_with(path: Path, prefix: bytes) -> bool:
     try:
         with open(path, "rb") as handle:
@@ -245,9 +256,11 @@ def _lock(path: Path, what: str, notice) -> int | None:
     while True:
         try:
             fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
-        except OSError as exc:
-            raise RunError(f"cannot create the lock file {lock} of the {what} {path}: "
-                           f"{exc.strerror or exc}") from None
+        except OSError as exc:  # a folder the run does not write in (checked before for those it does)
+            if notice is not None:
+                notice(f"cannot create the lock file {lock} ({exc.strerror or exc}): make sure no other run "
+                       f"writes {path}")
+            return None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -237,7 +237,7 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     checkpoint for as long as it lives (runfiles.claim: Busy, naming the process, if
     another run has one of them)."""
     from .checkpoint import remove_temporaries, settings as checkpoint_settings
-    from .output import output_path, partial_path
+    from .output import output_path, partial_path, rebuild_path
     from .runfiles import check, claim
 
     path = output_path(loaded, output)
@@ -247,7 +247,8 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     files = {path: "output", partial_path(path): "partial output"}
     if checkpoint is not None:
         files[Path(checkpoint.path)] = "checkpoint"
-    with claim(files, notice):
+    with claim(files, notice):  # what killed runs of these files left half-written: no one else writes them now
+        rebuild_path(partial_path(path)).unlink(missing_ok=True)
         if checkpoint is not None:
             remove_temporaries(checkpoint.path)
         return _run(loaded, path, progress, notice, checkpoint, resume, force)
@@ -624,6 +625,8 @@ def _discard_stale(path: Path, notice):
         step, t, total = found
         notice(f"discarding the checkpoint {path} of an earlier run (at t = {t:g} s, step {step} of {total}); "
                "--resume would have continued it")
+    elif notice is not None:
+        notice(f"discarding the unreadable checkpoint {path} of an earlier run")
     try:
         path.unlink()
     except OSError:

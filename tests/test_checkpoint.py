@@ -908,3 +908,23 @@ def test_a_resumed_sweep_spares_the_files_of_a_worker_still_running(tmp_path, os
         assert live.read_text() == "left by a worker"
     assert not dead.exists() and not dead_lock.exists() and not lock_path(dead).exists()
     assert not list(folder.glob(".*.lock"))
+
+
+def test_what_a_killed_run_left_does_not_block_a_fresh_run(tmp_path, oscillator_text):
+    """An empty partial file (killed as it was created), a damaged checkpoint: a fresh run
+    replaces them (saying so for the checkpoint); a file that is no netCDF at the partial
+    path is not fydik's: refused, kept."""
+    scenario, target = tmp_path / "osc.yaml", tmp_path / "osc.nc"
+    scenario.write_text(oscillator_text)
+    partial, saved = partial_path(target), ck.default_path(target)
+    partial.write_bytes(b"")
+    saved.write_bytes(b"\x89HDF\r\n\x1a\n" + bytes(100))
+    result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q"])
+    assert result.exit_code == 0, result.output
+    assert f"discarding the unreadable checkpoint {saved}" in result.output
+    assert target.exists() and not partial.exists() and not saved.exists()
+    partial.write_text("my own notes")
+    result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q"])
+    assert result.exit_code == 2 and f"the partial output {partial} exists and is not a netCDF file fydik wrote" \
+        in result.output, result.output
+    assert partial.read_text() == "my own notes"
