@@ -84,7 +84,7 @@ def test_run_default_path_is_name_in_working_directory(tmp_path, oscillator_text
 def test_run_into_missing_folder_is_a_clear_error(tmp_path, oscillator_text):
     (tmp_path / "s.yaml").write_text(oscillator_text)
     result = runner.invoke(app, ["run", str(tmp_path / "s.yaml"), "-o", str(tmp_path / "nope" / "x.nc")])
-    assert result.exit_code == 1
+    assert result.exit_code == 2  # bad input (issue 13): the -o names no file the run can write
     assert "does not exist" in result.output
 
 
