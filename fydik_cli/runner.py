@@ -536,15 +536,16 @@ def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScen
     except ValueError as exc:
         raise CheckpointError(f"the checkpoint does not fit this scenario ({exc}): its structure or method "
                               f"changed, which even --force cannot continue; {again}") from None
+    if _in_use(partial):  # written by another program (fydik runs are kept out by the claim); asked before
+        # this process opens it: a failed open can leave HDF5's own lock behind
+        raise CheckpointError(f"the partial output {partial} is in use by another process: stop it or let it "
+                              "finish, then --resume") from None
     try:
         verified = verify_partial(partial, compiled, saved.counters, saved.checksums, saved.last_frame_time)
     except PartialMismatch as exc:
         raise CheckpointError(f"the partial output {partial} does not hold what the checkpoint vouches for "
                               f"({exc}); {again}") from None
     except Exception as exc:  # noqa: BLE001 - netCDF's errors on a damaged file are of many types
-        if _in_use(partial):
-            raise CheckpointError(f"the partial output {partial} is in use by another process (is the run still "
-                                  "going?): stop it or let it finish, then --resume") from None
         raise CheckpointError(
             f"the partial output {partial} is unreadable ({type(exc).__name__}: {exc}): a run killed while writing "
             f"can leave it so, and its {frames} frames up to the checkpoint (t = {saved.time:g} s) cannot be "
@@ -566,9 +567,6 @@ def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScen
                               f"{again}") from None
     except Exception as exc:  # noqa: BLE001 - readable, verified, but not writable in place: rebuilt
         _close_quietly(writer)
-        if _in_use(partial):
-            raise CheckpointError(f"the partial output {partial} is in use by another process (is the run still "
-                                  "going?): stop it or let it finish, then --resume") from None
         damage = f"{type(exc).__name__}: {exc}"
     try:
         copied = NetcdfWriter.rebuild(path, compiled, variables, attributes, saved.counters, output.precision,

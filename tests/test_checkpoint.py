@@ -928,3 +928,16 @@ def test_what_a_killed_run_left_does_not_block_a_fresh_run(tmp_path, oscillator_
     assert result.exit_code == 2 and f"the partial output {partial} exists and is not a netCDF file fydik wrote" \
         in result.output, result.output
     assert partial.read_text() == "my own notes"
+
+
+def test_partial_held_by_another_program_is_refused(tmp_path, references):
+    """The partial file open for writing elsewhere (HDF5 locks it): refused, saying so; once
+    it is closed, the resume goes on."""
+    scenario, target, saved = _interrupted_run(tmp_path)
+    with netCDF4.Dataset(partial_path(target), "a"):
+        result = _resume(scenario, target)
+    assert result.exit_code == 1 and f"the partial output {partial_path(target)} is in use by another process" \
+        in result.output, result.output
+    result = _resume(scenario, target)
+    assert result.exit_code == 0, result.output
+    _same(target, references("rk4"))
