@@ -34,7 +34,7 @@ def main(steps: int, mode: str, nx: int = 316):
     topology, _ = resolve(scenario)
     loaded = LoadedScenario(scenario, topology, {}, "")
     spent = {"crc": 0.0, "static": 0.0, "sync": 0.0, "saves": 0}
-    add, static, save = dg.Digest.add, dg.Digest.add_static, ck.Checkpointer.save
+    add, static, save = dg.Digest.add, dg.Digest.add_created, ck.Checkpointer.save
 
     def timed_add(self, name, values):
         tick = time.perf_counter()
@@ -54,7 +54,7 @@ def main(steps: int, mode: str, nx: int = 316):
         return save(self, integrator, writer, step, last)
 
     dg.Digest.add = timed_add if mode == "crc" else (lambda self, name, values: None)
-    dg.Digest.add_static = timed_static
+    dg.Digest.add_created = timed_static
     ck.Checkpointer.save = timed_save
     with tempfile.TemporaryDirectory() as folder:
         target = Path(folder) / "lattice.nc"
@@ -65,7 +65,7 @@ def main(steps: int, mode: str, nx: int = 316):
         with netCDF4.Dataset(result.path) as ds:
             ds.set_auto_mask(False)
             names = [n for n, v in ds.variables.items() if v.dimensions and v.dimensions[0] == "time"]
-            dg.read_back(ds, [*names, dg.STATIC], result.frames, 0)
+            dg.read_back(ds, [*names, *(dg.CREATED + n for n in ds.variables)], result.frames, 0)
         verify = time.perf_counter() - tick
     print(f"{mode}: {steps} steps, {result.frames} frames ({size / 1e6:.0f} MB): {1e3 * result.wall_time / steps:.1f} "
           f"ms per step, of which CRC-32 {1e3 * spent['crc'] / steps:.1f} ms; read-back of the file as created "

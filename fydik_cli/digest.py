@@ -6,14 +6,15 @@ killed, a bad sector, a byte changed by hand) would go into the complete file un
 with exit code 0. So the writer keeps a running CRC-32 of everything it writes, per
 variable, as the file stores it (after the cast to float32 with `precision: float32`):
 
-    '<variable>'   the frames of each time-varying variable, and the events, in order
-    'static'       read back once, at the first checkpoint: the data and attributes of
-                   every variable as the file was created (ids, initial coordinates,
-                   connectivity, units, ...); not the global attributes, which a resume
-                   writes again (and `history`, to which it adds a line)
+    '<variable>'          the frames of each time-varying variable, and the events, in order
+    'created:<variable>'  read back once, at the first checkpoint: the attributes of each
+                          variable, and the data of those that do not grow (ids, initial
+                          coordinates, connectivity, units, ...), as the file was created
 
-The checkpoint stores these sums; `--resume` recomputes them from the file, and refuses,
-naming the variables, when one differs.
+The global attributes are left out (a resume writes them again, and adds a line to
+`history`), and so are variables added after the first checkpoint (a run's metrics, written
+at its end): each sum names what it covers. The checkpoint stores these sums; `--resume`
+recomputes them from the file, and refuses, naming the variables, when one differs.
 
 Cost against coverage. Everything is covered, not only the last frame or the events: a
 frame is stored in chunks that span several frames (all of them, for a small scene), and
@@ -34,7 +35,8 @@ import zlib
 
 import numpy as np
 
-STATIC = "static"
+CREATED = "created:"
+"""Prefix of the sums of what a variable was created with (attributes, fixed data)."""
 GROWING = ("time", "event")
 """The dimensions along which a writer appends (frames, events)."""
 READ_BYTES = 64 << 20
@@ -52,9 +54,17 @@ class Digest:
         """Fold in the next values of `name` (stored dtype, C order: as the file holds them)."""
         self.sums[name] = zlib.crc32(_bytes(values), self.sums.get(name, 0))
 
-    def add_static(self, ds) -> None:
-        """Fold in, once, what was written when the file was created (read back from it)."""
-        self.sums[STATIC] = static_sum(ds)
+    def add_created(self, ds) -> None:
+        """Add, once, what each variable of the file was created with (read back from it)."""
+        self.sums.update({CREATED + name: created_sum(var) for name, var in ds.variables.items()})
+
+    @property
+    def has_created(self) -> bool:
+        return any(name.startswith(CREATED) for name in self.sums)
+
+    def growing(self) -> "Digest":
+        """Only the sums of what grows (frames, events)."""
+        return Digest({name: value for name, value in self.sums.items() if not name.startswith(CREATED)})
 
 
 def _bytes(values) -> np.ndarray | bytes:
@@ -64,23 +74,21 @@ def _bytes(values) -> np.ndarray | bytes:
     return values.reshape(-1).view(np.uint8)
 
 
-def static_sum(ds) -> int:
-    """CRC-32 of the variables that do not grow (their data, dtype and shape) and of the
-    attributes of every variable."""
-    crc = 0
-    for name, var in ds.variables.items():
-        crc = zlib.crc32(f"\n{name} {var.dtype} {var.dimensions}\n".encode(), crc)
-        for key in var.ncattrs():
-            value = np.asarray(var.getncattr(key))
-            crc = zlib.crc32(f"{key}={value.dtype.str}:".encode(), crc)
-            crc = zlib.crc32(_bytes(value), crc)
-        if not var.dimensions or var.dimensions[0] not in GROWING:
-            masked = var.mask
-            var.set_auto_mask(False)  # what the file holds (an unwritten value is its fill value)
-            try:
-                crc = zlib.crc32(_bytes(np.asarray(var[...])), crc)
-            finally:
-                var.set_auto_mask(masked)
+def created_sum(var) -> int:
+    """CRC-32 of a variable's dtype, dimensions and attributes, and of its data if it does
+    not grow."""
+    crc = zlib.crc32(f"{var.dtype} {var.dimensions}\n".encode())
+    for key in var.ncattrs():
+        value = np.asarray(var.getncattr(key))
+        crc = zlib.crc32(f"{key}={value.dtype.str}:".encode(), crc)
+        crc = zlib.crc32(_bytes(value), crc)
+    if not var.dimensions or var.dimensions[0] not in GROWING:
+        masked = var.mask
+        var.set_auto_mask(False)  # what the file holds (an unwritten value is its fill value)
+        try:
+            crc = zlib.crc32(_bytes(np.asarray(var[...])), crc)
+        finally:
+            var.set_auto_mask(masked)
     return crc
 
 
@@ -90,8 +98,8 @@ def read_back(ds, names, frames: int, events: int) -> Digest:
     a damaged file, and KeyError for a variable it does not have."""
     found = Digest()
     for name in names:
-        if name == STATIC:
-            found.sums[STATIC] = static_sum(ds)
+        if name.startswith(CREATED):
+            found.sums[name] = created_sum(ds.variables[name[len(CREATED):]])
             continue
         var = ds.variables[name]
         if not var.dimensions or var.dimensions[0] not in GROWING:

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import __version__
 from .compile import CompiledScene
-from .digest import STATIC, Digest, differences, read_back, slab
+from .digest import CREATED, Digest, differences, read_back, slab
 from .engine.codes import ENERGIES
 
 # CF time coordinates need a reference time; the run starts at this arbitrary epoch.
@@ -273,11 +273,11 @@ class NetcdfWriter:
 
     def checksums(self) -> dict[str, int]:
         """The digest's sums of what is written (empty without a digest); the first call
-        reads back what the file was created with (digest.STATIC)."""
+        reads back what the file was created with (digest.CREATED)."""
         if self.digest is None:
             return {}
-        if STATIC not in self.digest.sums:
-            self.digest.add_static(self.ds)
+        if not self.digest.has_created:
+            self.digest.add_created(self.ds)
         return dict(self.digest.sums)
 
     @classmethod
@@ -367,7 +367,7 @@ class NetcdfWriter:
             _close(new.ds)
             temporary.unlink(missing_ok=True)
             raise
-        return Digest({name: value for name, value in new.digest.sums.items() if name != STATIC})
+        return new.digest.growing()
 
     def add_history(self, line: str):
         """Add a line to the `history` attribute (a resumed run)."""
@@ -441,10 +441,11 @@ def verify_partial(partial: Path, compiled: CompiledScene, counters: dict[str, i
         try:
             found = read_back(ds, checksums, frames, events)
         except KeyError as exc:
-            raise PartialMismatch(f"it has no variable '{exc.args[0]}'") from None
+            raise PartialMismatch(f"it has no variable '{str(exc.args[0]).removeprefix(CREATED)}'") from None
         wrong = differences(checksums, found)
         if wrong:
-            what = ", ".join("what it was created with" if name == STATIC else name for name in wrong)
+            what = ", ".join(f"{name[len(CREATED):]} as created" if name.startswith(CREATED) else name
+                             for name in wrong)
             raise PartialMismatch(f"its values up to the checkpoint differ from those the checkpoint recorded "
                                   f"(checksums of {what}): the file was changed or damaged since")
     finally:

@@ -941,3 +941,17 @@ def test_partial_held_by_another_program_is_refused(tmp_path, references):
     result = _resume(scenario, target)
     assert result.exit_code == 0, result.output
     _same(target, references("rk4"))
+
+
+def test_a_variable_added_after_the_checkpoint_does_not_block_the_resume(tmp_path, references):
+    """What a checkpoint vouches for is what it names: a variable added to the partial file
+    after it (as a run's metrics are, at its end, before a failed close) is not refused."""
+    scenario, target, saved = _interrupted_run(tmp_path)
+    with netCDF4.Dataset(partial_path(target), "a") as ds:
+        ds.createVariable("added_later", "f8", ()).assignValue(1.5)
+    result = _resume(scenario, target)
+    assert result.exit_code == 0, result.output
+    with netCDF4.Dataset(target) as a, netCDF4.Dataset(references("rk4")) as b:
+        assert set(a.variables) - set(b.variables) == {"added_later"}
+        for name in b.variables:
+            assert np.array_equal(np.asarray(a[name][...]), np.asarray(b[name][...])), name
