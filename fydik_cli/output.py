@@ -424,8 +424,8 @@ def verify_partial(partial: Path, compiled: CompiledScene, counters: dict[str, i
         ds.set_auto_mask(False)
         sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
                  "rotational_spring": len(compiled.rotational_ids)}
-        for dim, size in sizes.items():
-            if dim not in ds.dimensions or ds.dimensions[dim].size != size:
+        for dim, size in sizes.items():  # a file may have no dimension for an absent kind of element
+            if (ds.dimensions[dim].size if dim in ds.dimensions else 0) != size:
                 raise PartialMismatch(f"its dimension '{dim}' is not of size {size}")
         written = ds.dimensions["time"].size if "time" in ds.dimensions else 0
         if written < frames:
