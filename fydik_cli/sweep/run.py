@@ -11,12 +11,15 @@ goes to an `events` object; nothing here prints.
 """
 from __future__ import annotations
 
+import glob
+import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
 
 from ..errors import SweepError
+from ..runfiles import remove_unless_claimed
 from .cases import Plan, PlannedCase
 from .lock import FolderBusy, FolderLock
 from .manifest import CaseRecord, ManifestWriter, manifest_name, read_manifest
@@ -154,9 +157,8 @@ def _run(plan: Plan, folder: Path, executor, shard, retry_failed: bool, force: b
     records: list[CaseRecord] = []
     try:
         _refresh_metrics(plan, folder, selection, writer)
-        for case in selection.to_run:  # what killed runs of these cases left behind
-            for stale in folder.glob(f"{case.id}.*.partial.nc"):
-                stale.unlink(missing_ok=True)
+        for case in selection.to_run:  # what killed runs of these cases left behind (not a live worker's files)
+            _clear_leftovers(folder, case.id)
         tasks = [CaseTask(c.index, c.id, c.values, c.overrides, str(folder)) for c in selection.to_run]
         if tasks:  # compile the engine (or load it from the disk cache) once, before any worker starts
             warm(plan.template, tasks[0])
@@ -173,6 +175,18 @@ def _run(plan: Plan, folder: Path, executor, shard, retry_failed: bool, force: b
     startup = getattr(executor, "startup", None)
     return Outcome(selection, records, time.perf_counter() - warmed, executor.name, executor.workers,
                    warmed - started, notes, sum(startup) / len(startup) if startup else None)
+
+
+def _clear_leftovers(folder: Path, case: str):
+    """Remove what killed runs of `case` left: their partial files and the lock files of
+    their outputs ('<id>.<pid>-<hex>.nc', worker.run_case). A worker still running (an
+    orphan of a killed sweep) claims its files: they are left alone, and it finishes."""
+    for stale in folder.glob(f"{glob.escape(case)}.*.partial.nc"):
+        remove_unless_claimed(stale)
+    own = re.compile(rf"\.{re.escape(case)}\.\d+-[0-9a-f]+\.nc\.lock")
+    for lock in folder.glob(f".{glob.escape(case)}.*.lock"):
+        if own.fullmatch(lock.name):
+            remove_unless_claimed(lock.with_name(lock.name[1:-len(".lock")]), keep=True)
 
 
 def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: ManifestWriter):
