@@ -1676,12 +1676,12 @@ def expanded_data(text: str, overrides=()) -> dict:
     supports and selections expanded (what `fydik expand` prints). The text must be a
     valid scenario (load it first to report its problems)."""
     from ..errors import ScenarioError
-    from .loader import _apply_override, _resolve_parameters
+    from .loader import _resolve_parameters, apply_overrides
     from .yamlsource import parse
 
     source = parse(text)
     data = source.data
-    problems = [p for item in overrides for p in _apply_override(data, item)]
+    problems = apply_overrides(data, overrides, source.values)
     parameters, found = _resolve_parameters(data.get("parameters"))
     data, more = expand(data, parameters, source)
     if problems or found or more:

@@ -3,18 +3,19 @@ parameters, validate, check cross-references; every problem carries its YAML lin
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import yaml
 from pydantic import ValidationError
 
 from ..errors import Problem, ScenarioError
 from ..expressions import ExpressionError, evaluate, names_in
 from .models import Scenario
 from .topology import Topology, resolve
-from .yamlsource import Source, parse
+from .yamlsource import MAX_BYTES, Source, parse, parse_value
 
 
 @dataclass(frozen=True)
@@ -31,17 +32,43 @@ class LoadedScenario:
 
 def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> LoadedScenario:
     path = Path(path)
+    text = read_scenario(path)
+    loaded = _load(parse(text), overrides, path.parent)
+    return LoadedScenario(loaded.scenario, loaded.topology, loaded.parameters, text, tuple(overrides), path)
+
+
+def read_scenario(path: Path) -> str:
+    """The UTF-8 text of a scenario file. Only a regular file is read (a FIFO would block,
+    /dev/zero never end), and at most MAX_BYTES of it, before any parsing."""
+    def refuse(why: str, line: int | None = None):
+        return ScenarioError([Problem((), f"cannot read {path}: {why}", line)])
+
     try:
-        raw = path.read_bytes()
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:
-        raise ScenarioError([Problem((), f"cannot read {path}: {exc.strerror or exc}")]) from None
+        raise refuse(exc.strerror or str(exc)) from None
+    except ValueError as exc:  # a NUL in the path
+        raise refuse(str(exc)) from None
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        kind = "a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else \
+            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else \
+            "not a file"
+        raise refuse(f"it is {kind}, not a regular file")
+    with os.fdopen(fd, "rb") as handle:
+        try:
+            raw = handle.read(MAX_BYTES + 1)
+        except OSError as exc:
+            raise refuse(exc.strerror or str(exc)) from None
+    if len(raw) > MAX_BYTES:
+        raise refuse(f"the file has more than {MAX_BYTES // 2**20} MB, the most a scenario file may have: put large "
+                     "lists of points and springs in tables (- {table: FILE}, docs/tables.md)")
     try:
-        text = raw.decode("utf-8")
+        return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise ScenarioError([Problem((), f"the file is not UTF-8 text (byte {exc.start})", line)]) from None
-    loaded = _load(parse(text), overrides, path.parent)
-    return LoadedScenario(loaded.scenario, loaded.topology, loaded.parameters, text, tuple(overrides), path)
 
 
 def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
@@ -57,7 +84,7 @@ def load_parsed(source: Source, overrides: list[str] | tuple[str, ...] = (),
     from copy import deepcopy
 
     folder = Path(path).parent if path is not None else None
-    loaded = _load(Source(deepcopy(source.data), source.lines, source.text), overrides, folder)
+    loaded = _load(Source(deepcopy(source.data), source.lines, source.text, values=source.values), overrides, folder)
     return replace(loaded, path=Path(path)) if path is not None else loaded
 
 
@@ -67,7 +94,7 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
         raise ScenarioError([Problem((), "the scenario must be a mapping of keys (name, points, solver, …)",
                                      source.lines.get(()))])
     data = source.data
-    problems = [problem for item in overrides for problem in _apply_override(data, item)]
+    problems = apply_overrides(data, overrides, source.values)
     if problems:
         raise ScenarioError(problems)
     source.created = {key for key in data if (key,) not in source.lines}
@@ -117,42 +144,69 @@ def parse_path(path: str) -> list[str | int | tuple[str, str]]:
     return parts
 
 
-def _apply_override(data: dict, item: str) -> list[Problem]:
+def apply_overrides(data: dict, overrides, values: int = 0) -> list[Problem]:
+    """Apply `path=value` items in order. Values are YAML, read as the file is and under
+    the same limits, which all of them share with the file (`values` of them spent)."""
+    problems: list[Problem] = []
+    for item in overrides:
+        found, values = _apply_override(data, item, values)
+        problems += found
+    return problems
+
+
+def _apply_override(data: dict, item: str, values: int) -> tuple[list[Problem], int]:
     where = ("--set",)
     if "=" not in item:
-        return [Problem(where, f"'{item}' is not of the form path=value")]
+        return [Problem(where, f"{_shown(item)} is not of the form path=value")], values
     path_text, value_text = item.split("=", 1)
     try:
         parts = parse_path(path_text.strip())
-        value = yaml.safe_load(value_text) if value_text.strip() else ""
     except ValueError as exc:
-        return [Problem(where, f"bad override '{item}': {exc}")]
-    except yaml.YAMLError as exc:
-        reason = ", ".join(filter(None, [getattr(exc, "context", None), getattr(exc, "problem", None)]))
-        return [Problem(where, f"bad override '{item}': the value is not valid YAML ({reason or 'syntax error'})")]
+        return [Problem(where, f"bad override {_shown(item)}: {exc}")], values
+    try:
+        value, values = parse_value(value_text, values) if value_text.strip() else ("", values)
+    except ScenarioError as exc:
+        return [Problem(where, f"bad override {_shown(item)}: {_value_problem(p, path_text.strip())}")
+                for p in exc.problems], values
     node = data
     for n, part in enumerate(parts):
         last = n == len(parts) - 1
         shown = path_text.strip()
         if isinstance(part, tuple):
             if not isinstance(node, list):
-                return [Problem(where, f"'{shown}': [{part[1]}] selects by id but there is no list there")]
+                return [Problem(where, f"'{shown}': [{part[1]}] selects by id but there is no list there")], values
             matches = [i for i, item_ in enumerate(node) if isinstance(item_, dict) and str(item_.get("id")) == part[1]]
             if not matches:
-                return [Problem(where, f"'{shown}': no entry with id '{part[1]}'")]
+                return [Problem(where, f"'{shown}': no entry with id '{part[1]}'")], values
             part = matches[0]
         if isinstance(part, int):
             if not isinstance(node, list) or not -len(node) <= part < len(node):
-                return [Problem(where, f"'{shown}': index {part} is out of range")]
+                return [Problem(where, f"'{shown}': index {part} is out of range")], values
         elif not isinstance(node, dict):
-            return [Problem(where, f"'{shown}': '{part}' is not a key of a mapping")]
+            return [Problem(where, f"'{shown}': '{part}' is not a key of a mapping")], values
         if last:
             node[part] = value
         else:
             if isinstance(node, dict) and part not in node:
                 node[part] = {} if isinstance(parts[n + 1], str) else _default_list(part)
             node = node[part]
-    return []
+    return [], values
+
+
+def _shown(item: str, limit: int = 80) -> str:
+    """An override as quoted in a message (a long one shortened)."""
+    return f"'{item}'" if len(item) <= limit else f"'{item[:limit]}…' ({len(item):,} characters)"
+
+
+def _value_problem(problem: Problem, path: str) -> str:
+    """A problem of a --set value, placed at the overridden path."""
+    message = problem.message.removeprefix("YAML syntax error: ").removeprefix("YAML error: ")
+    if problem.message.startswith("YAML syntax error"):
+        message = f"the value is not valid YAML ({message})"
+    if not problem.path:
+        return message
+    within = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in problem.path)
+    return f"{path}{within}: {message}"
 
 
 # --- parameters ----------------------------------------------------------------------

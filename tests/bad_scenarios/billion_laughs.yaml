@@ -1,5 +1,5 @@
 # nested aliases that expand to 10^9 strings
-# expect: a6 (line 10): the document expands to more than 5,000,000 values (recursive or exponential aliases?)
+# expect: a6[0] (line 10): aliases add more than 1,000,000 values to those written in the file (exponential aliases?)
 name: t
 a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]
 a1: &a1 [*a0, *a0, *a0, *a0, *a0, *a0, *a0, *a0, *a0]

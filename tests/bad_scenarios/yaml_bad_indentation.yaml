@@ -1,5 +1,5 @@
 # a list item indented less than the one before
-# expect: <scenario> (line 6): YAML syntax error: expected <block end>, but found '<block sequence start>'
+# expect: <scenario> (line 6): YAML syntax error: did not find expected key
 name: t
 points:
   - {id: a, x: 0, y: 0, mass: 1}

@@ -1,5 +1,5 @@
 # YAML does not allow tabs for indentation
-# expect: <scenario> (line 4): YAML syntax error: found character '\t' that cannot start any token
+# expect: <scenario> (line 4): YAML syntax error: found a tab character that violates indentation
 name: t
 	points: []
 solver: {step: 0.01, end_time: 1}
