@@ -107,10 +107,14 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
     data, problems = expand_with_tables(data, parameters, source, tables)  # generators, supports, selections
     if problems:
         raise ScenarioError(_with_lines(problems + table_problems, source))
+    if source.values > CHUNKED_FROM_VALUES:
+        problems = _chunked_problems(data, parameters, source)
+        if problems:
+            raise ScenarioError(_with_lines(problems + table_problems, source))
     try:
         scenario = Scenario.model_validate(data, context={"parameters": parameters})
     except ValidationError as exc:
-        raise ScenarioError(_with_lines(_pydantic_problems(exc, data) + table_problems, source)) from None
+        raise ScenarioError(_with_lines(_validation_problems(exc, data, source) + table_problems, source)) from None
     if table_problems:
         raise ScenarioError(_with_lines(table_problems, source))
     topology, problems = resolve(scenario, tables)
@@ -293,6 +297,52 @@ def _pydantic_problems(exc: ValidationError, data) -> list[Problem]:
                 msg += f", got {error['input']!r}"
         problems.append(Problem(path, msg))
     return _dedupe(problems)
+
+
+MAX_VALIDATION_ERRORS = 1000
+"""Problems from validation shown at most (then one line says how many there are)."""
+CHUNKED_FROM_VALUES = 20_000
+"""A document of more values is validated first in parts (`_chunked_problems`)."""
+CHUNK_ITEMS = 5_000
+SHOWN_ITEMS = 20
+
+
+def _validation_problems(exc: ValidationError, data, source: Source) -> list[Problem]:
+    count = exc.error_count()
+    problems = _pydantic_problems(exc, data)
+    if count <= MAX_VALIDATION_ERRORS:
+        return problems
+    return problems[:MAX_VALIDATION_ERRORS] + [
+        Problem((), f"{count:,} problems in all; the first {MAX_VALIDATION_ERRORS:,} are shown", source.lines.get(()))]
+
+
+def _chunked_problems(data: dict, parameters: dict, source: Source) -> list[Problem]:
+    """The problems of a large document, found without building all of them: pydantic
+    reports every error of a list at once (10^6 wrong points: 10^6 errors and gigabytes), so
+    each long top-level list is validated in parts of CHUNK_ITEMS items (the other lists cut
+    to their first SHOWN_ITEMS), stopping at the first part with problems. [] if all are valid."""
+    base = {key: value[:SHOWN_ITEMS] if isinstance(value, list) else value for key, value in data.items()}
+    trials = [(None, 0, base)] + [(key, start, {**base, key: value[start:start + CHUNK_ITEMS]})
+                                  for key, value in data.items() if isinstance(value, list) and len(value) > SHOWN_ITEMS
+                                  for start in range(0, len(value), CHUNK_ITEMS)]
+    for key, start, trial in trials:
+        try:
+            Scenario.model_validate(trial, context={"parameters": parameters})
+        except ValidationError as exc:
+            problems = [_shifted(p, key, start) for p in _validation_problems(exc, trial, source)]
+            where = f"{key}[{start}:{start + CHUNK_ITEMS}]" if key is not None else \
+                f"the first {SHOWN_ITEMS} items of each list"
+            return problems + [Problem((), f"(a large scenario, checked in parts: only the problems in {where} "
+                                           "are shown)", source.lines.get(()))]
+    return []
+
+
+def _shifted(problem: Problem, key, start: int) -> Problem:
+    """A problem found in part of list `key` (starting at item `start`), at its place in the whole list."""
+    path = problem.path
+    if key is not None and len(path) > 1 and path[0] == key and isinstance(path[1], int):
+        path = (key, path[1] + start, *path[2:])
+    return Problem(path, problem.message, problem.line)
 
 
 def _data_path(loc: tuple, data) -> tuple:

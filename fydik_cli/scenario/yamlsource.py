@@ -26,11 +26,13 @@ from yaml import events
 
 from ..errors import Problem, ScenarioError
 
-MAX_BYTES = 16 * 2**20
-"""Size of a scenario file (and of a --set value): beyond it, the parser alone takes seconds
-and memory grows with the text; large scenes belong in tables (docs/tables.md)."""
-MAX_NODES = 5_000_000
-"""Values in a document, those that aliases add included."""
+MAX_BYTES = 8 * 2**20
+"""Size of a scenario file (and of a --set value): about 70,000 points and as many springs
+written inline, loaded in ~6 s (docs/scenario-format.md, "Limits"); large scenes belong in
+tables (docs/tables.md), which load 10^6 points in seconds."""
+MAX_NODES = 2_000_000
+"""Values in a document, those that aliases add included (memory grows with them, and with
+the errors that wrong ones make)."""
 MAX_DEPTH = 200
 MAX_ALIAS_EXPANSION = 1_000_000
 """Values that aliases may add to those written in the file (building more takes seconds)."""
@@ -129,7 +131,7 @@ def _character_problem(text: str) -> str | None:
 # --- scalars -------------------------------------------------------------------------------
 
 _TAG = "tag:yaml.org,2002:"
-_NULL = re.compile(r"~|null|Null|NULL|")
+_NULL_TEXT = {"~", "null", "Null", "NULL", ""}
 _TRUE, _FALSE = {"true", "True", "TRUE"}, {"false", "False", "FALSE"}
 _YAML11_BOOL = {"yes": True, "Yes": True, "YES": True, "on": True, "On": True, "ON": True,
                 "no": False, "No": False, "NO": False, "off": False, "Off": False, "OFF": False}
@@ -162,7 +164,7 @@ def _plain(text: str):
             raise _Bad(_yaml11_bool(text))
         return None if text in ("null", "Null", "NULL") else text
     first = text[:1]
-    if _NULL.fullmatch(text):
+    if text in _NULL_TEXT:
         return None
     if first in "-+0123456789.":
         if _FLOAT.fullmatch(text):
@@ -339,11 +341,34 @@ class _Builder:
     def _events(self, text: str):
         stack: list[_Frame] = []
         result = None
+        scalar_event, plain, lines = events.ScalarEvent, _plain, self.lines
         for event in yaml.parse(text, Loader=_EVENTS):
             kind = type(event)
-            if kind is events.ScalarEvent:
+            if kind is scalar_event:
                 line = event.start_mark.line + 1
                 top = stack[-1] if stack else None
+                if top is not None and top.explicit is not None and event.anchor is None and not event.style \
+                        and event.implicit[0] and self.values < MAX_NODES:  # the common case, inline
+                    text = event.value
+                    if top.key is None:  # a plain key
+                        if text not in top.explicit and text != "<<" and text not in _NULL_TEXT:
+                            top.explicit.add(text)
+                            top.key, top.key_line = text, line
+                            if line != top.line or not top.path:
+                                path = top.path + (text,)
+                                lines.setdefault(path, line)
+                                if self.recording:
+                                    self.entries.append((path, line))
+                            continue
+                    elif top.key is not _MERGE:  # a plain value
+                        try:
+                            top.value[top.key] = plain(text)
+                        except _Bad as exc:
+                            self._problem(top.path + (top.key,), str(exc), line)
+                            top.value[top.key] = text
+                        top.key = None
+                        self.values += 1
+                        continue
                 if top is not None and top.explicit is not None and top.key is None:
                     self._key(top, self._key_text(event, top, line), line)
                     if event.anchor is not None:
@@ -437,9 +462,10 @@ class _Builder:
     def _count(self, n: int, top, line) -> None:
         self.values += n
         if self.values > MAX_NODES:
+            why = "aliases expand the document to" if self.aliased else "the document has"
             raise self._fail(top.path if top is not None else (),
-                             f"the document expands to more than {MAX_NODES:,} values "
-                             "(recursive or exponential aliases?)", line)
+                             f"{why} more than {MAX_NODES:,} values: put large lists of points and springs in "
+                             "tables (- {table: FILE}, docs/tables.md)", line)
 
     def _child_path(self, top: _Frame) -> tuple:
         if top.explicit is None:
@@ -462,7 +488,8 @@ class _Builder:
         if not stack:
             return value
         top = stack[-1]
-        top.height = max(top.height, height)
+        if height > top.height:
+            top.height = height
         if top.explicit is None:
             if not placed:
                 self._record(top.path + (len(top.value),), line, top)
@@ -491,14 +518,14 @@ class _Builder:
         if event.implicit[0]:
             if text == "<<":
                 return _MERGE
-            if _NULL.fullmatch(text):
+            if text in _NULL_TEXT:
                 raise self._fail(top.path, "mapping keys must be plain names", line)
         elif tag not in (None, "!", _TAG + "str"):
             if tag == _TAG + "merge":
                 return _MERGE
             if not tag.startswith(_TAG) or tag.removeprefix(_TAG) not in ("int", "float", "bool", "null"):
                 raise self._fail(top.path, f"unsupported YAML tag '{_shown_tag(tag)}'", line)
-        return self._checked_key(text, top, line)
+        return self._checked_key(text, top, line) if event.style == '"' else text
 
     def _checked_key(self, text: str, top: _Frame, line: int) -> str:
         why = _character_problem(text)
@@ -507,7 +534,6 @@ class _Builder:
         return text
 
     def _scalar(self, event, top: _Frame | None, line: int):
-        path = self._child_path(top) if top is not None else ()
         tag, text = event.tag, event.value
         try:
             if event.implicit[0]:
@@ -519,12 +545,12 @@ class _Builder:
             else:
                 raise _Bad(f"unsupported YAML tag '{_shown_tag(tag)}'")
         except _Bad as exc:
-            self._problem(path, str(exc), line)
+            self._problem(self._child_path(top) if top is not None else (), str(exc), line)
             return text
-        if isinstance(value, str):
+        if event.style == '"' and isinstance(value, str):  # only escapes make what the text could not hold
             why = _character_problem(value)
             if why is not None:
-                self._problem(path, f"the text {why}", line)
+                self._problem(self._child_path(top) if top is not None else (), f"the text {why}", line)
         return value
 
     def _check_tag(self, tag, kind: str, top, line) -> None:
