@@ -53,10 +53,15 @@ def _load(path: Path, overrides: list[str] | None):
     try:
         return load_file(path, overrides or [])
     except ScenarioError as exc:
-        _err(f"error: {path} is not a valid scenario:")
-        for problem in exc.problems:
-            _err(f"  {problem}")
-        raise typer.Exit(2) from None
+        _invalid(path, exc)
+
+
+def _invalid(path: Path, exc) -> typer.Exit:
+    """Print a ScenarioError's problems, one a line, and exit with code 2."""
+    _err(f"error: {path} is not a valid scenario:")
+    for problem in exc.problems:
+        _err(f"  {problem}")
+    raise typer.Exit(2) from None
 
 
 @app.command()
@@ -89,7 +94,7 @@ def run(
     import signal
 
     from .checkpoint import parse_every, settings as checkpoint_settings
-    from .errors import RunError
+    from .errors import RunError, ScenarioError
     from .output import output_path
     from .runner import Interrupted, run as run_scenario
 
@@ -104,7 +109,11 @@ def run(
             raise typer.Exit(2) from None
     loaded = _load(scenario, (set_ or []) + ([f"solver.threads={threads}"] if threads else []))
     solver = loaded.scenario.solver
-    checkpoint = checkpoint_settings(loaded.scenario.output, output_path(loaded, output), checkpoint_every)
+    try:
+        path = output_path(loaded, output)
+    except ScenarioError as exc:
+        _invalid(scenario, exc)
+    checkpoint = checkpoint_settings(loaded.scenario.output, path, checkpoint_every)
     options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
     with _terminate_as_interrupt():
         try:

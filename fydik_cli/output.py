@@ -60,8 +60,25 @@ def partial_path(path: Path) -> Path:
 
 
 def output_path(loaded, output: str | Path | None = None) -> Path:
-    """Where a run writes: `output` (-o), else the scenario's output.path, else '<name>.nc'."""
-    return Path(output if output is not None else (loaded.scenario.output.path or f"{loaded.scenario.name}.nc"))
+    """Where a run writes: `output` (-o), else the scenario's output.path, else '<name>.nc'
+    (a ScenarioError if the name cannot be a file's: it is free text, the file name is not)."""
+    if output is not None or loaded.scenario.output.path:
+        return Path(output if output is not None else loaded.scenario.output.path)
+    name = loaded.scenario.name
+    separators = [sep for sep in (os.sep, os.altsep) if sep and sep in name]
+    why = f"it contains '{separators[0]}'" if separators else "it is empty" if not name.strip() else \
+        "it is too long" if len(f"{name}.checkpoint.nc".encode("utf-8", "replace")) > NAME_MAX else None
+    if why is not None:
+        from .errors import Problem, ScenarioError
+
+        shown = name if len(name) <= 40 else name[:40] + "…"
+        raise ScenarioError([Problem(("name",), f"{shown!r} cannot be the name of the output file ({why}): "
+                                                "give the file with -o FILE or output.path")])
+    return Path(f"{name}.nc")
+
+
+NAME_MAX = 255
+"""Bytes of a file name (ext4, xfs, apfs, ntfs)."""
 
 
 class NetcdfWriter:

@@ -39,36 +39,53 @@ def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
 
 def read_scenario(path: Path) -> str:
     """The UTF-8 text of a scenario file. Only a regular file is read (a FIFO would block,
-    /dev/zero never end), and at most MAX_BYTES of it, before any parsing."""
-    def refuse(why: str, line: int | None = None):
-        return ScenarioError([Problem((), f"cannot read {path}: {why}", line)])
+    /dev/zero never end), and only if it has at most MAX_BYTES, before any parsing."""
+    def refuse(why: str) -> ScenarioError:
+        return ScenarioError([Problem((), f"cannot read {path}: {why}")])
 
-    try:
+    too_large = refuse(f"the file has more than {MAX_BYTES // 2**20} MB, the most a scenario file may have: put "
+                       "large lists of points and springs in tables (- {table: FILE}, docs/tables.md)")
+    try:  # opened without blocking (a FIFO with no writer), then looked at
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:
         raise refuse(exc.strerror or str(exc)) from None
     except ValueError as exc:  # a NUL in the path
         raise refuse(str(exc)) from None
-    mode = os.fstat(fd).st_mode
-    if not stat.S_ISREG(mode):
-        os.close(fd)
-        kind = "a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else \
-            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else \
-            "not a file"
-        raise refuse(f"it is {kind}, not a regular file")
-    with os.fdopen(fd, "rb") as handle:
+    with os.fdopen(fd, "rb") if stat.S_ISREG(os.fstat(fd).st_mode) else _Closing(fd) as handle:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise refuse(f"it is {_file_kind(info.st_mode)}, not a regular file")
+        if info.st_size > MAX_BYTES:
+            raise too_large
         try:
             raw = handle.read(MAX_BYTES + 1)
         except OSError as exc:
             raise refuse(exc.strerror or str(exc)) from None
-    if len(raw) > MAX_BYTES:
-        raise refuse(f"the file has more than {MAX_BYTES // 2**20} MB, the most a scenario file may have: put large "
-                     "lists of points and springs in tables (- {table: FILE}, docs/tables.md)")
+    if len(raw) > MAX_BYTES:  # it grew since
+        raise too_large
     try:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise ScenarioError([Problem((), f"the file is not UTF-8 text (byte {exc.start})", line)]) from None
+
+
+class _Closing:
+    """Closes a descriptor that is not a file to read (a folder cannot be given to fdopen)."""
+
+    def __init__(self, fd: int):
+        self.fd = fd
+
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc_info):
+        os.close(self.fd)
+
+
+def _file_kind(mode: int) -> str:
+    return "a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else \
+        "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else "not a file"
 
 
 def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
@@ -273,8 +290,8 @@ def _fits_float(value: int) -> bool:
 
 def _pydantic_problems(exc: ValidationError, data) -> list[Problem]:
     problems = []
-    for error in exc.errors(include_url=False):
-        path = _data_path(error["loc"], data)
+    for error in _meant_branches(exc.errors(include_url=False), data):
+        path = _walk(error["loc"], data, error["type"])[0]
         kind, msg = error["type"], error["msg"]
         if kind == "extra_forbidden":
             msg = f"unknown key '{path[-1]}'" if path else "unknown key"
@@ -290,6 +307,10 @@ def _pydantic_problems(exc: ValidationError, data) -> list[Problem]:
             msg = "missing required key 'type' (one of the law or function types)"
         elif kind == "literal_error":
             msg = f"{msg[0].lower()}{msg[1:]}, got {error.get('input')!r}"
+        elif kind == "union_type":
+            msg = f"{msg}, got {error['input']!r}"
+        elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal") and "input" in error:
+            msg = f"{msg[0].lower()}{msg[1:]}, got {error['input']!r}"
         else:
             msg = msg[0].lower() + msg[1:] if msg else msg
             if "input" in error and not isinstance(error["input"], (dict, list)) and kind.endswith("_type") \
@@ -345,21 +366,66 @@ def _shifted(problem: Problem, key, start: int) -> Problem:
     return Problem(path, problem.message, problem.line)
 
 
-def _data_path(loc: tuple, data) -> tuple:
-    """Map a pydantic location to a path into the YAML data, dropping union tags."""
+def _walk(loc: tuple, data, kind: str) -> tuple[tuple, int | None]:
+    """Map a pydantic location to a path into the YAML data, dropping union tags (the names
+    pydantic gives the members of a union); and the index in `loc` of the first tag."""
     path: list = []
+    first_tag = None
     node = data
-    for part in loc:
+    for n, part in enumerate(loc):
         if isinstance(node, dict) and part in node:
             node = node[part]
             path.append(part)
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
             node = node[part]
             path.append(part)
-        elif isinstance(node, dict) and isinstance(part, str) and part not in ("[key]",) and not _is_tag(part):
-            path.append(part)  # a missing or unknown key: name it
+        elif part == "[key]":
+            continue
+        elif isinstance(part, str) and (_is_tag(part) or n < len(loc) - 1 or kind != "missing"
+                                        or not isinstance(node, dict)):
+            first_tag = n if first_tag is None else first_tag  # a member of a union, not a key of the data
+        else:
+            path.append(part)  # a missing key: name it
             node = None
-    return tuple(path)
+    return tuple(path), first_tag
+
+
+def _meant_branches(errors: list[dict], data) -> list[dict]:
+    """The errors of each union (pydantic tries every member and reports the errors of all)
+    cut to those of the member the input was meant for. A member that refused the input's
+    type outright (`true`/`false` where a mapping was given) is dropped when another member
+    got further; if every member refused it, one error says what the value may be."""
+    placed = [(error, _walk(error["loc"], data, error["type"])[1]) for error in errors]
+    branches: dict[tuple, dict] = {}
+    for error, tag in placed:
+        if tag is not None:
+            branches.setdefault(error["loc"][:tag], {}).setdefault(error["loc"][tag], []).append(error)
+    result, merged = [], set()
+    for error, tag in placed:
+        members = branches.get(error["loc"][:tag]) if tag is not None else None
+        if not members or len(members) < 2:
+            result.append(error)
+            continue
+        union = error["loc"][:tag]
+        refused = {name for name, found in members.items()
+                   if all(len(e["loc"]) == tag + 1 and e["type"].endswith("_type") for e in found)}
+        if len(refused) < len(members):
+            if error["loc"][tag] not in refused:
+                result.append(error)
+        elif union not in merged:
+            merged.add(union)
+            wanted = " or ".join(dict.fromkeys(_expected(found[0]) for found in members.values()))
+            result.append({"loc": union, "type": "union_type", "msg": f"must be {wanted}", "input": error.get("input")})
+    return result
+
+
+def _expected(error: dict) -> str:
+    """What a type error asks for, in the words of YAML."""
+    kind = error["type"]
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return "a mapping"
+    return {"bool_type": "true/false", "int_type": "an integer", "float_type": "a number", "string_type": "text",
+            "list_type": "a list"}.get(kind, error["msg"].removeprefix("Input should be "))
 
 
 _UNION_TAGS = {"law-name", "law-inline", "linear", "asymmetric_linear", "polynomial", "table",
