@@ -12,6 +12,9 @@ from __future__ import annotations
 
 import os
 import re
+import resource
+import signal
+import stat
 import subprocess
 import sys
 import textwrap
@@ -31,9 +34,15 @@ HEADER = "is not a valid scenario:"
 
 XFAIL: dict[str, str] = {}
 """Fixtures whose message is known to be poor (strict xfails): none at present."""
-MUST_FINISH_WITHIN = {"billion_laughs": 3.0, "expression_power_tower": 3.0}
-"""Seconds; these always run as subprocesses (they could hang an in-process run)."""
-SUBPROCESS_TIMEOUT = 60.0
+MUST_FINISH_WITHIN = {"billion_laughs": 5.0, "expression_power_tower": 5.0}
+"""CPU seconds of the whole `fydik` process, start-up included (a bound on the work, which a
+busy machine does not change); these always run as subprocesses (they could hang an
+in-process run). Unbounded, they would take minutes."""
+SUBPROCESS_TIMEOUT = 120.0
+"""Wall seconds: only a hang (or a machine far busier than any) reaches them."""
+CPU_LIMIT = 60
+"""CPU seconds after which the kernel stops a `fydik` child (RLIMIT_CPU): runaway work fails
+the test instead of running on."""
 
 runner = CliRunner()
 
@@ -66,15 +75,36 @@ def problem_lines(stderr: str) -> list[str]:
     return [line.removeprefix("  ") for line in lines[starts[0] + 1:]]
 
 
-def run_cli(args: list[str], cwd: Path, timeout: float = SUBPROCESS_TIMEOUT) -> tuple[int, str, str, float]:
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
-    start = time.perf_counter()
+MEMORY_LIMIT = 3 * 2**30
+"""Bytes of address space of a `fydik` child (RLIMIT_AS): unbounded memory fails the test
+(a MemoryError) instead of taking the machine's."""
+
+
+def _limit_cpu():
+    resource.setrlimit(resource.RLIMIT_CPU, (CPU_LIMIT, CPU_LIMIT))
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
+
+
+def cpu_of_child(command: list, **kwargs) -> tuple[subprocess.CompletedProcess, float]:
+    """Run `command` (CPU time and memory limited, a wall timeout as hang guard); the CPU
+    seconds it used (children's rusage: what the machine's load does not change)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     try:
-        done = subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env,
-                              capture_output=True, text=True, errors="replace", timeout=timeout)
+        done = subprocess.run(command, capture_output=True, preexec_fn=_limit_cpu, **kwargs)
     except subprocess.TimeoutExpired:
-        pytest.fail(f"fydik {' '.join(args)} did not finish within {timeout:g} s")
-    return done.returncode, done.stdout, done.stderr, time.perf_counter() - start
+        pytest.fail(f"{' '.join(map(str, command))} did not finish within {kwargs.get('timeout')} s (a hang?)")
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if done.returncode == -signal.SIGXCPU:
+        pytest.fail(f"{' '.join(map(str, command))} used more than {CPU_LIMIT} s of CPU time")
+    return done, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def run_cli(args: list, cwd: Path, timeout: float = SUBPROCESS_TIMEOUT) -> tuple[int, str, str, float]:
+    """`fydik ARGS` in a process: exit code, stdout, stderr and the CPU seconds it used."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
+    done, cpu = cpu_of_child([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, text=True,
+                             errors="replace", timeout=timeout)
+    return done.returncode, done.stdout, done.stderr, cpu
 
 
 def validate_in_process(args: list[str]) -> tuple[int, str, str]:
@@ -139,10 +169,9 @@ def test_python_tags_are_never_constructed(tmp_path, monkeypatch):
 @pytest.mark.parametrize("name", _params())
 def test_run_rejects(name, tmp_path):
     fixture = FIXTURES / f"{name}.yaml"
-    limit = MUST_FINISH_WITHIN.get(name, SUBPROCESS_TIMEOUT)
-    code, stdout, stderr, seconds = run_cli(["run", str(fixture), "-o", str(tmp_path / "out.nc")], tmp_path, limit)
+    code, stdout, stderr, cpu = run_cli(["run", str(fixture), "-o", str(tmp_path / "out.nc")], tmp_path)
     assert_rejected(code, stdout, stderr, expected_lines(fixture))
-    assert seconds < limit
+    assert cpu < MUST_FINISH_WITHIN.get(name, CPU_LIMIT), f"{cpu:.1f} s of CPU time"
     assert_no_output(tmp_path)
 
 
@@ -150,8 +179,8 @@ def test_run_rejects(name, tmp_path):
 def test_validate_rejects(name, tmp_path, monkeypatch):
     fixture = FIXTURES / f"{name}.yaml"
     if name in MUST_FINISH_WITHIN:
-        code, stdout, stderr, seconds = run_cli(["validate", str(fixture)], tmp_path, MUST_FINISH_WITHIN[name])
-        assert seconds < MUST_FINISH_WITHIN[name]
+        code, stdout, stderr, cpu = run_cli(["validate", str(fixture)], tmp_path)
+        assert cpu < MUST_FINISH_WITHIN[name], f"{cpu:.1f} s of CPU time"
     else:
         monkeypatch.chdir(tmp_path)
         code, stdout, stderr = validate_in_process(["validate", str(fixture)])
@@ -191,6 +220,125 @@ def test_missing_file_and_folder(tmp_path, monkeypatch):
     assert [line for line in problem_lines(stderr) if line.startswith(f"<scenario>: cannot read {tmp_path}")]
 
 
+# --- files that are not files ------------------------------------------------------------
+
+def special_files(folder: Path) -> dict[str, tuple[Path, str]]:
+    """Paths that are no scenario file (each behind a symlink too), and the reason fydik gives."""
+    (folder / "a_folder").mkdir()
+    os.mkfifo(folder / "fifo.yaml")
+    with open(folder / "huge.yaml", "wb") as handle:  # 200 MB, sparse: costs no disk
+        handle.truncate(200 * 2**20)
+    (folder / "loop1.yaml").symlink_to(folder / "loop2.yaml")
+    (folder / "loop2.yaml").symlink_to(folder / "loop1.yaml")
+    too_large = ("the file has more than 8 MB, the most a scenario file may have: put large lists of points and "
+                 "springs in tables (- {table: FILE}, docs/tables.md)")
+    cases = {"folder": (folder / "a_folder", "it is a folder, not a regular file"),
+             "fifo": (folder / "fifo.yaml", "it is a FIFO, not a regular file"),
+             "dev-zero": (Path("/dev/zero"), "it is a device, not a regular file"),
+             "huge": (folder / "huge.yaml", too_large),
+             "dangling": (folder / "gone.yaml", "No such file or directory"),
+             "loop": (folder / "loop1.yaml", "Too many levels of symbolic links")}
+    for name, (target, why) in list(cases.items()):
+        if name not in ("dangling", "loop"):
+            link = folder / f"link_to_{name}.yaml"
+            link.symlink_to(target)
+            cases[f"link-to-{name}"] = (link, why)
+    return cases
+
+
+class hang_guard:
+    """Turns a blocked call (an open() or read() that never returns) into a test failure."""
+
+    def __init__(self, seconds: int = 60):
+        self.seconds = seconds
+
+    def __enter__(self):
+        def fail(signum, frame):
+            raise TimeoutError(f"blocked for {self.seconds} s")
+        self.previous = signal.signal(signal.SIGALRM, fail)
+        signal.alarm(self.seconds)
+
+    def __exit__(self, *exc_info):
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, self.previous)
+
+
+SPECIAL = ["folder", "fifo", "dev-zero", "huge", "dangling", "loop", "link-to-folder", "link-to-fifo",
+           "link-to-dev-zero", "link-to-huge"]
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo") or not Path("/dev/zero").exists(), reason="POSIX special files")
+@pytest.mark.parametrize("kind", SPECIAL)
+def test_special_files_are_refused_without_reading(kind, tmp_path, monkeypatch):
+    """A FIFO blocked `fydik validate` forever and /dev/zero grew memory until a MemoryError:
+    only a regular file of at most 8 MB is read, and its kind and size are looked at first."""
+    path, why = special_files(tmp_path)[kind]
+    monkeypatch.chdir(tmp_path)
+    with hang_guard():
+        assert_rejected(*validate_in_process(["validate", str(path)]), [f"<scenario>: cannot read {path}: {why}"])
+    assert_no_output(tmp_path)
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="POSIX special files")
+def test_special_files_through_the_command(tmp_path):
+    """`fydik run` of a FIFO and of /dev/zero, as a user starts it: exit code 2 at once."""
+    cases = special_files(tmp_path)
+    for kind in ("link-to-fifo", "dev-zero"):
+        path, why = cases[kind]
+        code, stdout, stderr, cpu = run_cli(["run", str(path), "-o", str(tmp_path / "out.nc")], tmp_path)
+        assert_rejected(code, stdout, stderr, [f"<scenario>: cannot read {path}: {why}"])
+        assert cpu < 10, f"{kind}: {cpu:.1f} s of CPU time"
+    assert_no_output(tmp_path)
+
+
+def test_the_largest_file_is_read(tmp_path, monkeypatch):
+    """A file of exactly the limit is read (a comment fills it), one byte more is refused."""
+    from fydik_cli.scenario.yamlsource import MAX_BYTES
+
+    body = VALID.encode()
+    path = tmp_path / "full.yaml"
+    path.write_bytes(body + b"#" * (MAX_BYTES - len(body) - 1) + b"\n")
+    assert path.stat().st_size == MAX_BYTES
+    monkeypatch.chdir(tmp_path)
+    code, stdout, stderr = validate_in_process(["validate", str(path)])
+    assert code == 0, stderr
+    with open(path, "ab") as handle:
+        handle.write(b"#")
+    assert_rejected(*validate_in_process(["validate", str(path)]),
+                    [f"<scenario>: cannot read {path}: the file has more than 8 MB, the most a scenario file may "
+                     "have: put large lists of points and springs in tables (- {table: FILE}, docs/tables.md)"])
+
+
+# --- the default output file is made from the name --------------------------------------
+
+@pytest.mark.parametrize("name, why", [("a/b", "it contains '/'"), ("' '", "it is empty"),
+                                       ("x" * 250, "it is too long")])
+def test_a_name_that_cannot_be_a_file_name(name, why, tmp_path):
+    """Without -o, `run` writes '<name>.nc': a name with '/' wrote into a subfolder (or failed
+    in the OS), one of 250 characters failed at the file system."""
+    (tmp_path / "a").mkdir()
+    path = tmp_path / "named.yaml"
+    path.write_text(VALID.replace("name: t", f"name: {name}"))
+    code, stdout, stderr, _ = run_cli(["run", str(path), "-q"], tmp_path)
+    shown = repr(name.strip("'") if len(name) <= 40 else name[:40] + "\u2026")
+    assert_rejected(code, stdout, stderr, [f"name: {shown} cannot be the name of the output file ({why}): give the "
+                                           "file with -o FILE or output.path"])
+    assert_no_output(tmp_path)
+    code, _, stderr, _ = run_cli(["run", str(path), "-q", "-o", str(tmp_path / "out.nc")], tmp_path)
+    assert code == 0 and (tmp_path / "out.nc").exists(), stderr
+
+
+def test_a_nul_in_the_name_without_output(tmp_path):
+    """A NUL in the name (written "\\0"), and no -o: the default output name derives from it
+    (a ValueError traceback, 'embedded null byte', before)."""
+    path = tmp_path / "nul.yaml"
+    path.write_text(VALID.replace("name: t", 'name: "t\\0"'))
+    code, stdout, stderr, _ = run_cli(["run", str(path), "-q"], tmp_path)
+    assert_rejected(code, stdout, stderr, ["name (line 1): the text contains U+0000 (NUL), which YAML text may not "
+                                           "contain, not even as an escape"])
+    assert_no_output(tmp_path)
+
+
 # --- --set overrides --------------------------------------------------------------------
 
 VALID = """\
@@ -224,6 +372,30 @@ SET_CASES = [
     (["parameters.k=k"], ["parameters.k (line 2): circular definition among: k"]),
     (["parameters.k=__import__('os')"], ["parameters.k (line 2): unknown function '__import__' (allowed: sqrt, "
                                          "sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)"]),
+    # values are read as the file is, under its limits (issue 13: a traceback, a RecursionError, a hang before)
+    (["solver.step=" + "1" * 5000], ["--set: bad override 'solver.step=" + "1" * 68 + "\u2026' (5,012 characters): "
+                                     "an integer of 5,000 digits is too long (at most 1,000 digits)"]),
+    (["solver.step=" + "[" * 5000], ["--set: bad override 'solver.step=" + "[" * 68 + "\u2026' (5,012 characters): "
+                                     "nested deeper than 200 levels"]),
+    (["solver.step=" + "[" * 300 + "]" * 300], ["--set: bad override 'solver.step=" + "[" * 68 + "\u2026' (612 "
+                                                "characters): solver.step[0][0][0][0]: nested deeper than 200 levels"]),
+    (["points[b].mass=2001-12-14"], ["--set: bad override 'points[b].mass=2001-12-14': '2001-12-14' is a date (a YAML "
+                                     "timestamp), not a number: fydik reads no dates; quote it if it is text"]),
+    (["points[b].x=1:30"], ["--set: bad override 'points[b].x=1:30': '1:30' is a base-60 number in YAML 1.1 (90): "
+                            "write the number itself, or quote it if it is text"]),
+    (["name=off"], ["--set: bad override 'name=off': 'off' is false in YAML 1.1 but text in YAML 1.2: write false, or "
+                    "quote it if it is text"]),
+    (['name="t\\0"'], ["--set: bad override 'name=\"t\\0\"': the text contains U+0000 (NUL), which YAML text may "
+                       "not contain, not even as an escape"]),
+    (["name=t\udcff"], ["--set: bad override 'name=t\\udcff': the value contains the byte 0xff, which is not "
+                        "UTF-8"]),  # printed as Python prints what it cannot encode
+    (["solver={step: 1, step: 2}"], ["--set: bad override 'solver={step: 1, step: 2}': solver.step: duplicate key "
+                                     "'step'"]),
+    (["solver=" + "[" + ", ".join(["&a0 [" + ", ".join(["lol"] * 10) + "]"]
+                                  + [f"&a{n} [" + ", ".join([f"*a{n - 1}"] * 10) + "]" for n in range(1, 9)]) + "]"],
+     ["--set: bad override 'solver=[&a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol], &a1 [*a0, *a0, *\u2026' "
+      "(511 characters): solver[5][7]: aliases add more than 1,000,000 values to those written in the file "
+      "(exponential aliases?)"]),
 ]
 
 
@@ -272,6 +444,21 @@ def test_bad_set_run(overrides, expected, valid_file, tmp_path):
                                        *_set_args(overrides)], tmp_path)
     assert_rejected(code, stdout, stderr, expected)
     assert_no_output(tmp_path)
+
+
+def test_set_limits_through_the_command(valid_file, tmp_path):
+    """A --set alias bomb ran for more than 90 s and thousands of brackets were a
+    RecursionError traceback; bytes that are not UTF-8 on a command line reach Python as lone
+    surrogates. As a user runs them: exit code 2, a bounded CPU time."""
+    bomb = "solver=[" + ", ".join(["&a0 [" + ", ".join(["lol"] * 9) + "]"] + [
+        f"&a{n} [" + ", ".join([f"*a{n - 1}"] * 9) + "]" for n in range(1, 10)]) + "]"
+    for item in (bomb, "solver.step=" + "[" * 100_000, os.fsencode("name=t\udcff")):
+        code, stdout, stderr, cpu = run_cli(["validate", str(valid_file), "--set", item], tmp_path)
+        shown = os.fsdecode(item)[:40]
+        assert code == 2 and "Traceback" not in stderr, (shown, stderr)
+        (line,) = problem_lines(stderr)
+        assert line.startswith("--set: bad override '"), line
+        assert cpu < 10, f"{shown}: {cpu:.1f} s of CPU time"
 
 
 def test_set_value_that_is_bad_yaml(valid_file, tmp_path, monkeypatch):
@@ -428,10 +615,10 @@ def test_math_errors(text, message):
 
 @pytest.mark.parametrize("text", ["2 ** 100000", "2 ** -100000", "k ** 1e5", "2 ** (2 ** 14)"])
 def test_huge_exponent(text):
-    start = time.perf_counter()
+    start = time.process_time()  # CPU time: a busy machine does not change it
     with pytest.raises(ExpressionError, match="exponent too large"):
         evaluate(text, {"k": 2.0})
-    assert time.perf_counter() - start < 1.0
+    assert time.process_time() - start < 1.0
 
 
 def test_float_overflow_is_an_expression_error():
@@ -455,11 +642,9 @@ def test_power_tower_fails_fast(tmp_path):
             "try:\n    evaluate('((2 ** 10000) ** 10000) ** 10000', {})\n"
             "except ExpressionError as exc:\n    print(exc)\n")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    try:
-        done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=3)
-    except subprocess.TimeoutExpired:
-        pytest.fail("evaluate did not finish within 3 s")
+    done, cpu = cpu_of_child([sys.executable, "-c", code], env=env, text=True, timeout=SUBPROCESS_TIMEOUT)
     assert done.returncode == 0 and "result too large" in done.stdout, done.stderr
+    assert cpu < 3.0, f"{cpu:.1f} s of CPU time, interpreter start-up included"
 
 
 def test_deep_nesting_is_an_expression_error():

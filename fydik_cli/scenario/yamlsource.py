@@ -73,7 +73,7 @@ class Source:
 def parse(text: str) -> Source:
     """Parse YAML text; raise ScenarioError with the line of each problem."""
     _check_size(text, "the file")
-    _check_characters(text)
+    _check_characters(text, "the file")
     builder = _Builder()
     data = builder.run(text)
     if builder.documents == 0:
@@ -88,7 +88,7 @@ def parse_value(text: str, spent: int = 0) -> tuple[object, int]:
     command line, not the file)."""
     try:
         _check_size(text, "the value")
-        _check_characters(text)
+        _check_characters(text, "the value")
         builder = _Builder(spent=spent)
         value = builder.run(text)
     except ScenarioError as exc:
@@ -109,12 +109,25 @@ _NOT_ALLOWED = re.compile("[^\x09\x0A\x0D\x20-\x7E\x85\xA0-\uD7FF\uE000-\uFFFD\U
 """What YAML does not allow in a document (the same set as PyYAML's reader)."""
 
 
-def _check_characters(text: str) -> None:
+def _check_characters(text: str, what: str) -> None:
     bad = _NOT_ALLOWED.search(text)
-    if bad is not None:
+    if bad is None:
+        return
+    if what == "the file":  # decoded from UTF-8: the characters YAML refuses
         line = text.count("\n", 0, bad.start()) + 1
         raise ScenarioError([Problem((), f"YAML error: unacceptable character #x{ord(bad.group()):04x}: "
                                          "special characters are not allowed", line)])
+    code = ord(bad.group())
+    why = "" if 0xDC80 <= code <= 0xDCFF else ", which YAML text may not contain"
+    raise ScenarioError([Problem((), f"{what} contains {_character(code)}{why}")])
+
+
+def _character(code: int) -> str:
+    if 0xDC80 <= code <= 0xDCFF:  # how Python passes on command-line bytes that are not UTF-8
+        return f"the byte 0x{code - 0xDC00:02x}, which is not UTF-8"
+    what = "a lone surrogate, not a character" if 0xD800 <= code <= 0xDFFF else \
+        "NUL" if code == 0 else "a control character" if code < 0xA0 else "not a character"
+    return f"U+{code:04X} ({what})"
 
 
 def _character_problem(text: str) -> str | None:
@@ -122,10 +135,7 @@ def _character_problem(text: str) -> str | None:
     bad = _NOT_ALLOWED.search(text)
     if bad is None:
         return None
-    code = ord(bad.group())
-    what = "a lone surrogate, not a character" if 0xD800 <= code <= 0xDFFF else \
-        "NUL" if code == 0 else "a control character" if code < 0xA0 else "not a character"
-    return f"contains U+{code:04X} ({what}), which YAML text may not contain, not even as an escape"
+    return f"contains {_character(ord(bad.group()))}, which YAML text may not contain, not even as an escape"
 
 
 # --- scalars -------------------------------------------------------------------------------
@@ -389,7 +399,7 @@ class _Builder:
                 self._check_tag(event.tag, "map" if kind is events.MappingStartEvent else "seq", top, line)
                 path = self._child_path(top) if top is not None else ()
                 if len(stack) >= MAX_DEPTH:
-                    raise self._fail(path, f"nested deeper than {MAX_DEPTH} levels", line)
+                    raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
                 self._count(1, top, line)
                 if event.anchor is not None:
                     self._open_anchor(event.anchor, line)
@@ -426,7 +436,7 @@ class _Builder:
                     continue
                 path = self._child_path(top) if top is not None else ()
                 if len(stack) + anchor.height > MAX_DEPTH:
-                    raise self._fail(path, f"nested deeper than {MAX_DEPTH} levels", line)
+                    raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
                 self.aliased += anchor.size
                 if self.aliased > MAX_ALIAS_EXPANSION:
                     raise self._fail(path, f"aliases add more than {MAX_ALIAS_EXPANSION:,} values to those "
@@ -614,7 +624,10 @@ class _Builder:
 def _copy(value):
     """A deep copy of plain YAML data (an alias is a copy: later changes touch one place)."""
     if type(value) is dict:
-        return {k: _copy(v) for k, v in value.items()}
+        return {k: _copy(v) if type(v) in _CONTAINERS else v for k, v in value.items()}
     if type(value) is list:
-        return [_copy(v) for v in value]
+        return [_copy(v) if type(v) in _CONTAINERS else v for v in value]
     return value
+
+
+_CONTAINERS = (dict, list)
