@@ -400,8 +400,10 @@ SET_CASES = [
 
 
 def _set_params():
-    params = [pytest.param(o, e, id=" ".join(o)) for o, e in SET_CASES]
-    return params
+    def shown(overrides):
+        text = " ".join(overrides)
+        return text if len(text) <= 40 else f"{text[:40]}...({len(text)} characters)"
+    return [pytest.param(o, e, id=shown(o)) for o, e in SET_CASES]
 
 
 @pytest.fixture

@@ -483,8 +483,8 @@ def test_schema_documents_the_table_items():
 
 
 def test_a_large_table_validates_quickly(tmp_path):
-    """10^5 points and 2·10^5 springs: far below a second on a laptop; the bound is generous
-    (performance is measured in benchmarks/large_input.py)."""
+    """10^5 points and 2·10^5 springs: far below a second of CPU time on a laptop; the bound
+    is generous (performance is measured in benchmarks/large_input.py)."""
     n = 100_000
     ids = np.arange(n)
     np.savez(tmp_path / "p.npz", id=ids, x=ids.astype(float), y=(ids % 7).astype(float), mass=np.ones(n))
@@ -497,9 +497,9 @@ springs: [{table: s.npz, function: k}]
 rotational_springs: [{table: r.npz, function: k}]
 solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
 """
-    started = time.perf_counter()
+    started = time.process_time()  # CPU time: a busy machine does not change it
     loaded = load_text(text, folder=tmp_path)
-    assert time.perf_counter() - started < 30
+    assert time.process_time() - started < 30
     compiled = compile_scene(loaded)
     assert compiled.n_points == n and len(compiled.spring_ids) == 2 * n - 3 and len(compiled.rotational_ids) == n - 2
 
