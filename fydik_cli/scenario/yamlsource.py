@@ -198,17 +198,21 @@ def _yaml11_bool(text: str) -> str:
 
 def _leading_zero(text: str) -> str:
     digits = text.lstrip("+-").replace("_", "")
-    octal = f" (octal {int(digits, 8)} in YAML 1.1)" if re.fullmatch("[0-7]+", digits) else ""
-    return (f"{_shown(text)} is an integer with a leading zero{octal}: write it without the zero "
-            f"({int(digits)}), or quote it if it is text")
+    short = 0 < len(digits) <= 20
+    octal = f" (octal {int(digits, 8)} in YAML 1.1)" if short and re.fullmatch("[0-7]+", digits) else ""
+    without = f" ({int(digits)})" if short else ""
+    return (f"{_shown(text)} is an integer with a leading zero{octal}: write it without the zero{without}, "
+            "or quote it if it is text")
 
 
 def _sexagesimal(text: str) -> str:
-    sign = -1 if text.startswith("-") else 1
-    value = 0.0 if "." in text else 0
-    for part in text.lstrip("+-").replace("_", "").split(":"):
-        value = value * 60 + (float(part) if "." in part else int(part))
-    return (f"{_shown(text)} is a base-60 number in YAML 1.1 ({sign * value:g}): write the number itself, "
+    value = ""
+    if len(text) <= 30:  # the value YAML 1.1 gives it, where it is short enough to show
+        number = 0.0 if "." in text else 0
+        for part in text.lstrip("+-").replace("_", "").split(":"):
+            number = number * 60 + (float(part or 0) if "." in part else int(part))
+        value = f" ({-number if text.startswith('-') else number:g})"
+    return (f"{_shown(text)} is a base-60 number in YAML 1.1{value}: write the number itself, "
             f"or quote it if it is text")
 
 
@@ -216,9 +220,10 @@ def _int(text: str) -> int:
     if ":" in text:
         raise _Bad(_sexagesimal(text))
     sign = -1 if text.startswith("-") else 1
-    body = text.lstrip("+-").replace("_", "")
+    written = text.lstrip("+-")
+    body = written.replace("_", "")
     base = 16 if body.startswith("0x") else 2 if body.startswith("0b") else 10
-    if base == 10 and len(body) > 1 and body.startswith("0"):
+    if base == 10 and len(written) > 1 and written.startswith("0"):
         raise _Bad(_leading_zero(text))
     digits = body[2:] if base != 10 else body
     if not digits:
@@ -514,7 +519,7 @@ class _Builder:
 
     def _key(self, top: _Frame, key, line: int) -> None:
         if key is _MERGE:
-            top.key = _MERGE
+            top.key, top.key_line = _MERGE, line
             return
         if key in top.explicit:
             self._problem(top.path + (key,), f"duplicate key {_shown(key)}", line)
