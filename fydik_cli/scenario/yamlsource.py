@@ -329,6 +329,7 @@ class _Builder:
         self.recording = 0
         self.merge_anchors: dict[int, _Anchor] = {}  # id of an alias's copy that a merge key takes -> its anchor
         self.problems: list[Problem] = []
+        self.root = None
 
     def run(self, text: str):
         enabled = gc.isenabled()
@@ -355,113 +356,129 @@ class _Builder:
     # the event loop: a stack of open collections, no recursion
     def _events(self, text: str):
         stack: list[_Frame] = []
-        result = None
-        scalar_event, plain, lines = events.ScalarEvent, _plain, self.lines
+        self.root = None
         for event in yaml.parse(text, Loader=_EVENTS):
             kind = type(event)
-            if kind is scalar_event:
-                line = event.start_mark.line + 1
-                top = stack[-1] if stack else None
-                if top is not None and top.explicit is not None and event.anchor is None and not event.style \
-                        and event.implicit[0] and self.values < MAX_NODES:  # the common case, inline
-                    text = event.value
-                    if top.key is None:  # a plain key
-                        if text not in top.explicit and text != "<<" and text not in _NULL_TEXT:
-                            top.explicit.add(text)
-                            top.key, top.key_line = text, line
-                            if line != top.line or not top.path:
-                                path = top.path + (text,)
-                                lines.setdefault(path, line)
-                                if self.recording:
-                                    self.entries.append((path, line))
-                            continue
-                    elif top.key is not _MERGE:  # a plain value
-                        try:
-                            top.value[top.key] = plain(text)
-                        except _Bad as exc:
-                            self._problem(top.path + (top.key,), str(exc), line)
-                            top.value[top.key] = text
-                        top.key = None
-                        self.values += 1
-                        continue
-                if top is not None and top.explicit is not None and top.key is None:
-                    self._key(top, self._key_text(event, top, line), line)
-                    if event.anchor is not None:
-                        self._anchor_scalar(event.anchor, event.value, event.value, line)
-                    continue
-                value = self._scalar(event, top, line)
-                self._count(1, top, line)
-                if top is None:
-                    self.lines.setdefault((), line)
-                if event.anchor is not None:
-                    self._anchor_scalar(event.anchor, value, event.value, line)
-                result = self._attach(stack, value, line, height=0)
+            if kind is events.ScalarEvent:
+                if not self._plain_in_mapping(event, stack):
+                    self._on_scalar(event, stack)
             elif kind is events.MappingStartEvent or kind is events.SequenceStartEvent:
-                line = event.start_mark.line + 1
-                top = stack[-1] if stack else None
-                if top is not None and top.explicit is not None and top.key is None:
-                    raise self._fail(top.path, "mapping keys must be plain names", line)
-                self._check_tag(event.tag, "map" if kind is events.MappingStartEvent else "seq", top, line)
-                path = self._child_path(top) if top is not None else ()
-                if len(stack) >= MAX_DEPTH:
-                    raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
-                self._count(1, top, line)
-                if event.anchor is not None:
-                    self._open_anchor(event.anchor, line)
-                    self.recording += 1
-                    if self.entries is None:
-                        self.entries = []
-                entries_from = len(self.entries) if self.entries is not None else 0
-                own = self._line_of_child(top, line)
-                self._record(path, own, top)
-                frame = _Frame({} if kind is events.MappingStartEvent else [], path,
-                               self.lines.get(path, own), event.anchor, self.values, entries_from)
-                stack.append(frame)
+                self._on_start(event, kind is events.MappingStartEvent, stack)
             elif kind is events.MappingEndEvent or kind is events.SequenceEndEvent:
-                frame = stack.pop()
-                if frame.merges:
-                    self._merge(frame)
-                if frame.anchor is not None:
-                    entries = self.entries[frame.entries_from:]
-                    cut = len(frame.path)
-                    self.anchors[frame.anchor] = _Anchor(frame.value, self.values - frame.start + 1, frame.height,
-                                                         [(p[cut:], n) for p, n in entries], None, frame.line)
-                    self.recording -= 1
-                    if not self.recording:
-                        self.entries = None
-                result = self._attach(stack, frame.value, frame.line, frame.height + 1, placed=True)
+                self._on_end(stack)
             elif kind is events.AliasEvent:
-                line = event.start_mark.line + 1
-                top = stack[-1] if stack else None
-                anchor = self._alias(event.anchor, top, line)
-                if top is not None and top.explicit is not None and top.key is None:
-                    if anchor.text is None:
-                        raise self._fail(top.path, "mapping keys must be plain names", line)
-                    self._key(top, self._checked_key(anchor.text, top, line), line)
-                    continue
-                path = self._child_path(top) if top is not None else ()
-                if len(stack) + anchor.height > MAX_DEPTH:
-                    raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
-                self.aliased += anchor.size
-                if self.aliased > MAX_ALIAS_EXPANSION:
-                    raise self._fail(path, f"aliases add more than {MAX_ALIAS_EXPANSION:,} values to those "
-                                           "written in the file (exponential aliases?)", line)
-                self._count(anchor.size, top, line)
-                self._record(path, self._line_of_child(top, line), top)
-                for relative, number in anchor.entries:
-                    if relative:
-                        self._record(path + relative, number, None)
-                value = _copy(anchor.value)
-                if isinstance(value, dict) and top is not None and (
-                        top.key is _MERGE or top.explicit is None and len(stack) > 1 and stack[-2].key is _MERGE):
-                    self.merge_anchors[id(value)] = anchor
-                result = self._attach(stack, value, line, anchor.height, placed=True)
+                self._on_alias(event, stack)
             elif kind is events.DocumentStartEvent:
                 self.documents += 1
                 if self.documents > 1:
                     raise self._fail((), "YAML syntax error: expected a single document in the stream, but "
                                          "found another document", event.start_mark.line + 1)
-        return result
+        return self.root
+
+    def _plain_in_mapping(self, event, stack: list[_Frame]) -> bool:
+        """The common case, kept short: a plain key or value of a mapping (False: not that case)."""
+        top = stack[-1] if stack else None
+        if top is None or top.explicit is None or event.anchor is not None or event.style or \
+                not event.implicit[0] or self.values >= MAX_NODES:
+            return False
+        text, line = event.value, event.start_mark.line + 1
+        if top.key is None:  # a key
+            if text in top.explicit or text == "<<" or text in _NULL_TEXT:
+                return False
+            top.explicit.add(text)
+            top.key, top.key_line = text, line
+            if line != top.line or not top.path:
+                self._record(top.path + (text,), line, None)
+            return True
+        if top.key is _MERGE:
+            return False
+        try:
+            top.value[top.key] = _plain(text)
+        except _Bad as exc:
+            self._problem(top.path + (top.key,), str(exc), line)
+            top.value[top.key] = text
+        top.key = None
+        self.values += 1
+        return True
+
+    def _on_scalar(self, event, stack: list[_Frame]) -> None:
+        line = event.start_mark.line + 1
+        top = stack[-1] if stack else None
+        if top is not None and top.explicit is not None and top.key is None:
+            self._key(top, self._key_text(event, top, line), line)
+            if event.anchor is not None:
+                self._anchor_scalar(event.anchor, event.value, event.value, line)
+            return
+        value = self._scalar(event, top, line)
+        self._count(1, top, line)
+        if top is None:
+            self.lines.setdefault((), line)
+        if event.anchor is not None:
+            self._anchor_scalar(event.anchor, value, event.value, line)
+        self._attach(stack, value, line, height=0)
+
+    def _on_start(self, event, mapping: bool, stack: list[_Frame]) -> None:
+        line = event.start_mark.line + 1
+        top = stack[-1] if stack else None
+        if top is not None and top.explicit is not None and top.key is None:
+            raise self._fail(top.path, "mapping keys must be plain names", line)
+        self._check_tag(event.tag, "map" if mapping else "seq", top, line)
+        path = self._child_path(top) if top is not None else ()
+        if len(stack) >= MAX_DEPTH:
+            raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
+        self._count(1, top, line)
+        if event.anchor is not None:
+            self._open_anchor(event.anchor, line)
+            self.recording += 1
+            if self.entries is None:
+                self.entries = []
+        entries_from = len(self.entries) if self.entries is not None else 0
+        own = self._line_of_child(top, line)
+        self._record(path, own, top)
+        stack.append(_Frame({} if mapping else [], path, self.lines.get(path, own), event.anchor, self.values,
+                            entries_from))
+
+    def _on_end(self, stack: list[_Frame]) -> None:
+        frame = stack.pop()
+        if frame.merges:
+            self._merge(frame)
+        if frame.anchor is not None:
+            cut = len(frame.path)
+            self.anchors[frame.anchor] = _Anchor(frame.value, self.values - frame.start + 1, frame.height,
+                                                 [(p[cut:], n) for p, n in self.entries[frame.entries_from:]],
+                                                 None, frame.line)
+            self.recording -= 1
+            if not self.recording:
+                self.entries = None
+        self._attach(stack, frame.value, frame.line, frame.height + 1, placed=True)
+
+    def _on_alias(self, event, stack: list[_Frame]) -> None:
+        """An alias is a copy of its anchor's value, counted against the budget before it is made."""
+        line = event.start_mark.line + 1
+        top = stack[-1] if stack else None
+        anchor = self._alias(event.anchor, top, line)
+        if top is not None and top.explicit is not None and top.key is None:
+            if anchor.text is None:
+                raise self._fail(top.path, "mapping keys must be plain names", line)
+            self._key(top, self._checked_key(anchor.text, top, line), line)
+            return
+        path = self._child_path(top) if top is not None else ()
+        if len(stack) + anchor.height > MAX_DEPTH:
+            raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
+        self.aliased += anchor.size
+        if self.aliased > MAX_ALIAS_EXPANSION:
+            raise self._fail(path, f"aliases add more than {MAX_ALIAS_EXPANSION:,} values to those "
+                                   "written in the file (exponential aliases?)", line)
+        self._count(anchor.size, top, line)
+        self._record(path, self._line_of_child(top, line), top)
+        for relative, number in anchor.entries:
+            if relative:
+                self._record(path + relative, number, None)
+        value = _copy(anchor.value)
+        if isinstance(value, dict) and top is not None and (
+                top.key is _MERGE or top.explicit is None and len(stack) > 1 and stack[-2].key is _MERGE):
+            self.merge_anchors[id(value)] = anchor
+        self._attach(stack, value, line, anchor.height, placed=True)
 
     # --- helpers of the loop ---
     def _fail(self, path, message, line) -> ScenarioError:
@@ -498,10 +515,11 @@ class _Builder:
             if self.recording:
                 self.entries.append((path, line))
 
-    def _attach(self, stack: list[_Frame], value, line: int, height: int, placed: bool = False):
-        """Put a finished value into the collection on top of the stack (the root: return it)."""
+    def _attach(self, stack: list[_Frame], value, line: int, height: int, placed: bool = False) -> None:
+        """Put a finished value into the collection on top of the stack (or make it the root)."""
         if not stack:
-            return value
+            self.root = value
+            return
         top = stack[-1]
         if height > top.height:
             top.height = height
@@ -515,7 +533,6 @@ class _Builder:
         else:
             top.value[top.key] = value
             top.key = None
-        return None
 
     def _key(self, top: _Frame, key, line: int) -> None:
         if key is _MERGE:
