@@ -480,6 +480,41 @@ def test_set_unknown_new_key_names_no_file_line(valid_file, tmp_path, monkeypatc
     assert "unknown key 'nosuch'" in line and "--set" in line and "(line " not in line, line
 
 
+# --- a union's errors are those of the member the input was meant for ------------------------
+
+def test_union_errors_name_the_member_meant():
+    """pydantic reports every member of a union (issue 13.21: `checkpoint: {every_steps: 0}`
+    gave a second, spurious 'input should be a valid boolean'). Told apart by the data, the
+    members that refused the input's type outright are dropped when another got further; when
+    all refused it, one problem says what the value may be. For any union, not only checkpoint's."""
+    from typing import Union
+
+    from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, ValidationError
+
+    from fydik_cli.scenario.loader import pydantic_problems
+
+    class Inner(BaseModel):
+        model_config = ConfigDict(extra="forbid", strict=True)
+        n: int = Field(default=1, ge=1)
+
+    class Outer(BaseModel):
+        model_config = ConfigDict(extra="forbid", strict=True)
+        value: Union[Inner, StrictBool, list[StrictInt]] = True
+
+    def problems(data):
+        try:
+            Outer.model_validate(data)
+        except ValidationError as exc:
+            return [str(p) for p in pydantic_problems(exc, data)]
+        return []
+
+    assert problems({"value": {"n": 0}}) == ["value.n: input should be greater than or equal to 1, got 0"]
+    assert problems({"value": {"n": 2, "m": 1}}) == ["value.m: unknown key 'm'"]
+    assert problems({"value": [1, "x"]}) == ["value[1]: input should be a valid integer, got 'x'"]
+    assert problems({"value": 5}) == ["value: must be a mapping or true/false or a list, got 5"]
+    assert problems({"value": {"n": 3}}) == problems({"value": False}) == []
+
+
 # --- YAML merge keys are not duplicates -------------------------------------------------
 
 def test_merge_key_override_is_not_a_duplicate(tmp_path, monkeypatch):

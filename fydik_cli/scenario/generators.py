@@ -1239,9 +1239,9 @@ _BUILDERS = {"beam": _build_beam, "polyline": _build_polyline, "arc": _build_arc
 # --- expansion -------------------------------------------------------------------------------
 
 def _problems_of(exc: ValidationError, raw, prefix: tuple) -> list[Problem]:
-    from .loader import _pydantic_problems
+    from .loader import pydantic_problems
 
-    return [Problem(prefix + p.path, p.message) for p in _pydantic_problems(exc, raw)]
+    return [Problem(prefix + p.path, p.message) for p in pydantic_problems(exc, raw)]
 
 
 def _needs_expansion(data: dict) -> bool:

@@ -288,7 +288,9 @@ def _fits_float(value: int) -> bool:
 
 # --- error reporting ---------------------------------------------------------------
 
-def _pydantic_problems(exc: ValidationError, data) -> list[Problem]:
+def pydantic_problems(exc: ValidationError, data) -> list[Problem]:
+    """One Problem per error of `exc`, at its path into `data` (the validated YAML data), in
+    the words of a scenario file; a union's errors are those of the member meant."""
     problems = []
     for error in _meant_branches(exc.errors(include_url=False), data):
         path = _walk(error["loc"], data, error["type"])[0]
@@ -330,7 +332,7 @@ SHOWN_ITEMS = 20
 
 def _validation_problems(exc: ValidationError, data, source: Source) -> list[Problem]:
     count = exc.error_count()
-    problems = _pydantic_problems(exc, data)
+    problems = pydantic_problems(exc, data)
     if count <= MAX_VALIDATION_ERRORS:
         return problems
     return problems[:MAX_VALIDATION_ERRORS] + [
