@@ -860,7 +860,8 @@ def test_cli_validate_rejects_bomb_and_bytes(tmp_path):
                                  ("deep", ("name: t\npoints: " + "[" * 5000 + "]" * 5000 + "\n").encode(), ()),
                                  ("set-bomb", SMALL.encode(), [f"solver={_bomb(9, 10)}"]),
                                  ("set-deep", SMALL.encode(), ["solver=" + "[" * 50_000]),
-                                 ("fifo", None, ()), ("date", SMALL.replace("mass: 1", "mass: 2001-12-14").encode(), ())]:
+                                 ("fifo", None, ()),
+                                 ("date", SMALL.replace("mass: 1", "mass: 2001-12-14").encode(), ())]:
         COUNTS["cli"] += 1
         path = tmp_path / f"{name}.yaml"
         if raw is not None:

@@ -51,12 +51,13 @@ def read_scenario(path: Path) -> str:
         raise refuse(exc.strerror or str(exc)) from None
     except ValueError as exc:  # a NUL in the path
         raise refuse(str(exc)) from None
-    with os.fdopen(fd, "rb") if stat.S_ISREG(os.fstat(fd).st_mode) else _Closing(fd) as handle:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
-            raise refuse(f"it is {_file_kind(info.st_mode)}, not a regular file")
-        if info.st_size > MAX_BYTES:
+    info = os.fstat(fd)
+    if not stat.S_ISREG(info.st_mode) or info.st_size > MAX_BYTES:
+        os.close(fd)
+        if stat.S_ISREG(info.st_mode):
             raise too_large
+        raise refuse(f"it is {_file_kind(info.st_mode)}, not a regular file")
+    with os.fdopen(fd, "rb") as handle:
         try:
             raw = handle.read(MAX_BYTES + 1)
         except OSError as exc:
@@ -68,19 +69,6 @@ def read_scenario(path: Path) -> str:
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise ScenarioError([Problem((), f"the file is not UTF-8 text (byte {exc.start})", line)]) from None
-
-
-class _Closing:
-    """Closes a descriptor that is not a file to read (a folder cannot be given to fdopen)."""
-
-    def __init__(self, fd: int):
-        self.fd = fd
-
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc_info):
-        os.close(self.fd)
 
 
 def _file_kind(mode: int) -> str:
