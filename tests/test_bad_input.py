@@ -14,7 +14,6 @@ import os
 import re
 import resource
 import signal
-import stat
 import subprocess
 import sys
 import textwrap
