@@ -1751,7 +1751,7 @@ def expanded_data(text: str, overrides=()) -> dict:
 
     source = parse(text)
     data = source.data
-    problems = apply_overrides(data, overrides)
+    problems = apply_overrides(data, overrides, source.values)
     parameters, found = resolve_parameters(data.get("parameters"))
     data, more = expand(data, parameters, source)
     if problems or found or more:

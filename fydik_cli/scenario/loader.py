@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+import os
+import stat
 from dataclasses import dataclass, replace
 from functools import cache
 from pathlib import Path
@@ -16,7 +18,7 @@ from ..expressions import ExpressionError, evaluate, names_in
 from .models import Scenario
 from .overrides import apply_override, did_you_mean, parse_path  # noqa: F401 (parse_path: also imported from here)
 from .topology import Topology, resolve
-from .yamlsource import Source, parse
+from .yamlsource import MAX_BYTES, Source, parse
 
 
 @dataclass(frozen=True)
@@ -33,17 +35,48 @@ class LoadedScenario:
 
 def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> LoadedScenario:
     path = Path(path)
-    try:
-        raw = path.read_bytes()
+    text = read_scenario(path)
+    loaded = _load(parse(text), overrides, path.parent)
+    return LoadedScenario(loaded.scenario, loaded.topology, loaded.parameters, text, tuple(overrides), path)
+
+
+def read_scenario(path: Path) -> str:
+    """The UTF-8 text of a scenario file. Only a regular file is read (a FIFO would block,
+    /dev/zero never end), and only if it has at most MAX_BYTES, before any parsing."""
+    def refuse(why: str) -> ScenarioError:
+        return ScenarioError([Problem((), f"cannot read {path}: {why}")])
+
+    too_large = refuse(f"the file has more than {MAX_BYTES // 2**20} MB, the most a scenario file may have: put "
+                       "large lists of points and springs in tables (- {table: FILE}, docs/tables.md)")
+    try:  # opened without blocking (a FIFO with no writer), then looked at
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:
-        raise ScenarioError([Problem((), f"cannot read {path}: {exc.strerror or exc}")]) from None
+        raise refuse(exc.strerror or str(exc)) from None
+    except ValueError as exc:  # a NUL in the path
+        raise refuse(str(exc)) from None
+    info = os.fstat(fd)
+    if not stat.S_ISREG(info.st_mode) or info.st_size > MAX_BYTES:
+        os.close(fd)
+        if stat.S_ISREG(info.st_mode):
+            raise too_large
+        raise refuse(f"it is {_file_kind(info.st_mode)}, not a regular file")
+    with os.fdopen(fd, "rb") as handle:
+        try:
+            raw = handle.read(MAX_BYTES + 1)
+        except OSError as exc:
+            raise refuse(exc.strerror or str(exc)) from None
+    if len(raw) > MAX_BYTES:  # it grew since
+        raise too_large
     try:
-        text = raw.decode("utf-8")
+        return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw[: exc.start].count(b"\n") + 1
         raise ScenarioError([Problem((), f"the file is not UTF-8 text (byte {exc.start})", line)]) from None
-    loaded = _load(parse(text), overrides, path.parent)
-    return LoadedScenario(loaded.scenario, loaded.topology, loaded.parameters, text, tuple(overrides), path)
+
+
+def _file_kind(mode: int) -> str:
+    return "a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else \
+        "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else "not a file"
 
 
 def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
@@ -100,7 +133,8 @@ def load_parsed(source: Source, overrides: list[str] | tuple[str, ...] = (),
     """As `load_text`, from YAML parsed once by `yamlsource.parse` and loaded many times
     with different overrides (the cases of a sweep); `source` itself is left unchanged."""
     folder = Path(path).parent if path is not None else None
-    loaded = _load(Source(_copy_data(source.data), source.lines, source.text), overrides, folder)
+    loaded = _load(Source(_copy_data(source.data), source.lines, source.text, values=source.values), overrides,
+                   folder)
     return replace(loaded, path=Path(path)) if path is not None else loaded
 
 
@@ -121,7 +155,7 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
                                      source.lines.get(()))])
     data = source.data
     written = set(data)
-    problems = apply_overrides(data, overrides)
+    problems = apply_overrides(data, overrides, source.values)
     if problems:
         raise ScenarioError(problems)
     source.created = set(data) - written
@@ -134,10 +168,14 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
     data, problems = expand_with_tables(data, parameters, source, tables)  # generators, supports, selections
     if problems:
         raise ScenarioError(_with_lines(problems + table_problems, source))
+    if source.values > CHUNKED_FROM_VALUES:
+        problems = _chunked_problems(data, parameters, source)
+        if problems:
+            raise ScenarioError(_with_lines(problems + table_problems, source))
     try:
         scenario = Scenario.model_validate(data, context={"parameters": parameters})
     except ValidationError as exc:
-        raise ScenarioError(_with_lines(pydantic_problems(exc, data) + table_problems, source)) from None
+        raise ScenarioError(_with_lines(_validation_problems(exc, data, source) + table_problems, source)) from None
     if table_problems:
         raise ScenarioError(_with_lines(table_problems, source))
     topology, problems = resolve(scenario, tables)
@@ -148,9 +186,15 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
 
 # --- --set overrides ---------------------------------------------------------------
 
-def apply_overrides(data: dict, overrides) -> list[Problem]:
-    """Apply each 'path=value' to the parsed YAML `data` in place (overrides.py); the problems."""
-    return [problem for item in overrides for problem in apply_override(data, item)]
+def apply_overrides(data: dict, overrides, values: int = 0) -> list[Problem]:
+    """Apply each 'path=value' to the parsed YAML `data` in place, in order (overrides.py).
+    Values are YAML, read as the file is and under the same limits, which all of them share
+    with the file (`values` of them spent)."""
+    problems: list[Problem] = []
+    for item in overrides:
+        found, values = apply_override(data, item, values)
+        problems += found
+    return problems
 
 
 # --- parameters ----------------------------------------------------------------------
@@ -212,9 +256,11 @@ def _fits_float(value: int) -> bool:
 # --- error reporting ---------------------------------------------------------------
 
 def pydantic_problems(exc: ValidationError, data) -> list[Problem]:
+    """One Problem per error of `exc`, at its path into `data` (the validated YAML data), in
+    the words of a scenario file; a union's errors are those of the member meant."""
     problems = []
-    for error in exc.errors(include_url=False):
-        path = _data_path(error["loc"], data)
+    for error in _meant_branches(exc.errors(include_url=False), data):
+        path = _walk(error["loc"], data, error["type"])[0]
         kind, msg = error["type"], error["msg"]
         if kind == "extra_forbidden":
             msg = f"unknown key '{path[-1]}'{_suggestion(path, data)}" if path else "unknown key"
@@ -230,6 +276,10 @@ def pydantic_problems(exc: ValidationError, data) -> list[Problem]:
             msg = "missing required key 'type' (one of the law or function types)"
         elif kind == "literal_error":
             msg = f"{msg[0].lower()}{msg[1:]}, got {error.get('input')!r}"
+        elif kind == "union_type":
+            msg = f"{msg}, got {error['input']!r}"
+        elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal") and "input" in error:
+            msg = f"{msg[0].lower()}{msg[1:]}, got {error['input']!r}"
         else:
             msg = msg[0].lower() + msg[1:] if msg else msg
             if "input" in error and not isinstance(error["input"], (dict, list)) and kind.endswith("_type") \
@@ -273,21 +323,112 @@ def _model_keys() -> list[frozenset]:
     return found
 
 
-def _data_path(loc: tuple, data) -> tuple:
-    """Map a pydantic location to a path into the YAML data, dropping union tags."""
+MAX_VALIDATION_ERRORS = 1000
+"""Problems from validation shown at most (then one line says how many there are)."""
+CHUNKED_FROM_VALUES = 20_000
+"""A document of more values is validated first in parts (`_chunked_problems`)."""
+CHUNK_ITEMS = 5_000
+SHOWN_ITEMS = 20
+
+
+def _validation_problems(exc: ValidationError, data, source: Source) -> list[Problem]:
+    count = exc.error_count()
+    problems = pydantic_problems(exc, data)
+    if count <= MAX_VALIDATION_ERRORS:
+        return problems
+    return problems[:MAX_VALIDATION_ERRORS] + [
+        Problem((), f"{count:,} problems in all; the first {MAX_VALIDATION_ERRORS:,} are shown", source.lines.get(()))]
+
+
+def _chunked_problems(data: dict, parameters: dict, source: Source) -> list[Problem]:
+    """The problems of a large document, found without building all of them: pydantic
+    reports every error of a list at once (10^6 wrong points: 10^6 errors and gigabytes), so
+    each long top-level list is validated in parts of CHUNK_ITEMS items (the other lists cut
+    to their first SHOWN_ITEMS), stopping at the first part with problems. [] if all are valid."""
+    base = {key: value[:SHOWN_ITEMS] if isinstance(value, list) else value for key, value in data.items()}
+    trials = [(None, 0, base)] + [(key, start, {**base, key: value[start:start + CHUNK_ITEMS]})
+                                  for key, value in data.items() if isinstance(value, list) and len(value) > SHOWN_ITEMS
+                                  for start in range(0, len(value), CHUNK_ITEMS)]
+    for key, start, trial in trials:
+        try:
+            Scenario.model_validate(trial, context={"parameters": parameters})
+        except ValidationError as exc:
+            problems = [_shifted(p, key, start) for p in _validation_problems(exc, trial, source)]
+            where = f"{key}[{start}:{start + CHUNK_ITEMS}]" if key is not None else \
+                f"the first {SHOWN_ITEMS} items of each list"
+            return problems + [Problem((), f"(a large scenario, checked in parts: only the problems in {where} "
+                                           "are shown)", source.lines.get(()))]
+    return []
+
+
+def _shifted(problem: Problem, key, start: int) -> Problem:
+    """A problem found in part of list `key` (starting at item `start`), at its place in the whole list."""
+    path = problem.path
+    if key is not None and len(path) > 1 and path[0] == key and isinstance(path[1], int):
+        path = (key, path[1] + start, *path[2:])
+    return Problem(path, problem.message, problem.line)
+
+
+def _walk(loc: tuple, data, kind: str) -> tuple[tuple, int | None]:
+    """Map a pydantic location to a path into the YAML data, dropping union tags (the names
+    pydantic gives the members of a union); and the index in `loc` of the first tag."""
     path: list = []
+    first_tag = None
     node = data
-    for part in loc:
+    for n, part in enumerate(loc):
         if isinstance(node, dict) and part in node:
             node = node[part]
             path.append(part)
         elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
             node = node[part]
             path.append(part)
-        elif isinstance(node, dict) and isinstance(part, str) and part not in ("[key]",) and not _is_tag(part):
-            path.append(part)  # a missing or unknown key: name it
+        elif part == "[key]":
+            continue
+        elif isinstance(part, str) and (_is_tag(part) or n < len(loc) - 1 or kind != "missing"
+                                        or not isinstance(node, dict)):
+            first_tag = n if first_tag is None else first_tag  # a member of a union, not a key of the data
+        else:
+            path.append(part)  # a missing key: name it
             node = None
-    return tuple(path)
+    return tuple(path), first_tag
+
+
+def _meant_branches(errors: list[dict], data) -> list[dict]:
+    """The errors of each union (pydantic tries every member and reports the errors of all)
+    cut to those of the member the input was meant for. A member that refused the input's
+    type outright (`true`/`false` where a mapping was given) is dropped when another member
+    got further; if every member refused it, one error says what the value may be."""
+    placed = [(error, _walk(error["loc"], data, error["type"])[1]) for error in errors]
+    branches: dict[tuple, dict] = {}
+    for error, tag in placed:
+        if tag is not None:
+            branches.setdefault(error["loc"][:tag], {}).setdefault(error["loc"][tag], []).append(error)
+    result, merged = [], set()
+    for error, tag in placed:
+        members = branches.get(error["loc"][:tag]) if tag is not None else None
+        if not members or len(members) < 2:
+            result.append(error)
+            continue
+        union = error["loc"][:tag]
+        refused = {name for name, found in members.items()
+                   if all(len(e["loc"]) == tag + 1 and e["type"].endswith("_type") for e in found)}
+        if len(refused) < len(members):
+            if error["loc"][tag] not in refused:
+                result.append(error)
+        elif union not in merged:
+            merged.add(union)
+            wanted = " or ".join(dict.fromkeys(_expected(found[0]) for found in members.values()))
+            result.append({"loc": union, "type": "union_type", "msg": f"must be {wanted}", "input": error.get("input")})
+    return result
+
+
+def _expected(error: dict) -> str:
+    """What a type error asks for, in the words of YAML."""
+    kind = error["type"]
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return "a mapping"
+    return {"bool_type": "true/false", "int_type": "an integer", "float_type": "a number", "string_type": "text",
+            "list_type": "a list"}.get(kind, error["msg"].removeprefix("Input should be "))
 
 
 _UNION_TAGS = {"law-name", "law-inline", "linear", "asymmetric_linear", "polynomial", "table",
