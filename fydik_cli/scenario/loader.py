@@ -384,8 +384,8 @@ def _walk(loc: tuple, data, kind: str) -> tuple[tuple, int | None]:
             path.append(part)
         elif part == "[key]":
             continue
-        elif isinstance(part, str) and (_is_tag(part) or n < len(loc) - 1 or kind != "missing"
-                                        or not isinstance(node, dict)):
+        elif isinstance(part, str) and (_is_tag(part) or n < len(loc) - 1 or kind.endswith("_type")
+                                        or not isinstance(node, dict)):  # a type error's last part: a member
             first_tag = n if first_tag is None else first_tag  # a member of a union, not a key of the data
         else:
             path.append(part)  # a missing key: name it
