@@ -662,10 +662,10 @@ def _advice(compiled: CompiledScene, predicted) -> str:
         return (f"{method} is never stable for an undamped oscillation (its energy grows at every step): "
                 "use solver.method=rk4 or verlet, or damp every point")
     if h > predicted.step:
-        return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step:.3g} s "
+        return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
                 f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}")
     return (f"the step h = {h:g} is within the stable step of {method} estimated at the initial state "
-            f"({predicted.step:.3g} s), so the structure has probably stiffened since (large deformation, a "
+            f"({predicted.step_text()} s), so the structure has probably stiffened since (large deformation, a "
             f"stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
 
 

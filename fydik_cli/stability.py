@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from functools import lru_cache
 
 import numpy as np
@@ -46,6 +47,24 @@ from .engine import codes
 from .solvers import METHODS
 
 TOLERANCE = 1e-12  # |amplification| may exceed 1 by round-off
+
+
+def rounded(value: float, toward: str, digits: int = 3) -> float:
+    """`value` to `digits` significant digits, rounded "down" or "up" on its exact decimal
+    expansion: a largest stable step printed rounded down is still stable as typed (0.28284
+    is 0.282, where 0.283 would not be), a frequency bound rounded up still bounds."""
+    if not math.isfinite(value) or value == 0.0:
+        return value
+    exact = Decimal(value)  # the float's exact value, not its shortest repr
+    quantum = Decimal(1).scaleb(exact.adjusted() - digits + 1)
+    return float(exact.quantize(quantum, rounding=ROUND_FLOOR if toward == "down" else ROUND_CEILING))
+
+
+def bound_text(value: float, toward: str, digits: int = 3) -> str:
+    """A bound as printed everywhere (validate, the run's warning, the blow-up advice): to
+    `digits` significant digits rounded toward safety, "down" for a largest step, "up" for
+    a highest frequency; the digits shown are exactly the rounded ones."""
+    return f"{rounded(value, toward, digits):.{digits}g}"
 
 
 @dataclass(frozen=True)
@@ -70,18 +89,21 @@ class StableStep:
         """A step to try: the estimate, rounded down to two significant digits."""
         if not math.isfinite(self.step) or self.step <= 0:
             return self.step
-        exponent = math.floor(math.log10(self.step)) - 1
-        return math.floor(self.step / 10.0**exponent) * 10.0**exponent
+        return rounded(self.step, "down", 2)
+
+    def step_text(self) -> str:
+        """The estimate as printed: rounded down, so that the printed step is stable too."""
+        return bound_text(self.step, "down")
 
     def frequency(self) -> str:
         if self.omega_max == 0.0:
             return "nothing elastic oscillates: the limit is from damping alone"
-        return f"highest frequency <= {self.omega_max:.4g} rad/s at the initial state"
+        return f"highest frequency <= {bound_text(self.omega_max, 'up', 4)} rad/s at the initial state"
 
     def describe(self) -> str:
         """One line for `fydik validate`."""
         bound = self.frequency() if self.omega_max == 0.0 else \
-            f"highest frequency <= {self.omega_max:.4g} rad/s (Gershgorin, initial state)"
+            f"highest frequency <= {bound_text(self.omega_max, 'up', 4)} rad/s (Gershgorin, initial state)"
         c_min, c_max = self.damping
         damping = "undamped" if c_max == 0 else (f"damping c = {c_min:.3g} 1/s" if c_min == c_max
                                                   else f"damping c = {c_min:.3g} … {c_max:.3g} 1/s")
@@ -91,7 +113,7 @@ class StableStep:
         if not math.isfinite(self.step):
             return f"no stability limit ({bound}, {damping})"
         what = "stability will cap the adaptive step near" if self.adaptive else "stable step h <="
-        return f"{what} {self.step:.3g} s for {self.method} ({bound}, {damping})"
+        return f"{what} {self.step_text()} s for {self.method} ({bound}, {damping})"
 
 
 # --- the methods --------------------------------------------------------------------
@@ -373,7 +395,7 @@ def step_warning(compiled: CompiledScene, predicted: StableStep) -> str | None:
     if predicted.never:
         return (f"solver.method {compiled.method} is never stable for an undamped oscillation: its energy grows "
                 f"at every step; use rk4 or verlet, or damp every point")
-    return (f"solver.step = {compiled.step:g} s exceeds the estimated stable step {predicted.step:.3g} s of "
+    return (f"solver.step = {compiled.step:g} s exceeds the estimated stable step {predicted.step_text()} s of "
             f"{compiled.method} ({predicted.frequency()}): the run will probably blow up; "
             f"try solver.step={predicted.suggestion():g}")
 

@@ -7,7 +7,7 @@ from .compile import CompiledScene
 from .scenario import LoadedScenario
 from .runner import Frames
 from .solvers import METHODS
-from .stability import estimate
+from .stability import bound_text, estimate
 
 
 def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
@@ -29,7 +29,7 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     if not predicted.adaptive and compiled.step > predicted.step:
         stable += f" -- the step {compiled.step:g} s EXCEEDS it"
     elif not predicted.adaptive and math.isfinite(predicted.step):
-        stable += f"; the step is {compiled.step / predicted.step:.2g} of it"
+        stable += f"; the step is {bound_text(compiled.step / predicted.step, 'up', 2)} of it"
     return [
         f"name: {sc.name}",
         f"points: {compiled.n_points}, springs: {len(compiled.spring_ids)}, "

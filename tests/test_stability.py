@@ -205,7 +205,7 @@ def test_methods_never_stable_undamped_say_so_and_grow(method):
 def test_validate_prints_the_stable_step():
     result = cli.invoke(app, ["validate", str(OSCILLATOR)])
     assert result.exit_code == 0
-    assert "stability: stable step h <= 0.45 s for rk4 (highest frequency <= 6.283 rad/s" in result.output
+    assert "stability: stable step h <= 0.45 s for rk4 (highest frequency <= 6.284 rad/s" in result.output
     result = cli.invoke(app, ["validate", str(OSCILLATOR), "--set", "solver.method=euler"])
     assert "euler is never stable for an undamped oscillation" in result.output
     result = cli.invoke(app, ["validate", str(OSCILLATOR), "--set", "solver.step=0.5"])
@@ -260,3 +260,74 @@ def test_no_warning_below_the_limit_and_dopri5_reports_its_steps(tmp_path):
                               "--set", "solver.step=0.05", "--set", "output.every=1"])
     assert result.exit_code == 0, result.output
     assert "dopri5:" in result.output and "accepted and" in result.output and "rejected steps" in result.output
+
+
+# --- bounds are printed rounded toward safety -----------------------------------------
+
+ROOT = Path(__file__).resolve().parent.parent
+TEN_RAD = """\
+name: ten
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: mass, x: 1, y: 0, mass: 1, velocity: [0.1, 0]}
+springs:
+  - {points: [wall, mass], function: {type: linear, k: 100}}
+solver: {method: rk4, step: 0.01, end_time: 1}
+"""
+"""omega = 10 rad/s exactly: rk4's limit is 2 sqrt(2) / 10 = 0.28284 s, which rounds to
+nearest as 0.283, an unstable step."""
+
+
+def fydik_process(args, cwd):
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_rounded_bounds_never_cross_the_value(seed):
+    from fydik_cli.stability import bound_text, rounded
+
+    rng = np.random.default_rng(seed)
+    values = np.concatenate([10.0 ** rng.uniform(-300, 300, 2000), rng.uniform(0, 10, 2000),
+                             [0.28284271247461906, 0.45015815807855303, 2.0, 1e-320, 5e-324, 1.7976931348623157e308]])
+    for value in values.tolist():
+        for digits in (2, 3, 4):
+            down, up = float(bound_text(value, "down", digits)), float(bound_text(value, "up", digits))
+            assert down <= value <= up, (value, digits)
+            assert down == rounded(value, "down", digits) and up == rounded(value, "up", digits)
+            if value >= 1e-300:  # normal numbers: off by less than one unit of the last digit
+                unit = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+                assert value - down < unit * (1 + 1e-9)
+                assert up - value < unit * (1 + 1e-9) or up == math.inf  # 1.8e308 is beyond the floats
+    assert bound_text(0.28284271247461906, "down") == "0.282"
+    assert bound_text(6.283185307179586, "up", 4) == "6.284"
+
+
+def test_validate_prints_a_stable_step_that_is_stable(tmp_path):
+    (tmp_path / "ten.yaml").write_text(TEN_RAD)
+    done = fydik_process(["validate", "ten.yaml"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "stable step h <= 0.282 s for rk4 (highest frequency <= 10 rad/s" in done.stdout
+    # what is printed is stable, the value rounded to nearest is not
+    assert amplification_excess("rk4", 0.282, 10.0, 0.0) <= 1e-12 < amplification_excess("rk4", 0.283, 10.0, 0.0)
+    done = fydik_process(["validate", "ten.yaml", "--set", "solver.step=0.2828"], tmp_path)
+    assert "the step is 1 of it" in done.stdout  # 0.99985: a ratio to the limit rounds up
+    done = fydik_process(["validate", str(OSCILLATOR)], tmp_path)
+    assert "highest frequency <= 6.284 rad/s" in done.stdout  # 2 pi = 6.28318…: a bound rounds up
+
+
+def test_run_warning_and_blow_up_advice_print_the_step_rounded_down(tmp_path):
+    (tmp_path / "ten.yaml").write_text(TEN_RAD)
+    done = fydik_process(["run", "ten.yaml", "-q", "-o", "ten.nc", "--set", "solver.step=0.3",
+                          "--set", "solver.end_time=300"], tmp_path)
+    assert done.returncode == 1, done.stderr
+    warning, error = (next(line for line in done.stderr.splitlines() if line.startswith(start))
+                      for start in ("warning: solver.step", "error: the run blew up"))
+    assert "exceeds the estimated stable step 0.282 s of rk4" in warning and "try solver.step=0.28" in warning
+    assert "above the stable step of rk4 estimated at 0.282 s" in error and "try solver.step=0.28" in error
+    assert "0.283" not in done.stderr
