@@ -654,10 +654,14 @@ def _largest_force(integrator: _Integrator) -> str:
 
 
 def _advice(compiled: CompiledScene, predicted) -> str:
+    from .stability import BEYOND_FLOATS
+
     method, h = compiled.method, compiled.step
     if predicted.adaptive:
         return (f"dopri5 keeps its error within rtol/atol only for accepted steps: tighten solver.rtol "
                 f"(now {compiled.rtol:g}) and solver.atol (now {compiled.atol:g}), or lower solver.step")
+    if predicted.beyond_floats:
+        return f"no step is stable: {BEYOND_FLOATS}; check the masses, stiffnesses and damping"
     if predicted.never:
         return (f"{method} is never stable for an undamped oscillation (its energy grows at every step): "
                 "use solver.method=rk4 or verlet, or damp every point")

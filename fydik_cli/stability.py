@@ -30,6 +30,11 @@ anywhere in [0, omega_max] and the damping rates of the points in [c_min, c_max]
 linearised at the initial velocities), the estimate is the least limit over a grid of
 omega in [0, omega_max] and both c_min and c_max.
 
+Any finite positive masses, stiffnesses and rates give their bound: both sums are taken
+in units of powers of two (exact, so the same numbers as unscaled, but nothing overflows
+or underflows on the way); only an element stiffness or a rate that is itself beyond the
+floats at the initial state gives "no step is stable".
+
 Everything here is at the initial state: stiffening laws, large rotations or growing
 tension raise the frequencies later, so keep a margin.
 """
@@ -47,6 +52,11 @@ from .engine import codes
 from .solvers import METHODS
 
 TOLERANCE = 1e-12  # |amplification| may exceed 1 by round-off
+NEGLIGIBLE_RATE = 1e-250
+"""A damping rate below this fraction of the highest frequency is taken as no damping (its
+stable steps, ~1e-250 of the period for euler, would underflow the search)."""
+BEYOND_FLOATS = ("the stiffness or the damping at the initial state overflows the floats (beyond ~1e308: "
+                 "a huge stiffness, force or velocity, or a length of ~1e-300)")
 
 
 def rounded(value: float, toward: str, digits: int = 3) -> float:
@@ -83,7 +93,14 @@ class StableStep:
 
     @property
     def never(self) -> bool:
-        return self.step == 0.0
+        """Undamped oscillations grow at every step (euler, modified_euler, heun)."""
+        return self.step == 0.0 and not self.beyond_floats
+
+    @property
+    def beyond_floats(self) -> bool:
+        """An element's stiffness or a damping rate overflowed at the initial state (or
+        omega does, stiffness over mass beyond ~1e616): no step is stable."""
+        return not (math.isfinite(self.omega_max) and math.isfinite(self.damping[1]))
 
     def suggestion(self) -> float:
         """A step to try: the estimate, rounded down to two significant digits."""
@@ -107,6 +124,8 @@ class StableStep:
         c_min, c_max = self.damping
         damping = "undamped" if c_max == 0 else (f"damping c = {c_min:.3g} 1/s" if c_min == c_max
                                                   else f"damping c = {c_min:.3g} … {c_max:.3g} 1/s")
+        if self.beyond_floats:
+            return f"no step is stable: {BEYOND_FLOATS}"
         if self.never:
             return (f"{self.method} is never stable for an undamped oscillation (|R(i omega h)| > 1 at every "
                     f"step; some free point is undamped); {bound}; use rk4 or verlet, or damp every point")
@@ -181,14 +200,17 @@ def _verlet_radius(h, omega, c):
 
 
 def method_limit(method: str, omega_max: float, c_min: float, c_max: float, samples: int = 33) -> float:
-    """Largest h stable for every frequency in [0, omega_max] and damping c in {c_min, c_max}."""
+    """Largest h stable for every frequency in [0, omega_max] and damping c in {c_min, c_max}
+    (0 when the frequency or a rate is infinite: beyond the float range)."""
     if omega_max == 0.0 and c_max == 0.0:
         return math.inf
+    if not (math.isfinite(omega_max) and math.isfinite(c_max)):
+        return 0.0
     limits = []
-    if c_min == 0.0 and omega_max > 0:
+    if omega_max > 0 and c_min <= NEGLIGIBLE_RATE * omega_max:
         limits.append(imaginary_limit(method) / omega_max)
     omegas = omega_max * np.linspace(0.0, 1.0, samples)
-    rates = np.array(sorted({c for c in (c_min, c_max) if c > 0}))
+    rates = np.array(sorted({c for c in (c_min, c_max) if c > NEGLIGIBLE_RATE * omega_max}))
     if rates.size:
         w, c = (a.ravel() for a in np.meshgrid(omegas, rates))
         limits.append(_first_unstable(method, w, c).min())
@@ -196,10 +218,16 @@ def method_limit(method: str, omega_max: float, c_min: float, c_max: float, samp
 
 
 def _first_unstable(method: str, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Per (omega, c > 0): the least h at which the step is unstable (scan, then bisection)."""
-    scale = np.maximum(omega, c)
-    lowest = 1e-4 * np.minimum(1.0 / scale, c / scale**2)
-    highest = 1e2 / scale
+    """Per (omega, c > 0): the least h at which the step is unstable (scan, then bisection).
+
+    The answer depends on h omega and h c only, so each pair is divided by a power of two
+    near the larger of the two (exact: the same numbers as unscaled) and h scaled back: no
+    h^2 overflows, no rate^2 underflows, for any finite omega and c."""
+    scale = np.ldexp(1.0, np.frexp(np.maximum(omega, c))[1] - 1)  # 2^e <= max(omega, c) < 2^(e+1)
+    omega, c = omega / scale, c / scale
+    bound = np.maximum(omega, c)
+    lowest = 1e-4 * np.minimum(1.0 / bound, c / bound**2)
+    highest = 1e2 / bound
     fraction = np.linspace(0.0, 1.0, 600)[None, :]
     h = lowest[:, None] * (highest / lowest)[:, None] ** fraction  # log-spaced per pair
     unstable = amplification_excess(method, h, omega[:, None], c[:, None]) > TOLERANCE
@@ -216,7 +244,7 @@ def _first_unstable(method: str, omega: np.ndarray, c: np.ndarray) -> np.ndarray
         lo = np.where(bad, lo, mid)
     result[found] = lo
     result[first == 0] = lowest[first == 0]
-    return result
+    return result / scale
 
 
 # --- the scene ----------------------------------------------------------------------
@@ -278,21 +306,63 @@ def law_slopes(kinds: np.ndarray, starts: np.ndarray, pool: np.ndarray, x: np.nd
 CHUNK = 1 << 15  # elements per batch of element matrices (bounded memory at 10^5+ points)
 
 
-def _add_gershgorin_rows(rows, points, matrices, mass, free):
-    """rows[p, axis] += K~_aa + sum_{b != a} |K~_ab| over one batch of element matrices.
+class _GershgorinRows:
+    """Row sums K~_aa + sum_{b != a} |K~_ab| of K~ = M^-1/2 K M^-1/2 per DOF, accumulated over
+    batches of element matrices.
 
-    points (E, P): the element's points; matrices (E, 2P, 2P): its stiffness over
-    (x, y) of each point in turn; K~ = M^-1/2 K M^-1/2; only free columns b count."""
-    dof_point = np.repeat(points, 2, axis=1)              # (E, 2P)
-    dof_axis = np.tile([0, 1], points.shape[1])[None, :].repeat(points.shape[0], axis=0)
-    inv_root = 1.0 / np.sqrt(mass[dof_point])
-    scaled = matrices * inv_root[:, :, None] * inv_root[:, None, :]
-    column_free = free[dof_point, dof_axis]
-    diagonal = np.einsum("eaa->ea", scaled)
-    off = np.abs(scaled) * column_free[:, None, :]
-    value = diagonal + off.sum(axis=2) - np.abs(diagonal) * column_free
-    flat = rows.reshape(-1)
-    flat += np.bincount((2 * dof_point + dof_axis).ravel(), weights=value.ravel(), minlength=flat.size)
+    Held in units of powers of two (masses over the least mass, stiffnesses over the
+    largest entry so far, rescaled when a larger one comes): exact, so the bound is the
+    same number as summed unscaled, but no product overflows or underflows for any finite
+    positive masses and stiffnesses (1e-300 kg on a spring of 1e300 N/m has omega = 1e300)."""
+
+    def __init__(self, mass: np.ndarray, free: np.ndarray):
+        self.free = free
+        self.rows = np.zeros((mass.size, 2))
+        least = float(mass.min()) if mass.size else 1.0
+        self.mass_exponent = (math.frexp(least)[1] - 1) // 2 * 2  # 4^k <= the least mass
+        self.inv_root = 1.0 / np.sqrt(np.ldexp(mass, -self.mass_exponent))  # <= 1
+        self.exponent = None  # the rows are in units of 2^exponent
+        self.unbounded = False
+
+    def add(self, points: np.ndarray, matrices: np.ndarray) -> None:
+        """points (E, P): the element's points; matrices (E, 2P, 2P): its stiffness over
+        (x, y) of each point in turn; only free columns b count."""
+        largest = float(np.abs(matrices).max(initial=0.0))
+        if not math.isfinite(largest):  # inf or NaN: a force or stiffness overflowed
+            self.unbounded = True
+            return
+        if largest == 0.0:
+            return
+        exponent = math.frexp(largest)[1]
+        if self.exponent is None or exponent > self.exponent:
+            if self.exponent is not None:
+                self.rows = np.ldexp(self.rows, self.exponent - exponent)
+            self.exponent = exponent
+        matrices = np.ldexp(matrices, -self.exponent)
+        dof_point = np.repeat(points, 2, axis=1)              # (E, 2P)
+        dof_axis = np.tile([0, 1], points.shape[1])[None, :].repeat(points.shape[0], axis=0)
+        inv_root = self.inv_root[dof_point]
+        scaled = matrices * inv_root[:, :, None] * inv_root[:, None, :]
+        column_free = self.free[dof_point, dof_axis]
+        diagonal = np.einsum("eaa->ea", scaled)
+        off = np.abs(scaled) * column_free[:, None, :]
+        value = diagonal + off.sum(axis=2) - np.abs(diagonal) * column_free
+        flat = self.rows.reshape(-1)
+        flat += np.bincount((2 * dof_point + dof_axis).ravel(), weights=value.ravel(), minlength=flat.size)
+
+    def omega(self) -> float:
+        """sqrt of the largest row over the free DOFs (rad/s); inf beyond the float range."""
+        if self.unbounded:
+            return math.inf
+        values = self.rows[self.free]
+        top = float(values.max()) if values.size else 0.0
+        if not top > 0.0 or self.exponent is None:
+            return 0.0
+        exponent = self.exponent - self.mass_exponent  # omega^2 = top 2^exponent
+        try:
+            return math.ldexp(math.sqrt(math.ldexp(top, exponent % 2)), exponent // 2)
+        except OverflowError:
+            return math.inf
 
 
 def _angle_hessian(ux, uy):
@@ -320,9 +390,7 @@ def highest_frequency(compiled: CompiledScene) -> float:
     angles = np.zeros(compiled.initial_angles.size)
     measure(sc, state, compiled.initial_angles.copy(), angles, force, elongation, moment, rotation, np.zeros(0),
             np.zeros(0))
-    free = free_dofs(compiled)
-    mass = sc.mass
-    rows = np.zeros((n, 2))  # Gershgorin row values
+    rows = _GershgorinRows(sc.mass, free_dofs(compiled))
 
     # springs: B = k_t n n^T + (F / l) (I - n n^T); element matrix [[B, -B], [-B, B]]
     kt_all = law_slopes(sc.spring_law, sc.spring_start, sc.law_pool, elongation)
@@ -336,7 +404,7 @@ def highest_frequency(compiled: CompiledScene) -> float:
         outer = nn[:, :, None] * nn[:, None, :]
         b = kt_all[lo:lo + CHUNK, None, None] * outer + g[:, None, None] * (np.eye(2) - outer)
         k = np.block([[b, -b], [-b, b]])
-        _add_gershgorin_rows(rows, np.stack([i, j], axis=1), k, mass, free)
+        rows.add(np.stack([i, j], axis=1), k)
 
     # rotational springs: k_r g g^T + M H, g and H the gradient and Hessian of
     # phi = angle(w) - angle(u) over (i, j, k), u = j - i, w = k - j
@@ -354,10 +422,9 @@ def highest_frequency(compiled: CompiledScene) -> float:
         hessian = np.block([[-hu, hu, zero], [hu, -hu + hw, -hw], [zero, -hw, hw]])
         k = kr_all[lo:lo + CHUNK, None, None] * grad[:, :, None] * grad[:, None, :] \
             + moment[lo:lo + CHUNK, None, None] * hessian
-        _add_gershgorin_rows(rows, np.stack([ri, rj, rk], axis=1), k, mass, free)
+        rows.add(np.stack([ri, rj, rk], axis=1), k)
 
-    values = rows[free]
-    return float(math.sqrt(max(values.max(), 0.0))) if values.size else 0.0
+    return rows.omega()
 
 
 def damping_rates(compiled: CompiledScene) -> tuple[float, float]:
@@ -382,9 +449,10 @@ def damping_rates(compiled: CompiledScene) -> tuple[float, float]:
 def estimate(compiled: CompiledScene, method: str | None = None) -> StableStep:
     """The stable-step estimate of `method` (default: the scene's) on the compiled scene."""
     method = method or compiled.method
-    omega = highest_frequency(compiled)
-    c_min, c_max = damping_rates(compiled)
-    step = method_limit(method, omega, c_min, c_max)
+    with np.errstate(all="ignore"):  # overflow is handled: an unbounded frequency or rate gives step 0
+        omega = highest_frequency(compiled)
+        c_min, c_max = damping_rates(compiled)
+        step = method_limit(method, omega, c_min, c_max)
     return StableStep(method, step, omega, (c_min, c_max), adaptive=METHODS[method].kind == "adaptive")
 
 
@@ -392,6 +460,8 @@ def step_warning(compiled: CompiledScene, predicted: StableStep) -> str | None:
     """The warning `fydik run` prints before starting, or None."""
     if predicted.adaptive or compiled.step <= predicted.step:
         return None
+    if predicted.beyond_floats:
+        return f"{BEYOND_FLOATS}: no step is stable, the run will probably fail at once"
     if predicted.never:
         return (f"solver.method {compiled.method} is never stable for an undamped oscillation: its energy grows "
                 f"at every step; use rk4 or verlet, or damp every point")

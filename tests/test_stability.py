@@ -331,3 +331,61 @@ def test_run_warning_and_blow_up_advice_print_the_step_rounded_down(tmp_path):
     assert "exceeds the estimated stable step 0.282 s of rk4" in warning and "try solver.step=0.28" in warning
     assert "above the stable step of rk4 estimated at 0.282 s" in error and "try solver.step=0.28" in error
     assert "0.283" not in done.stderr
+
+
+# --- any finite positive input --------------------------------------------------------
+
+EXTREMES = [1e-320, 5e-324, 1e-300, 1e-150, 1.0, 1e150, 1e300, 1.7e308]
+
+
+def one_spring(mass: float, k: float, method: str = "rk4", damping: float = 0.0):
+    """The wall-and-mass oscillator with any mass (set in the compiled scene, past the
+    validation that refuses subnormal masses): omega = sqrt(k / m) exactly for Gershgorin."""
+    text = TEN_RAD.replace("k: 100", f"k: {k!r}").replace("rk4", method)
+    if damping:
+        text += f"damping: {{c: {damping!r}}}\n"
+    compiled = compile_scene(fydik.load_text(text))
+    with np.errstate(all="ignore"):
+        masses = np.full(2, mass)
+        compiled.scene = compiled.scene._replace(mass=masses, inverse_mass=1.0 / masses)
+        if damping:
+            compiled.scene.linear_damp_cm[:] = damping * masses
+    return compiled
+
+
+@pytest.mark.parametrize("mass", EXTREMES)
+@pytest.mark.parametrize("k", EXTREMES)
+def test_the_estimate_survives_any_finite_mass_and_stiffness(mass, k):
+    """No exception, no numpy warning, and the true bound: omega = sqrt(k / m) (computed in
+    logarithms here), rk4's step 2 sqrt(2) / omega; beyond the float range (omega^2 > 1e616)
+    it says so and gives no stable step."""
+    import warnings
+
+    log_omega = 0.5 * (math.log(k) - math.log(mass))
+    omega = math.exp(log_omega) if log_omega < 709.0 else math.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        predicted = estimate(one_spring(mass, k))
+        text = predicted.describe()
+    if omega > 1.7e308:
+        assert predicted.beyond_floats and predicted.step == 0.0 and "no step is stable" in text
+        return
+    assert predicted.omega_max == pytest.approx(omega, rel=1e-12)
+    assert predicted.step == pytest.approx(2 * math.sqrt(2) / omega, rel=1e-12) or \
+        (predicted.step == 0.0 and 2 * math.sqrt(2) / omega < 5e-324)
+
+
+@pytest.mark.parametrize("method", ["euler", "heun", "verlet", "dopri5"])
+@pytest.mark.parametrize("mass, k", [(1e-300, 1e300), (1e-300, 1e-300), (1e300, 1e-300), (1e-320, 1.0)])
+def test_a_damped_estimate_is_scale_free(method, mass, k):
+    """With damping c = omega / 2 the limit is h = L / omega, L the method's limit at
+    omega = 1, c = 1/2, at any scale of omega."""
+    import warnings
+
+    omega = math.exp(0.5 * (math.log(k) - math.log(mass)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        predicted = estimate(one_spring(mass, k, method, damping=omega / 2))
+    unit = method_limit(method, 1.0, 0.5, 0.5)
+    assert predicted.damping == pytest.approx((omega / 2, omega / 2), rel=1e-12)
+    assert predicted.step * omega == pytest.approx(unit, rel=1e-9)
