@@ -507,3 +507,69 @@ def test_parse_path_errors(text, message):
     with pytest.raises(ValueError) as info:
         parse_path(text)
     assert str(info.value) == message
+
+
+# --- values beyond what the floats and the engine's integers hold (issue 13) ------------
+
+LIMITS_BASE = """\
+name: lim
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: mass, x: 1, y: 0, mass: 1, velocity: [0.1, 0]}
+springs:
+  - {points: [wall, mass], function: {type: linear, k: 100}}
+solver: {method: rk4, step: 0.01, end_time: 1}
+"""
+
+
+def limits_rejected(folder: Path, text: str, expected: list[str], overrides=(), files=None):
+    """`fydik validate` and `fydik run` (real processes) both refuse with exactly `expected`."""
+    (folder / "s.yaml").write_text(text)
+    for name, content in (files or {}).items():
+        (folder / name).write_bytes(content) if isinstance(content, bytes) else (folder / name).write_text(content)
+    sets = [arg for item in overrides for arg in ("--set", item)]
+    for command in (["validate", "s.yaml", *sets], ["run", "s.yaml", "-o", "out.nc", *sets]):
+        code, stdout, stderr, _ = run_cli(command, folder)
+        assert_rejected(code, stdout, stderr, expected)
+        assert_no_output(folder)
+
+
+@pytest.mark.parametrize("value", ["1e-320", "5e-324", "2.2e-308"])
+def test_a_subnormal_mass_is_refused(value, tmp_path):
+    limits_rejected(tmp_path, LIMITS_BASE.replace("mass: 1, velocity", f"mass: {value}, velocity"),
+                    [f"points[1].mass (line 4): must be at least 2.2e-308 kg, the least normal float (below it "
+                     f"1/mass overflows: choose units in which the masses are ordinary numbers), got {float(value)!r}"])
+
+
+def test_a_subnormal_mass_in_a_table_or_from_a_generator_is_refused(tmp_path):
+    limits_rejected(tmp_path, LIMITS_BASE.replace("  - {id: mass, x: 1, y: 0, mass: 1, velocity: [0.1, 0]}",
+                                                  "  - {table: p.csv}"),
+                    ["points[1] (line 4): p.csv row 2 (line 3), column mass: must be at least 2.2e-308 kg, the least "
+                     "normal float (below it 1/mass overflows: choose units in which the masses are ordinary "
+                     "numbers), got 9.99989e-321"],  # 1e-320 as a (subnormal) float
+                    files={"p.csv": "id,x,y,mass\nmass,1,0,1\nlight,2,0,1e-320\n"})
+    beam = ("name: b\ngenerators:\n  - {type: beam, name: b, start: [0, 0], end: [1, 0], segments: 4, EA: 1, "
+            "EI: 1, mass_per_length: 1e-310, supports: {start: clamped}}\nsolver: {step: 0.01, end_time: 1}\n")
+    limits_rejected(tmp_path, beam, ["generators[0] (line 3): the mass of point 'b.0' must be at least 2.2e-308 kg, "
+                                     "the least normal float (below it 1/mass overflows: choose units in which the "
+                                     "masses are ordinary numbers), got 1.2500000000003e-311"])
+
+
+def test_masses_whose_ratio_is_beyond_the_floats_are_refused(tmp_path):
+    limits_rejected(tmp_path, LIMITS_BASE.replace("mass: 1, fixed", "mass: 1e10, fixed")
+                    .replace("mass: 1, velocity", "mass: 1e-300, velocity"),
+                    ["points[1].mass (line 4): point 'mass' has mass 1e-300 kg and point 'wall' (points[0]) 1e+10 kg: "
+                     "their ratio is beyond the floats (> 1.8e308); choose units in which the masses are ordinary "
+                     "numbers"])
+
+
+def test_extreme_but_normal_masses_and_stiffnesses_validate(tmp_path):
+    """1e-300 kg on 1e300 N/m: omega = 1e300 rad/s, stable step ~2.8e-300 s, told as such."""
+    (tmp_path / "s.yaml").write_text(LIMITS_BASE.replace("mass: 1, velocity", "mass: 1e-300, velocity")
+                                     .replace("mass: 1, fixed", "mass: 1e-300, fixed").replace("k: 100", "k: 1e300"))
+    code, stdout, stderr, _ = run_cli(["validate", "s.yaml"], tmp_path)
+    assert code == 0 and "Traceback" not in stderr and "warning" not in stderr.lower(), stderr
+    found = re.search(r"stable step h <= (\S+) s for rk4 \(highest frequency <= (\S+) rad/s", stdout)
+    assert found, stdout
+    step, omega = map(float, found.groups())
+    assert 2.81e-300 < step <= 2 * 2**0.5 / 1e300 and 1e300 <= omega <= 1.001e300  # printed toward safety

@@ -48,6 +48,31 @@ def _positive(value: float) -> float:
     return value
 
 
+LEAST_MASS = 2.2250738585072014e-308
+"""The least normal float64 (kg): below it a mass is subnormal, its inverse overflows and
+it keeps fewer than 53 bits; no choice of units needs one."""
+SUBNORMAL_MASS = (f"must be at least {LEAST_MASS:.1e} kg, the least normal float (below it 1/mass overflows: "
+                  "choose units in which the masses are ordinary numbers)")
+
+
+def mass_problem(value: float) -> str | None:
+    """Why `value` cannot be a mass, or None: one rule for points, table rows and generators."""
+    if not value > 0:
+        return f"must be > 0, got {value!r}"
+    if not math.isfinite(value):
+        return f"must be a finite number, got {value!r}"
+    if not value >= LEAST_MASS:
+        return f"{SUBNORMAL_MASS}, got {value!r}"
+    return None
+
+
+def _mass(value: float) -> float:
+    problem = mass_problem(value)
+    if problem is not None:
+        raise PydanticCustomError("mass", problem)
+    return value
+
+
 def _non_negative(value: float) -> float:
     if not value >= 0:
         raise PydanticCustomError("non_negative", "must be >= 0, got {value}", {"value": value})
@@ -60,6 +85,8 @@ Num = Annotated[float, PlainValidator(_resolve), WithJsonSchema(_NUM_SCHEMA)]
 """A number, or an arithmetic expression over the scenario's parameters."""
 Positive = Annotated[Num, AfterValidator(_positive)]
 NonNegative = Annotated[Num, AfterValidator(_non_negative)]
+Mass = Annotated[Num, AfterValidator(_mass)]
+"""A mass (kg): > 0 and a normal float (at least LEAST_MASS)."""
 Pair = Annotated[list[Num], Field(min_length=2, max_length=2)]
 """Two numbers: [x, y]."""
 

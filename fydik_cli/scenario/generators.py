@@ -44,7 +44,7 @@ from pydantic_core import PydanticCustomError
 
 from ..errors import Problem, format_path
 from ..expressions import ExpressionError, evaluate
-from .base import NonNegative, Num, Pair, Positive, StrictModel
+from .base import NonNegative, Num, Pair, Positive, StrictModel, mass_problem
 from .laws import Law, LawRef
 from .timefunctions import TimeFunction
 
@@ -1466,6 +1466,11 @@ def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict,
                 b = _BUILDERS[gen.type](gen)
         except _GenError as exc:
             problems.append(Problem(("generators", n) + exc.where, exc.message))
+            continue
+        light = next(((p["id"], why) for p in sorted(b.points, key=lambda p: p["id"] in b.ghosts)  # ghosts last
+                      if (why := mass_problem(p["mass"])) is not None), None)
+        if light is not None:
+            problems.append(Problem(("generators", n), f"the mass of point '{light[0]}' {light[1]}"))
             continue
         total += len(b.points)
         if total > MAX_POINTS:

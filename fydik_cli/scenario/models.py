@@ -9,7 +9,7 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag, model_validator
 
-from .base import Id, NonNegative, Num, Pair, Positive, StrictModel
+from .base import Id, Mass, NonNegative, Num, Pair, Positive, StrictModel
 from .generators import Generator, Selection, Support
 from .laws import Law, LawRef
 from .metrics import Metric
@@ -44,8 +44,8 @@ class Point(StrictModel):
     """Initial x (m)."""
     y: Num
     """Initial y (m)."""
-    mass: Positive
-    """Mass (kg), > 0."""
+    mass: Mass
+    """Mass (kg), > 0 (and at least 2.2e-308, the least normal float)."""
     velocity: Pair = [0.0, 0.0]
     """Initial velocity [vx, vy] (m/s)."""
     damping: Optional[Damping] = None

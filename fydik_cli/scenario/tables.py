@@ -21,6 +21,7 @@ from typing import Optional
 import numpy as np
 
 from ..errors import Problem
+from .base import LEAST_MASS, SUBNORMAL_MASS
 
 FLOAT, ID, TEXT, BOOL = "number", "id", "text", "true/false"
 EXAMPLES = 3
@@ -538,6 +539,7 @@ def _points(base: _Table, columns: dict, report: _Report) -> PointTable:
     size = ids.size
     x, y, mass = (_number(report, columns, name, size, required=True) for name in ("x", "y", "mass"))
     report.rows(np.isfinite(mass) & ~(mass > 0), "mass", "must be > 0", mass)
+    report.rows((mass > 0) & (mass < LEAST_MASS), "mass", SUBNORMAL_MASS, mass)
     vx = _number(report, columns, "vx", size, 0.0)
     vy = _number(report, columns, "vy", size, 0.0)
     fixed = np.zeros((size, 4), dtype=bool)

@@ -766,8 +766,23 @@ def _points(scenario: Scenario, tables: Tables, add, problems) -> tuple[PointCol
     for (n, row), motion in tables.prescribed.items():
         if n in starts:
             prescribed[starts[n] + row] = motion
+    if total and not math.isfinite(float(mass.max()) / float(mass.min())):
+        problems.append(_mass_ratio_problem(mass, ids, layout))
     columns = PointColumns(x, y, mass, vx, vy, fixed, damping, dict(sorted(prescribed.items())))
     return columns, ids, _Lookup(index, int_keys if all_int and total else None)
+
+
+def _mass_ratio_problem(mass: np.ndarray, ids: list[str], layout: _Layout) -> Problem:
+    """The lightest point, when the heaviest is more than ~1.8e308 times heavier: a ratio
+    beyond the floats, which no scene in any units has (it is a typo or a unit slip)."""
+    light, heavy = int(np.argmin(mass)), int(np.argmax(mass))
+    k = bisect_right(layout.starts, light) - 1
+    table = layout.tables[k]
+    path = ("points", layout.items[k]) + (("mass",) if table is None else ())
+    where = "" if table is None else f"{table.where(light - layout.starts[k])}, column mass: "
+    return Problem(path, f"{where}point '{ids[light]}' has mass {mass[light]:g} kg and point '{ids[heavy]}' "
+                         f"({layout.describe(heavy)}) {mass[heavy]:g} kg: their ratio is beyond the floats "
+                         f"(> 1.8e308); choose units in which the masses are ordinary numbers")
 
 
 def _joint(s1: int, s2: int, spring_i: np.ndarray, spring_j: np.ndarray) -> RotationalJoint | None:
