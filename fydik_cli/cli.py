@@ -234,13 +234,15 @@ def _progress(console, end_time: float):
 def validate(scenario: ScenarioArg, set_: SetOption = None):
     """Check a scenario and print a summary of what it declares and what a run will cost."""
     from .compile import compile_scene
-    from .summary import describe
+    from .summary import describe, warnings
 
     loaded = _load(scenario, set_)
     compiled = compile_scene(loaded)
     typer.echo(f"{scenario}: valid")
     for line in describe(loaded, compiled):
         typer.echo(f"  {line}")
+    for line in warnings(compiled):
+        _warn(line)
 
 
 @app.command()

@@ -15,6 +15,7 @@ from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario
 from .scenario import laws as law_models
+from .scenario import timeline
 from .scenario import timefunctions as tf_models
 from .scenario.models import Scenario
 
@@ -25,7 +26,6 @@ and 32-bit, so that the element loops read less memory (~5 % at 10^5 points; a s
 of 2^32 points or more gets 64-bit indices)."""
 FLOAT = np.float64
 TWO_PI = 2.0 * math.pi
-DEFAULT_FRAMES = 1000
 
 
 @dataclass
@@ -279,13 +279,8 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
 
     state = np.concatenate([x0, y0, vx0, vy0, np.zeros(codes.N_AUX)])
     solver = sc.solver
-    total_steps = max(1, math.ceil(solver.end_time / solver.step - 1e-9))
-    if sc.output.every is not None:
-        every = sc.output.every
-    elif sc.output.dt is not None:
-        every = max(1, round(sc.output.dt / solver.step))
-    else:
-        every = max(1, math.ceil(total_steps / DEFAULT_FRAMES))
+    total_steps = timeline.total_steps(solver)  # at most 2^53: validated (scenario/timeline.py)
+    every = timeline.frame_every(solver, sc.output, total_steps)
     features = {
         "damping": bool(damp[0].size or linear_point.size),
         "nonlinear_damping": bool(damp[0].size),

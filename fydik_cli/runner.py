@@ -235,6 +235,7 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
         write_failure
     from .engine.rhs import measure
     from .output import NetcdfWriter, output_path, provenance
+    from .cost import long_run_warning
     from .stability import estimate, step_warning
 
     out = loaded.scenario.output
@@ -248,9 +249,9 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     compiled = compile_scene(loaded)
     variables = list(out.variables or VARIABLES)
     predicted = estimate(compiled)
-    warning = step_warning(compiled, predicted)
-    if warning is not None and notice is not None:
-        notice(warning)
+    for warning in (step_warning(compiled, predicted), long_run_warning(compiled)):
+        if warning is not None and notice is not None:
+            notice(warning)
     threads = compiled.scene.buffer_x.shape[0]
     if threads > 1 and notice is not None and compiled.n_points < PARALLEL_FROM_POINTS:
         notice(f"solver.threads = {threads} on {compiled.n_points} points: the parallel engine pays off from "

@@ -4,10 +4,11 @@ from __future__ import annotations
 import math
 
 from .compile import CompiledScene
+from .cost import long_run_warning
 from .scenario import LoadedScenario
 from .runner import Frames
 from .solvers import METHODS
-from .stability import bound_text, estimate
+from .stability import estimate
 
 
 def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
@@ -29,7 +30,7 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     if not predicted.adaptive and compiled.step > predicted.step:
         stable += f" -- the step {compiled.step:g} s EXCEEDS it"
     elif not predicted.adaptive and math.isfinite(predicted.step):
-        stable += f"; the step is {bound_text(compiled.step / predicted.step, 'up', 2)} of it"
+        stable += f"; the step is {compiled.step / predicted.step:.2g} of it"
     return [
         f"name: {sc.name}",
         f"points: {compiled.n_points}, springs: {len(compiled.spring_ids)}, "
@@ -49,3 +50,9 @@ def _size(nbytes: float) -> str:
             return f"{nbytes:.0f} {unit}"
         nbytes /= 1000
     return f"{nbytes:.0f} TB"
+
+
+def warnings(compiled: CompiledScene) -> list[str]:
+    """What `fydik validate` warns about besides the summary (as `fydik run` does before it starts)."""
+    return [text for text in (long_run_warning(compiled),) if text is not None]
+

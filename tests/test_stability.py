@@ -315,8 +315,6 @@ def test_validate_prints_a_stable_step_that_is_stable(tmp_path):
     assert "stable step h <= 0.282 s for rk4 (highest frequency <= 10 rad/s" in done.stdout
     # what is printed is stable, the value rounded to nearest is not
     assert amplification_excess("rk4", 0.282, 10.0, 0.0) <= 1e-12 < amplification_excess("rk4", 0.283, 10.0, 0.0)
-    done = fydik_process(["validate", "ten.yaml", "--set", "solver.step=0.2828"], tmp_path)
-    assert "the step is 1 of it" in done.stdout  # 0.99985: a ratio to the limit rounds up
     done = fydik_process(["validate", str(OSCILLATOR)], tmp_path)
     assert "highest frequency <= 6.284 rad/s" in done.stdout  # 2 pi = 6.28318…: a bound rounds up
 

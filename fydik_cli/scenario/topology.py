@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import Problem
 from ..expressions import CONSTANTS, FUNCTIONS
+from . import timeline
 from .models import PointsFromTable, RotationalSpringsFromTable, Scenario, SpringsFromTable
 from .tables import STATE_VARIABLES, Tables, _Table, factorize, id_strings, row_problem
 
@@ -638,15 +639,8 @@ def resolve(scenario: Scenario, tables: Tables | None = None) -> tuple[Topology,
     for n, load in enumerate(scenario.loads):
         point_ref(("loads", n, "point"), load.point)
 
-    solver, output = scenario.solver, scenario.output
-    if solver.step > solver.end_time:
-        add(("solver", "step"), f"step {solver.step:g} is larger than end_time {solver.end_time:g}")
-    if output.dt is not None:
-        ratio = output.dt / solver.step
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            lower = max(1, math.floor(ratio)) * solver.step
-            add(("output", "dt"), f"{output.dt:g} is not a whole multiple of solver.step {solver.step:g} "
-                                  f"(try {lower:g} or {lower + solver.step:g})")
+    for path, message in timeline.problems(scenario.solver, scenario.output):  # counts the engine can run
+        add(path, message)
 
     if scenario.metrics:
         from .metrics import metric_problems
