@@ -573,3 +573,63 @@ def test_extreme_but_normal_masses_and_stiffnesses_validate(tmp_path):
     assert found, stdout
     step, omega = map(float, found.groups())
     assert 2.81e-300 < step <= 2 * 2**0.5 / 1e300 and 1e300 <= omega <= 1.001e300  # printed toward safety
+
+
+TOO_MANY_STEPS = ("solver.step (line 7): end_time / step = {ratio} steps, more than 2^53 = 9e+15: beyond it the "
+                  "steps' times cannot be told apart in float64 (and no run could take them: 10^15 steps take years); "
+                  "raise solver.step or lower solver.end_time")
+
+
+@pytest.mark.parametrize("solver, ratio", [
+    ("{method: rk4, step: 0.01, end_time: 1.0e+300}", "1e+302"),
+    ("{method: rk4, step: 1.0e-300, end_time: 1}", "1e+300"),
+    ("{method: dopri5, step: 1.0e-300, end_time: 1}", "1e+300"),
+    ("{method: verlet, step: 5.0e-324, end_time: 1.0e+300}", "inf"),
+    ("{method: rk4, step: 1, end_time: 36028797018963968}", "3.6e+16"),  # 2^55
+])
+def test_more_steps_than_the_engine_counts_are_refused(solver, ratio, tmp_path):
+    """Was valid for `validate` and a numba TypingError at run time."""
+    limits_rejected(tmp_path, LIMITS_BASE.replace("{method: rk4, step: 0.01, end_time: 1}", solver),
+                    [TOO_MANY_STEPS.format(ratio=ratio)])
+
+
+@pytest.mark.parametrize("output", ["{every: 100000000000000000000000000}", "{dt: 1.0e+300}", "{dt: 1.0e+308}"])
+def test_a_frame_interval_beyond_the_run_writes_the_first_and_last_frames(output, tmp_path):
+    """output.every = 10^26 was a numba TypingError, dt = 1e308 an OverflowError."""
+    import xarray as xr
+
+    (tmp_path / "s.yaml").write_text(LIMITS_BASE + f"output: {output}\n")
+    code, stdout, stderr, _ = run_cli(["run", "s.yaml", "-o", "out.nc", "-q"], tmp_path)
+    assert code == 0 and "Traceback" not in stderr, stderr
+    with xr.open_dataset(tmp_path / "out.nc", decode_times=False) as ds:
+        assert ds["time"].values.tolist() == [0.0, 1.0]
+
+
+def test_a_run_of_years_is_warned_about_by_validate_and_before_run(tmp_path):
+    """10^14 steps are representable (so not an error) but absurd: the predicted time is
+    told by `validate`, and by `run` before it starts (the run is then stopped here)."""
+    (tmp_path / "s.yaml").write_text(LIMITS_BASE.replace("step: 0.01", "step: 1.0e-14"))
+    code, stdout, stderr, _ = run_cli(["validate", "s.yaml"], tmp_path)
+    assert code == 0, stderr
+    warning = [line for line in stderr.splitlines() if line.startswith("warning: ")]
+    assert len(warning) == 1 and warning[0].startswith("warning: end_time / step = 1e+14 steps (4e+14 force "
+                                                       "evaluations of about "), stderr
+    assert re.search(r"the run would take about [\d.]+ years on one thread; check solver.step \(1e-14 s\) and "
+                     r"solver.end_time \(1 s\)$", warning[0]), warning[0]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
+    process = subprocess.Popen([sys.executable, "-m", "fydik_cli", "run", "s.yaml", "-o", "out.nc", "-q",
+                                "--checkpoint-every", "off"], cwd=tmp_path, env=env, stderr=subprocess.PIPE,
+                               text=True)
+    import threading
+
+    deadline = threading.Timer(SUBPROCESS_TIMEOUT, process.kill)  # a real hang only
+    deadline.start()
+    try:
+        first = process.stderr.readline()  # blocks until the warning (or the process ends)
+    finally:
+        deadline.cancel()
+        process.kill()
+        process.wait()
+    assert first.startswith("warning: end_time / step = 1e+14 steps") and "years on one thread" in first, first
+    code, stdout, stderr, _ = run_cli(["validate", "s.yaml", "--set", "solver.step=1e-6"], tmp_path)
+    assert code == 0 and "warning" not in stderr, stderr  # 10^6 steps: seconds
