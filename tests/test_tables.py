@@ -541,3 +541,171 @@ def test_object_arrays_and_netcdf_dimensions_are_explained(tmp_path):
             ds.createVariable(name, "f8", (dim,))[:] = np.arange(3.0) + (name == "mass")
     with pytest.raises(ScenarioError, match=r"the variables lie along different dimensions \(a, b\)"):
         load_text(BAD_YAML.format(points="two.nc", springs="springs.csv", rest=""), folder=tmp_path)
+
+
+# --- column kinds, empty tables (issue 13) ----------------------------------------------------
+
+def cli_process(args, cwd):
+    import os
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    env = dict(os.environ, PYTHONPATH=str(root))
+    return subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+def point_columns(**changed):
+    columns = {"id": np.array([0, 1, 2]), "x": np.array([0.0, 1.0, 2.0]), "y": np.zeros(3), "mass": np.ones(3)}
+    columns.update(changed)
+    return columns
+
+
+def write_columns(path: Path, columns: dict) -> None:
+    """An .npz, or a netCDF file of one variable per column along 'row' (text as strings)."""
+    if path.suffix == ".npz":
+        np.savez(path, **columns)
+        return
+    import netCDF4
+
+    with netCDF4.Dataset(path, "w", auto_complex=True) as ds:
+        ds.createDimension("row", len(next(iter(columns.values()))))
+        for name, values in columns.items():
+            if values.dtype.kind in "US":
+                ds.createVariable(name, str, ("row",))[:] = values.astype(str).astype(object)
+            else:
+                ds.createVariable(name, values.dtype, ("row",))[:] = values
+
+
+WRONG_KINDS = [
+    ("x", np.array([0, 1 + 2j, 2]), "complex numbers (complex128)", "numbers (floating point or integers)", "npz"),
+    ("x", np.array(["2001-01-01", "2001-01-02", "2001-01-03"], dtype="datetime64[D]"),
+     "dates and times (datetime64[D])", "numbers (floating point or integers)", "npz"),
+    ("mass", np.array([1, 2, 3], dtype="timedelta64[s]"), "time differences (timedelta64[s])",
+     "numbers (floating point or integers)", "npz"),
+    ("y", np.zeros(3, dtype=[("a", "f8"), ("b", "f8")]), "records (fields a, b)",
+     "numbers (floating point or integers)", "npz"),
+    ("x", np.array([True, False, True]), "true/false values (bool)", "numbers (floating point or integers)", "npz"),
+    ("id", np.array([True, False, True]), "true/false values (bool)", "ids (integers or text)", "npz"),
+    ("fixed", np.array([1, 0, 1]), "integers (int64)", "text", "npz"),
+    ("fixed_x", np.array([0, 1j, 0]), "complex numbers (complex128)", "true/false values (bool, 0 / 1 or text)",
+     "npz"),
+    ("x", np.array([0, 1 + 2j, 2]), "complex numbers (complex128)", "numbers (floating point or integers)", "nc"),
+]
+
+
+@pytest.mark.parametrize("column, values, holds, takes, ext", WRONG_KINDS,
+                         ids=[f"{c[0]}-{c[1].dtype}-{c[4]}" for c in WRONG_KINDS])
+def test_a_column_of_the_wrong_kind_is_an_error_naming_file_and_column(column, values, holds, takes, ext, tmp_path):
+    """Was: a complex x taken without its imaginary part (and a numpy warning), datetime64
+    taken as days."""
+    import warnings
+
+    write_columns(tmp_path / f"p.{ext}", point_columns(**{column: values}))
+    (tmp_path / "springs.csv").write_text(SPRINGS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ScenarioError) as info:
+            load_text(BAD_YAML.format(points=f"p.{ext}", springs="springs.csv", rest=""), folder=tmp_path)
+    assert [str(p) for p in info.value.problems] == [
+        f"points[1] (line 5): p.{ext}: column '{column}' holds {holds}; it takes {takes}"]
+
+
+def test_a_complex_column_through_the_cli_is_refused_without_a_warning(tmp_path):
+    write_columns(tmp_path / "p.npz", point_columns(x=np.array([0, 1 + 2j, 2])))
+    (tmp_path / "springs.csv").write_text(SPRINGS)
+    (tmp_path / "s.yaml").write_text(BAD_YAML.format(points="p.npz", springs="springs.csv", rest=""))
+    for command in (["validate", "s.yaml"], ["run", "s.yaml", "-o", "out.nc"]):
+        done = cli_process(command, tmp_path)
+        assert done.returncode == 2 and "Traceback" not in done.stderr and "Warning" not in done.stderr, done.stderr
+        assert "p.npz: column 'x' holds complex numbers (complex128)" in done.stderr
+    assert not list(tmp_path.glob("*.nc"))
+
+
+@pytest.mark.parametrize("ext", ["npz", "nc"])
+def test_every_accepted_kind_reads_to_its_value(ext, tmp_path):
+    """Numbers from any integer or float type; ids from integers (uint64 beyond int64 as
+    text, as a CSV reads them: wrapped, they were negative), whole floats, text; flags
+    from bool, 0 / 1 or text; references to such ids resolve."""
+    big = 2**63 + 5
+    write_columns(tmp_path / f"p.{ext}", {
+        "id": np.array([big, 1, 2], dtype=np.uint64), "x": np.array([0, 1, 2], dtype=np.int32),
+        "y": np.array([0, 0.5, 1], dtype=np.float32), "mass": np.array([1, 2, 3], dtype=np.uint8),
+        "fixed_x": np.array([1, 0, 0], dtype=np.int8), "fixed_y": np.array(["true", "no", "0"])})
+    write_columns(tmp_path / f"s.{ext}", {"point1": np.array([big, 1], dtype=np.uint64),
+                                          "point2": np.array([1, 2], dtype=np.uint64)})
+    text = BAD_YAML.format(points=f"p.{ext}", springs=f"s.{ext}", rest="")
+    loaded = load_text(text, folder=tmp_path)
+    assert list(loaded.topology.point_ids) == ["yaml", str(big), "1", "2"]
+    points = loaded.topology.points
+    assert points.x.tolist() == [9, 0, 1, 2] and points.y.tolist() == [9, 0, 0.5, 1]
+    assert points.mass.tolist() == [1, 1, 2, 3]
+    assert points.fixed[:, :2].tolist() == [[False, False], [True, True], [False, False], [False, False]]
+    assert list(loaded.topology.spring_ids) == [f"{big}-1", "1-2"]
+    assert loaded.topology.springs.i.tolist() == [1, 2] and loaded.topology.springs.j.tolist() == [2, 3]
+    write_columns(tmp_path / f"p.{ext}", point_columns(id=np.array([0.0, 1.0, 2.0])))
+    write_columns(tmp_path / f"s.{ext}", {"point1": np.array(["0", "1"]), "point2": np.array([b"1", b"2"])})
+    assert list(load_text(text, folder=tmp_path).topology.point_ids) == ["yaml", "0", "1", "2"]
+
+
+def test_a_variable_length_netcdf_column_is_an_error(tmp_path):
+    import netCDF4
+
+    with netCDF4.Dataset(tmp_path / "p.nc", "w") as ds:
+        ds.createDimension("row", 2)
+        vlen = ds.createVLType(np.float64, "ragged")
+        x = ds.createVariable("x", vlen, ("row",))
+        x[0], x[1] = np.array([0.0]), np.array([1.0, 2.0])
+        for name in ("id", "y", "mass"):
+            ds.createVariable(name, "f8", ("row",))[:] = [1.0, 2.0]
+    (tmp_path / "s.yaml").write_text(BAD_YAML.format(points="p.nc", springs="springs.csv", rest=""))
+    (tmp_path / "springs.csv").write_text("point1,point2\n1,2\n")
+    done = cli_process(["validate", "s.yaml"], tmp_path)
+    assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+    assert done.stderr.splitlines()[1:] == ["  points[1].table (line 5): p.nc: column 'x' is a variable-length netCDF "
+                                            "variable (a vlen of float64): a column holds one value per row"]
+
+
+def empty_tables(folder: Path) -> dict[str, str]:
+    """A table of no rows in each format: a header-only CSV, zero-length arrays, a zero-length dimension."""
+    (folder / "empty.csv").write_text("id,x,y,mass\n")
+    write_columns(folder / "empty.npz", point_columns(id=np.zeros(0, int), x=np.zeros(0), y=np.zeros(0),
+                                                      mass=np.zeros(0)))
+    write_columns(folder / "empty.nc", point_columns(id=np.zeros(0, int), x=np.zeros(0), y=np.zeros(0),
+                                                     mass=np.zeros(0)))
+    return {"csv": "empty.csv", "npz": "empty.npz", "nc": "empty.nc"}
+
+
+@pytest.mark.parametrize("ext", ["csv", "npz", "nc"])
+def test_an_empty_points_table_is_an_error_alone_or_among_other_points(ext, tmp_path):
+    """Was: a scene of 0 points that ran and exited 0. An empty table is an error even
+    beside other points: it stands for elements, and none is a failed export or the wrong
+    file (declaring none is leaving the item out)."""
+    name = empty_tables(tmp_path)[ext]
+    alone = f"name: e\npoints:\n  - {{table: {name}}}\nsolver: {{step: 0.01, end_time: 0.1}}\n"
+    message = (f"{name}: the table has no rows: a table item stands for one point per row (to declare none, "
+               "leave the item out)")
+    for text, line in ((alone, f"points[0] (line 3): {message}"),
+                       (BAD_YAML.format(points=name, springs="springs.csv", rest=""),
+                        f"points[1] (line 5): {message}")):
+        (tmp_path / "springs.csv").write_text("point1,point2\nyaml,yaml2\n")
+        (tmp_path / "s.yaml").write_text(text)
+        for command in (["validate", "s.yaml"], ["run", "s.yaml", "-o", "out.nc"]):
+            done = cli_process(command, tmp_path)
+            assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+            assert line in done.stderr.splitlines()[1:] or f"  {line}" in done.stderr.splitlines(), done.stderr
+        assert not (tmp_path / "out.nc").exists()
+
+
+def test_empty_spring_tables_and_files_without_columns_are_errors(tmp_path):
+    (tmp_path / "points.csv").write_text(POINTS)
+    (tmp_path / "springs.csv").write_text("point1,point2\n")
+    np.savez(tmp_path / "nothing.npz")
+    assert problems(tmp_path, springs="point1,point2\n") == [
+        "springs[0] (line 7): springs.csv: the table has no rows: a table item stands for one spring per row "
+        "(to declare none, leave the item out)"]
+    with pytest.raises(ScenarioError) as info:
+        load_text(BAD_YAML.format(points="nothing.npz", springs="springs.csv", rest=""), folder=tmp_path)
+    assert str(info.value.problems[0]) == ("points[1] (line 5): nothing.npz: the file holds no columns (required: "
+                                           "id, x, y, mass)")

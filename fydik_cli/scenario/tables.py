@@ -24,6 +24,18 @@ from ..errors import Problem
 from .base import LEAST_MASS, SUBNORMAL_MASS
 
 FLOAT, ID, TEXT, BOOL = "number", "id", "text", "true/false"
+ACCEPTED_KINDS = {FLOAT: "fiuUS", ID: "fiuUS", TEXT: "US", BOOL: "bfiuUS"}
+"""The numpy dtype kinds each kind of column takes (numbers: floating point or integers;
+ids: integers, whole floating-point numbers or text; true/false: bool, 0 / 1 or text; text
+in a number column is parsed, as a CSV's always is). Every other kind is an error naming
+the file and the column: complex numbers (their imaginary part would be dropped), dates
+and times (datetime64 would count days), records, Python objects."""
+TAKES = {FLOAT: "numbers (floating point or integers)", ID: "ids (integers or text)", TEXT: "text",
+         BOOL: "true/false values (bool, 0 / 1 or text)"}
+DTYPE_KINDS = {"b": "true/false values", "i": "integers", "u": "unsigned integers", "f": "floating-point numbers",
+               "c": "complex numbers", "M": "dates and times", "m": "time differences", "U": "text", "S": "bytes",
+               "O": "Python objects", "V": "records"}
+INT64_MAX = np.iinfo(np.int64).max
 EXAMPLES = 3
 """Rows quoted besides the first when many rows share a problem."""
 FORMATS = {".csv": "csv", ".npz": "npz", ".nc": "netcdf", ".nc4": "netcdf"}
@@ -49,6 +61,7 @@ COLUMNS = {
                            Column("rest_angle", FLOAT), Column("function", TEXT), Column("correct_angle", BOOL)),
 }
 """The columns of each kind of table; a table's other columns are errors (a typo is never ignored)."""
+ELEMENT = {"points": "point", "springs": "spring", "rotational_springs": "rotational spring"}
 NAN_IS_DEFAULT = ("rest_length", "rest_angle")
 """Columns where NaN (as well as an empty field or a missing netCDF value) means: the default."""
 ROTATIONAL_BY_POINTS, ROTATIONAL_BY_SPRINGS = ("point_i", "point_j", "point_k"), ("spring1", "spring2")
@@ -246,10 +259,16 @@ def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tupl
     if report.problems:
         return None, report.problems
     table = {"points": _points, "springs": _springs, "rotational_springs": _rotational}[key](base, columns, report)
+    if not report.problems and len(table) == 0:
+        report.file(f"the table has no rows: a table item stands for one {ELEMENT[key]} per row (to declare none, "
+                    "leave the item out)")
     return (table if not report.problems else None), report.problems
 
 
 def _column_problems(key: str, columns: dict, spec: dict, table: _Table, path: tuple) -> list[Problem]:
+    required = ", ".join(c.name for c in spec.values() if c.required) or "point_i, point_j, point_k or spring1, spring2"
+    if not columns:
+        return [Problem(path, f"{table.file}: the file holds no columns (required: {required})")]
     problems = []
     names = ", ".join(spec)
     for name in columns:
@@ -281,6 +300,13 @@ def _column_problems(key: str, columns: dict, spec: dict, table: _Table, path: t
         if np.ndim(values) != 1:
             problems.append(Problem(path, f"{table.file}: column '{name}' must be one-dimensional, "
                                           f"got shape {np.shape(values)}"))
+    for name, values in known.items():
+        dtype = np.asarray(np.ma.getdata(values)).dtype
+        kind = spec[name].kind
+        if dtype.kind not in ACCEPTED_KINDS[kind]:
+            detail = f"fields {', '.join(dtype.names)}" if dtype.names else str(dtype)
+            problems.append(Problem(path, f"{table.file}: column '{name}' holds {DTYPE_KINDS.get(dtype.kind, 'values')} "
+                                          f"({detail}); it takes {TAKES[kind]}"))
     sizes = {name: np.shape(values)[0] for name, values in known.items() if np.ndim(values) == 1}
     if len(set(sizes.values())) > 1:
         short, long = min(sizes, key=sizes.get), max(sizes, key=sizes.get)
@@ -397,7 +423,10 @@ def _read_netcdf(file: Path, spec: dict) -> _Raw:
     import netCDF4
 
     try:
-        ds = netCDF4.Dataset(file, "r")
+        try:
+            ds = netCDF4.Dataset(file, "r", auto_complex=True)  # complex numbers as such, not as records
+        except TypeError:  # netCDF4 < 1.7: complex variables read as records (refused as well)
+            ds = netCDF4.Dataset(file, "r")
     except OSError as exc:
         raise _Unreadable(f"not a netCDF file ({exc})") from None
     columns, dims = {}, {}
@@ -405,11 +434,20 @@ def _read_netcdf(file: Path, spec: dict) -> _Raw:
         for name, var in ds.variables.items():
             if var.dimensions == (name,) and name not in spec:
                 continue  # a coordinate variable
+            if name not in spec:
+                columns[name] = np.zeros(0)  # reported as unknown; its values are never read
+                continue
+            if isinstance(var.datatype, netCDF4.VLType) and var.dtype is not str:
+                raise _Unreadable(f"column '{name}' is a variable-length netCDF variable (a vlen of "
+                                  f"{np.dtype(var.dtype)}): a column holds one value per row")
             values = var[:]
             if var.dtype == "S1" and values.ndim == 2:  # text as a character array
                 values = netCDF4.chartostring(values)
             elif var.dtype is str or getattr(values, "dtype", None) == object:
-                values = np.asarray(values, dtype=str)
+                try:
+                    values = np.asarray(values, dtype=str)
+                except (TypeError, ValueError):
+                    raise _Unreadable(f"column '{name}' holds values that are neither numbers nor text") from None
             columns[name] = values
             dims[name] = var.dimensions[0] if var.dimensions else None
     used = {dim for name, dim in dims.items() if name in spec}
@@ -479,26 +517,21 @@ def _convert(values, column: Column, report: _Report):
         return numbers, (blank if blank.any() else None)
     if blank is not None and not blank.any():
         blank = None
-    if values.dtype.kind == "b":
-        if kind == BOOL:
-            return values.astype(bool), blank
-        report.rows(np.ones(values.size, dtype=bool), name, {ID: "must be an id (an integer or text)",
-                                                             FLOAT: "must be a number"}.get(kind, "must be text"),
-                    values)
-        return values, blank
+    # numbers, true/false and ids (text columns hold text: ACCEPTED_KINDS saw to that)
     if kind == FLOAT:
         return values.astype(np.float64), blank
     if kind == BOOL:
-        report.rows(~np.isin(values, (0, 1)), name, "must be true or false (or 1 / 0)", values)
+        if values.dtype.kind != "b":
+            report.rows(~np.isin(values, (0, 1)), name, "must be true or false (or 1 / 0)", values)
         return values.astype(bool), blank
-    if kind == TEXT:
-        report.rows(np.ones(values.size, dtype=bool), name, "must be text", values)
-        return values, blank
-    # ids: integers as they are, whole floating-point numbers as integers
+    # ids: integers as they are, whole floating-point numbers as integers, unsigned integers
+    # beyond int64 as text (as a CSV and the YAML read them: wrapped, they would turn negative)
     if values.dtype.kind == "f":
         whole = np.isfinite(values) & (np.floor(values) == values) & (np.abs(values) < 2.0**63)
         report.rows(~whole if blank is None else ~whole & ~blank, name, "an id must be an integer or text", values)
         return np.where(whole, values, 0).astype(np.int64), blank
+    if values.dtype.kind == "u" and values.size and int(values.max()) > INT64_MAX:
+        return values.astype(str), blank
     return values.astype(np.int64), blank
 
 
