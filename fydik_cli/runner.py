@@ -618,8 +618,7 @@ def _failure(integrator: _Integrator, predicted, status: int, step: int, element
         accepted, rejected = integrator.counts()
         where = f"t = {t:g} s (after {accepted} accepted and {rejected} rejected steps)"
     if status == DEGENERATE_SPRING:
-        return RunError(f"spring '{compiled.spring_ids[element]}' has zero length at {where}: "
-                        "its two points coincide")
+        return RunError(_degenerate(integrator, element, where))
     if status == STEP_TOO_SMALL:
         return RunError(f"dopri5 could not meet rtol = {compiled.rtol:g}, atol = {compiled.atol:g} at {where}: "
                         f"the step fell below {compiled.step * 1e-12:.3g} s; loosen solver.rtol/atol, or look for "
@@ -633,6 +632,23 @@ def _failure(integrator: _Integrator, predicted, status: int, step: int, element
     else:
         what = f"the state became non-finite at {where}"
     return RunError(f"{what}{largest}; {_advice(compiled, predicted)}")
+
+
+def _degenerate(integrator: _Integrator, spring: int, where: str) -> str:
+    """The message of DEGENERATE_SPRING: which spring, how short it was, why that stops the run."""
+    from .engine.codes import DEGENERATE_FRACTION
+
+    compiled = integrator.compiled
+    sc, n = compiled.scene, compiled.n_points
+    i, j = int(sc.spring_i[spring]), int(sc.spring_j[spring])
+    state = integrator.state
+    length = math.hypot(state[j] - state[i], state[n + j] - state[n + i])
+    return (f"spring '{compiled.spring_ids[spring]}' collapsed at {where}: in an evaluation of this step it was "
+            f"shorter than {DEGENERATE_FRACTION:g} of its rest length {sc.spring_rest[spring]:g} m (at the start of "
+            f"the step it was {length:.3g} m long), where its two points nearly coincide and its direction is lost "
+            f"in round-off; "
+            f"the structure has collapsed there (a load beyond what it carries, a step far too large, or a point "
+            f"driven onto another)")
 
 
 def _largest_force(integrator: _Integrator) -> str:

@@ -8,6 +8,7 @@ and runs of the engine just below and above the predicted limits.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -387,3 +388,52 @@ def test_a_damped_estimate_is_scale_free(method, mass, k):
     unit = method_limit(method, 1.0, 0.5, 0.5)
     assert predicted.damping == pytest.approx((omega / 2, omega / 2), rel=1e-12)
     assert predicted.step * omega == pytest.approx(unit, rel=1e-9)
+
+
+# --- a collapsed spring stops the run -------------------------------------------------
+
+COLLAPSE = """\
+name: collapse
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: mass, x: 1, y: 0, mass: 1, prescribed: {x: {type: ramp, duration: 0.5, amplitude: -0.999999999}}}
+springs:
+  - {id: s, points: [wall, mass], function: {type: linear, k: 100}}
+solver: {method: rk4, step: 0.01, end_time: 1}
+"""
+"""The mass is driven to 1e-9 m from the wall (a millionth of a millionth of the rest
+length 1 m) and held there: the spring went on at 1e-9 m before (only exactly zero
+stopped a run)."""
+
+
+@pytest.mark.parametrize("method", ["euler", "heun", "rk4", "verlet", "dopri5"])
+@pytest.mark.parametrize("law", ["{type: linear, k: 100}", "{type: polynomial, coefficients: [0, 100, 0, 5]}",
+                                 "{type: brittle, k: 100, tension_limit: 10}"])
+def test_a_spring_shorter_than_a_millionth_of_its_rest_length_stops_the_run(method, law):
+    text = COLLAPSE.replace("{type: linear, k: 100}", law).replace("rk4", method)
+    with pytest.raises(RunError) as info:
+        fydik.simulate(fydik.load_text(text))
+    message = str(info.value)
+    # the step that reaches t = 0.5 s (euler evaluates at its start, the others within it too)
+    assert re.match(r"spring 's' collapsed at t = 0\.(49|5) s \(", message), message
+    assert "shorter than 1e-06 of its rest length 1 m" in message, message
+
+
+def test_a_slack_cable_may_pass_through_any_length():
+    """No force, no direction needed: a tension-only spring at 1e-9 m is no failure."""
+    ds = fydik.simulate(fydik.load_text(COLLAPSE.replace("{type: linear, k: 100}", "{type: tension_only, k: 100}")))
+    assert ds["spring_elongation"].values[-1, 0] + 1.0 == pytest.approx(1e-9, abs=1e-12)
+
+
+def test_a_collapse_through_the_cli_names_the_spring_and_keeps_the_frames(tmp_path):
+    (tmp_path / "c.yaml").write_text(COLLAPSE)
+    done = fydik_process(["run", "c.yaml", "-q", "-o", "c.nc"], tmp_path)
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
+    assert done.stderr.splitlines()[0] == (
+        "error: spring 's' collapsed at t = 0.49 s (step 49): in an evaluation of this step it was shorter than "
+        "1e-06 of its rest length 1 m (at the start of the step it was 0.02 m long), where its two points nearly "
+        "coincide and its direction is lost in round-off; the structure has collapsed there (a load beyond what it "
+        "carries, a step far too large, or a point driven onto another)")
+    assert not (tmp_path / "c.nc").exists()
+    with xr.open_dataset(tmp_path / "c.partial.nc", decode_times=False) as ds:
+        assert ds.sizes["time"] == 50 and ds.attrs["fydik_status"].startswith("failed: spring 's' collapsed")

@@ -10,7 +10,7 @@ over the positions and velocities that are not prescribed (prescribed ones are i
 not integrated; the energy integrals are passive and not controlled). A step with
 err <= 1 is accepted; the next step is h * min(FAC_MAX, max(FAC_MIN, SAFETY err^(-1/5)))
 (no growth right after a rejection), capped at the nominal step. A rejected step (or one
-whose stages are not finite, or meet a zero-length spring) is retried with a smaller h and
+whose stages are not finite, or meet a degenerate spring) is retried with a smaller h and
 commits nothing: the accumulated spring angles are committed only on acceptance, from the
 FSAL evaluation at y_new.
 

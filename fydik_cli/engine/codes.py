@@ -34,6 +34,11 @@ ENERGIES = ("kinetic_energy", "elastic_energy", "damping_dissipation", "load_wor
 
 # Kernel status codes.
 OK, NON_FINITE, DEGENERATE_SPRING = 0, 1, 2
+# DEGENERATE_SPRING: a spring shorter than DEGENERATE_FRACTION of its rest length (exactly
+# zero included) while it carries a force: its direction is lost in round-off (two points
+# at 1e-17 m of each other) and a spring crushed to a millionth of its length has no
+# physical meaning either; a slack cable (no force) may pass through any length.
+DEGENERATE_FRACTION = 1e-6
 # ENERGY_GROWTH: kinetic + elastic grew beyond what the initial state, loads and supports
 # supplied (engine/guard.py); STEP_TOO_SMALL: the adaptive step fell below its floor.
 ENERGY_GROWTH, STEP_TOO_SMALL = 3, 4

@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
+from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, DEGENERATE_FRACTION, HISTORY, OK, PLASTIC
 from .atan2 import atan2
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .jit import internal, kernel
@@ -108,7 +108,8 @@ def add_pair(i, j, gx, gy, fx, fy):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
-    """F = k (l − l0) along each linear spring; returns OK or 1 + a zero-length spring."""
+    """F = k (l − l0) along each linear spring; returns OK or 1 + a degenerate spring
+    (shorter than DEGENERATE_FRACTION of its rest length: codes.py)."""
     status = OK
     si, sj, k, rest = sc.linear_spring_i, sc.linear_spring_j, sc.linear_spring_k, sc.linear_spring_rest
     lo, hi = part(si.size, c, parts)
@@ -116,11 +117,20 @@ def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         i, j = si[q], sj[q]
         dx, dy = x[j] - x[i], y[j] - y[i]
         length = math.sqrt(dx * dx + dy * dy)
-        if not length > 0.0:
+        rest_length = rest[q]
+        if not length > DEGENERATE_FRACTION * rest_length:
             status = 1 + sc.linear_spring[q]
-        f = k[q] * (length - rest[q]) / length
+        f = k[q] * (length - rest_length) / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def degenerate(length, rest_length, force):
+    """A spring of a nonlinear or history law is degenerate when it is shorter than
+    DEGENERATE_FRACTION of its rest length and carries a force (a slack cable may pass
+    through any length), or has no length at all."""
+    return not length > 0.0 or (not length > DEGENERATE_FRACTION * rest_length and force != 0.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -133,9 +143,11 @@ def add_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         i, j = sc.spring_i[s], sc.spring_j[s]
         dx, dy = x[j] - x[i], y[j] - y[i]
         length = math.sqrt(dx * dx + dy * dy)
-        if not length > 0.0:
+        rest_length = sc.spring_rest[s]
+        force = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - rest_length)
+        if degenerate(length, rest_length, force):
             status = 1 + s
-        f = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - sc.spring_rest[s]) / length
+        f = force / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
 
@@ -210,10 +222,11 @@ def add_history_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         i, j = sc.spring_i[s], sc.spring_j[s]
         dx, dy = x[j] - x[i], y[j] - y[i]
         length = math.sqrt(dx * dx + dy * dy)
-        if not length > 0.0:
-            status = 1 + s
+        rest_length = sc.spring_rest[s]
         force, s0, s1, active, broken = response(sc.spring_law[s], sc.law_pool, sc.spring_start[s],
-                                                 length - sc.spring_rest[s], history[q, 0, S0], history[q, 0, S1])
+                                                 length - rest_length, history[q, 0, S0], history[q, 0, S1])
+        if degenerate(length, rest_length, force):
+            status = 1 + s
         history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
         f = force / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
@@ -243,7 +256,7 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
 
     `committed` holds the accumulated rotations of the last accepted state; `angles`
     receives the current ones (the stepper commits them once per accepted step);
-    `fx`, `fy` are workspace. Returns OK or 1 + index of a zero-length spring.
+    `fx`, `fy` are workspace. Returns OK or 1 + index of a degenerate spring (codes.py).
     """
     n = sc.mass.size
     x, y = state[0:n], state[n:2 * n]
