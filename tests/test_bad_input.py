@@ -633,3 +633,11 @@ def test_a_run_of_years_is_warned_about_by_validate_and_before_run(tmp_path):
     assert first.startswith("warning: end_time / step = 1e+14 steps") and "years on one thread" in first, first
     code, stdout, stderr, _ = run_cli(["validate", "s.yaml", "--set", "solver.step=1e-6"], tmp_path)
     assert code == 0 and "warning" not in stderr, stderr  # 10^6 steps: seconds
+
+
+def test_a_sweep_case_with_too_many_steps_is_refused_at_plan_time(tmp_path):
+    (tmp_path / "s.yaml").write_text(LIMITS_BASE + "sweep:\n  grid:\n    solver.end_time: [1, 1.0e+300]\n")
+    code, stdout, stderr, _ = run_cli(["sweep", "s.yaml", "--plan"], tmp_path)
+    assert code == 2 and "Traceback" not in stderr, stderr
+    assert "1 of 2 cases are invalid scenarios" in stderr
+    assert f"    {TOO_MANY_STEPS.format(ratio='1e+302')}" in stderr.splitlines(), stderr
