@@ -255,6 +255,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         presc_point=ints(presc[0]), presc_axis=ints(presc[1]), presc_velocity=np.array(presc[2], dtype=np.bool_),
         presc_tf=ints(presc[3]), presc_base=floats(presc[4]),
         spring_i=spring_i, spring_j=spring_j, spring_rest=spring_rest,
+        degenerate_length2=float((codes.DEGENERATE_FRACTION * spring_rest.min()) ** 2) if spring_rest.size else 0.0,
         spring_law=spring_law, spring_start=spring_start, law_pool=pool,
         linear_spring=linear, linear_spring_i=indices(spring_i[linear]), linear_spring_j=indices(spring_j[linear]),
         linear_spring_k=pool[spring_start[linear]], linear_spring_rest=spring_rest[linear],

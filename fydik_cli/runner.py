@@ -644,10 +644,10 @@ def _degenerate(integrator: _Integrator, spring: int, where: str) -> str:
     state = integrator.state
     length = math.hypot(state[j] - state[i], state[n + j] - state[n + i])
     return (f"spring '{compiled.spring_ids[spring]}' collapsed at {where}: in an evaluation of this step it was "
-            f"shorter than {DEGENERATE_FRACTION:g} of its rest length {sc.spring_rest[spring]:g} m (at the start of "
-            f"the step it was {length:.3g} m long), where its two points nearly coincide and its direction is lost "
-            f"in round-off; "
-            f"the structure has collapsed there (a load beyond what it carries, a step far too large, or a point "
+            f"shorter than {math.sqrt(sc.degenerate_length2):.3g} m, {DEGENERATE_FRACTION:g} of the shortest rest "
+            f"length in the scene (its own is {sc.spring_rest[spring]:.3g} m; at the start of the step it was "
+            f"{length:.3g} m long): its two points nearly coincide and its direction is lost in round-off; the "
+            f"structure has collapsed there (a load beyond what it carries, a step far too large, or a point "
             f"driven onto another)")
 
 
@@ -686,7 +686,7 @@ def _advice(compiled: CompiledScene, predicted) -> str:
         return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
                 f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}")
     return (f"the step h = {h:g} is within the stable step of {method} estimated at the initial state "
-            f"({predicted.step_text()} s), so the structure has probably stiffened since (large deformation, a "
+            f"({predicted.step_text(at_least=h)} s), so the structure has probably stiffened since (large deformation, a "
             f"stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
 
 

@@ -30,9 +30,9 @@ anywhere in [0, omega_max] and the damping rates of the points in [c_min, c_max]
 linearised at the initial velocities), the estimate is the least limit over a grid of
 omega in [0, omega_max] and both c_min and c_max.
 
-Any finite positive masses, stiffnesses and rates give their bound: both sums are taken
-in units of powers of two (exact, so the same numbers as unscaled, but nothing overflows
-or underflows on the way); only an element stiffness or a rate that is itself beyond the
+Any finite positive masses, stiffnesses and rates give their bound: the Gershgorin sums
+and the method limits are taken in units of powers of two (exact, so the same numbers as
+unscaled, but nothing overflows or underflows on the way); only an element stiffness or a rate that is itself beyond the
 floats at the initial state gives "no step is stable".
 
 Everything here is at the initial state: stiffening laws, large rotations or growing
@@ -108,9 +108,14 @@ class StableStep:
             return self.step
         return rounded(self.step, "down", 2)
 
-    def step_text(self) -> str:
-        """The estimate as printed: rounded down, so that the printed step is stable too."""
-        return bound_text(self.step, "down")
+    def step_text(self, at_least: float = 0.0) -> str:
+        """The estimate as printed: rounded down, so that the printed step is stable too;
+        with more digits where needed to stay at least `at_least` (a step that is within
+        the estimate is not printed as above it)."""
+        digits = 3
+        while digits < 17 and rounded(self.step, "down", digits) < at_least:
+            digits += 1
+        return bound_text(self.step, "down", digits)
 
     def frequency(self) -> str:
         if self.omega_max == 0.0:
@@ -221,8 +226,9 @@ def _first_unstable(method: str, omega: np.ndarray, c: np.ndarray) -> np.ndarray
     """Per (omega, c > 0): the least h at which the step is unstable (scan, then bisection).
 
     The answer depends on h omega and h c only, so each pair is divided by a power of two
-    near the larger of the two (exact: the same numbers as unscaled) and h scaled back: no
-    h^2 overflows, no rate^2 underflows, for any finite omega and c."""
+    near the larger of the two and h scaled back: no h^2 overflows, no rate^2 underflows,
+    for any finite omega and c. Exact for the Runge–Kutta methods (the same numbers as
+    unscaled); verlet's eigenvalues, of a similar matrix, move by round-off (~1e-16)."""
     scale = np.ldexp(1.0, np.frexp(np.maximum(omega, c))[1] - 1)  # 2^e <= max(omega, c) < 2^(e+1)
     omega, c = omega / scale, c / scale
     bound = np.maximum(omega, c)

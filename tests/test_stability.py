@@ -307,6 +307,13 @@ def test_rounded_bounds_never_cross_the_value(seed):
                 assert up - value < unit * (1 + 1e-9) or up == math.inf  # 1.8e308 is beyond the floats
     assert bound_text(0.28284271247461906, "down") == "0.282"
     assert bound_text(6.283185307179586, "up", 4) == "6.284"
+    from fydik_cli.stability import StableStep
+
+    predicted = StableStep("rk4", 0.28284271247461906, 10.0, (0.0, 0.0))
+    assert predicted.step_text() == "0.282" and predicted.suggestion() == 0.28
+    # a step within the estimate (the blow-up advice for a structure that stiffened) is
+    # never printed as above it: more digits, still rounded down
+    assert predicted.step_text(at_least=0.2828) == "0.2828" and predicted.step_text(at_least=0.28284) == "0.28284"
 
 
 def test_validate_prints_a_stable_step_that_is_stable(tmp_path):
@@ -409,14 +416,14 @@ stopped a run)."""
 @pytest.mark.parametrize("method", ["euler", "heun", "rk4", "verlet", "dopri5"])
 @pytest.mark.parametrize("law", ["{type: linear, k: 100}", "{type: polynomial, coefficients: [0, 100, 0, 5]}",
                                  "{type: brittle, k: 100, tension_limit: 10}"])
-def test_a_spring_shorter_than_a_millionth_of_its_rest_length_stops_the_run(method, law):
+def test_a_spring_shorter_than_a_millionth_of_the_rest_length_stops_the_run(method, law):
     text = COLLAPSE.replace("{type: linear, k: 100}", law).replace("rk4", method)
     with pytest.raises(RunError) as info:
         fydik.simulate(fydik.load_text(text))
     message = str(info.value)
     # the step that reaches t = 0.5 s (euler evaluates at its start, the others within it too)
     assert re.match(r"spring 's' collapsed at t = 0\.(49|5) s \(", message), message
-    assert "shorter than 1e-06 of its rest length 1 m" in message, message
+    assert "shorter than 1e-06 m, 1e-06 of the shortest rest length in the scene (its own is 1 m;" in message, message
 
 
 def test_a_slack_cable_may_pass_through_any_length():
@@ -431,9 +438,9 @@ def test_a_collapse_through_the_cli_names_the_spring_and_keeps_the_frames(tmp_pa
     assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
     assert done.stderr.splitlines()[0] == (
         "error: spring 's' collapsed at t = 0.49 s (step 49): in an evaluation of this step it was shorter than "
-        "1e-06 of its rest length 1 m (at the start of the step it was 0.02 m long), where its two points nearly "
-        "coincide and its direction is lost in round-off; the structure has collapsed there (a load beyond what it "
-        "carries, a step far too large, or a point driven onto another)")
+        "1e-06 m, 1e-06 of the shortest rest length in the scene (its own is 1 m; at the start of the step it was "
+        "0.02 m long): its two points nearly coincide and its direction is lost in round-off; the structure has "
+        "collapsed there (a load beyond what it carries, a step far too large, or a point driven onto another)")
     assert not (tmp_path / "c.nc").exists()
     with xr.open_dataset(tmp_path / "c.partial.nc", decode_times=False) as ds:
         assert ds.sizes["time"] == 50 and ds.attrs["fydik_status"].startswith("failed: spring 's' collapsed")

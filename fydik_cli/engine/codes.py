@@ -34,10 +34,13 @@ ENERGIES = ("kinetic_energy", "elastic_energy", "damping_dissipation", "load_wor
 
 # Kernel status codes.
 OK, NON_FINITE, DEGENERATE_SPRING = 0, 1, 2
-# DEGENERATE_SPRING: a spring shorter than DEGENERATE_FRACTION of its rest length (exactly
-# zero included) while it carries a force: its direction is lost in round-off (two points
-# at 1e-17 m of each other) and a spring crushed to a millionth of its length has no
-# physical meaning either; a slack cable (no force) may pass through any length.
+# DEGENERATE_SPRING: a spring shorter than DEGENERATE_FRACTION of the shortest rest length
+# in the scene (exactly zero included) while it carries a force: its direction is lost in
+# round-off (two points at 1e-17 m of each other) and a spring crushed to a millionth of
+# a length has no physical meaning either; a slack cable (no force) may pass through any
+# length but zero. One length for the scene, compared with the squared length before the
+# square root (Scene.degenerate_length2), costs the linear spring loop nothing measurable;
+# a fraction of each spring's own rest length cost it ~6 % (docs/limits.md).
 DEGENERATE_FRACTION = 1e-6
 # ENERGY_GROWTH: kinetic + elastic grew beyond what the initial state, loads and supports
 # supplied (engine/guard.py); STEP_TOO_SMALL: the adaptive step fell below its floor.

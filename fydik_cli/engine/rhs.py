@@ -11,7 +11,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, DEGENERATE_FRACTION, HISTORY, OK, PLASTIC
+from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
 from .atan2 import atan2
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .jit import internal, kernel
@@ -109,28 +109,29 @@ def add_pair(i, j, gx, gy, fx, fy):
 @njit(cache=True, error_model="numpy", inline="always")
 def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
     """F = k (l − l0) along each linear spring; returns OK or 1 + a degenerate spring
-    (shorter than DEGENERATE_FRACTION of its rest length: codes.py)."""
+    (codes.py: shorter than sqrt(degenerate_length2), tested on the squared length)."""
     status = OK
     si, sj, k, rest = sc.linear_spring_i, sc.linear_spring_j, sc.linear_spring_k, sc.linear_spring_rest
+    limit2 = sc.degenerate_length2
     lo, hi = part(si.size, c, parts)
     for q in range(lo, hi):
         i, j = si[q], sj[q]
         dx, dy = x[j] - x[i], y[j] - y[i]
-        length = math.sqrt(dx * dx + dy * dy)
-        rest_length = rest[q]
-        if not length > DEGENERATE_FRACTION * rest_length:
+        length2 = dx * dx + dy * dy
+        if not length2 > limit2:
             status = 1 + sc.linear_spring[q]
-        f = k[q] * (length - rest_length) / length
+        length = math.sqrt(length2)
+        f = k[q] * (length - rest[q]) / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def degenerate(length, rest_length, force):
-    """A spring of a nonlinear or history law is degenerate when it is shorter than
-    DEGENERATE_FRACTION of its rest length and carries a force (a slack cable may pass
-    through any length), or has no length at all."""
-    return not length > 0.0 or (not length > DEGENERATE_FRACTION * rest_length and force != 0.0)
+def degenerate(length2, limit2, force):
+    """A spring of a nonlinear or history law is degenerate when its squared length is not
+    above limit2 and it carries a force (a slack cable may pass through any length), or
+    when it has no length at all (codes.py)."""
+    return not length2 > 0.0 or (not length2 > limit2 and force != 0.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -142,10 +143,10 @@ def add_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         s = sc.nonlinear_spring[q]
         i, j = sc.spring_i[s], sc.spring_j[s]
         dx, dy = x[j] - x[i], y[j] - y[i]
-        length = math.sqrt(dx * dx + dy * dy)
-        rest_length = sc.spring_rest[s]
-        force = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - rest_length)
-        if degenerate(length, rest_length, force):
+        length2 = dx * dx + dy * dy
+        length = math.sqrt(length2)
+        force = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - sc.spring_rest[s])
+        if degenerate(length2, sc.degenerate_length2, force):
             status = 1 + s
         f = force / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
@@ -221,11 +222,11 @@ def add_history_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         s = index[0, q]
         i, j = sc.spring_i[s], sc.spring_j[s]
         dx, dy = x[j] - x[i], y[j] - y[i]
-        length = math.sqrt(dx * dx + dy * dy)
-        rest_length = sc.spring_rest[s]
+        length2 = dx * dx + dy * dy
+        length = math.sqrt(length2)
         force, s0, s1, active, broken = response(sc.spring_law[s], sc.law_pool, sc.spring_start[s],
-                                                 length - rest_length, history[q, 0, S0], history[q, 0, S1])
-        if degenerate(length, rest_length, force):
+                                                 length - sc.spring_rest[s], history[q, 0, S0], history[q, 0, S1])
+        if degenerate(length2, sc.degenerate_length2, force):
             status = 1 + s
         history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
         f = force / length

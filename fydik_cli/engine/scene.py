@@ -23,6 +23,9 @@ SCENE_FIELDS = (
     "presc_point", "presc_axis", "presc_velocity", "presc_tf", "presc_base",
     # springs (n_springs); laws of springs and rotational springs share law_pool
     "spring_i", "spring_j", "spring_rest", "spring_law", "spring_start", "law_pool",
+    # (DEGENERATE_FRACTION x the shortest rest length)^2, a float: a spring carrying a force
+    # whose squared length is not above it is degenerate (codes.py)
+    "degenerate_length2",
     # the hot loops: linear springs as contiguous copies (their index in `linear_spring`),
     # the others by index
     "linear_spring", "linear_spring_i", "linear_spring_j", "linear_spring_k", "linear_spring_rest",

@@ -44,16 +44,14 @@ def frame_every(solver, output, steps: int) -> int:
 def problems(solver, output) -> list[tuple[tuple, str]]:
     """(YAML path, message) for each count the engine cannot run."""
     found: list[tuple[tuple, str]] = []
+    ratio = step_ratio(solver)
     if solver.step > solver.end_time:
         found.append((("solver", "step"), f"step {solver.step:g} is larger than end_time {solver.end_time:g}"))
-        return found
-    ratio = step_ratio(solver)
-    if not ratio <= MAX_STEPS:
+    elif not ratio <= MAX_STEPS:
         found.append((("solver", "step"), f"end_time / step = {ratio:.3g} steps, more than 2^53 = {MAX_STEPS:.2g}: "
                                            "beyond it the steps' times cannot be told apart in float64 (and no run "
                                            "could take them: 10^15 steps take years); raise solver.step or lower "
                                            "solver.end_time"))
-        return found
     if output.dt is not None:
         dt_ratio = output.dt / solver.step
         whole = _nearest_whole(dt_ratio)
