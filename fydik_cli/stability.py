@@ -56,7 +56,7 @@ NEGLIGIBLE_RATE = 1e-250
 """A damping rate below this fraction of the highest frequency is taken as no damping (its
 stable steps, ~1e-250 of the period for euler, would underflow the search)."""
 BEYOND_FLOATS = ("the stiffness or the damping at the initial state overflows the floats (beyond ~1e308: "
-                 "a huge stiffness, force or velocity, or a length of ~1e-300)")
+                 "a huge stiffness, force or velocity, or a spring or arm of (nearly) zero length)")
 
 
 def rounded(value: float, toward: str, digits: int = 3) -> float:

@@ -444,3 +444,22 @@ def test_a_collapse_through_the_cli_names_the_spring_and_keeps_the_frames(tmp_pa
     assert not (tmp_path / "c.nc").exists()
     with xr.open_dataset(tmp_path / "c.partial.nc", decode_times=False) as ds:
         assert ds.sizes["time"] == 50 and ds.attrs["fydik_status"].startswith("failed: spring 's' collapsed")
+
+
+def test_points_driven_together_at_the_start_name_the_collapsed_spring_not_a_later_one():
+    """The prescribed motion puts 'mass' onto 'wall' at t = 0: spring 's' has no length;
+    the NaN it makes in the later stages is not a second collapse (spring 't', 1.41 m long,
+    was reported before: the largest index of any spring with a NaN length)."""
+    text = COLLAPSE.replace("{type: ramp, duration: 0.5, amplitude: -0.999999999}",
+                            "{type: harmonic, frequency: 1, amplitude: -1, phase: 1.5707963267948966}")
+    text = text.replace("springs:\n", "  - {id: c, x: 1, y: 1, mass: 1}\nsprings:\n")
+    text += ("  - {id: t, points: [mass, c], function: {type: linear, k: 100}}\n"
+             "rotational_springs:\n  - {springs: [s, t], function: {type: linear, k: 1}}\n")
+    text = text.replace("solver: {method: rk4, step: 0.01, end_time: 1}\n", "") + \
+        "solver: {method: rk4, step: 0.01, end_time: 1}\n"
+    loaded = fydik.load_text(text)
+    assert "no step is stable" in estimate(compile_scene(loaded)).describe()  # and no exception
+    with pytest.raises(RunError) as info:
+        fydik.simulate(loaded)
+    assert str(info.value).startswith("spring 's' collapsed at t = 0 s (step 0)") and \
+        "at the start of the step it was 0 m long" in str(info.value), str(info.value)

@@ -118,7 +118,7 @@ def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         i, j = si[q], sj[q]
         dx, dy = x[j] - x[i], y[j] - y[i]
         length2 = dx * dx + dy * dy
-        if not length2 > limit2:
+        if length2 <= limit2:  # (not NaN: a non-finite state is reported as such after the step)
             status = 1 + sc.linear_spring[q]
         length = math.sqrt(length2)
         f = k[q] * (length - rest[q]) / length
@@ -128,10 +128,11 @@ def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def degenerate(length2, limit2, force):
-    """A spring of a nonlinear or history law is degenerate when its squared length is not
-    above limit2 and it carries a force (a slack cable may pass through any length), or
-    when it has no length at all (codes.py)."""
-    return not length2 > 0.0 or (not length2 > limit2 and force != 0.0)
+    """A spring of a nonlinear or history law is degenerate when its squared length is at
+    most limit2 and it carries a force (a slack cable may pass through any length), or when
+    it has no length at all (codes.py). A NaN length is not: the state is non-finite, and
+    reported as such after the step."""
+    return length2 <= 0.0 or (length2 <= limit2 and force != 0.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
