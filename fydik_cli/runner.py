@@ -686,8 +686,8 @@ def _advice(compiled: CompiledScene, predicted) -> str:
         return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
                 f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}")
     return (f"the step h = {h:g} is within the stable step of {method} estimated at the initial state "
-            f"({predicted.step_text(at_least=h)} s), so the structure has probably stiffened since (large deformation, a "
-            f"stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
+            f"({predicted.step_text(at_least=h)} s), so the structure has probably stiffened since (large "
+            f"deformation, a stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
 
 
 def simulate(loaded: LoadedScenario):

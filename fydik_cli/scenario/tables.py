@@ -305,8 +305,9 @@ def _column_problems(key: str, columns: dict, spec: dict, table: _Table, path: t
         kind = spec[name].kind
         if dtype.kind not in ACCEPTED_KINDS[kind]:
             detail = f"fields {', '.join(dtype.names)}" if dtype.names else str(dtype)
-            problems.append(Problem(path, f"{table.file}: column '{name}' holds {DTYPE_KINDS.get(dtype.kind, 'values')} "
-                                          f"({detail}); it takes {TAKES[kind]}"))
+            holds = DTYPE_KINDS.get(dtype.kind, "values")
+            problems.append(Problem(path, f"{table.file}: column '{name}' holds {holds} ({detail}); "
+                                          f"it takes {TAKES[kind]}"))
     sizes = {name: np.shape(values)[0] for name, values in known.items() if np.ndim(values) == 1}
     if len(set(sizes.values())) > 1:
         short, long = min(sizes, key=sizes.get), max(sizes, key=sizes.get)
