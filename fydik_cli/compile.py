@@ -15,6 +15,7 @@ from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario
 from .scenario import laws as law_models
+from .scenario import timeline
 from .scenario import timefunctions as tf_models
 from .scenario.models import Gravity, Scenario
 
@@ -25,7 +26,6 @@ and 32-bit, so that the element loops read less memory (~5 % at 10^5 points; a s
 of 2^32 points or more gets 64-bit indices)."""
 FLOAT = np.float64
 TWO_PI = 2.0 * math.pi
-DEFAULT_FRAMES = 1000
 
 
 @dataclass
@@ -64,15 +64,10 @@ def frame_count(total_steps: int, every: int) -> int:
 
 
 def schedule(solver, output) -> tuple[int, int]:
-    """(steps of the run, steps between frames) of a scenario's solver and output settings."""
-    total_steps = max(1, math.ceil(solver.end_time / solver.step - 1e-9))
-    if output.every is not None:
-        every = output.every
-    elif output.dt is not None:
-        every = max(1, round(output.dt / solver.step))
-    else:
-        every = max(1, math.ceil(total_steps / DEFAULT_FRAMES))
-    return total_steps, every
+    """(steps of the run, steps between frames) of a scenario's solver and output settings
+    (scenario/timeline.py: at most 2^53 steps, validated)."""
+    total_steps = timeline.total_steps(solver)
+    return total_steps, timeline.frame_every(solver, output, total_steps)
 
 
 class _Pool:
@@ -285,6 +280,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         presc_point=ints(presc[0]), presc_axis=ints(presc[1]), presc_velocity=np.array(presc[2], dtype=np.bool_),
         presc_tf=ints(presc[3]), presc_base=floats(presc[4]),
         spring_i=spring_i, spring_j=spring_j, spring_rest=spring_rest,
+        degenerate_length2=float((codes.DEGENERATE_FRACTION * spring_rest.min()) ** 2) if spring_rest.size else 0.0,
         spring_law=spring_law, spring_start=spring_start, law_pool=pool,
         linear_spring=linear, linear_spring_i=indices(spring_i[linear]), linear_spring_j=indices(spring_j[linear]),
         linear_spring_k=pool[spring_start[linear]], linear_spring_rest=spring_rest[linear],

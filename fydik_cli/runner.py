@@ -266,6 +266,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
     from .checkpoint import CheckpointError, Checkpointer, write_failure
     from .digest import Digest
     from .engine.rhs import measure
+    from .cost import long_run_warning
     from .output import NetcdfWriter, provenance
     from .stability import estimate, step_warning
 
@@ -274,9 +275,9 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
     compiled = compile_scene(loaded)
     variables = list(out.variables or VARIABLES)
     predicted = estimate(compiled)
-    warning = step_warning(compiled, predicted)
-    if warning is not None and notice is not None:
-        notice(warning)
+    for warning in (step_warning(compiled, predicted), long_run_warning(compiled)):
+        if warning is not None and notice is not None:
+            notice(warning)
     threads = compiled.scene.buffer_x.shape[0]
     if threads > 1 and notice is not None and compiled.n_points < PARALLEL_FROM_POINTS:
         notice(f"solver.threads = {threads} on {compiled.n_points} points: the parallel engine pays off from "
@@ -691,8 +692,7 @@ def _failure(integrator: _Integrator, predicted, status: int, step: int, element
         accepted, rejected = integrator.counts()
         where = f"t = {t:g} s (after {accepted} accepted and {rejected} rejected steps)"
     if status == DEGENERATE_SPRING:
-        return RunError(f"spring '{compiled.spring_ids[element]}' has zero length at {where}: "
-                        "its two points coincide")
+        return RunError(_degenerate(integrator, element, where))
     if status == STEP_TOO_SMALL:
         return RunError(f"dopri5 could not meet rtol = {compiled.rtol:g}, atol = {compiled.atol:g} at {where}: "
                         f"the step fell below {compiled.step * 1e-12:.3g} s; loosen solver.rtol/atol, or look for "
@@ -706,6 +706,23 @@ def _failure(integrator: _Integrator, predicted, status: int, step: int, element
     else:
         what = f"the state became non-finite at {where}"
     return RunError(f"{what}{largest}; {_advice(compiled, predicted)}")
+
+
+def _degenerate(integrator: _Integrator, spring: int, where: str) -> str:
+    """The message of DEGENERATE_SPRING: which spring, how short it was, why that stops the run."""
+    from .engine.codes import DEGENERATE_FRACTION
+
+    compiled = integrator.compiled
+    sc, n = compiled.scene, compiled.n_points
+    i, j = int(sc.spring_i[spring]), int(sc.spring_j[spring])
+    state = integrator.state
+    length = math.hypot(state[j] - state[i], state[n + j] - state[n + i])
+    return (f"spring '{compiled.spring_ids[spring]}' collapsed at {where}: in an evaluation of this step it was "
+            f"shorter than {math.sqrt(sc.degenerate_length2):.3g} m, {DEGENERATE_FRACTION:g} of the shortest rest "
+            f"length in the scene (its own is {sc.spring_rest[spring]:.3g} m; at the start of the step it was "
+            f"{length:.3g} m long): its two points nearly coincide and its direction is lost in round-off; the "
+            f"structure has collapsed there (a load beyond what it carries, a step far too large, or a point "
+            f"driven onto another)")
 
 
 def _largest_force(integrator: _Integrator) -> str:
@@ -728,19 +745,23 @@ def _largest_force(integrator: _Integrator) -> str:
 
 
 def _advice(compiled: CompiledScene, predicted) -> str:
+    from .stability import BEYOND_FLOATS
+
     method, h = compiled.method, compiled.step
     if predicted.adaptive:
         return (f"dopri5 keeps its error within rtol/atol only for accepted steps: tighten solver.rtol "
                 f"(now {compiled.rtol:g}) and solver.atol (now {compiled.atol:g}), or lower solver.step")
+    if predicted.beyond_floats:
+        return f"no step is stable: {BEYOND_FLOATS}; check the masses, stiffnesses and damping"
     if predicted.never:
         return (f"{method} is never stable for an undamped oscillation (its energy grows at every step): "
                 "use solver.method=rk4 or verlet, or damp every point")
     if h > predicted.step:
-        return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step:.3g} s "
+        return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
                 f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}")
     return (f"the step h = {h:g} is within the stable step of {method} estimated at the initial state "
-            f"({predicted.step:.3g} s), so the structure has probably stiffened since (large deformation, a "
-            f"stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
+            f"({predicted.step_text(at_least=h)} s), so the structure has probably stiffened since (large "
+            f"deformation, a stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
 
 
 def simulate(loaded: LoadedScenario, progress: bool | Callable[[float, int], None] = False):

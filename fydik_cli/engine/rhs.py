@@ -108,19 +108,31 @@ def add_pair(i, j, gx, gy, fx, fy):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def add_linear_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
-    """F = k (l − l0) along each linear spring; returns OK or 1 + a zero-length spring."""
+    """F = k (l − l0) along each linear spring; returns OK or 1 + a degenerate spring
+    (codes.py: shorter than sqrt(degenerate_length2), tested on the squared length)."""
     status = OK
     si, sj, k, rest = sc.linear_spring_i, sc.linear_spring_j, sc.linear_spring_k, sc.linear_spring_rest
+    limit2 = sc.degenerate_length2
     lo, hi = part(si.size, c, parts)
     for q in range(lo, hi):
         i, j = si[q], sj[q]
         dx, dy = x[j] - x[i], y[j] - y[i]
-        length = math.sqrt(dx * dx + dy * dy)
-        if not length > 0.0:
+        length2 = dx * dx + dy * dy
+        if length2 <= limit2:  # (not NaN: a non-finite state is reported as such after the step)
             status = 1 + sc.linear_spring[q]
+        length = math.sqrt(length2)
         f = k[q] * (length - rest[q]) / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def degenerate(length2, limit2, force):
+    """A spring of a nonlinear or history law is degenerate when its squared length is at
+    most limit2 and it carries a force (a slack cable may pass through any length), or when
+    it has no length at all (codes.py). A NaN length is not: the state is non-finite, and
+    reported as such after the step."""
+    return length2 <= 0.0 or (length2 <= limit2 and force != 0.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -132,10 +144,12 @@ def add_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         s = sc.nonlinear_spring[q]
         i, j = sc.spring_i[s], sc.spring_j[s]
         dx, dy = x[j] - x[i], y[j] - y[i]
-        length = math.sqrt(dx * dx + dy * dy)
-        if not length > 0.0:
+        length2 = dx * dx + dy * dy
+        length = math.sqrt(length2)
+        force = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - sc.spring_rest[s])
+        if degenerate(length2, sc.degenerate_length2, force):
             status = 1 + s
-        f = law_value(sc.spring_law[s], sc.law_pool, sc.spring_start[s], length - sc.spring_rest[s]) / length
+        f = force / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
     return status
 
@@ -209,11 +223,12 @@ def add_history_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         s = index[0, q]
         i, j = sc.spring_i[s], sc.spring_j[s]
         dx, dy = x[j] - x[i], y[j] - y[i]
-        length = math.sqrt(dx * dx + dy * dy)
-        if not length > 0.0:
-            status = 1 + s
+        length2 = dx * dx + dy * dy
+        length = math.sqrt(length2)
         force, s0, s1, active, broken = response(sc.spring_law[s], sc.law_pool, sc.spring_start[s],
                                                  length - sc.spring_rest[s], history[q, 0, S0], history[q, 0, S1])
+        if degenerate(length2, sc.degenerate_length2, force):
+            status = 1 + s
         history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
         f = force / length
         add_pair(i, j, f * dx, f * dy, fx, fy)
@@ -243,7 +258,7 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
 
     `committed` holds the accumulated rotations of the last accepted state; `angles`
     receives the current ones (the stepper commits them once per accepted step);
-    `fx`, `fy` are workspace. Returns OK or 1 + index of a zero-length spring.
+    `fx`, `fy` are workspace. Returns OK or 1 + index of a degenerate spring (codes.py).
     """
     n = sc.mass.size
     x, y = state[0:n], state[n:2 * n]

@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import Problem
 from ..expressions import CONSTANTS, FUNCTIONS
+from . import timeline
 from .models import PointsFromTable, RotationalSpringsFromTable, Scenario, SpringsFromTable
 from .tables import STATE_VARIABLES, Tables, _Table, factorize, id_strings, row_problem
 
@@ -641,15 +642,8 @@ def resolve(scenario: Scenario, tables: Tables | None = None) -> tuple[Topology,
     for n, load in enumerate(scenario.loads):
         point_ref(("loads", n, "point"), load.point)
 
-    solver, output = scenario.solver, scenario.output
-    if solver.step > solver.end_time:
-        add(("solver", "step"), f"step {solver.step:g} is larger than end_time {solver.end_time:g}")
-    if output.dt is not None:
-        ratio = output.dt / solver.step
-        if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
-            lower = max(1, math.floor(ratio)) * solver.step
-            add(("output", "dt"), f"{output.dt:g} is not a whole multiple of solver.step {solver.step:g} "
-                                  f"(try {lower:g} or {lower + solver.step:g})")
+    for path, message in timeline.problems(scenario.solver, scenario.output):  # counts the engine can run
+        add(path, message)
 
     if scenario.metrics:
         from .metrics import metric_problems
@@ -769,8 +763,23 @@ def _points(scenario: Scenario, tables: Tables, add, problems) -> tuple[PointCol
     for (n, row), motion in tables.prescribed.items():
         if n in starts:
             prescribed[starts[n] + row] = motion
+    if total and not math.isfinite(float(mass.max()) / float(mass.min())):
+        problems.append(_mass_ratio_problem(mass, ids, layout))
     columns = PointColumns(x, y, mass, vx, vy, fixed, damping, dict(sorted(prescribed.items())))
     return columns, ids, _Lookup(index, int_keys if all_int and total else None)
+
+
+def _mass_ratio_problem(mass: np.ndarray, ids: list[str], layout: _Layout) -> Problem:
+    """The lightest point, when the heaviest is more than ~1.8e308 times heavier: a ratio
+    beyond the floats, which no scene in any units has (it is a typo or a unit slip)."""
+    light, heavy = int(np.argmin(mass)), int(np.argmax(mass))
+    k = bisect_right(layout.starts, light) - 1
+    table = layout.tables[k]
+    path = ("points", layout.items[k]) + (("mass",) if table is None else ())
+    where = "" if table is None else f"{table.where(light - layout.starts[k])}, column mass: "
+    return Problem(path, f"{where}point '{ids[light]}' has mass {mass[light]:g} kg and point '{ids[heavy]}' "
+                         f"({layout.describe(heavy)}) {mass[heavy]:g} kg: their ratio is beyond the floats "
+                         f"(> 1.8e308); choose units in which the masses are ordinary numbers")
 
 
 def _joint(s1: int, s2: int, spring_i: np.ndarray, spring_j: np.ndarray) -> RotationalJoint | None:
