@@ -29,6 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from lattice_scenario import lattice_data  # noqa: E402
 
 from fydik_cli.compile import compile_scene  # noqa: E402
+from fydik_cli.engine.scene import new_frames  # noqa: E402
 from fydik_cli.scenario.loader import LoadedScenario  # noqa: E402
 from fydik_cli.scenario.models import Scenario  # noqa: E402
 from fydik_cli.scenario.topology import resolve  # noqa: E402
@@ -58,10 +59,10 @@ def fydik_run(compiled, steps: int, threads: int = 1):
     state = compiled.initial_state.copy()
     committed = compiled.initial_angles.copy()
     work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
-    frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
+    frames = new_frames(2)
     started = time.perf_counter()
     status = advance(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, steps,
-                     H, steps * H, steps, steps, *frames)
+                     H, steps * H, steps, steps, frames, 0)
     elapsed = time.perf_counter() - started
     assert status[0] == 0, status
     return elapsed, state
@@ -284,11 +285,11 @@ def parallel_speedup(nx: int, steps: int, pairs: int = 5):
         c = compiled[count]
         state, committed = c.initial_state.copy(), c.initial_angles.copy()
         work, stages = allocate_work(state.size, c.n_points, committed.size, tableau.stages)
-        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
+        frames = new_frames(2)
         fn = advance if count == 1 else advance_parallel
         started = time.perf_counter()
         fn(c.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, n_steps, H, n_steps * H,
-           n_steps, n_steps, *frames)
+           n_steps, n_steps, frames, 0)
         return time.perf_counter() - started, state
 
     once(1, 1), once(threads, 1)

@@ -100,7 +100,7 @@ def bounded(compiled, h: float, steps: int) -> bool:
     status, _, recorded, _ = integrator.advance(0, steps, frames)
     if status != 0:
         return False
-    stored = frames.energy[:recorded, 0] + frames.energy[:recorded, 1]
+    stored = frames.record.energy[:recorded, 0] + frames.record.energy[:recorded, 1]
     if not np.all(np.isfinite(stored)):
         return False
     quarter = max(1, recorded // 4)
@@ -134,7 +134,7 @@ def grows(compiled, h: float, steps: int) -> float:
     integrator.guard[G_FACTOR] = math.inf  # measure only, never stop
     frames = Frames(c, ["energy"], 4)
     integrator.advance(0, steps, frames)
-    return float((frames.energy[0, 0] + frames.energy[0, 1]) / integrator.guard[G_E0])
+    return float((frames.record.energy[0, 0] + frames.record.energy[0, 1]) / integrator.guard[G_E0])
 
 
 def main(argv=None):

@@ -22,8 +22,8 @@ import numpy as np
 from .errors import FydikError, RunError
 from .solvers import METHODS
 
-FIXED_METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet")
-DEFAULT_METHODS = FIXED_METHODS + ("dopri5",)
+FIXED_METHODS = tuple(name for name, method in METHODS.items() if not method.adaptive)
+DEFAULT_METHODS = FIXED_METHODS + tuple(name for name, method in METHODS.items() if method.adaptive)
 DEFAULT_WINDOW_STEPS = 200
 FRAMES_IN_WINDOW = 20
 REFERENCE_METHOD = "rk4"
@@ -187,7 +187,7 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
         spec = METHODS[method]
         previous = None
         for level in range(levels):
-            if spec.kind == "adaptive":
+            if spec.adaptive:
                 # the largest step is one frame interval, so the frames still fall on common times
                 rtol = DOPRI5_RTOL / DOPRI5_FACTOR ** level
                 h, every = frame_interval, 1
@@ -203,7 +203,7 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
                 previous = run
                 continue
             err_t = _errors(ds, ref, ref_frames, frame_interval)
-            if spec.kind == "adaptive":
+            if spec.adaptive:
                 steps = result.accepted + result.rejected
                 evaluations = spec.evaluations_per_step * steps + 1
                 h = window / max(1, result.accepted)
@@ -212,7 +212,7 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
                 evaluations = spec.evaluations_per_step * steps
             run = Run(method, level, h, rtol, steps, evaluations, result.wall_time, float(err_t[-1]),
                       float(err_t.max()))
-            if previous is not None and spec.kind != "adaptive":
+            if previous is not None and not spec.adaptive:
                 run = Run(**{**asdict(run), "order_end": _order(previous.error_end, run.error_end, floor),
                              "order_max": _order(previous.error_max, run.error_max, floor)})
             runs.append(run)

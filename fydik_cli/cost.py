@@ -57,7 +57,7 @@ def long_run_warning(compiled: CompiledScene) -> str | None:
     seconds = predicted_seconds(compiled)
     if seconds < LONG_RUN_SECONDS:
         return None
-    at_least = "at least " if METHODS[compiled.method].kind == "adaptive" else ""
+    at_least = "at least " if METHODS[compiled.method].adaptive else ""
     return (f"end_time / step = {compiled.total_steps:.3g} steps ({at_least}{force_evaluations(compiled):.3g} force "
             f"evaluations of about {seconds_per_evaluation(compiled) * 1e6:.2g} µs each): the run would take "
             f"{at_least}about {duration(seconds)} on one thread; check solver.step ({compiled.step:g} s) and "

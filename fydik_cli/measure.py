@@ -14,16 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import ELEMENT_VARIABLES, HISTORY_VARIABLES, POINT_VARIABLES
 from .scenario.metrics import GLOBAL_METRICS, POINT_METRICS, ROTATIONAL_METRICS, Metric
+from .variables import TABLE
 
 _ELEMENT_IDS = {**{k: "point_id" for k in POINT_METRICS}, "spring_force": "spring_id",
                 "spring_elongation": "spring_id", "spring_damage": "spring_id",
                 **{k: "rotational_spring_id" for k in ROTATIONAL_METRICS}}
 _KINDS = {"point_id": "point", "spring_id": "spring", "rotational_spring_id": "rotational spring"}
-UNITS = {**{name: units for name, (units, _) in POINT_VARIABLES.items()},
-         **{name: units for name, (_, units, _) in ELEMENT_VARIABLES.items()},
-         **{name: spec[1] for name, spec in HISTORY_VARIABLES.items()},
+UNITS = {**{v.name: v.units for v in TABLE if v.dim is not None},
          "displacement": "m", "displacement_x": "m", "displacement_y": "m", "speed": "m s-1",
          **dict.fromkeys(GLOBAL_METRICS, "J")}
 """Units of each metric variable (as in the file; times of an event are in s)."""

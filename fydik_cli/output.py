@@ -18,45 +18,16 @@ import numpy as np
 from . import __version__
 from .compile import CompiledScene
 from .digest import CREATED, Digest, differences, read_back, slab
-from .engine.codes import ENERGIES
+from .engine.scene import FrameRecord
+from .frames import scene_sizes
+from .variables import in_groups, layout
 
 # CF time coordinates need a reference time; the run starts at this arbitrary epoch.
 # xarray decodes it to datetimes; open with decode_times=False (or fydik_cli.open_result)
 # to get plain seconds.
 TIME_UNITS = "seconds since 1970-01-01 00:00:00"
 CHUNK_CACHE_BYTES = 4 << 20
-POINT_VARIABLES = {
-    "x": ("m", "x coordinate of mass point"),
-    "y": ("m", "y coordinate of mass point"),
-    "vx": ("m s-1", "x velocity of mass point"),
-    "vy": ("m s-1", "y velocity of mass point"),
-}
-ELEMENT_VARIABLES = {
-    "spring_force": ("spring", "N", "axial force of translational spring (tension positive)"),
-    "spring_elongation": ("spring", "m", "elongation of translational spring (length - rest length)"),
-    "moment": ("rotational_spring", "N m", "moment of rotational spring"),
-    "rotation": ("rotational_spring", "rad", "rotation of rotational spring from its rest angle"),
-}
-ENERGY_VARIABLES = {
-    "kinetic_energy": "kinetic energy",
-    "elastic_energy": "elastic energy stored in springs and rotational springs",
-    "damping_dissipation": "energy dissipated by viscous damping since t = 0",
-    "load_work": "work done by loads and gravity since t = 0",
-    "support_work": "work done by supports and prescribed motions since t = 0",
-    "material_dissipation": "energy dissipated by damage, fracture and plasticity since t = 0",
-}
-# per-element history of history-dependent laws: (dimension, units, long name, column block
-# of the frames' history array: spring damage, spring plastic, rotational damage, rotational plastic)
-HISTORY_VARIABLES = {
-    "spring_damage": ("spring", "1", "damage of translational spring (loss of secant stiffness; 1 = broken)", 0),
-    "spring_plastic_elongation": ("spring", "m", "plastic elongation of translational spring", 1),
-    "rotational_damage": ("rotational_spring", "1", "damage of rotational spring (1 = broken)", 2),
-    "rotational_plastic_rotation": ("rotational_spring", "rad", "plastic rotation of rotational spring", 3),
-}
 EVENT_KINDS = {1: "yield", 2: "break", 3: "unload"}
-GROUPS = {"position": ("x", "y"), "velocity": ("vx", "vy"), "spring_force": ("spring_force",),
-          "spring_elongation": ("spring_elongation",), "moment": ("moment",), "rotation": ("rotation",),
-          "energy": tuple(ENERGY_VARIABLES), "damage": tuple(HISTORY_VARIABLES)}
 
 
 def partial_path(path: Path) -> Path:
@@ -104,10 +75,9 @@ class NetcdfWriter:
         self.path = Path(path)
         self.partial = Path(partial) if partial is not None else partial_path(self.path)
         self.partial.unlink(missing_ok=True)
-        self.variables = [name for group in variables for name in GROUPS[group]]
+        self._columns(compiled, variables)
         self.frames = 0
         self.events = 0
-        self.n_springs, self.n_rotational = len(compiled.spring_ids), len(compiled.rotational_ids)
         dtype = "f8" if precision == "float64" else "f4"
         comp = {"zlib": True, "complevel": compression} if compression else {}
         ds = self.ds = netCDF4.Dataset(self.partial, "w", format="NETCDF4")
@@ -175,29 +145,18 @@ class NetcdfWriter:
                             "long_name": "indices of points i, j (centre), k of each rotational spring"})
 
         self.vars = {"time": time}
-        for name in self.variables:
-            if name in POINT_VARIABLES:
-                units, long_name = POINT_VARIABLES[name]
-                var = ds.createVariable(name, dtype, ("time", "point"), chunksizes=self._chunks(n, compiled.n_frames), **comp)
-                var.setncatts({"units": units, "long_name": long_name, **on_node, "coordinates": "point_id"})
-            elif name in ELEMENT_VARIABLES:
-                dim, units, long_name = ELEMENT_VARIABLES[name]
-                size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
-                if size == 0:
-                    continue
-                var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
-                var.setncatts({"units": units, "long_name": long_name, **(on_edge if dim == "spring" else {})})
-            elif name in HISTORY_VARIABLES:
-                dim, units, long_name, _ = HISTORY_VARIABLES[name]
-                having = sc.spring_history.shape[0] if dim == "spring" else sc.rot_history.shape[0]
-                if having == 0:  # no element of this kind has a history-dependent law
-                    continue
-                size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
-                var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
-                var.setncatts({"units": units, "long_name": long_name, **(on_edge if dim == "spring" else {})})
+        sizes = scene_sizes(compiled)
+        for variable in self.variables:
+            if not variable.present(sizes):  # an absent kind of element, or one without history laws
+                continue
+            name = variable.name
+            if variable.stored_at_precision:
+                size = variable.width(sizes)
+                var = ds.createVariable(name, dtype, ("time", variable.dim),
+                                        chunksizes=self._chunks(size, compiled.n_frames), **comp)
             else:
                 var = ds.createVariable(name, "f8", ("time",))
-                var.setncatts({"units": "J", "long_name": ENERGY_VARIABLES[name]})
+            var.setncatts(variable.attributes(mesh=bool(compiled.spring_ids)))
             # frames are written once, in order: a small chunk cache is enough (netCDF's
             # default, tens of MB per variable, made the writer's memory grow with the run)
             var.set_var_chunk_cache(size=CHUNK_CACHE_BYTES, nelems=61, preemption=1.0)
@@ -253,32 +212,25 @@ class NetcdfWriter:
             self.digest.add(name, values)
         var[a:b] = values
 
-    def append(self, times, state, spring_force, spring_elongation, moment, rotation, history, energy):
-        """Append a block of frames (arrays with the frame index first); `sync` makes them durable."""
-        count = times.size
+    def _columns(self, compiled: CompiledScene, groups):
+        """The variables of the chosen groups, in the file's order, and where each is in a frame record."""
+        self.variables = in_groups(groups)
+        self.columns = layout(scene_sizes(compiled))
+
+    def append(self, frames: FrameRecord):
+        """Append a block of frames (engine/scene.FrameRecord, the frame index first); `sync`
+        makes them durable."""
+        count = frames.time.size
         if count == 0:
             return
         a, b = self.frames, self.frames + count
-        n = state.shape[1] // 4 if state.size else 0
-        columns = {
-            "x": lambda: state[:, :n], "y": lambda: state[:, n:2 * n],
-            "vx": lambda: state[:, 2 * n:3 * n], "vy": lambda: state[:, 3 * n:4 * n],
-            "spring_force": lambda: spring_force, "spring_elongation": lambda: spring_elongation,
-            "moment": lambda: moment, "rotation": lambda: rotation,
-        }
-        ns, nr = self.n_springs, self.n_rotational
-        blocks = (0, ns, 2 * ns, 2 * ns + nr, 2 * ns + 2 * nr)
-        self._put("time", self.vars["time"], a, b, times)
+        self._put("time", self.vars["time"], a, b, frames.time)
         for name, var in self.vars.items():
             if name == "time":
                 continue
-            if name in HISTORY_VARIABLES:
-                block = HISTORY_VARIABLES[name][3]
-                self._put(name, var, a, b, history[:, blocks[block]:blocks[block + 1]])
-            elif name in columns:
-                self._put(name, var, a, b, columns[name]())
-            else:
-                self._put(name, var, a, b, energy[:, ENERGIES.index(name)])
+            field, start, stop = self.columns[name]
+            values = getattr(frames, field)
+            self._put(name, var, a, b, values[:, start:stop] if var.ndim == 2 else values[:, start])
         self.frames = b
 
     def sync(self):
@@ -317,7 +269,7 @@ class NetcdfWriter:
         self = cls.__new__(cls)
         self.path = Path(path)
         self.partial = partial_path(self.path)
-        self.variables = [name for group in variables for name in GROUPS[group]]
+        self._columns(compiled, variables)
         self.digest = digest
         ds = self.ds = netCDF4.Dataset(self.partial, "a")
         try:
@@ -326,14 +278,13 @@ class NetcdfWriter:
             for dim, size in sizes.items():  # an absent kind of element has no dimension
                 if (ds.dimensions[dim].size if dim in ds.dimensions else 0) != size:
                     raise ValueError(f"its dimension '{dim}' is not of size {size}")
-            self.n_springs, self.n_rotational = sizes["spring"], sizes["rotational_spring"]
             self.vars = {"time": ds.variables["time"]}
-            for name in self.variables:
-                if name in ds.variables:
-                    var = self.vars[name] = ds.variables[name]
+            for variable in self.variables:
+                if variable.name in ds.variables:
+                    var = self.vars[variable.name] = ds.variables[variable.name]
                     var.set_var_chunk_cache(size=CHUNK_CACHE_BYTES, nelems=61, preemption=1.0)
-                elif name in POINT_VARIABLES or name in ENERGY_VARIABLES:  # the others exist only with their elements
-                    raise ValueError(f"it has no variable '{name}'")
+                elif variable.requires is None:  # the others exist only with their elements
+                    raise ValueError(f"it has no variable '{variable.name}'")
             self.event_vars = {name: var for name, var in ds.variables.items() if var.dimensions == ("event",)}
             self.frames, self.events = int(counters["frames"]), int(counters.get("events", 0))
             if "events_dropped" in counters:

@@ -15,11 +15,13 @@ from pathlib import Path
 import numpy as np
 
 from .compile import CompiledScene, compile_scene
-from .engine.codes import ENERGIES, EVENTS_FULL
+from .engine.codes import EVENTS_FULL
 from .errors import RunError
+from .frames import Frames
+from .loops import LOOPS
 from .scenario import LoadedScenario
-from .scenario.models import VARIABLES
 from .solvers import METHODS
+from .variables import frame_bytes, groups, sizes
 
 BLOCK_SECONDS = 0.25
 PARALLEL_FROM_POINTS = 10_000
@@ -51,42 +53,10 @@ class RunResult:
     """The scenario's metrics, by name (None where one has no value), as stored in the file."""
 
 
-class Frames:
-    """A reusable buffer of frames for the kernel to fill (zero-width for unrequested variables)."""
-
-    def __init__(self, compiled: CompiledScene, variables: list[str], capacity: int):
-        n, ns, nr = compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids)
-        want = set(variables)
-        self.time = np.zeros(capacity)
-        self.state = np.zeros((capacity, 4 * n if want & {"position", "velocity"} else 0))
-        self.spring_force = np.zeros((capacity, ns if "spring_force" in want else 0))
-        self.spring_elongation = np.zeros((capacity, ns if "spring_elongation" in want else 0))
-        self.moment = np.zeros((capacity, nr if "moment" in want else 0))
-        self.rotation = np.zeros((capacity, nr if "rotation" in want else 0))
-        history = "damage" in want and compiled.features.get("history_laws", False)
-        self.history = np.zeros((capacity, 2 * (ns + nr) if history else 0))
-        self.energy = np.zeros((capacity, len(ENERGIES) if "energy" in want else 0))
-
-    def arrays(self):
-        return (self.time, self.state, self.spring_force, self.spring_elongation, self.moment,
-                self.rotation, self.history, self.energy)
-
-    def head(self, count: int):
-        return [a[:count] for a in self.arrays()]
-
-    @staticmethod
-    def bytes_per_frame(compiled: CompiledScene) -> int:
-        return frame_bytes(compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids))
-
-
-def frame_bytes(points: int, springs: int, rotational_springs: int) -> int:
-    """Bytes of one frame in float64 (state, forces, elongations, moments, rotations, energies)."""
-    return 8 * (4 * points + 4 * springs + 4 * rotational_springs + 7)
-
-
 class _Integrator:
     """One method's compiled loop behind one call: `advance(first_step, n_steps, frames)`
-    returns (status, steps taken, frames recorded, element), as engine/stepper.advance."""
+    returns (status, steps taken, frames recorded, element), as engine/stepper.advance.
+    What differs between kinds of method is the method's loop (loops.py)."""
 
     def __init__(self, compiled: CompiledScene):
         from .engine.guard import new_guard
@@ -101,50 +71,20 @@ class _Integrator:
 
             numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
         self.method = METHODS[compiled.method]
-        self.kind = self.method.kind
         sc = compiled.scene
         self.state = imposed_initial_state(compiled)  # prescriptions imposed
         self.committed = compiled.initial_angles.copy()
         self.work, self.stages = allocate_work(self.state.size, compiled.n_points, self.committed.size,
                                                self.method.stages)
-        energy = np.zeros(len(ENERGIES))
-        empty = np.zeros(0)
-        measure(sc, self.state, self.committed, self.work[0].copy(), empty, empty, empty, empty, empty, energy)
+        energy = Frames(compiled, ("energy",), 1).record
+        measure(sc, 0.0, self.state, self.committed, self.work[0].copy(), energy, 0)
         interval = max(1, CHECK_EVALUATIONS // self.method.evaluations_per_step)
-        self.guard = new_guard(energy[0] + energy[1], GROWTH_FACTOR,
+        self.guard = new_guard(energy.energy[0, 0] + energy.energy[0, 1], GROWTH_FACTOR,
                                GROWTH_FLOOR * elastic_scale(compiled) + 1e-300, interval)
-        if self.kind == "adaptive":
-            from .engine.adaptive import C_STEP, N_CONTROL
-
-            self.control = np.zeros(N_CONTROL)
-            self.control[C_STEP] = compiled.step
-            n = compiled.n_points
-            self.error_weight = np.ones(4 * n)
-            for i, axis, velocity in zip(sc.presc_point, sc.presc_axis, sc.presc_velocity):
-                self.error_weight[(2 + axis) * n + i] = 0.0
-                if not velocity:
-                    self.error_weight[axis * n + i] = 0.0
+        self.loop = LOOPS[self.method.kind](self)
 
     def advance(self, first_step: int, n_steps: int, frames: Frames):
-        c, m = self.compiled, self.method
-        common = (first_step, n_steps, c.step, c.end_time, c.total_steps, c.every, *frames.arrays())
-        if self.kind == "explicit":
-            if c.scene.buffer_x.shape[0] > 1:  # compiled for threads: the parallel engine
-                from .engine.parallel import guarded_advance_parallel as loop
-            else:
-                from .engine.guard import guarded_advance as loop
-
-            return loop(c.scene, m.a, m.b, m.c, self.state, self.committed, self.work, self.stages, self.guard,
-                        *common)
-        if self.kind == "verlet":
-            from .engine.verlet import verlet_advance
-
-            return verlet_advance(c.scene, self.state, self.committed, self.work, self.stages, self.guard, *common)
-        from .engine.adaptive import adaptive_advance
-
-        return adaptive_advance(c.scene, m.a, m.b, m.error_weights, m.c, self.state, self.committed, self.work,
-                                self.stages, self.control, self.guard, self.error_weight, first_step, n_steps,
-                                c.step, c.end_time, c.total_steps, c.every, c.rtol, c.atol, *frames.arrays())
+        return self.loop.advance(first_step, n_steps, frames.record)
 
     def drain_events(self, writer) -> None:
         """Move the events the kernels recorded to the file (the buffer is emptied)."""
@@ -166,27 +106,16 @@ class _Integrator:
 
     def time(self, step: int) -> float:
         """Simulated time reached after `step` nominal steps (dopri5: where it stopped)."""
-        if self.kind == "adaptive":
-            from .engine.adaptive import C_TIME
-
-            return float(self.control[C_TIME])
-        return min(step * self.compiled.step, self.compiled.end_time)
+        return self.loop.time(step)
 
     def counts(self) -> tuple[int | None, int | None]:
-        if self.kind != "adaptive":
-            return None, None
-        from .engine.adaptive import C_ACCEPTED, C_REJECTED
-
-        return int(self.control[C_ACCEPTED]), int(self.control[C_REJECTED])
+        """(accepted, rejected) steps of an error-controlled method (None, None for the others)."""
+        return self.loop.counts()
 
     def _mutable(self) -> dict[str, np.ndarray]:
         from .engine.scene import STATE_FIELDS
 
-        arrays = {"state": self.state, "committed": self.committed, "guard": self.guard}
-        if self.kind != "explicit":  # verlet's a_n (and powers) and dopri5's FSAL stage carry
-            arrays["stages"] = self.stages[0]  # over; every other stage is recomputed before use
-        if self.kind == "adaptive":
-            arrays["control"] = self.control
+        arrays = {"state": self.state, "committed": self.committed, "guard": self.guard, **self.loop.carried()}
         for name in STATE_FIELDS:
             arrays[f"scene.{name}"] = getattr(self.compiled.scene, name)
         return arrays
@@ -216,15 +145,11 @@ class _Integrator:
             target[...] = arrays[name]
 
     def block(self, step: int, wanted: int, capacity: int) -> int:
-        """Steps for the next call: fits the frame buffer; dopri5 blocks end on frame times
-        (so that where the runner splits the run never changes the steps taken)."""
+        """Steps for the next call: fits the frame buffer, and the method's loop may end it
+        earlier (dopri5's blocks end on frame times)."""
         c = self.compiled
         limit = (step // c.every + capacity - 1) * c.every - step
-        n_steps = int(min(wanted, limit, c.total_steps - step))
-        if self.kind == "adaptive" and step + n_steps < c.total_steps:
-            n_steps = max(c.every, n_steps - (step + n_steps) % c.every)
-            n_steps = min(n_steps, c.total_steps - step)
-        return n_steps
+        return self.loop.block(step, int(min(wanted, limit, c.total_steps - step)))
 
 
 def run(loaded: LoadedScenario, output: str | Path | None = None,
@@ -273,7 +198,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
     out = loaded.scenario.output
     saved = _resumable(loaded, path, checkpoint, force, notice) if resume else None
     compiled = compile_scene(loaded)
-    variables = list(out.variables or VARIABLES)
+    variables = list(out.variables or groups())
     predicted = estimate(compiled)
     for warning in (step_warning(compiled, predicted), long_run_warning(compiled)):
         if warning is not None and notice is not None:
@@ -286,7 +211,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
     integrator = _Integrator(compiled)
     sc = compiled.scene
     state, committed = integrator.state, integrator.committed
-    capacity = int(max(2, min(4096, FRAME_BUFFER_BYTES // Frames.bytes_per_frame(compiled))))
+    capacity = int(max(2, min(4096, FRAME_BUFFER_BYTES // Frames.bytes_per_frame(compiled, variables))))
     frames = Frames(compiled, variables, capacity)
 
     # compile (or load from numba's cache) before the clock starts: a zero-step call
@@ -316,10 +241,8 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
         interrupts.start()
         if saved is None:
             # frame 0: the initial state with its prescriptions imposed
-            frames.time[0] = 0.0  # as engine.stepper.record, through `measure` (compiled already)
-            frames.state[0] = state[:frames.state.shape[1]]
-            measure(sc, state, committed, integrator.work[0], *(a[0] for a in frames.arrays()[2:]))
-            writer.append(*frames.head(1))
+            measure(sc, 0.0, state, committed, integrator.work[0], frames.record, 0)  # as the loops record
+            writer.append(frames.head(1))
             writer.sync()
             consistent = True
         if progress is not None:
@@ -333,7 +256,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
             tick = wallclock.perf_counter()
             status, taken, recorded, element = integrator.advance(step, n_steps, frames)
             elapsed = wallclock.perf_counter() - tick
-            writer.append(*frames.head(recorded))
+            writer.append(frames.head(recorded))
             integrator.drain_events(writer)
             writer.sync()  # the block's frames and events together, before a checkpoint counts them
             step += taken
@@ -659,11 +582,8 @@ def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: s
 
     if notice is None:
         return
-    n, ns, nr = compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids)
-    width = {"position": 2 * n, "velocity": 2 * n, "spring_force": ns, "spring_elongation": ns, "moment": nr,
-             "rotation": nr}
-    size = 4 if precision == "float32" else 8
-    needed = compiled.n_frames * (sum(width.get(v, 0) for v in variables) * size + 8 * (1 + 5))
+    n, nr = compiled.n_points, len(compiled.rotational_ids)
+    needed = compiled.n_frames * frame_bytes(sizes(n, len(compiled.spring_ids), nr), variables, precision)
     wanted = {path.parent.resolve(): needed}
     if checkpoint is not None and checkpoint.enabled:  # the new one is written beside the old one
         state = 4 * n + 8
@@ -688,8 +608,8 @@ def _failure(integrator: _Integrator, predicted, status: int, step: int, element
     compiled = integrator.compiled
     t = integrator.time(step)
     where = f"t = {t:g} s (step {step})"
-    if integrator.kind == "adaptive":
-        accepted, rejected = integrator.counts()
+    accepted, rejected = integrator.counts()
+    if accepted is not None:  # an error-controlled method: its steps are not the nominal ones
         where = f"t = {t:g} s (after {accepted} accepted and {rejected} rejected steps)"
     if status == DEGENERATE_SPRING:
         return RunError(_degenerate(integrator, element, where))
@@ -732,11 +652,10 @@ def _largest_force(integrator: _Integrator) -> str:
     sc = integrator.compiled.scene
     if sc.spring_i.size == 0:
         return ""
-    force = np.zeros(sc.spring_i.size)
-    empty = np.zeros(0)
+    frames = Frames(integrator.compiled, ("spring_force",), 1).record
+    force = frames.spring_force[0]
     with np.errstate(all="ignore"):
-        measure(sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty,
-                empty)
+        measure(sc, 0.0, integrator.state, integrator.committed, integrator.work[0], frames, 0)
         magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
     s = int(np.argmax(magnitude))
     if magnitude[s] < 0:

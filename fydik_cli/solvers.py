@@ -1,21 +1,29 @@
 """The time-integration methods, as data: explicit Runge–Kutta tableaus that check
 themselves, and the one stepper that is not a tableau (velocity Verlet).
 
-Adding an explicit method is one entry in METHODS. A tableau checks its shapes, that it is
-explicit, that its rows sum to c, and every order condition up to its stated order (the
-rooted trees of Butcher's theory: 1, 1, 2, 4, 9 conditions of orders 1 … 5); an embedded
-pair checks its error weights the same way.
+Adding an explicit method is one entry in METHODS: the scenario's `solver.method`, the
+accuracy study, the stable-step estimate and the runner all read it from there. A tableau
+checks its shapes, that it is explicit, that its rows sum to c, and every order condition
+up to its stated order (the rooted trees of Butcher's theory: 1, 1, 2, 4, 9 conditions of
+orders 1 … 5); an embedded pair checks its error weights the same way.
 
-`kind` tells the runner which compiled loop runs a method:
+Each method carries what the others need of it: `kind` names the loop that runs it
+(fydik_cli/loops.py: which compiled loop, its arguments, what it carries between calls);
+`adaptive` says whether its step is error-controlled; `amplification_excess` and
+`imaginary_limit` are its stability function on the damped oscillator (stability.py). A
+method of a new kind is a spec here, a kernel in engine/ and a loop in loops.py.
   "explicit"  fixed step, tableau (engine/stepper.py: `advance`)
   "adaptive"  embedded pair with error control (engine/adaptive.py)
   "verlet"    velocity Verlet (engine/verlet.py)
+
+Pure data (numpy only): the scenario layer imports it.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -108,6 +116,12 @@ class Tableau:
         return "adaptive" if self.b_error is not None else "explicit"
 
     @property
+    def adaptive(self) -> bool:
+        """Error-controlled steps (an embedded pair): solver.step is the largest step, the
+        tolerances set the others."""
+        return self.b_error is not None
+
+    @property
     def evaluations_per_step(self) -> int:
         """Force evaluations per (accepted) step: FSAL saves one."""
         return self.stages - 1 if self.fsal else self.stages
@@ -127,6 +141,41 @@ class Tableau:
             v = self.a @ v
         return np.array(coefficients)
 
+    @cached_property
+    def imaginary_limit(self) -> float:
+        """y_max: stable for lambda h on [-i y_max, i y_max] (0: nowhere but 0), from
+        |R(iy)|^2 - 1 as a polynomial in y (round-off coefficients zeroed)."""
+        gamma = self.stability_polynomial()
+        real = np.zeros(gamma.size)
+        imag = np.zeros(gamma.size)
+        for k, g in enumerate(gamma):  # (i y)^k = i^k y^k
+            (real if k % 2 == 0 else imag)[k] = g * (-1) ** (k // 2)
+        excess = np.polynomial.polynomial.polyadd(np.polynomial.polynomial.polymul(real, real),
+                                                  np.polynomial.polynomial.polymul(imag, imag))
+        excess[0] -= 1.0
+        excess[np.abs(excess) < 1e-12] = 0.0
+        nonzero = np.flatnonzero(excess)
+        if nonzero.size == 0 or excess[nonzero[0]] > 0:
+            return 0.0
+        roots = np.polynomial.polynomial.polyroots(excess)
+        positive = sorted(r.real for r in roots if abs(r.imag) < 1e-9 and r.real > 1e-9)
+        return positive[0] if positive else math.inf
+
+    def amplification_excess(self, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
+        """|R(h lambda)| - 1 at the eigenvalues lambda of x'' = -omega^2 x - c x' (arrays broadcast)."""
+        h, omega, c = np.broadcast_arrays(np.asarray(h, float), np.asarray(omega, float), np.asarray(c, float))
+        gamma = self.stability_polynomial()
+        root = np.sqrt(c.astype(complex) ** 2 / 4 - omega**2)
+        worst = np.full(h.shape, -np.inf)
+        for lam in (-c / 2 + root, -c / 2 - root):
+            z = h * lam
+            r_minus_1 = np.zeros(z.shape, complex)
+            for g in gamma[:0:-1]:  # Horner on R(z) - 1 = z (g1 + z (g2 + ...)), no cancellation
+                r_minus_1 = (r_minus_1 + g) * z
+            excess = 2 * r_minus_1.real + np.abs(r_minus_1) ** 2  # |R|^2 - 1
+            worst = np.maximum(worst, excess / (1 + np.sqrt(np.maximum(1 + excess, 0.0))))  # |R| - 1
+        return worst
+
 
 @dataclass(frozen=True)
 class Verlet:
@@ -143,9 +192,30 @@ class Verlet:
     order: int = 2
     description: str = "velocity Verlet (order 2, symplectic when undamped)"
     kind: str = "verlet"
+    adaptive: bool = False
     stages: int = 1
     evaluations_per_step: int = 1
     imaginary_limit: float = 2.0
+    """Undamped, stable for h omega <= 2."""
+
+    def amplification_excess(self, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
+        """Spectral radius - 1 of one step on x'' = -omega^2 x - c x' (arrays broadcast)."""
+        h, omega, c = np.broadcast_arrays(np.asarray(h, float), np.asarray(omega, float), np.asarray(c, float))
+        return np.abs(np.linalg.eigvals(verlet_matrix(h, omega, c))).max(axis=-1) - 1.0
+
+
+def verlet_matrix(h, omega, c) -> np.ndarray:
+    """One step of engine/verlet.py on x'' = -omega^2 x - c x' as a linear map of
+    (x, v, a), a the carried acceleration (the predicted velocity v* = v + h a enters the
+    damping force); arrays broadcast, the matrices are on the last two axes."""
+    h, omega, c = np.broadcast_arrays(np.asarray(h, float), np.asarray(omega, float), np.asarray(c, float))
+    w2 = omega**2
+    m = np.zeros(h.shape + (3, 3))
+    a_row = np.stack([-w2, -w2 * h - c, -w2 * h * h / 2 - c * h], axis=-1)
+    m[..., 0, :] = np.stack([np.ones_like(h), h, h * h / 2], axis=-1)
+    m[..., 2, :] = a_row
+    m[..., 1, :] = np.stack([np.zeros_like(h), np.ones_like(h), h / 2], axis=-1) + (h / 2)[..., None] * a_row
+    return m
 
 
 def _tableau(name, order, a, b, description, **embedded):

@@ -49,7 +49,7 @@ import numpy as np
 
 from .compile import CompiledScene
 from .engine import codes
-from .solvers import METHODS
+from .solvers import METHODS, verlet_matrix  # noqa: F401 - verlet_matrix: a public name here too
 
 TOLERANCE = 1e-12  # |amplification| may exceed 1 by round-off
 NEGLIGIBLE_RATE = 1e-250
@@ -146,62 +146,13 @@ class StableStep:
 @lru_cache(maxsize=None)
 def imaginary_limit(method: str) -> float:
     """y_max: the method is stable for lambda h on [-i y_max, i y_max] (0: nowhere but 0)."""
-    m = METHODS[method]
-    if m.kind == "verlet":
-        return m.imaginary_limit
-    # |R(iy)|^2 - 1 as a polynomial in y; round-off coefficients are zeroed
-    gamma = m.stability_polynomial()
-    real = np.zeros(gamma.size)
-    imag = np.zeros(gamma.size)
-    for k, g in enumerate(gamma):  # (i y)^k = i^k y^k
-        (real if k % 2 == 0 else imag)[k] = g * (-1) ** (k // 2)
-    excess = np.polynomial.polynomial.polyadd(np.polynomial.polynomial.polymul(real, real),
-                                              np.polynomial.polynomial.polymul(imag, imag))
-    excess[0] -= 1.0
-    excess[np.abs(excess) < 1e-12] = 0.0
-    nonzero = np.flatnonzero(excess)
-    if nonzero.size == 0 or excess[nonzero[0]] > 0:
-        return 0.0
-    roots = np.polynomial.polynomial.polyroots(excess)
-    positive = sorted(r.real for r in roots if abs(r.imag) < 1e-9 and r.real > 1e-9)
-    return positive[0] if positive else math.inf
+    return METHODS[method].imaginary_limit
 
 
 def amplification_excess(method: str, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Spectral radius - 1 of one step of `method` on x'' = -omega^2 x - c x' (arrays broadcast)."""
-    m = METHODS[method]
-    h, omega, c = np.broadcast_arrays(np.asarray(h, float), np.asarray(omega, float), np.asarray(c, float))
-    if m.kind == "verlet":
-        return _verlet_radius(h, omega, c) - 1.0
-    gamma = m.stability_polynomial()
-    root = np.sqrt(c.astype(complex) ** 2 / 4 - omega**2)
-    worst = np.full(h.shape, -np.inf)
-    for lam in (-c / 2 + root, -c / 2 - root):
-        z = h * lam
-        r_minus_1 = np.zeros(z.shape, complex)
-        for g in gamma[:0:-1]:  # Horner on R(z) - 1 = z (g1 + z (g2 + ...)), no cancellation
-            r_minus_1 = (r_minus_1 + g) * z
-        excess = 2 * r_minus_1.real + np.abs(r_minus_1) ** 2  # |R|^2 - 1
-        worst = np.maximum(worst, excess / (1 + np.sqrt(np.maximum(1 + excess, 0.0))))  # |R| - 1
-    return worst
-
-
-def verlet_matrix(h, omega, c) -> np.ndarray:
-    """One step of engine/verlet.py on x'' = -omega^2 x - c x' as a linear map of
-    (x, v, a), a the carried acceleration (the predicted velocity v* = v + h a enters the
-    damping force); arrays broadcast, the matrices are on the last two axes."""
-    h, omega, c = np.broadcast_arrays(np.asarray(h, float), np.asarray(omega, float), np.asarray(c, float))
-    w2 = omega**2
-    m = np.zeros(h.shape + (3, 3))
-    a_row = np.stack([-w2, -w2 * h - c, -w2 * h * h / 2 - c * h], axis=-1)
-    m[..., 0, :] = np.stack([np.ones_like(h), h, h * h / 2], axis=-1)
-    m[..., 2, :] = a_row
-    m[..., 1, :] = np.stack([np.zeros_like(h), np.ones_like(h), h / 2], axis=-1) + (h / 2)[..., None] * a_row
-    return m
-
-
-def _verlet_radius(h, omega, c):
-    return np.abs(np.linalg.eigvals(verlet_matrix(h, omega, c))).max(axis=-1)
+    """Spectral radius - 1 of one step of `method` on x'' = -omega^2 x - c x' (arrays
+    broadcast): the method's own stability function (solvers.py)."""
+    return METHODS[method].amplification_excess(h, omega, c)
 
 
 def method_limit(method: str, omega_max: float, c_min: float, c_max: float, samples: int = 33) -> float:
@@ -384,18 +335,16 @@ def _angle_hessian(ux, uy):
 def highest_frequency(compiled: CompiledScene) -> float:
     """Gershgorin upper bound on the highest natural frequency (rad/s) at the initial state."""
     from .engine.rhs import measure
+    from .frames import Frames
 
     sc = compiled.scene
     n = compiled.n_points
     state = imposed_initial_state(compiled)
     x, y = state[:n], state[n:2 * n]
-    force = np.zeros(sc.spring_i.size)
-    elongation = np.zeros(sc.spring_i.size)
-    moment = np.zeros(sc.rot_i.size)
-    rotation = np.zeros(sc.rot_i.size)
-    angles = np.zeros(compiled.initial_angles.size)
-    measure(sc, state, compiled.initial_angles.copy(), angles, force, elongation, moment, rotation, np.zeros(0),
-            np.zeros(0))
+    frames = Frames(compiled, ("spring_force", "spring_elongation", "moment", "rotation"), 1).record
+    measure(sc, 0.0, state, compiled.initial_angles.copy(), np.zeros(compiled.initial_angles.size), frames, 0)
+    force, elongation = frames.spring_force[0], frames.spring_elongation[0]
+    moment, rotation = frames.moment[0], frames.rotation[0]
     rows = _GershgorinRows(sc.mass, free_dofs(compiled))
 
     # springs: B = k_t n n^T + (F / l) (I - n n^T); element matrix [[B, -B], [-B, B]]
@@ -459,7 +408,7 @@ def estimate(compiled: CompiledScene, method: str | None = None) -> StableStep:
         omega = highest_frequency(compiled)
         c_min, c_max = damping_rates(compiled)
         step = method_limit(method, omega, c_min, c_max)
-    return StableStep(method, step, omega, (c_min, c_max), adaptive=METHODS[method].kind == "adaptive")
+    return StableStep(method, step, omega, (c_min, c_max), adaptive=METHODS[method].adaptive)
 
 
 def step_warning(compiled: CompiledScene, predicted: StableStep) -> str | None:

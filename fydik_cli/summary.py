@@ -6,9 +6,9 @@ import math
 from .compile import CompiledScene
 from .cost import long_run_warning
 from .scenario import LoadedScenario
-from .runner import Frames
 from .solvers import METHODS
 from .stability import estimate
+from .variables import frame_bytes, sizes
 
 
 def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
@@ -17,9 +17,10 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     used = [name.replace("_", " ") for name, on in compiled.features.items() if on] or ["none"]
     variables = sc.output.variables or ["all"]
     frames = compiled.n_frames
-    size = frames * Frames.bytes_per_frame(compiled) * (0.5 if sc.output.precision == "float32" else 1.0)
+    counts = sizes(compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids))
+    size = frames * frame_bytes(counts, sc.output.variables, sc.output.precision)
     predicted = estimate(compiled)
-    if method.kind == "adaptive":
+    if method.adaptive:
         cost = (f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
                 f"{method.evaluations_per_step} force evaluations per accepted step; frames every "
                 f"{compiled.every * compiled.step:g} s")

@@ -19,6 +19,7 @@ from fydik_cli.compile import compile_scene
 from fydik_cli.engine import codes
 from fydik_cli.engine.history import dissipated_energy, response, stored_energy
 from fydik_cli.engine.parallel import advance_parallel
+from fydik_cli.engine.scene import new_frames
 from fydik_cli.engine.stepper import advance, allocate_work
 from fydik_cli.runner import run
 from fydik_cli.scenario import load_text
@@ -334,13 +335,13 @@ def test_parallel_engine_with_history_matches_serial():
     for compiled, fn in ((serial, advance), (parallel, advance_parallel)):
         state, committed = compiled.initial_state.copy(), compiled.initial_angles.copy()
         work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
-        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
+        frames = new_frames(2)
         h = compiled.step
         n = compiled.total_steps
         done = 0
         while done < n:  # the event buffer may stop a block early
             status, taken, _, _ = fn(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work,
-                                     stages, done, n - done, h, compiled.end_time, n, n, *frames)
+                                     stages, done, n - done, h, compiled.end_time, n, n, frames, 0)
             assert status in (codes.OK, codes.EVENTS_FULL)
             compiled.scene.hist_counts[2] = 0
             done += taken

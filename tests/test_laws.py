@@ -28,6 +28,7 @@ from fydik_cli.compile import compile_scene  # noqa: E402
 from fydik_cli.engine import codes  # noqa: E402
 from fydik_cli.engine.laws import law_energy, law_value, time_value  # noqa: E402
 from fydik_cli.engine.rhs import evaluate, measure  # noqa: E402
+from fydik_cli.engine.scene import new_frames  # noqa: E402
 from fydik_cli.scenario import load_text  # noqa: E402
 
 TWO_PI = 2.0 * math.pi
@@ -84,11 +85,9 @@ def measured(compiled, state, committed=None):
     """(rotations, moments, energies) from measure()."""
     sc = compiled.scene
     committed = compiled.initial_angles if committed is None else committed
-    rotation, moment = np.zeros(sc.rot_i.size), np.zeros(sc.rot_i.size)
-    energy = np.zeros(len(codes.ENERGIES))
-    e = np.zeros(0)
-    measure(sc, state, committed.copy(), np.zeros(sc.rot_i.size), e, e, moment, rotation, e, energy)
-    return rotation, moment, energy
+    frames = new_frames(1, moment=sc.rot_i.size, rotation=sc.rot_i.size, energy=len(codes.ENERGIES))
+    measure(sc, 0.0, state, committed.copy(), np.zeros(sc.rot_i.size), frames, 0)
+    return frames.rotation[0], frames.moment[0], frames.energy[0]
 
 
 def state_with(compiled, xy):

@@ -30,6 +30,7 @@ import naive  # noqa: E402
 from fydik_cli.compile import compile_scene  # noqa: E402
 from fydik_cli.engine import codes  # noqa: E402
 from fydik_cli.engine.rhs import evaluate, measure  # noqa: E402
+from fydik_cli.engine.scene import new_frames  # noqa: E402
 from fydik_cli.scenario import load_text  # noqa: E402
 
 RTOL = 1e-12
@@ -232,9 +233,9 @@ def test_energies_match_naive(network):
     rng = np.random.default_rng(99)
     for _ in range(SAMPLES):
         _, state, committed = random_sample(compiled, rng)
-        energy = np.zeros(len(codes.ENERGIES))
-        e = np.zeros(0)
-        measure(sc, state, committed, np.zeros(sc.rot_i.size), e, e, e, e, e, energy)
+        frames = new_frames(1, energy=len(codes.ENERGIES))
+        measure(sc, 0.0, state, committed, np.zeros(sc.rot_i.size), frames, 0)
+        energy = frames.energy[0]
         kinetic, elastic, scale = naive.energies(sc, state, committed)
         assert energy[0] == pytest.approx(kinetic, rel=1e-13)
         assert abs(energy[1] - elastic) <= 1e-12 * scale

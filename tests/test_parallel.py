@@ -11,6 +11,7 @@ import naive
 from fydik_cli.compile import compile_scene
 from fydik_cli.engine.parallel import advance_parallel, evaluate_parallel
 from fydik_cli.engine.rhs import evaluate
+from fydik_cli.engine.scene import new_frames
 from fydik_cli.engine.stepper import advance, allocate_work
 from fydik_cli.scenario import load_file, load_text
 from fydik_cli.solvers import METHODS
@@ -50,10 +51,10 @@ def test_parallel_time_loop_matches_serial():
     for compiled, fn in ((serial, advance), (parallel, advance_parallel)):
         state, committed = compiled.initial_state.copy(), compiled.initial_angles.copy()
         work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
-        frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
+        frames = new_frames(2)
         h = compiled.step
         status = fn(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, 200,
-                    h, 200 * h, 200, 200, *frames)
+                    h, 200 * h, 200, 200, frames, 0)
         assert status[0] == 0
         finals.append(state)
     np.testing.assert_allclose(finals[1], finals[0], rtol=0, atol=1e-11 * np.abs(finals[0]).max())

@@ -989,11 +989,14 @@ def test_planning_compiles_nothing_and_parses_each_expression_once(tmp_path, mon
 
     assert 0 < calls["parse"] <= len(texts(yaml.safe_load(scenario.read_text()))), calls  # not x 120
     monkeypatch.undo()
-    real = fydik_cli.compile.compile_scene(fydik.load_file(scenario, list(plan.cases[7].overrides)))
-    from fydik_cli.runner import Frames
+    loaded = fydik.load_file(scenario, list(plan.cases[7].overrides))
+    real = fydik_cli.compile.compile_scene(loaded)
+    from fydik_cli.variables import frame_bytes, sizes
 
     assert plan.cases[7].frames == real.n_frames  # the counted sizes are the compiled ones
-    assert plan.cases[7].bytes == real.n_frames * Frames.bytes_per_frame(real)
+    counted = sizes(real.n_points, len(real.spring_ids), len(real.rotational_ids))
+    assert plan.cases[7].bytes == real.n_frames * frame_bytes(counted, loaded.scenario.output.variables,
+                                                              loaded.scenario.output.precision)
 
 
 def test_a_folder_whose_cases_another_fydik_named_is_refused_saying_so(sweep_file, tmp_path):

@@ -30,8 +30,8 @@ from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
 from .history import commit, events_full
 from .guard import guard_tick
 from .jit import kernel
-from .rhs import evaluate
-from .stepper import all_finite, record
+from .rhs import evaluate, measure
+from .stepper import all_finite
 
 SAFETY, FAC_MIN, FAC_MAX = 0.9, 0.2, 10.0
 MIN_STEP_FRACTION = 1e-12  # of the nominal step: below it the run fails (STEP_TOO_SMALL)
@@ -41,10 +41,10 @@ N_CONTROL = 6
 
 @kernel
 def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, guard, error_weight, first_step,
-                     n_steps, step, end_time, total_steps, every, rtol, atol, frame_time, frame_state,
-                     frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
+                     n_steps, step, end_time, total_steps, every, rtol, atol, frames):
     """Integrate from the time of nominal step `first_step` to that of first_step + n_steps,
-    recording a frame at every `every`-th nominal step time and at the end of the run.
+    recording a frame at every `every`-th nominal step time and at the end of the run (into
+    `frames`, scene.FrameRecord, from frame 0 on).
 
     e = b - b^ (error weights); the tableau must be FSAL. Returns (status, nominal steps
     covered, frames recorded, element index); accepted/rejected counts, the proposed step
@@ -57,7 +57,7 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
     for q in range(error_weight.size):
         free += error_weight[q]
     free = max(free, 1.0)
-    frames = np.int64(0)  # not Literal[int](0): one specialisation of record
+    recorded = np.int64(0)  # not Literal[int](0): one specialisation of measure
     covered = 0
     t = min(first_step * step, end_time)
     control[C_TIME] = t
@@ -124,10 +124,10 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
                 rejected = False
                 if not all_finite(state):
                     control[C_STEP] = h
-                    return NON_FINITE, covered, frames, -1
+                    return NON_FINITE, covered, recorded, -1
                 if guard_tick(sc, state, guard, 1) != OK:
                     control[C_STEP] = h
-                    return ENERGY_GROWTH, covered, frames, -1
+                    return ENERGY_GROWTH, covered, recorded, -1
             else:
                 control[C_REJECTED] += 1.0
                 if status != OK or not math.isfinite(err):
@@ -139,16 +139,14 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
                 if h < floor:
                     control[C_STEP] = h
                     if status != OK:
-                        return DEGENERATE_SPRING, covered, frames, status - 1
-                    return STEP_TOO_SMALL, covered, frames, -1
+                        return DEGENERATE_SPRING, covered, recorded, status - 1
+                    return STEP_TOO_SMALL, covered, recorded, -1
         covered = j
         if index % every == 0 or index == total_steps:
-            frame_time[frames] = t
-            record(sc, state, committed, angles, frames, frame_state, frame_spring_force,
-                   frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy)
-            frames += 1
+            measure(sc, t, state, committed, angles, frames, recorded)
+            recorded += 1
             if events_full(sc) and j < n_steps:  # the runner drains the events (at a frame time)
                 control[C_STEP] = h
-                return EVENTS_FULL, covered, frames, -1
+                return EVENTS_FULL, covered, recorded, -1
     control[C_STEP] = h
-    return OK, n_steps, frames, -1
+    return OK, n_steps, recorded, -1

@@ -83,23 +83,20 @@ def guard_tick(sc, state, guard, steps):
 
 @kernel
 def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time,
-                    total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                    frame_moment, frame_rotation, frame_history, frame_energy):
+                    total_steps, every, frames):
     """`advance` (the explicit Runge–Kutta loop) in chunks that end where the energy check
-    is due; same arguments and results, plus the guard array."""
+    is due; the same arguments (frames from frame 0 of `frames`) and results, plus the
+    guard array."""
     taken = 0
-    frames = 0
+    recorded = 0
     while taken < n_steps:
         chunk = min(n_steps - taken, max(1, int(guard[G_INTERVAL] - guard[G_COUNTER])))
-        status, done, recorded, element = advance(
-            sc, a, b, c, state, committed, work, stages, first_step + taken, chunk, step, end_time, total_steps,
-            every, frame_time[frames:], frame_state[frames:], frame_spring_force[frames:],
-            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:], frame_history[frames:],
-            frame_energy[frames:])
+        status, done, count, element = advance(sc, a, b, c, state, committed, work, stages, first_step + taken, chunk,
+                                               step, end_time, total_steps, every, frames, recorded)
         taken += done
-        frames += recorded
+        recorded += count
         if status != OK:
-            return status, taken, frames, element
+            return status, taken, recorded, element
         if guard_tick(sc, state, guard, chunk) != OK:
-            return ENERGY_GROWTH, taken, frames, -1
-    return OK, taken, frames, -1
+            return ENERGY_GROWTH, taken, recorded, -1
+    return OK, taken, recorded, -1

@@ -80,21 +80,26 @@ def combine_parallel(state, stages, weights, h, out, parts):
         combine_range(state, stages, weights, h, out, lo, hi)
 
 
+# The two loops below are copies of stepper.advance and guard.guarded_advance with the
+# parallel right-hand side: `evaluate` -> `evaluate_parallel`, `combine(...)` ->
+# `combine_parallel(..., sc.buffer_x.shape[0])`, `advance` -> `advance_parallel`. One loop
+# taking the right-hand side as an argument would be a first-class function, which numba
+# neither caches nor inlines; a flag choosing between the two would compile the parallel
+# region (seconds of cold start) into every serial run. And the serial loops run with
+# `_nrt=False` (jit.py), which the parallel region's thread launch cannot. So the copies
+# stay, and tests/test_parallel.py checks that each one matches its serial original,
+# statement for statement except these substitutions, and that they compute the same.
+
+
 @njit(cache=True, error_model="numpy")  # not `kernel`: a caller's _nrt=False reaches its callees
-def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
-                     total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                     frame_moment, frame_rotation, frame_history, frame_energy):
+def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time, total_steps,
+                     every, frames, first_frame):
     """stepper.advance with the parallel right-hand side (numba compiles a parallel
     region only where it is asked for, so the serial engine does not pay its compile
-    time). Take up to n_steps steps from global step `first_step`; record a frame after every
-    `every`-th step and after the last step of the run.
-
-    `work` = (angles, fx, fy, stage_state). Frame arrays with a zero second dimension are
-    not recorded. Returns (status, steps taken, frames recorded, element index).
-    """
+    time); the same arguments and results."""
     angles, fx, fy, stage_state = work
     n_stages = b.size
-    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
+    frame = np.int64(first_frame)  # int64 whatever the caller passes: one specialisation of conclude_step
     for m in range(n_steps):
         index = first_step + m
         t = min(index * step, end_time)
@@ -105,36 +110,30 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
             combine_parallel(state, stages, a[s], h, stage_state, sc.buffer_x.shape[0])
             status = max(status, evaluate_parallel(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
         if status != OK:
-            return DEGENERATE_SPRING, m, frames, status - 1
+            return DEGENERATE_SPRING, m, frame - first_frame, status - 1
         combine_parallel(state, stages, b, h, state, sc.buffer_x.shape[0])
-        finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
-                                       frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_history, frame_energy)
+        finite, frame = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames, frame)
         if not finite:
-            return NON_FINITE, m + 1, frames, -1
+            return NON_FINITE, m + 1, frame - first_frame, -1
         if events_full(sc):
-            return EVENTS_FULL, m + 1, frames, -1
-    return OK, n_steps, frames, -1
+            return EVENTS_FULL, m + 1, frame - first_frame, -1
+    return OK, n_steps, frame - first_frame, -1
 
 
 @njit(cache=True, error_model="numpy")
-def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step,
-                             end_time, total_steps, every, frame_time, frame_state, frame_spring_force,
-                             frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
+def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time,
+                             total_steps, every, frames):
     """guard.guarded_advance over advance_parallel (the blow-up check between chunks)."""
     taken = 0
-    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
+    recorded = 0
     while taken < n_steps:
         chunk = min(n_steps - taken, max(1, int(guard[G_INTERVAL] - guard[G_COUNTER])))
-        status, done, recorded, element = advance_parallel(
-            sc, a, b, c, state, committed, work, stages, first_step + taken, chunk, step, end_time, total_steps,
-            every, frame_time[frames:], frame_state[frames:], frame_spring_force[frames:],
-            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:], frame_history[frames:],
-            frame_energy[frames:])
+        status, done, count, element = advance_parallel(sc, a, b, c, state, committed, work, stages, first_step + taken,
+                                                        chunk, step, end_time, total_steps, every, frames, recorded)
         taken += done
-        frames += recorded
+        recorded += count
         if status != OK:
-            return status, taken, frames, element
+            return status, taken, recorded, element
         if guard_tick(sc, state, guard, chunk) != OK:
-            return ENERGY_GROWTH, taken, frames, -1
-    return OK, taken, frames, -1
+            return ENERGY_GROWTH, taken, recorded, -1
+    return OK, taken, recorded, -1

@@ -386,15 +386,22 @@ def energy_rates(sc, deriv, load_power, dissipation, support_power):
 
 
 @kernel
-def measure(sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, history, energy):
-    """Element forces, elongations, moments, rotations, history and energies of a state.
+def measure(sc, t, state, committed, angles, frames, f):
+    """Frame f of `frames` (scene.FrameRecord): the time t, the points' state, element
+    forces, elongations, moments, rotations, history and energies of a state.
 
-    Arrays of length zero are skipped (unrequested output); `history` gets per spring
+    Fields of width zero are skipped (unrequested output); `history` gets per spring
     damage and plastic elongation, then per rotational spring damage and plastic rotation
     (4 blocks); `energy` gets [kinetic, elastic, dissipated, load work, support work,
     dissipated by damage and plasticity]. History-dependent laws are evaluated from the
     committed history, as the forces are.
     """
+    frames.time[f] = t
+    points = frames.state[f]
+    for q in range(points.size):
+        points[q] = state[q]
+    spring_force, spring_elongation, moment = frames.spring_force[f], frames.spring_elongation[f], frames.moment[f]
+    rotation, history, energy = frames.rotation[f], frames.history[f], frames.energy[f]
     n = sc.mass.size
     ns, nr = sc.spring_i.size, sc.rot_i.size
     x, y = state[0:n], state[n:2 * n]

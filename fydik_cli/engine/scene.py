@@ -4,6 +4,8 @@ An absent element kind is a zero-length array: one compiled kernel serves every 
 """
 from collections import namedtuple
 
+import numpy as np
+
 SCENE_FIELDS = (
     # points (n)
     "mass", "inverse_mass", "constant_fx", "constant_fy",
@@ -57,3 +59,28 @@ A checkpoint saves them with the state. The kernels also write workspace that ca
 nothing from one evaluation to the next (rot_scratch, buffer_x, buffer_y) and the event
 buffer (drained by the runner); everything else in a Scene is read-only. (So two
 evaluations must not run on one Scene at the same time.)"""
+
+FRAME_FIELDS = (
+    # (capacity,): the time of each frame
+    "time",
+    # (capacity, width) each: what `rhs.measure` records of a state, side by side in a field;
+    # a width of 0 records nothing (an unrequested output). The layout of each field is
+    # fydik_cli/variables.py's table: state = x, y, vx, vy of the points (4n); history =
+    # spring damage, spring plastic elongation, rotational damage, rotational plastic
+    # rotation (2 ns + 2 nr); energy = the ENERGIES of codes.py (6)
+    "state", "spring_force", "spring_elongation", "moment", "rotation", "history",
+    "energy",
+)
+
+FrameRecord = namedtuple("FrameRecord", FRAME_FIELDS)
+"""The frames a loop records, one value through every loop (as the Scene is): frame f of
+field `name` is `getattr(record, name)[f]`. Allocated by fydik_cli/frames.py."""
+
+
+def new_frames(capacity: int, **widths: int) -> FrameRecord:
+    """A record of `capacity` frames of zeros, field `name` `widths[name]` wide (0 if not
+    given: not recorded)."""
+    unknown = set(widths) - set(FRAME_FIELDS[1:])
+    if unknown:
+        raise ValueError(f"no frame field {', '.join(sorted(unknown))}")
+    return FrameRecord(np.zeros(capacity), *(np.zeros((capacity, widths.get(name, 0))) for name in FRAME_FIELDS[1:]))

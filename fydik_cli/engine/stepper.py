@@ -12,18 +12,18 @@ from .rhs import evaluate, impose, measure
 
 
 @inlined
-def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
-            total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-            frame_moment, frame_rotation, frame_history, frame_energy):
+def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time, total_steps, every,
+            frames, first_frame):
     """Take up to n_steps steps from global step `first_step`; record a frame after every
-    `every`-th step and after the last step of the run.
+    `every`-th step and after the last step of the run, into `frames` (scene.FrameRecord)
+    from frame `first_frame` on.
 
-    `work` = (angles, fx, fy, stage_state). Frame arrays with a zero second dimension are
-    not recorded. Returns (status, steps taken, frames recorded, element index).
+    `work` = (angles, fx, fy, stage_state). Returns (status, steps taken, frames recorded,
+    element index).
     """
     angles, fx, fy, stage_state = work
     n_stages = b.size
-    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
+    frame = np.int64(first_frame)  # int64 whatever the caller passes: one specialisation of conclude_step
     for m in range(n_steps):
         index = first_step + m
         t = min(index * step, end_time)
@@ -34,32 +34,28 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
             combine(state, stages, a[s], h, stage_state)
             status = max(status, evaluate(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
         if status != OK:
-            return DEGENERATE_SPRING, m, frames, status - 1
+            return DEGENERATE_SPRING, m, frame - first_frame, status - 1
         combine(state, stages, b, h, state)
-        finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
-                                       frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_history, frame_energy)
+        finite, frame = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames, frame)
         if not finite:
-            return NON_FINITE, m + 1, frames, -1
+            return NON_FINITE, m + 1, frame - first_frame, -1
         if events_full(sc):
-            return EVENTS_FULL, m + 1, frames, -1
-    return OK, n_steps, frames, -1
+            return EVENTS_FULL, m + 1, frame - first_frame, -1
+    return OK, n_steps, frame - first_frame, -1
 
 
 @inlined
-def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame_time, frame_state,
-                  frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
+def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame):
     """After a step to time t (`done` steps in all): impose the prescribed values, check
-    the state is finite, and record a frame when one is due. Returns (finite, frames)."""
+    the state is finite, and record frame `frame` when one is due. Returns (finite, the
+    next frame)."""
     impose(sc, t, state)
     if not all_finite(state):
-        return False, frames
+        return False, frame
     if done % every == 0 or done == total_steps:
-        frame_time[frames] = t
-        record(sc, state, committed, angles, frames, frame_state, frame_spring_force, frame_spring_elongation,
-               frame_moment, frame_rotation, frame_history, frame_energy)
-        frames += 1
-    return True, frames
+        measure(sc, t, state, committed, angles, frames, frame)
+        frame += 1
+    return True, frame
 
 
 @internal
@@ -127,17 +123,6 @@ def all_finite(values):
     for q in range(bits.size):
         bad |= np.int64((bits[q] & EXPONENT) == EXPONENT)
     return bad == 0
-
-
-@inlined
-def record(sc, state, committed, angles, f, frame_state, frame_spring_force, frame_spring_elongation,
-           frame_moment, frame_rotation, frame_history, frame_energy):
-    """Store frame f: the state (points only) and what `measure` computes."""
-    n4 = frame_state.shape[1]
-    for q in range(n4):
-        frame_state[f, q] = state[q]
-    measure(sc, state, committed, angles, frame_spring_force[f], frame_spring_elongation[f],
-            frame_moment[f], frame_rotation[f], frame_history[f], frame_energy[f])
 
 
 @kernel

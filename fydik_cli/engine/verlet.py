@@ -37,9 +37,9 @@ from .stepper import conclude_step
 
 @kernel
 def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps,
-                   every, frame_time, frame_state, frame_spring_force, frame_spring_elongation, frame_moment,
-                   frame_rotation, frame_history, frame_energy):
-    """Take up to n_steps Verlet steps from global step `first_step`; frames as `advance`.
+                   every, frames):
+    """Take up to n_steps Verlet steps from global step `first_step`; frames as `advance`
+    (from frame 0 of `frames`).
 
     `stages[0]` carries the last evaluation (a_n and the powers) from step to step and from
     call to call; it is computed here at t = 0 when first_step == 0. Returns (status,
@@ -49,7 +49,7 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
     deriv = stages[0]
     n = sc.mass.size
     size = state.size
-    frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
+    frame = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     if first_step == 0 and n_steps > 0:
         status = evaluate(sc, 0.0, state, deriv, committed, angles, fx, fy)
         commit(sc, committed, angles, 0.0)
@@ -70,19 +70,17 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
         status = evaluate(sc, t + h, trial, deriv, committed, angles, fx, fy)
         commit(sc, committed, angles, t + h)  # the accepted positions' history: commit once per step
         if status != OK:
-            return DEGENERATE_SPRING, m, frames, status - 1
+            return DEGENERATE_SPRING, m, frame, status - 1
         for q in range(2 * n):
             state[q] = trial[q]
             state[2 * n + q] += half * deriv[2 * n + q]
         for q in range(4 * n, size):
             state[q] += half * (trial[q] + deriv[q])
-        finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
-                                       frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_history, frame_energy)
+        finite, frame = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames, frame)
         if not finite:
-            return NON_FINITE, m + 1, frames, -1
+            return NON_FINITE, m + 1, frame, -1
         if guard_tick(sc, state, guard, 1) != OK:
-            return ENERGY_GROWTH, m + 1, frames, -1
+            return ENERGY_GROWTH, m + 1, frame, -1
         if events_full(sc):
-            return EVENTS_FULL, m + 1, frames, -1
-    return OK, n_steps, frames, -1
+            return EVENTS_FULL, m + 1, frame, -1
+    return OK, n_steps, frame, -1

@@ -11,6 +11,7 @@ from pydantic import (AfterValidator, ConfigDict, Discriminator, Field, StrictBo
                       model_validator)
 from pydantic_core import PydanticCustomError
 
+from .. import solvers, variables
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StrictModel
 from .generators import Generator, Selection, Support
 from .laws import Law, LawRef
@@ -19,8 +20,8 @@ from .sweeps import Sweep
 from .timefunctions import TimeFunction
 
 StateVariable = Literal["x", "y", "vx", "vy"]
-METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet", "dopri5")
-VARIABLES = ("position", "velocity", "spring_force", "spring_elongation", "moment", "rotation", "energy", "damage")
+METHODS = tuple(solvers.METHODS)  # one entry there is a method here
+VARIABLES = variables.groups()  # the output variable groups, from the variable table
 
 
 def _distinct_groups(groups: list[str]) -> list[str]:

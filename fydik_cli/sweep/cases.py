@@ -190,14 +190,14 @@ def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...],
     """A case's frames, size and work from its validated scenario (counted, not compiled: the
     plan costs the same whatever the size of the scene's arrays)."""
     from ..compile import frame_count, schedule
-    from ..runner import frame_bytes
     from ..solvers import METHODS
+    from ..variables import frame_bytes, sizes
 
     sc, topology = loaded.scenario, loaded.topology
     counts = len(topology.point_ids), len(topology.spring_ids), len(topology.rotational_ids)
     total_steps, every = schedule(sc.solver, sc.output)
     frames = frame_count(total_steps, every)
-    per_frame = frame_bytes(*counts) * (0.5 if sc.output.precision == "float32" else 1)
+    per_frame = frame_bytes(sizes(*counts), sc.output.variables, sc.output.precision)
     stages = getattr(METHODS.get(sc.solver.method), "stages", 4)
     return PlannedCase(index, values, cid, overrides, frames, int(frames * per_frame),
                        total_steps * stages * sum(counts))
