@@ -1008,3 +1008,28 @@ def test_a_folder_whose_cases_another_fydik_named_is_refused_saying_so(sweep_fil
     with pytest.raises(PlanChanged, match=r"no input differs that the plan records, but the cases do: this fydik "
                                           r"identifies cases differently(.|\n)*so 1 of the 6 planned cases"):
         run_sweep(plan, folder, make_executor(1))
+
+
+def test_metrics_declared_later_are_computed_at_each_cases_own_selection(tmp_path):
+    """A metric `at: {near: …}` resolves per case (the nearest point moves with a swept
+    coordinate); computed afterwards from a finished case's file, it must use that case's
+    point, not the first case's."""
+    text = """name: near
+parameters: {a: 0.5}
+points:
+  - {id: p0, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: p1, x: a, y: 0, mass: 1, fixed: [x, y]}
+  - {id: p2, x: 2, y: 0, mass: 1, fixed: [x, y]}
+solver: {method: rk4, step: 0.01, end_time: 0.02}
+"""
+    metric = "metrics:\n  - {name: x_near, variable: x, at: {near: [1.2, 0]}, reduce: final}\n"
+    bare, measured = tmp_path / "bare.yaml", tmp_path / "measured.yaml"
+    bare.write_text(text)
+    measured.write_text(text + metric)
+    folder = tmp_path / "out"
+    grid = from_options(grid=["parameters.a=0.5,0.1"])  # nearest to x = 1.2: p1 (x = 0.5), then p2 (x = 2)
+    run_sweep(make_plan(bare, sweep=grid), folder, make_executor(1))
+    outcome = run_sweep(make_plan(measured, sweep=grid), folder, make_executor(1), replan=True)
+    assert outcome.records == []  # nothing reran: the metrics came from the files
+    values = {round(r.parameters["parameters.a"], 3): r.metrics["x_near"] for r in read_manifest(folder).values()}
+    assert values == {0.5: 0.5, 0.1: 2.0}

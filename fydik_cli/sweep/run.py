@@ -194,8 +194,12 @@ def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: Man
     from ..measure import compute
 
     names = {m.name for m in plan.metrics}
+    overrides = {case.id: case.overrides for case in plan.cases}
     for n, record in enumerate(selection.done):
         if names - set(record.metrics):
-            record.metrics = compute(plan.metrics, folder / record.file)
+            # the case's own metrics: a selection (`at: {near: …}`) resolves to its own mesh's point
+            metrics = plan.template.load(overrides[record.case]).scenario.metrics \
+                if record.case in overrides else plan.metrics
+            record.metrics = compute(metrics, folder / record.file)
             record.finished = time.time()
             writer.append(record)
