@@ -1033,3 +1033,22 @@ solver: {method: rk4, step: 0.01, end_time: 0.02}
     assert outcome.records == []  # nothing reran: the metrics came from the files
     values = {round(r.parameters["parameters.a"], 3): r.metrics["x_near"] for r in read_manifest(folder).values()}
     assert values == {0.5: 0.5, 0.1: 2.0}
+
+
+@pytest.mark.parametrize("kind", ["fifo", "folder", "not_utf8"])
+def test_a_cases_file_that_is_not_a_regular_text_file_is_an_error(tmp_path, kind):
+    """A FIFO given as --cases blocked forever (an open() with no writer); a folder gave a
+    traceback-free but vague message. Each is refused, naming what it is."""
+    path = tmp_path / "cases.csv"
+    if kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "folder":
+        path.mkdir()
+    else:
+        path.write_bytes(b"parameters.k\n\xff\n")
+    with pytest.raises(ScenarioError) as info:
+        from_options(cases_file=path)
+    message = str(info.value.problems[0])
+    assert message.startswith(f"--cases: {path}: ")
+    assert {"fifo": "a FIFO, not a regular file", "folder": "a folder, not a regular file",
+            "not_utf8": "not UTF-8"}[kind] in message

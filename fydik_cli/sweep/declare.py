@@ -225,10 +225,33 @@ def _token(text: str):
     return text
 
 
+MAX_CASES_BYTES = 256 << 20
+
+
 def read_cases(path: str | Path) -> list[dict]:
-    """Explicit cases from a CSV file: the header names the paths, each row is a case."""
-    with open(path, newline="", encoding="utf-8") as handle:
-        rows = list(csv.reader(handle))
+    """Explicit cases from a CSV file: the header names the paths, each row is a case.
+    Only a regular file is read (a FIFO would block, a device never end), of at most
+    MAX_CASES_BYTES."""
+    import io
+    import os
+    import stat
+
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        kind = "a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else "a device or socket"
+        raise ValueError(f"it is {kind}, not a regular file")
+    with os.fdopen(fd, "rb") as handle:
+        raw = handle.read(MAX_CASES_BYTES + 1)
+    if len(raw) > MAX_CASES_BYTES:
+        raise ValueError(f"the file has more than {MAX_CASES_BYTES // 2**20} MB, the most a cases file may have: "
+                         "split the sweep into several (--shard, or several files)")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"the file is not UTF-8 text (byte {exc.start})") from None
+    rows = list(csv.reader(io.StringIO(text, newline="")))
     rows = [row for row in rows if any(cell.strip() for cell in row)]
     if not rows:
         raise ValueError("the file is empty (expected a header of paths and a row per case)")
