@@ -733,3 +733,17 @@ def test_empty_spring_tables_and_files_without_columns_are_errors(tmp_path):
         load_text(BAD_YAML.format(points="nothing.npz", springs="springs.csv", rest=""), folder=tmp_path)
     assert str(info.value.problems[0]) == ("points[1] (line 5): nothing.npz: the file holds no columns (required: "
                                            "id, x, y, mass)")
+
+
+@pytest.mark.parametrize("ids", [["a\ud800", "b"], ["a\x00b", "b"], ["a\x07", "b"], [b"a\xff", b"b"]],
+                         ids=["surrogate", "nul", "control", "not_utf8"])
+def test_table_ids_with_characters_text_may_not_hold_are_errors(tmp_path, ids):
+    """A lone surrogate in an npz id column ran until the writer's UTF-8 encoding failed
+    with a traceback (exit 0, no output); NUL and control characters are refused in YAML
+    text too. Each is an error naming the file, the column and the row."""
+    np.savez(tmp_path / "points.npz", id=np.array(ids), x=np.array([0.0, 1.0]), y=np.zeros(2), mass=np.ones(2))
+    text = "name: t\npoints:\n  - {table: points.npz}\nsolver: {method: rk4, step: 0.01, end_time: 0.02}\n"
+    with pytest.raises(ScenarioError) as info:
+        load_text(text, folder=tmp_path)
+    message = " ".join(str(p) for p in info.value.problems)
+    assert "points.npz row 1, column id: holds a character text may not hold" in message

@@ -461,9 +461,24 @@ def _read_netcdf(file: Path, spec: dict) -> _Raw:
 # --- columns -------------------------------------------------------------------------------
 
 def _text(values: np.ndarray) -> np.ndarray:
-    if values.dtype.kind == "S":
-        values = np.strings.decode(values, "utf-8")
+    if values.dtype.kind == "S":  # bytes that are not UTF-8 become lone surrogates: refused by _bad_text
+        values = np.strings.decode(values, "utf-8", "surrogateescape")
     return np.strings.strip(values.astype(str))
+
+
+def _bad_text(text: np.ndarray) -> np.ndarray:
+    """Rows holding a character that YAML text may not hold either (docs/input.md): a lone
+    surrogate (also what bytes that are not UTF-8 decode to), NUL or another control
+    character but tab and line breaks. Such an id cannot be written to netCDF (UTF-8)."""
+    if text.size == 0 or text.dtype.itemsize == 0:
+        return np.zeros(text.size, dtype=bool)
+    codes = np.ascontiguousarray(text).view(np.uint32).reshape(text.size, -1)
+    length = codes.shape[1] - np.argmax(codes[:, ::-1] != 0, axis=1)  # numpy pads with NUL: a NUL inside counts
+    length[~(codes != 0).any(axis=1)] = 0
+    inside = np.arange(codes.shape[1])[None, :] < length[:, None]
+    control = (codes < 0x20) & ~np.isin(codes, (0x09, 0x0A, 0x0D)) | ((codes >= 0x7F) & (codes <= 0x9F) & (codes != 0x85))
+    bad = (codes >= 0xD800) & (codes <= 0xDFFF) | (codes == 0xFFFE) | (codes == 0xFFFF) | control
+    return (bad & inside).any(axis=1)
 
 
 def factorize(values: np.ndarray) -> tuple[list[str], np.ndarray]:
@@ -495,6 +510,8 @@ def _convert(values, column: Column, report: _Report):
         empty = text == ""
         blank = empty if blank is None else blank | empty
         if kind in (TEXT, ID):
+            report.rows(_bad_text(text), name, "holds a character text may not hold (a lone surrogate or bytes that "
+                        "are not UTF-8, NUL or another control character)")
             return text, (blank if blank.any() else None)
         if values.size == 0:
             return np.zeros(0, dtype=bool if kind == BOOL else np.float64), None
