@@ -100,6 +100,12 @@ def _check_name(text: str | None, path: Path, where: "_Where", what: str):
     if text is not None and str(text).endswith(("/", os.sep) + ((os.altsep,) if os.altsep else ())):
         raise PathError(where.say(f"the {what} path '{text}' ends with a slash, so it names a folder: give a file "
                                   f"name (e.g. {text}run.nc)"))
+    try:  # netCDF/HDF5 take file names as UTF-8: bytes that are not (a surrogate escape) cannot be opened
+        str(path.absolute()).encode("utf-8")
+    except UnicodeEncodeError as exc:
+        bad = str(path.absolute())[exc.start]
+        raise PathError(where.say(f"the {what} path {ascii(str(path.absolute()))} holds the byte 0x{ord(bad) & 0xFF:02x}, which is "
+                                  "not UTF-8 (netCDF file names are UTF-8): give a name in UTF-8")) from None
     if path.name in ("", ".", "..") or path.is_dir():
         raise PathError(where.say(f"the {what} path {path} is a folder: give a file name (e.g. {path / 'run.nc'})"))
     folder = path.parent

@@ -955,3 +955,16 @@ def test_a_variable_added_after_the_checkpoint_does_not_block_the_resume(tmp_pat
         assert set(a.variables) - set(b.variables) == {"added_later"}
         for name in b.variables:
             assert np.array_equal(np.asarray(a[name][...]), np.asarray(b[name][...])), name
+
+
+def test_an_output_name_that_is_not_utf8_is_refused(tmp_path):
+    """netCDF takes file names as UTF-8: `-o` with bytes that are not (a Linux name may hold
+    any) gave a UnicodeEncodeError traceback from the writer."""
+    scenario = tmp_path / "osc.yaml"
+    scenario.write_text((Path(__file__).resolve().parent.parent / "scenarios" / "oscillator.yaml").read_text())
+    name = os.fsdecode(b"a\xffb.nc")
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-q", "-o", name],
+                          capture_output=True, text=True, errors="replace", cwd=tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert "holds the byte 0xff, which is not UTF-8" in done.stderr and "Traceback" not in done.stderr
+    assert not list(tmp_path.glob("a*"))
