@@ -395,7 +395,8 @@ def test_a_killed_sweep_resumes_and_completes_with_the_same_results(tmp_path, os
     assert results(folder) == results(reference)
     for record in final.values():
         assert datasets_equal(folder / record.file, reference / record.file)
-    assert not list(folder.glob("*.*.nc.partial.nc"))
+    # no killed worker's own partial file ('<id>.<pid>-<hex>.partial.nc', worker.run_case) is left
+    assert not [p.name for p in folder.glob("*.partial.nc") if re.fullmatch(r".+\.\d+-[0-9a-f]+\.partial\.nc", p.name)]
 
 
 def test_a_killed_worker_costs_only_its_case(tmp_path, oscillator_text):
