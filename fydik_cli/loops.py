@@ -1,8 +1,9 @@
-"""How each kind of method runs (solvers.py: a method's `kind`): which compiled loop, how
-its arguments are assembled, what it carries from call to call, where its blocks may end,
-its time and its step counts. One class per kind, registered under that kind; the runner's
-integrator holds what every method has (the state, the accumulated angles, the workspace,
-the stages, the blow-up guard) and asks its method's loop for the rest.
+"""How each kind of method runs: which compiled loop, how its arguments are assembled, what
+it carries from call to call, where its blocks may end, its time and its step counts. A
+method spec (solvers.py) names its loop class (`spec.loop`); the runner's integrator holds
+what every method has (the state, the accumulated angles, the workspace, the stages, the
+blow-up guard) and asks its method's loop for the rest. Engine modules are imported when a
+loop runs, not here: the scenario layer imports solvers.py, which imports this.
 
 Every loop's `advance(first_step, n_steps, frames)` returns (status, steps taken, frames
 recorded, element), as engine/stepper.advance, the frames recorded from frame 0 of
@@ -12,17 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-LOOPS: dict[str, type[Loop]] = {}
-"""Loop class by method kind."""
-
-
 class Loop:
-    """What is the same for every kind; `run` is the integrator (runner._Integrator)."""
-
-    def __init_subclass__(cls, kind: str, **kwargs):
-        super().__init_subclass__(**kwargs)
-        cls.kind = kind
-        LOOPS[kind] = cls
+    """What is the same for every kind; `run` is the integrator (runner's)."""
 
     def __init__(self, run):
         self.run = run
@@ -48,7 +40,7 @@ class Loop:
         return n_steps
 
 
-class Explicit(Loop, kind="explicit"):
+class ExplicitLoop(Loop):
     """A fixed-step tableau (engine/stepper.advance, in chunks between the energy checks:
     engine/guard.guarded_advance; engine/parallel.py for a scene compiled for threads).
     Every stage is recomputed before use: nothing carries over."""
@@ -64,7 +56,7 @@ class Explicit(Loop, kind="explicit"):
                     n_steps, c.step, c.end_time, c.total_steps, c.every, frames)
 
 
-class Verlet(Loop, kind="verlet"):
+class VerletLoop(Loop):
     """Velocity Verlet (engine/verlet.py): stages[0] carries a_n and the powers."""
 
     def advance(self, first_step, n_steps, frames):
@@ -78,7 +70,7 @@ class Verlet(Loop, kind="verlet"):
         return {"stages": self.run.stages[0]}
 
 
-class Adaptive(Loop, kind="adaptive"):
+class AdaptiveLoop(Loop):
     """An embedded pair with error control (engine/adaptive.py): its controller (`control`:
     the proposed step, the counts, the time reached) and its FSAL stage carry over; the
     error is measured over the positions and velocities that are not prescribed; blocks end

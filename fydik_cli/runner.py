@@ -17,11 +17,10 @@ import numpy as np
 from .compile import CompiledScene, compile_scene
 from .engine.codes import EVENTS_FULL
 from .errors import RunError
-from .frames import Frames
-from .loops import LOOPS
+from .frames import Frames, scene_sizes
 from .scenario import LoadedScenario
 from .solvers import METHODS
-from .variables import frame_bytes, groups, sizes
+from .variables import frame_bytes, groups
 
 BLOCK_SECONDS = 0.25
 PARALLEL_FROM_POINTS = 10_000
@@ -81,7 +80,7 @@ class _Integrator:
         interval = max(1, CHECK_EVALUATIONS // self.method.evaluations_per_step)
         self.guard = new_guard(energy.energy[0, 0] + energy.energy[0, 1], GROWTH_FACTOR,
                                GROWTH_FLOOR * elastic_scale(compiled) + 1e-300, interval)
-        self.loop = LOOPS[self.method.kind](self)
+        self.loop = self.method.loop(self)
 
     def advance(self, first_step: int, n_steps: int, frames: Frames):
         return self.loop.advance(first_step, n_steps, frames.record)
@@ -583,7 +582,7 @@ def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: s
     if notice is None:
         return
     n, nr = compiled.n_points, len(compiled.rotational_ids)
-    needed = compiled.n_frames * frame_bytes(sizes(n, len(compiled.spring_ids), nr), variables, precision)
+    needed = compiled.n_frames * frame_bytes(scene_sizes(compiled), variables, precision)
     wanted = {path.parent.resolve(): needed}
     if checkpoint is not None and checkpoint.enabled:  # the new one is written beside the old one
         state = 4 * n + 8

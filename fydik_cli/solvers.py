@@ -7,16 +7,18 @@ checks its shapes, that it is explicit, that its rows sum to c, and every order 
 up to its stated order (the rooted trees of Butcher's theory: 1, 1, 2, 4, 9 conditions of
 orders 1 … 5); an embedded pair checks its error weights the same way.
 
-Each method carries what the others need of it: `kind` names the loop that runs it
+Each method carries what the others need of it: `loop`, the class that runs it
 (fydik_cli/loops.py: which compiled loop, its arguments, what it carries between calls);
-`adaptive` says whether its step is error-controlled; `amplification_excess` and
-`imaginary_limit` are its stability function on the damped oscillator (stability.py). A
-method of a new kind is a spec here, a kernel in engine/ and a loop in loops.py.
-  "explicit"  fixed step, tableau (engine/stepper.py: `advance`)
-  "adaptive"  embedded pair with error control (engine/adaptive.py)
-  "verlet"    velocity Verlet (engine/verlet.py)
+`adaptive`, whether its step is error-controlled; `amplification_excess` and
+`imaginary_limit`, its stability function on the damped oscillator (stability.py). Nothing
+outside this module asks what kind a method is. A method of a new kind is a spec here, a
+kernel in engine/ and a loop in loops.py. `kind` names the three:
+  "explicit"  fixed step, tableau (engine/stepper.py: `advance`; loops.ExplicitLoop)
+  "adaptive"  embedded pair with error control (engine/adaptive.py; loops.AdaptiveLoop)
+  "verlet"    velocity Verlet (engine/verlet.py; loops.VerletLoop)
 
-Pure data (numpy only): the scenario layer imports it.
+Data and numpy only (loops.py imports the engine when a loop runs): the scenario layer
+imports it.
 """
 from __future__ import annotations
 
@@ -26,6 +28,8 @@ from fractions import Fraction
 from functools import cached_property, lru_cache
 
 import numpy as np
+
+from . import loops
 
 
 @lru_cache(maxsize=None)
@@ -122,6 +126,10 @@ class Tableau:
         return self.b_error is not None
 
     @property
+    def loop(self) -> type[loops.Loop]:
+        return loops.AdaptiveLoop if self.adaptive else loops.ExplicitLoop
+
+    @property
     def evaluations_per_step(self) -> int:
         """Force evaluations per (accepted) step: FSAL saves one."""
         return self.stages - 1 if self.fsal else self.stages
@@ -197,6 +205,7 @@ class Verlet:
     evaluations_per_step: int = 1
     imaginary_limit: float = 2.0
     """Undamped, stable for h omega <= 2."""
+    loop: type[loops.Loop] = loops.VerletLoop
 
     def amplification_excess(self, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
         """Spectral radius - 1 of one step on x'' = -omega^2 x - c x' (arrays broadcast)."""

@@ -5,10 +5,11 @@ import math
 
 from .compile import CompiledScene
 from .cost import long_run_warning
+from .frames import scene_sizes
 from .scenario import LoadedScenario
 from .solvers import METHODS
 from .stability import estimate
-from .variables import frame_bytes, sizes
+from .variables import frame_bytes
 
 
 def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
@@ -17,8 +18,7 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     used = [name.replace("_", " ") for name, on in compiled.features.items() if on] or ["none"]
     variables = sc.output.variables or ["all"]
     frames = compiled.n_frames
-    counts = sizes(compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids))
-    size = frames * frame_bytes(counts, sc.output.variables, sc.output.precision)
+    size = frames * frame_bytes(scene_sizes(compiled), sc.output.variables, sc.output.precision)
     predicted = estimate(compiled)
     if method.adaptive:
         cost = (f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
