@@ -15,43 +15,18 @@ from fydik_cli.frames import scene_sizes
 from fydik_cli.runner import run
 from fydik_cli.scenario.models import VARIABLES
 from fydik_cli.summary import describe
+from test_output import CHAIN, POINTS_ONLY
 
-CHAIN = """
-name: chain
-points:
-  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
-  - {id: b, x: 1, y: 0, mass: 1}
-  - {id: c, x: 2, y: 0, mass: 1, velocity: [0, 0.5], damping: {c: 0.1}}
-  - {id: d, x: 3, y: 0, mass: 1}
-springs:
-  - {id: ab, points: [a, b], function: %(law)s}
-  - {id: bc, points: [b, c], function: {type: linear, k: 100}}
-  - {id: cd, points: [c, d], function: {type: linear, k: 100}}
-rotational_springs:
-  - {springs: [ab, bc], function: {type: linear, k: 5}}
-loads:
-  - {point: d, force: [3, -1], time: {type: harmonic, frequency: 1}}
-gravity: [0, -1]
-solver: {method: rk4, step: 1.0e-3, end_time: 0.05}
-output: {every: 7}
-"""
-LINEAR = "{type: linear, k: 100}"
-PLASTIC = "{type: plastic, k: 100, yield_force: 0.01, hardening: 20}"
-POINTS_ONLY = """
-name: points_only
-points:
-  - {id: a, x: 0, y: 0, mass: 1, velocity: [1, 0]}
-  - {id: b, x: 1, y: 0, mass: 2}
-gravity: [0, -9.81]
-solver: {method: verlet, step: 1.0e-3, end_time: 0.05}
-output: {every: 10}
-"""
+LINEAR_AB = "{id: ab, points: [a, b], function: {type: linear, k: 100}}"
+PLASTIC_AB = "{id: ab, points: [a, b], function: {type: plastic, k: 100, yield_force: 0.01, hardening: 20}}"
+PLASTIC_CHAIN = CHAIN.replace(LINEAR_AB, PLASTIC_AB)
+assert PLASTIC_CHAIN != CHAIN
 SCENES = {
-    "all variables, no history": (CHAIN % {"law": LINEAR}, []),
-    "all variables, a plastic spring": (CHAIN % {"law": PLASTIC}, []),
-    "some groups, float32": (CHAIN % {"law": PLASTIC}, ["output.variables=[moment, position, damage, energy]",
-                                                        "output.precision=float32", "output.compression=4"]),
-    "no elements": (POINTS_ONLY, []),
+    "all variables, no history": (CHAIN, []),
+    "all variables, a plastic spring": (PLASTIC_CHAIN, ["solver.method=dopri5"]),
+    "some groups, float32": (PLASTIC_CHAIN, ["output.variables=[moment, position, damage, energy]",
+                                             "output.precision=float32", "output.compression=4"]),
+    "no elements": (POINTS_ONLY, ["solver.method=verlet"]),
     "no elements, element groups asked": (POINTS_ONLY, ["output.variables=[spring_force, rotation, velocity]"]),
 }
 
@@ -106,7 +81,7 @@ def test_a_new_row_reaches_the_frame_record_the_file_and_the_estimate(tmp_path, 
                              stored_at_precision=False)
     monkeypatch.setattr(variables, "TABLE", variables.TABLE + (toy,))
     assert "toy" in variables.groups()
-    loaded, result, ds = written(tmp_path, CHAIN % {"law": LINEAR}, [])
+    loaded, result, ds = written(tmp_path, CHAIN, [])
     assert ds["toy_energy"].dims == ("time",) and ds["toy_energy"].attrs == {"units": "J",
                                                                               "long_name": toy.long_name}
     np.testing.assert_array_equal(ds["toy_energy"].values, 0.0)  # measure writes the six energies only

@@ -86,7 +86,8 @@ def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_st
                     total_steps, every, frames):
     """`advance` (the explicit Runge–Kutta loop) in chunks that end where the energy check
     is due; the same arguments (frames from frame 0 of `frames`) and results, plus the
-    guard array."""
+    guard array. parallel.guarded_advance_parallel is a copy over the parallel loop (why:
+    there): change both."""
     taken = 0
     recorded = 0
     while taken < n_steps:

@@ -88,7 +88,8 @@ def combine_parallel(state, stages, weights, h, out, parts):
 # region (seconds of cold start) into every serial run. And the serial loops run with
 # `_nrt=False` (jit.py), which the parallel region's thread launch cannot. So the copies
 # stay, and tests/test_parallel.py checks that each one matches its serial original,
-# statement for statement except these substitutions, and that they compute the same.
+# statement for statement except these substitutions, and that they compute the same bit
+# for bit on a scene whose forces both engines sum in the same order.
 
 
 @njit(cache=True, error_model="numpy")  # not `kernel`: a caller's _nrt=False reaches its callees

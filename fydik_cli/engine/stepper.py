@@ -19,7 +19,8 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
     from frame `first_frame` on.
 
     `work` = (angles, fx, fy, stage_state). Returns (status, steps taken, frames recorded,
-    element index).
+    element index). parallel.advance_parallel is a copy with the parallel right-hand side
+    (why: there): change both.
     """
     angles, fx, fy, stage_state = work
     n_stages = b.size
