@@ -283,3 +283,20 @@ def test_dopri5_energy_balance_follows_the_tolerance():
                              "solver.atol=1e-9"])
     scale = float(np.abs(ds.kinetic_energy).max())
     assert np.abs(balance_residual(ds)).max() < 1e-6 * scale
+
+
+def test_every_list_of_methods_is_solvers_methods_and_each_spec_says_how_it_runs():
+    """One entry in solvers.METHODS is a method everywhere: the scenario's `solver.method`,
+    the accuracy study's default and fixed-step lists; each spec names its loop and its
+    stability function, so nothing else asks what kind it is."""
+    from fydik_cli import accuracy, loops, solvers
+    from fydik_cli.scenario import models
+
+    assert models.METHODS == tuple(solvers.METHODS)
+    assert accuracy.DEFAULT_METHODS == tuple(sorted(solvers.METHODS, key=lambda m: solvers.METHODS[m].adaptive))
+    assert accuracy.FIXED_METHODS == tuple(m for m, spec in solvers.METHODS.items() if not spec.adaptive)
+    for name, spec in solvers.METHODS.items():
+        assert issubclass(spec.loop, loops.Loop) and spec.loop is not loops.Loop, name
+        assert spec.amplification_excess(0.0, 1.0, 0.0) == pytest.approx(0.0, abs=1e-12), name  # h = 0: |R| = 1
+    assert {spec.loop for spec in solvers.METHODS.values()} == {loops.ExplicitLoop, loops.AdaptiveLoop,
+                                                                 loops.VerletLoop}
