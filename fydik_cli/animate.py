@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .plot import PlotError, Structure, StructureStyle, _structure_size, _title, color_label, color_norm, \
-    limits, seconds
+from .plot import PlotError, Structure, StructureStyle, color_label, color_norm, limits, seconds, structure_size, \
+    structure_title
 
 FORMATS = (".gif", ".mp4")
 
@@ -63,7 +63,7 @@ class Movie:
             raise PlotError("the file has no frames")
         style = StructureStyle(color, broken, scale, events).resolve(ds)
         self.frames = animation_frames(self.t.size, frames)
-        width, height = _structure_size(ds, self.frames, style, panels=1)
+        width, height = structure_size(ds, self.frames, style, panels=1)
         fig = self.figure = Figure(figsize=(width, height), dpi=self.dpi, layout="constrained")
         ax = fig.subplots()
         self.structure = Structure(ds, ax, style, color_norm(ds, style, self.frames))
@@ -72,7 +72,7 @@ class Movie:
         ax.set_ylim(y0, y1)
         ax.set_xlabel("x (m)", fontsize=9)
         ax.set_ylabel("y (m)", fontsize=9)
-        fig.suptitle(_title(ds, style), fontsize=11)
+        fig.suptitle(structure_title(ds, style), fontsize=11)
         mappable = self.structure.draw(int(self.frames[0])).mappable()
         if mappable is not None:
             bar = fig.colorbar(mappable, ax=ax, shrink=0.9, aspect=25)

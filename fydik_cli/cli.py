@@ -353,7 +353,7 @@ def expand(
     """Print the scenario with its generators, supports and selections written out as ordinary
     points, springs, rotational springs and loads (YAML that loads to the same scenario)."""
     from .errors import ScenarioError
-    from .scenario.generators import expanded_data, to_yaml
+    from .scenario.expanded import expanded_data, to_yaml
 
     loaded = _load(scenario, set_)  # every problem reported with its line, as by validate
     try:

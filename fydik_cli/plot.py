@@ -485,7 +485,9 @@ def limits(ds, frames, scale: float = 1.0):
     return xa - xpad, xb + xpad, ya - ypad, yb + ypad
 
 
-def _title(ds, style: StructureStyle) -> str:
+def structure_title(ds, style: StructureStyle) -> str:
+    """The title of structure panels: the run's title, what the colours show, the scale
+    (plot_structure and the movie of animate.py)."""
     name = ds.attrs.get("title", "") or "result"
     what = {"none": "", "moment": "rotational springs coloured by moment"}.get(
         style.color, f"springs coloured by {style.color}")
@@ -529,7 +531,7 @@ def _draw_structures(ds, container, frames, style: StructureStyle):
     if handles:
         container.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8,
                          frameon=False)
-    container.suptitle(_title(ds, style), fontsize=11)
+    container.suptitle(structure_title(ds, style), fontsize=11)
     return axes
 
 
@@ -539,9 +541,9 @@ def _grid(n: int) -> tuple[int, int]:
     return math.ceil(n / ncols), ncols
 
 
-def _structure_size(ds, frames, style: StructureStyle, panels: int | None = None):
+def structure_size(ds, frames, style: StructureStyle, panels: int | None = None):
     """(width, height) in inches of `panels` structure panels (default: one per frame)
-    whose limits cover the frames."""
+    whose limits cover the frames (plot_structure and the movie of animate.py)."""
     nrows, ncols = _grid(len(frames) if panels is None else panels)
     x0, x1, y0, y1 = limits(ds, frames, style.scale)
     aspect = (y1 - y0) / (x1 - x0)
@@ -701,7 +703,7 @@ def plot_result(ds, times=None, *, color: str | None = None, broken: str | None 
             _require(ds, needed, "the structure view")
         style = StructureStyle(color, broken, scale, events).resolve(ds)
         frames = frame_indices(ds, times)
-        width, top = _structure_size(ds, frames, style)
+        width, top = structure_size(ds, frames, style)
     else:
         width, top = 8.0, 0.0
     groups = len({(s.kind, s.quantity) for s in specs}) + (2 if energy else 0)

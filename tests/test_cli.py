@@ -103,10 +103,10 @@ def test_committed_reference_is_current():
 
 
 def test_reference_documents_every_key():
-    from fydik_cli.reference import _models
+    from fydik_cli.reference import format_models
 
     text = markdown()
-    for model in _models():
+    for model in format_models():
         for name in model.model_fields:
             assert f"| `{name}` |" in text
 

@@ -7,12 +7,22 @@ the validation context, so every number the engine sees is a plain float.
 from __future__ import annotations
 
 import math
-from typing import Annotated
+from dataclasses import dataclass
+from typing import Annotated, Literal
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, PlainValidator, ValidationInfo, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
 from ..expressions import ExpressionError, evaluate
+
+
+@dataclass(frozen=True)
+class TypeName:
+    """How the reference (docs/scenario-format.md, reference.py) names a field type, where
+    its annotation alone would name it poorly ('whole number', not 'number'). Metadata of an
+    `Annotated` type; validation and the JSON Schema ignore it."""
+
+    text: str
 
 
 class StrictModel(BaseModel):
@@ -79,9 +89,10 @@ def _non_negative(value: float) -> float:
     return value
 
 
-_NUM_SCHEMA = {"anyOf": [{"type": "number"}, {"type": "string", "description": "expression over parameters"}]}
+NUM_SCHEMA = {"anyOf": [{"type": "number"}, {"type": "string", "description": "expression over parameters"}]}
+"""The JSON Schema of a numeric field: a number, or an expression over parameters."""
 
-Num = Annotated[float, PlainValidator(_resolve), WithJsonSchema(_NUM_SCHEMA)]
+Num = Annotated[float, PlainValidator(_resolve), WithJsonSchema(NUM_SCHEMA), TypeName("number")]
 """A number, or an arithmetic expression over the scenario's parameters."""
 Positive = Annotated[Num, AfterValidator(_positive)]
 NonNegative = Annotated[Num, AfterValidator(_non_negative)]
@@ -98,5 +109,10 @@ def _as_id(value: object) -> str:
 
 
 Id = Annotated[str, PlainValidator(_as_id),
-               WithJsonSchema({"anyOf": [{"type": "string"}, {"type": "integer"}]})]
+               WithJsonSchema({"anyOf": [{"type": "string"}, {"type": "integer"}]}), TypeName("id")]
 """A name (string or integer) that other entries refer to."""
+
+STATE_VARIABLES = ("x", "y", "vx", "vy")
+"""The state of a point, in the order of the engine's state columns."""
+StateVariable = Literal[STATE_VARIABLES]
+"""A state variable that `fixed` holds or `prescribed` drives."""

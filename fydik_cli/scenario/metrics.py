@@ -15,7 +15,7 @@ from pydantic import StrictStr, model_validator
 
 from ..errors import Problem
 from .base import Num, StrictModel
-from .generators import Selection
+from .structures import Selection
 
 POINT_METRICS = {"x": "position", "y": "position", "displacement": "position", "displacement_x": "position",
                  "displacement_y": "position", "vx": "velocity", "vy": "velocity", "speed": "velocity"}

@@ -1,7 +1,7 @@
 """The scenario: what a user declares in YAML, validated field by field.
 
 Cross-references (unknown ids, duplicates, geometry) are checked afterwards in
-`checks.py`, so that every problem of a file is reported at once.
+topology.py, so that every problem of a file is reported at once.
 """
 from __future__ import annotations
 
@@ -11,14 +11,13 @@ from pydantic import (AfterValidator, ConfigDict, Discriminator, Field, StrictBo
                       model_validator)
 from pydantic_core import PydanticCustomError
 
-from .base import Id, Mass, NonNegative, Num, Pair, Positive, StrictModel
-from .generators import Generator, Selection, Support
+from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
 from .laws import Law, LawRef
 from .metrics import Metric
+from .structures import Generator, Selection, Support
 from .sweeps import Sweep
 from .timefunctions import TimeFunction
 
-StateVariable = Literal["x", "y", "vx", "vy"]
 METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet", "dopri5")
 VARIABLES = ("position", "velocity", "spring_force", "spring_elongation", "moment", "rotation", "energy", "damage")
 

@@ -1,7 +1,6 @@
-"""`--set PATH=VALUE`: the path grammar and how an override changes the parsed YAML.
+"""`--set PATH=VALUE`: how an override changes the parsed YAML (the path grammar is in
+paths.py: 'points[c].velocity[1]').
 
-A path is keys joined by dots, with list items addressed by index (`points[0]`) or by
-the item's `id` or `name` (`points[c]`, `generators[beam1]`): 'points[c].velocity[1]'.
 An override changes what the file writes, or adds a key the format knows (a default the
 file leaves out, such as `solver.method` or `points[c].velocity`). It never declares a new
 parameter or a new named function: a name nothing refers to changes nothing, so a
@@ -11,56 +10,30 @@ inline, so there is nothing a new name could do that the override cannot say dir
 """
 from __future__ import annotations
 
-import difflib
-import re
+import typing
+from functools import cache
+
+from pydantic import BaseModel
 
 from ..errors import Problem, ScenarioError
+from .models import Scenario
+from .paths import parse_path
+from .words import did_you_mean, listing
 from .yamlsource import parse_value
 
-_TOKEN = re.compile(r"\s*(?:\.?([A-Za-z_][\w]*)|\[([^\]]+)\])")
 DECLARATIONS = {"parameters": "parameter", "functions": "function"}
 """Top-level mappings whose keys declare names: --set changes them but adds none."""
-_SHOWN = 8
 
 
-def parse_path(path: str) -> list[str | int | tuple[str, str]]:
-    """'points[c].velocity[1]' -> ['points', ('id', 'c'), 'velocity', 1]."""
-    parts: list = []
-    pos = 0
-    while pos < len(path):
-        match = _TOKEN.match(path, pos)
-        if not match or match.end() == pos:
-            raise ValueError(f"cannot read '{path}' at character {pos + 1}")
-        key, index = match.groups()
-        if key is not None:
-            parts.append(key)
-        else:
-            index = index.strip()
-            parts.append(int(index) if re.fullmatch(r"-?\d+", index) else ("id", index.strip("'\"")))
-        pos = match.end()
-    if not parts or not isinstance(parts[0], str):
-        raise ValueError(f"'{path}' must start with a key name")
-    return parts
-
-
-def did_you_mean(word: str, candidates) -> str:
-    """' (did you mean 'P'?)' for the candidates closest to `word` (ignoring case), or ''."""
-    by_lower: dict[str, list[str]] = {}
-    for candidate in map(str, candidates):
-        by_lower.setdefault(candidate.lower(), []).append(candidate)
-    close = difflib.get_close_matches(str(word).lower(), list(by_lower), n=3, cutoff=0.6)
-    names = [name for lower in close for name in by_lower[lower] if name != word][:3]
-    if not names:
-        return ""
-    return " (did you mean " + " or ".join(f"'{name}'" for name in names) + "?)"
-
-
-def listing(names, limit: int = _SHOWN, count: bool = True) -> str:
-    """'a, b, c' or 'a, b, c, … (12 in all)' (without the count: 'a, b, c, …')."""
-    names = [str(name) for name in names]
-    if len(names) <= limit:
-        return ", ".join(names)
-    return ", ".join(names[:limit]) + (f", … ({len(names)} in all)" if count else ", …")
+def apply_overrides(data: dict, overrides, values: int = 0) -> list[Problem]:
+    """Apply each 'path=value' to the parsed YAML `data` in place, in order. Values are
+    YAML, read as the file is and under the same limits, which all of them share with the
+    file (`values` of them spent)."""
+    problems: list[Problem] = []
+    for item in overrides:
+        found, values = apply_override(data, item, values)
+        problems += found
+    return problems
 
 
 def apply_override(data: dict, item: str, values: int = 0) -> tuple[list[Problem], int]:
@@ -202,14 +175,24 @@ def _item_example(node: list, here: str) -> str:
 def _default_list(key: str) -> list:
     """The default of a list-valued field called `key` (e.g. velocity: [0, 0]), so that
     --set can address one element of a list the file leaves at its default."""
-    from pydantic import BaseModel
-
-    from . import laws, models, timefunctions
-
-    for module in (models, laws, timefunctions):
-        for model in vars(module).values():
-            if isinstance(model, type) and issubclass(model, BaseModel) and key in model.model_fields:
-                default = model.model_fields[key].default
-                if isinstance(default, list):
-                    return list(default)
+    for model in _models():
+        field = model.model_fields.get(key)
+        if field is not None and isinstance(field.default, list):
+            return list(field.default)
     return []
+
+
+@cache
+def _models() -> list[type[BaseModel]]:
+    """Every model of the format: Scenario and the models its fields hold, depth first."""
+    found: list[type[BaseModel]] = []
+    pending: list = [Scenario]
+    while pending:
+        kind = pending.pop()
+        if isinstance(kind, type) and issubclass(kind, BaseModel):
+            if kind not in found:
+                found.append(kind)
+                pending.extend(reversed([field.annotation for field in kind.model_fields.values()]))
+        else:
+            pending.extend(reversed(typing.get_args(kind)))
+    return found

@@ -11,7 +11,6 @@ let `P: load_factor * Pcr`).
 from __future__ import annotations
 
 import math
-import re
 from typing import Annotated, Literal, Optional, Union
 
 from pydantic import (BeforeValidator, Discriminator, Field, PlainValidator, StrictInt, StrictStr, Tag, WithJsonSchema,
@@ -19,6 +18,7 @@ from pydantic import (BeforeValidator, Discriminator, Field, PlainValidator, Str
 from pydantic_core import PydanticCustomError
 
 from .base import StrictModel
+from .paths import normal_path, parse_path
 
 FORBIDDEN_ROOTS = ("sweep", "metrics")
 """Sweeping these would change the sweep itself or only what is measured."""
@@ -221,8 +221,6 @@ class Sweep(StrictModel):
 
     @model_validator(mode="after")
     def _paths(self):
-        from .overrides import parse_path
-
         seen: dict[str, str] = {}
         blocks = [("grid", self.grid), ("zip", self.zip),
                   ("random", self.random.values if self.random else {}),
@@ -251,18 +249,3 @@ class Sweep(StrictModel):
         """The swept paths, in the order of the blocks."""
         return [*self.grid, *self.zip, *(self.random.values if self.random else {}),
                 *(self.cases[0] if self.cases else {})]
-
-
-def normal_path(path: str) -> str:
-    """One spelling of a path: 'points[ c ].velocity [1]' -> 'points[c].velocity[1]'."""
-    from .overrides import parse_path
-
-    text = ""
-    for part in parse_path(path):
-        if isinstance(part, tuple):
-            text += f"['{part[1]}']" if re.fullmatch(r"-?\d+", part[1]) else f"[{part[1]}]"
-        elif isinstance(part, int):
-            text += f"[{part}]"
-        else:
-            text += f".{part}" if text else part
-    return text

@@ -21,7 +21,7 @@ from typing import Optional
 import numpy as np
 
 from ..errors import Problem
-from .base import LEAST_MASS, SUBNORMAL_MASS
+from .base import LEAST_MASS, STATE_VARIABLES, SUBNORMAL_MASS
 
 FLOAT, ID, TEXT, BOOL = "number", "id", "text", "true/false"
 ACCEPTED_KINDS = {FLOAT: "fiuUS", ID: "fiuUS", TEXT: "US", BOOL: "bfiuUS"}
@@ -39,7 +39,6 @@ INT64_MAX = np.iinfo(np.int64).max
 EXAMPLES = 3
 """Rows quoted besides the first when many rows share a problem."""
 FORMATS = {".csv": "csv", ".npz": "npz", ".nc": "netcdf", ".nc4": "netcdf"}
-STATE_VARIABLES = ("x", "y", "vx", "vy")
 _TRUE, _FALSE = ("true", "1", "yes"), ("false", "0", "no")
 
 
@@ -70,7 +69,9 @@ ROTATIONAL_BY_POINTS, ROTATIONAL_BY_SPRINGS = ("point_i", "point_j", "point_k"),
 # --- what a table holds ------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
-class _Table:
+class TableFile:
+    """A table file as a scenario names it, and how a message names one of its rows."""
+
     file: str
     """The file as the scenario names it."""
     first_line: Optional[int]
@@ -83,25 +84,32 @@ class _Table:
 
 
 @dataclass(frozen=True, eq=False)
-class PointTable(_Table):
-    """The points of one table item, one entry per row."""
+class PointState:
+    """The initial state of points, one entry per point: what a points table gives, and what
+    the topology holds for every point of the scenario (topology.PointColumns)."""
 
-    ids: np.ndarray
-    """int64 (a column of integers) or str."""
     x: np.ndarray
     y: np.ndarray
     mass: np.ndarray
     vx: np.ndarray
     vy: np.ndarray
     fixed: np.ndarray
-    """(rows, 4) bool: x, y, vx, vy held."""
+    """(n, 4) bool: x, y, vx, vy held at their initial values."""
+
+
+@dataclass(frozen=True, eq=False)
+class PointTable(PointState, TableFile):
+    """The points of one table item, one entry per row."""
+
+    ids: np.ndarray
+    """int64 (a column of integers) or str."""
 
     def __len__(self) -> int:
         return self.x.size
 
 
 @dataclass(frozen=True, eq=False)
-class SpringTable(_Table):
+class SpringTable(TableFile):
     """The springs of one table item."""
 
     point1: np.ndarray
@@ -118,7 +126,7 @@ class SpringTable(_Table):
 
 
 @dataclass(frozen=True, eq=False)
-class RotationalTable(_Table):
+class RotationalTable(TableFile):
     """The rotational springs of one table item: by three points or by two springs."""
 
     points: Optional[tuple[np.ndarray, np.ndarray, np.ndarray]]
@@ -171,7 +179,7 @@ def _value(value) -> str:
     return repr(str(value))
 
 
-def row_problem(path: tuple, table: _Table, rows, column: str, message: str, values=None) -> Problem:
+def row_problem(path: tuple, table: TableFile, rows, column: str, message: str, values=None) -> Problem:
     """One line for every row of `rows` (a bool mask or 0-based indices) that has the same
     problem: the first row, its value, and how many more there are."""
     rows = np.asarray(rows)
@@ -188,7 +196,7 @@ def row_problem(path: tuple, table: _Table, rows, column: str, message: str, val
 
 
 class _Report:
-    def __init__(self, path: tuple, table: _Table):
+    def __init__(self, path: tuple, table: TableFile):
         self.path, self.table, self.problems = path, table, []
 
     def file(self, message: str) -> None:
@@ -231,7 +239,7 @@ def read_tables(data: dict, folder: Optional[Path]) -> tuple[Tables, list[Proble
     return tables, problems
 
 
-def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tuple[Optional[_Table], list[Problem]]:
+def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tuple[Optional[TableFile], list[Problem]]:
     """Read and check one table of kind `key` ('points', 'springs', 'rotational_springs')."""
     file = Path(name).expanduser()
     if not file.is_absolute():
@@ -250,7 +258,7 @@ def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tupl
         return None, [Problem(path + ("table",), f"{name}: {exc}")]
     except OSError as exc:
         return None, [Problem(path + ("table",), f"{name}: cannot read {file}: {exc.strerror or exc}")]
-    base = _Table(name, raw.first_line)
+    base = TableFile(name, raw.first_line)
     problems = _column_problems(key, raw.columns, spec, base, path)
     if problems:
         return None, problems
@@ -265,7 +273,7 @@ def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tupl
     return (table if not report.problems else None), report.problems
 
 
-def _column_problems(key: str, columns: dict, spec: dict, table: _Table, path: tuple) -> list[Problem]:
+def _column_problems(key: str, columns: dict, spec: dict, table: TableFile, path: tuple) -> list[Problem]:
     required = ", ".join(c.name for c in spec.values() if c.required) or "point_i, point_j, point_k or spring1, spring2"
     if not columns:
         return [Problem(path, f"{table.file}: the file holds no columns (required: {required})")]
@@ -568,7 +576,7 @@ def _optional_ids(columns: dict, name: str) -> Optional[np.ndarray]:
     return np.where(blank, "", text)
 
 
-def _points(base: _Table, columns: dict, report: _Report) -> PointTable:
+def _points(base: TableFile, columns: dict, report: _Report) -> PointTable:
     ids = _required(report, columns, "id")
     size = ids.size
     x, y, mass = (_number(report, columns, name, size, required=True) for name in ("x", "y", "mass"))
@@ -593,10 +601,11 @@ def _points(base: _Table, columns: dict, report: _Report) -> PointTable:
         if f"fixed_{var}" in columns:
             values, blank = columns[f"fixed_{var}"]
             fixed[:, axis] |= values if blank is None else values & ~blank
-    return PointTable(base.file, base.first_line, ids, x, y, mass, vx, vy, fixed)
+    return PointTable(file=base.file, first_line=base.first_line, ids=ids, x=x, y=y, mass=mass, vx=vx, vy=vy,
+                      fixed=fixed)
 
 
-def _springs(base: _Table, columns: dict, report: _Report) -> SpringTable:
+def _springs(base: TableFile, columns: dict, report: _Report) -> SpringTable:
     point1, point2 = _required(report, columns, "point1"), _required(report, columns, "point2")
     rest = _number(report, columns, "rest_length", point1.size)
     report.rows(np.isfinite(rest) & ~(rest > 0), "rest_length", "must be > 0", rest)
@@ -604,7 +613,7 @@ def _springs(base: _Table, columns: dict, report: _Report) -> SpringTable:
     return SpringTable(base.file, base.first_line, point1, point2, _optional_ids(columns, "id"), rest, function)
 
 
-def _rotational(base: _Table, columns: dict, report: _Report) -> RotationalTable:
+def _rotational(base: TableFile, columns: dict, report: _Report) -> RotationalTable:
     points = springs = None
     if "point_i" in columns:
         points = tuple(_required(report, columns, name) for name in ROTATIONAL_BY_POINTS)
@@ -619,66 +628,3 @@ def _rotational(base: _Table, columns: dict, report: _Report) -> RotationalTable
         correct = values.astype(np.int8) if blank is None else np.where(blank, -1, values).astype(np.int8)
     return RotationalTable(base.file, base.first_line, points, springs, _optional_ids(columns, "id"), rest,
                            _optional_ids(columns, "function"), correct)
-
-
-# --- generators, supports and selections over table points ---------------------------------
-
-def expand_with_tables(data: dict, parameters: dict, source, tables: Tables) -> tuple[dict, list[Problem]]:
-    """`generators.expand` with the table points visible to supports and selections.
-
-    The expansion works on the YAML data, so the table points join it for the time being as
-    minimal entries {id, x, y, fixed} after the user's points (only when there is something to
-    expand: generators, supports or loads on selections); afterwards they are taken out again
-    and what the supports added to them (fixed, prescribed) goes back to the tables."""
-    from .generators import expand, needs_expansion
-
-    points = data.get("points")
-    if not tables.points or not isinstance(points, list) or not needs_expansion(data):
-        return expand(data, parameters, source)
-    stubs, owners = [], []
-    for n, table in tables.points.items():
-        xs, ys, held = table.x.tolist(), table.y.tolist(), table.fixed
-        for row, pid in enumerate(id_strings(table.ids)):
-            stub = {"id": pid, "x": xs[row], "y": ys[row]}
-            if held[row].any():
-                stub["fixed"] = [v for v, on in zip(STATE_VARIABLES, held[row]) if on]
-            stubs.append(stub)
-        owners.append((n, table, len(stubs) - len(table), len(stubs)))
-    user = len(points)
-    expanded, problems = expand({**data, "points": points + stubs}, parameters, source)
-    if problems:
-        return data, [_table_point_names(p, user, owners) for p in problems]
-    out_points = expanded["points"]
-    added = out_points[user:user + len(stubs)]
-    if len(added) != len(stubs) or (stubs and (added[0].get("id") != stubs[0]["id"]
-                                               or added[-1].get("id") != stubs[-1]["id"])):
-        raise RuntimeError("generators.expand no longer keeps the user's points first and in order")
-    from pydantic import TypeAdapter
-
-    from .timefunctions import TimeFunction
-
-    adapter = None
-    for n, table, start, stop in owners:
-        for row in range(stop - start):
-            entry = added[start + row]
-            if entry is stubs[start + row]:
-                continue  # untouched
-            for var in entry.get("fixed", []):
-                table.fixed[row, STATE_VARIABLES.index(var)] = True
-            if entry.get("prescribed"):
-                adapter = adapter or TypeAdapter(dict[str, TimeFunction])
-                tables.prescribed[(n, row)] = adapter.validate_python(entry["prescribed"],
-                                                                      context={"parameters": parameters})
-    return {**expanded, "points": out_points[:user] + out_points[user + len(stubs):]}, []
-
-
-def _table_point_names(problem: Problem, user: int, owners) -> Problem:
-    """A problem of the expansion that names a table point by its place in the temporary list."""
-    def name(match):
-        index = int(match.group(1))
-        for n, table, start, stop in owners:
-            if start <= index - user < stop:
-                return f"points[{n}] ({table.where(index - user - start)})"
-        return match.group(0)
-
-    return Problem(problem.path, re.sub(r"points\[(\d+)\](?: \(line \d+\))?", name, problem.message), problem.line)

@@ -19,8 +19,10 @@ import numpy as np
 from ..errors import Problem
 from ..expressions import CONSTANTS, FUNCTIONS
 from . import timeline
+from .base import STATE_VARIABLES
+from .metrics import metric_problems
 from .models import PointsFromTable, RotationalSpringsFromTable, Scenario, SpringsFromTable
-from .tables import STATE_VARIABLES, Tables, _Table, factorize, id_strings, row_problem
+from .tables import PointState, Tables, TableFile, factorize, id_strings, row_problem
 
 
 @dataclass(frozen=True)
@@ -39,16 +41,9 @@ class RotationalJoint:
 
 
 @dataclass(frozen=True, eq=False)
-class PointColumns:
+class PointColumns(PointState):
     """Every point of the scenario, in declaration order."""
 
-    x: np.ndarray
-    y: np.ndarray
-    mass: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    fixed: np.ndarray
-    """(n, 4) bool: x, y, vx, vy held at their initial values."""
     damping: np.ndarray
     """(n, 4): c, c2, c3 and 1 for per-component damping: the point's own, else the scenario's."""
     prescribed: dict[int, dict]
@@ -199,7 +194,7 @@ class _Layout:
     def __init__(self, key: str):
         self.key, self.starts, self.items, self.tables = key, [], [], []
 
-    def add(self, item: int, start: int, table: _Table | None = None) -> None:
+    def add(self, item: int, start: int, table: TableFile | None = None) -> None:
         self.starts.append(start)
         self.items.append(item)
         self.tables.append(table)
@@ -374,287 +369,348 @@ def _duplicates(ids: list[str], layout: _Layout, yaml_only: set, kind: str, path
 
 def resolve(scenario: Scenario, tables: Tables | None = None) -> tuple[Topology, list[Problem]]:
     """Check the cross-references of `scenario` (whose table items were read into `tables`)."""
-    tables = tables if tables is not None else Tables()
-    problems: list[Problem] = []
-    add = lambda path, msg: problems.append(Problem(tuple(path), msg))  # noqa: E731
+    return _Resolver(scenario, tables if tables is not None else Tables()).run()
 
-    for name in scenario.parameters:
-        if not name.isidentifier():
-            add(("parameters", name), f"'{name}' is not a valid parameter name (letters, digits, _)")
-        elif name in CONSTANTS or name in FUNCTIONS:
-            add(("parameters", name), f"'{name}' is a built-in name and cannot be a parameter")
 
-    points, point_ids, lookup = _points(scenario, tables, add, problems)
-    n_points = len(point_ids)
+class _Resolver:
+    """One resolution: the problems found so far and what the element lists share (the
+    points' ids, the springs' ends). The lists are resolved in their order in the format:
+    points, springs, rotational springs, loads; then the counts and the metrics."""
 
-    def point_ref(path, ref) -> int | None:
-        found = lookup.get(ref)
+    def __init__(self, scenario: Scenario, tables: Tables):
+        self.scenario, self.tables = scenario, tables
+        self.problems: list[Problem] = []
+
+    def add(self, path, message: str) -> None:
+        self.problems.append(Problem(tuple(path), message))
+
+    def run(self) -> tuple[Topology, list[Problem]]:
+        scenario = self.scenario
+        for name in scenario.parameters:
+            if not name.isidentifier():
+                self.add(("parameters", name), f"'{name}' is not a valid parameter name (letters, digits, _)")
+            elif name in CONSTANTS or name in FUNCTIONS:
+                self.add(("parameters", name), f"'{name}' is a built-in name and cannot be a parameter")
+        self.points, self.point_ids, self.lookup = _Points(scenario, self.tables, self).resolve()
+        springs = _Springs(self).resolve()
+        rotational = _RotationalSprings(self, springs).resolve()
+        for n, load in enumerate(scenario.loads):
+            self.point_ref(("loads", n, "point"), load.point)
+        for path, message in timeline.problems(scenario.solver, scenario.output):  # counts the engine can run
+            self.add(path, message)
+        if scenario.metrics:
+            self.problems.extend(metric_problems(scenario, self.lookup.index, springs.ids, rotational.ids))
+        topology = Topology(self.point_ids, springs.ids, rotational.ids, self.points, springs.columns(),
+                            rotational.columns(), self.lookup.index)
+        return topology, self.problems
+
+    def point_ref(self, path, ref) -> int | None:
+        found = self.lookup.get(ref)
         if found is None:
-            add(path, f"unknown point '{ref}'")
+            self.add(path, f"unknown point '{ref}'")
         return found
 
-    def law_ref(path, ref) -> None:
-        if isinstance(ref, str) and ref not in scenario.functions:
-            known = ", ".join(scenario.functions) or "none defined"
-            add(path, f"unknown function '{ref}' (functions: {known})")
+    def law_ref(self, path, ref) -> None:
+        if isinstance(ref, str) and ref not in self.scenario.functions:
+            known = ", ".join(self.scenario.functions) or "none defined"
+            self.add(path, f"unknown function '{ref}' (functions: {known})")
 
-    # springs
-    layout = _Layout("springs")
-    items = scenario.springs
-    sizes = [len(tables.springs[n]) if n in tables.springs else 0 if isinstance(item, SpringsFromTable) else 1
-             for n, item in enumerate(items)]
-    total = sum(sizes)
-    spring_i, spring_j = np.full(total, -1, dtype=np.int64), np.full(total, -1, dtype=np.int64)
-    spring_rest, spring_law = np.full(total, np.nan), np.zeros(total, dtype=np.int64)
-    spring_laws = _Laws(scenario.functions)
-    spring_index: dict[str, int] = {}
-    spring_ids = Names()
-    named_springs = False  # some spring gives its id (else all ids are '<point1>-<point2>')
-    yaml_items: set[int] = set()
-    point_names = None
-    position = 0
-    for n, item in enumerate(items):
-        if isinstance(item, SpringsFromTable):
-            table = tables.springs.get(n)
-            if table is None:
-                continue
-            path, stop = ("springs", n), position + len(table)
-            layout.add(n, position, table)
-            a, b = lookup.find(table.point1), lookup.find(table.point2)
-            _unknown_rows(problems, path, table, a, table.point1, "point1", "point")
-            _unknown_rows(problems, path, table, b, table.point2, "point2", "point")
-            known = (a >= 0) & (b >= 0)
-            same = known & (a == b)
-            if same.any():
-                ref = id_strings(table.point1[same][:1])[0]
-                problems.append(row_problem(path, table, same, "point2",
-                                            f"a spring joins two different points, not '{ref}' twice"))
-            coincide = known & ~same
-            coincide[coincide] = (points.x[a[coincide]] == points.x[b[coincide]]) & \
-                                 (points.y[a[coincide]] == points.y[b[coincide]])
-            if coincide.any():
-                first = int(np.flatnonzero(coincide)[0])
-                problems.append(row_problem(path, table, coincide, "point2",
-                                            f"points '{point_ids[a[first]]}' and '{point_ids[b[first]]}' "
-                                            "coincide: a zero-length spring has no direction"))
-            spring_i[position:stop], spring_j[position:stop] = a, b
-            spring_rest[position:stop] = table.rest_length
-            if isinstance(item.function, str):
-                law_ref(path + ("function",), item.function)
-            spring_laws.of_table(path, table, item.function, spring_law[position:stop], problems, "force")
-            given = id_strings(table.ids) if table.ids is not None else None
-            named_springs = named_springs or (given is not None and any(given))
-            if known.all():  # '<point1>-<point2>' from the points' own ids, when first used
-                if point_names is None:
-                    point_names = np.array(point_ids, dtype=object)
-                spring_ids.pairs(point_names, spring_i[position:stop], spring_j[position:stop], given)
+
+def _sizes(items: list, tables: dict, table_kind: type) -> int:
+    """How many elements a list declares: one per YAML item, one per row of a table item."""
+    return sum(len(tables[n]) if n in tables else 0 if isinstance(item, table_kind) else 1
+               for n, item in enumerate(items))
+
+
+class _Springs:
+    """The translational springs: ends, rest lengths, laws and ids, in declaration order."""
+
+    def __init__(self, resolver: _Resolver):
+        self.r = resolver
+        self.items = resolver.scenario.springs
+        self.tables = resolver.tables.springs
+        total = self.total = _sizes(self.items, self.tables, SpringsFromTable)
+        self.i, self.j = np.full(total, -1, dtype=np.int64), np.full(total, -1, dtype=np.int64)
+        self.rest, self.law = np.full(total, np.nan), np.zeros(total, dtype=np.int64)
+        self.laws = _Laws(resolver.scenario.functions)
+        self.layout = _Layout("springs")
+        self.index: dict[str, int] = {}
+        self.ids = Names()
+        self.named = False  # some spring gives its id (else all ids are '<point1>-<point2>')
+        self.yaml_items: set[int] = set()
+        self.point_names = None
+        self._by_id: _Lookup | None = None
+        self._pairs: _Pairs | None = None
+
+    def resolve(self) -> _Springs:
+        position = 0
+        for n, item in enumerate(self.items):
+            if isinstance(item, SpringsFromTable):
+                table = self.tables.get(n)
+                if table is not None:
+                    self._table(n, item, table, position)
+                    position += len(table)
             else:
-                first, second = id_strings(table.point1), id_strings(table.point2)
-                spring_ids.extend([g or f"{p}-{q}" for g, p, q in zip(given or [""] * len(first), first, second)])
-            position = stop
-            continue
-        spring = item
-        layout.add(n, position)
-        yaml_items.add(len(layout.items) - 1)
+                self._yaml(n, item, position)
+                position += 1
+        r = self.r
+        if self.tables and _may_repeat(self.ids, self.named, r.lookup, self.i, self.j, len(r.point_ids)):
+            _duplicates(list(self.ids), self.layout, self.yaml_items, "spring", lambda n: ("springs", n, "id"),
+                        r.problems)
+        return self
+
+    def _table(self, n: int, item: SpringsFromTable, table, position: int) -> None:
+        r, problems, points = self.r, self.r.problems, self.r.points
+        path, stop = ("springs", n), position + len(table)
+        self.layout.add(n, position, table)
+        a, b = r.lookup.find(table.point1), r.lookup.find(table.point2)
+        _unknown_rows(problems, path, table, a, table.point1, "point1", "point")
+        _unknown_rows(problems, path, table, b, table.point2, "point2", "point")
+        known = (a >= 0) & (b >= 0)
+        same = known & (a == b)
+        if same.any():
+            ref = id_strings(table.point1[same][:1])[0]
+            problems.append(row_problem(path, table, same, "point2",
+                                        f"a spring joins two different points, not '{ref}' twice"))
+        coincide = known & ~same
+        coincide[coincide] = (points.x[a[coincide]] == points.x[b[coincide]]) & \
+                             (points.y[a[coincide]] == points.y[b[coincide]])
+        if coincide.any():
+            first = int(np.flatnonzero(coincide)[0])
+            problems.append(row_problem(path, table, coincide, "point2",
+                                        f"points '{r.point_ids[a[first]]}' and '{r.point_ids[b[first]]}' "
+                                        "coincide: a zero-length spring has no direction"))
+        self.i[position:stop], self.j[position:stop] = a, b
+        self.rest[position:stop] = table.rest_length
+        if isinstance(item.function, str):
+            r.law_ref(path + ("function",), item.function)
+        self.laws.of_table(path, table, item.function, self.law[position:stop], problems, "force")
+        given = id_strings(table.ids) if table.ids is not None else None
+        self.named = self.named or (given is not None and any(given))
+        if known.all():  # '<point1>-<point2>' from the points' own ids, when first used
+            if self.point_names is None:
+                self.point_names = np.array(r.point_ids, dtype=object)
+            self.ids.pairs(self.point_names, self.i[position:stop], self.j[position:stop], given)
+        else:
+            first, second = id_strings(table.point1), id_strings(table.point2)
+            self.ids.extend([g or f"{p}-{q}" for g, p, q in zip(given or [""] * len(first), first, second)])
+
+    def _yaml(self, n: int, spring, position: int) -> None:
+        r, points = self.r, self.r.points
+        self.layout.add(n, position)
+        self.yaml_items.add(len(self.layout.items) - 1)
         a, b = spring.points
         sid = spring.id if spring.id is not None else f"{a}-{b}"
-        if sid in spring_index:
+        if sid in self.index:
             hint = "" if spring.id is not None else " (the default id is '<point1>-<point2>'; give one an id)"
-            add(("springs", n, "id") if spring.id is not None else ("springs", n),
-                f"duplicate spring id '{sid}' (first at {layout.describe(spring_index[sid])}){hint}")
+            r.add(("springs", n, "id") if spring.id is not None else ("springs", n),
+                  f"duplicate spring id '{sid}' (first at {self.layout.describe(self.index[sid])}){hint}")
         else:
-            spring_index[sid] = position
-        spring_ids.extend([sid])
-        named_springs = named_springs or spring.id is not None
-        i, j = point_ref(("springs", n, "points", 0), a), point_ref(("springs", n, "points", 1), b)
-        law_ref(("springs", n, "function"), spring.function)
-        spring_law[position] = spring_laws.slot(spring.function)
+            self.index[sid] = position
+        self.ids.extend([sid])
+        self.named = self.named or spring.id is not None
+        i, j = r.point_ref(("springs", n, "points", 0), a), r.point_ref(("springs", n, "points", 1), b)
+        r.law_ref(("springs", n, "function"), spring.function)
+        self.law[position] = self.laws.slot(spring.function)
         if spring.rest_length is not None:
-            spring_rest[position] = spring.rest_length
+            self.rest[position] = spring.rest_length
         if i is not None and j is not None:
             if i == j:
-                add(("springs", n, "points"), f"a spring joins two different points, not '{a}' twice")
+                r.add(("springs", n, "points"), f"a spring joins two different points, not '{a}' twice")
             elif math.hypot(points.x[j] - points.x[i], points.y[j] - points.y[i]) == 0.0:
-                add(("springs", n, "points"),
-                    f"points '{a}' and '{b}' coincide: a zero-length spring has no direction")
-        spring_i[position] = i if i is not None else -1
-        spring_j[position] = j if j is not None else -1
-        position += 1
-    if tables.springs and _may_repeat(spring_ids, named_springs, lookup, spring_i, spring_j, n_points):
-        _duplicates(list(spring_ids), layout, yaml_items, "spring", lambda n: ("springs", n, "id"), problems)
+                r.add(("springs", n, "points"),
+                      f"points '{a}' and '{b}' coincide: a zero-length spring has no direction")
+        self.i[position] = i if i is not None else -1
+        self.j[position] = j if j is not None else -1
 
-    spring_lookup = None
+    def by_id(self) -> _Lookup:
+        """Spring ids -> indices (built when a rotational spring first names a spring)."""
+        if self._by_id is None:
+            self._by_id = _Lookup(self.index if not self.tables else dict(zip(self.ids, range(self.total))))
+        return self._by_id
 
-    def springs_by_id() -> _Lookup:
-        nonlocal spring_lookup
-        if spring_lookup is None:
-            spring_lookup = _Lookup(spring_index if not tables.springs else dict(zip(spring_ids, range(total))))
-        return spring_lookup
+    def pairs(self) -> _Pairs:
+        """The spring that joins two points (built when a rotational spring first names points)."""
+        if self._pairs is None:
+            self._pairs = _Pairs(self.i, self.j, len(self.r.point_ids))
+        return self._pairs
 
-    pairs = None
+    def columns(self) -> SpringColumns:
+        return SpringColumns(self.i, self.j, self.rest, self.law, self.laws.laws)
 
-    def pair_index() -> _Pairs:
-        nonlocal pairs
-        if pairs is None:
-            pairs = _Pairs(spring_i, spring_j, n_points)
-        return pairs
 
-    # rotational springs
-    rot_layout = _Layout("rotational_springs")
-    items = scenario.rotational_springs
-    sizes = [len(tables.rotational_springs[n]) if n in tables.rotational_springs
-             else 0 if isinstance(item, RotationalSpringsFromTable) else 1 for n, item in enumerate(items)]
-    total_rot = sum(sizes)
-    columns = {name: np.full(total_rot, -1, dtype=np.int64) for name in ("spring1", "spring2", "i", "j", "k")}
-    flips = np.zeros((2, total_rot), dtype=bool)
-    rot_rest, rot_correct = np.full(total_rot, np.nan), np.zeros(total_rot, dtype=bool)
-    rot_law = np.zeros(total_rot, dtype=np.int64)
-    rot_laws = _Laws(scenario.functions)
-    rotational_ids = Names()
-    named_rotational = False
-    seen_rot: dict[str, int] = {}
-    yaml_rot: set[int] = set()
+class _RotationalSprings:
+    """The rotational springs: their two springs, oriented around the shared point."""
 
-    def store(where, joint) -> None:
-        for name, values in zip(("i", "j", "k"), joint[:3]):
-            columns[name][where] = values
-        flips[0, where], flips[1, where] = joint[3], joint[4]
+    def __init__(self, resolver: _Resolver, springs: _Springs):
+        self.r, self.springs = resolver, springs
+        self.items = resolver.scenario.rotational_springs
+        self.tables = resolver.tables.rotational_springs
+        total = _sizes(self.items, self.tables, RotationalSpringsFromTable)
+        self.ends = {name: np.full(total, -1, dtype=np.int64) for name in ("spring1", "spring2", "i", "j", "k")}
+        self.flips = np.zeros((2, total), dtype=bool)
+        self.rest, self.correct = np.full(total, np.nan), np.zeros(total, dtype=bool)
+        self.law = np.zeros(total, dtype=np.int64)
+        self.laws = _Laws(resolver.scenario.functions)
+        self.layout = _Layout("rotational_springs")
+        self.ids = Names()
+        self.named = False
+        self.seen: dict[str, int] = {}
+        self.yaml_items: set[int] = set()
 
-    position = 0
-    for n, item in enumerate(items):
-        if isinstance(item, RotationalSpringsFromTable):
-            table = tables.rotational_springs.get(n)
-            if table is None:
-                continue
-            path, stop = ("rotational_springs", n), position + len(table)
-            part = slice(position, stop)
-            rot_layout.add(n, position, table)
-            if table.springs is not None:
-                s1, s2 = (springs_by_id().find(refs) for refs in table.springs)
-                _unknown_rows(problems, path, table, s1, table.springs[0], "spring1", "spring")
-                _unknown_rows(problems, path, table, s2, table.springs[1], "spring2", "spring")
-                ok = (s1 >= 0) & (s2 >= 0)
-                if ok.any():
-                    rows = np.flatnonzero(ok)
-                    a, b = s1[rows], s2[rows]
-                    shared = _joints(a, b, spring_i, spring_j)[5]
-                    resolved = (spring_i[a] >= 0) & (spring_j[a] >= 0) & (spring_i[b] >= 0) & (spring_j[b] >= 0)
-                    for bad, why in ((resolved & (a == b), "are the same spring"),
-                                     (resolved & (a != b) & (shared == 2), "join the same two points"),
-                                     (resolved & (a != b) & (shared == 0), "share no point")):
-                        if bad.any():
-                            first = int(rows[bad][0])
-                            names = id_strings(table.springs[0][first:first + 1]) + \
-                                id_strings(table.springs[1][first:first + 1])
-                            problems.append(row_problem(path, table, rows[bad], "spring2",
-                                                        f"springs '{names[0]}' and '{names[1]}' {why}"))
-                    ok[rows[~(resolved & (a != b) & (shared == 1))]] = False
+    def resolve(self) -> _RotationalSprings:
+        position = 0
+        for n, item in enumerate(self.items):
+            if isinstance(item, RotationalSpringsFromTable):
+                table = self.tables.get(n)
+                if table is not None:
+                    self._table(n, item, table, position)
+                    position += len(table)
             else:
-                ends = [lookup.find(refs) for refs in table.points]
-                for refs, found, column in zip(table.points, ends, ("point_i", "point_j", "point_k")):
-                    _unknown_rows(problems, path, table, found, refs, column, "point")
-                pi, pj, pk = ends
-                known = (pi >= 0) & (pj >= 0) & (pk >= 0)
-                alike = known & ((pi == pj) | (pj == pk) | (pi == pk))
-                if alike.any():
-                    problems.append(row_problem(path, table, alike, "point_k", "the three points must be different"))
-                usable = known & ~alike
-                s1, s2 = pair_index().find(pi, pj), pair_index().find(pj, pk)
-                for found, (p, q) in ((s1, (pi, pj)), (s2, (pj, pk))):
-                    missing = usable & (found < 0)
-                    if missing.any():
-                        first = int(np.flatnonzero(missing)[0])
-                        problems.append(row_problem(path, table, missing, "point_j",
-                                                    f"no spring joins '{point_ids[p[first]]}' and "
-                                                    f"'{point_ids[q[first]]}'"))
-                ok = usable & (s1 >= 0) & (s2 >= 0)
-            where = np.flatnonzero(ok)
-            columns["spring1"][position + where], columns["spring2"][position + where] = s1[where], s2[where]
-            store(position + where, _joints(s1[where], s2[where], spring_i, spring_j)[:5])
-            rot_rest[part] = table.rest_angle
-            rot_correct[part] = item.correct_angle if table.correct_angle is None else \
-                np.where(table.correct_angle >= 0, table.correct_angle == 1, item.correct_angle)
-            if isinstance(item.function, str):
-                law_ref(path + ("function",), item.function)
-            rot_laws.of_table(path, table, item.function, rot_law[part], problems, "moment")
-            given = id_strings(table.ids) if table.ids is not None else None
-            named_rotational = named_rotational or (given is not None and any(given))
-            rotational_ids.numbered(position, stop, given)
-            position = stop
-            continue
-        rot = item
-        rot_layout.add(n, position)
-        yaml_rot.add(len(rot_layout.items) - 1)
+                self._yaml(n, item, position)
+                position += 1
+        if self.tables and self.named and len(set(self.ids)) < len(self.ids):
+            _duplicates(self.ids, self.layout, self.yaml_items, "rotational spring",
+                        lambda n: ("rotational_springs", n, "id"), self.r.problems)
+        return self
+
+    def _store(self, where, springs, joint) -> None:
+        """Springs (s1, s2) and their orientation (i, j, k, flip1, flip2) at `where`."""
+        self.ends["spring1"][where], self.ends["spring2"][where] = springs
+        for name, values in zip(("i", "j", "k"), joint[:3]):
+            self.ends[name][where] = values
+        self.flips[0, where], self.flips[1, where] = joint[3], joint[4]
+
+    def _table(self, n: int, item: RotationalSpringsFromTable, table, position: int) -> None:
+        r, si, sj = self.r, self.springs.i, self.springs.j
+        path, stop = ("rotational_springs", n), position + len(table)
+        part = slice(position, stop)
+        self.layout.add(n, position, table)
+        s1, s2, ok = self._by_springs(path, table) if table.springs is not None else self._by_points(path, table)
+        where = np.flatnonzero(ok)
+        self._store(position + where, (s1[where], s2[where]), _joints(s1[where], s2[where], si, sj)[:5])
+        self.rest[part] = table.rest_angle
+        self.correct[part] = item.correct_angle if table.correct_angle is None else \
+            np.where(table.correct_angle >= 0, table.correct_angle == 1, item.correct_angle)
+        if isinstance(item.function, str):
+            r.law_ref(path + ("function",), item.function)
+        self.laws.of_table(path, table, item.function, self.law[part], r.problems, "moment")
+        given = id_strings(table.ids) if table.ids is not None else None
+        self.named = self.named or (given is not None and any(given))
+        self.ids.numbered(position, stop, given)
+
+    def _by_springs(self, path: tuple, table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Rows that name two springs: (spring1, spring2, usable) of each row."""
+        problems, si, sj = self.r.problems, self.springs.i, self.springs.j
+        s1, s2 = (self.springs.by_id().find(refs) for refs in table.springs)
+        _unknown_rows(problems, path, table, s1, table.springs[0], "spring1", "spring")
+        _unknown_rows(problems, path, table, s2, table.springs[1], "spring2", "spring")
+        ok = (s1 >= 0) & (s2 >= 0)
+        if ok.any():
+            rows = np.flatnonzero(ok)
+            a, b = s1[rows], s2[rows]
+            shared = _joints(a, b, si, sj)[5]
+            resolved = (si[a] >= 0) & (sj[a] >= 0) & (si[b] >= 0) & (sj[b] >= 0)
+            for bad, why in ((resolved & (a == b), "are the same spring"),
+                             (resolved & (a != b) & (shared == 2), "join the same two points"),
+                             (resolved & (a != b) & (shared == 0), "share no point")):
+                if bad.any():
+                    first = int(rows[bad][0])
+                    names = id_strings(table.springs[0][first:first + 1]) + \
+                        id_strings(table.springs[1][first:first + 1])
+                    problems.append(row_problem(path, table, rows[bad], "spring2",
+                                                f"springs '{names[0]}' and '{names[1]}' {why}"))
+            ok[rows[~(resolved & (a != b) & (shared == 1))]] = False
+        return s1, s2, ok
+
+    def _by_points(self, path: tuple, table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Rows that name three points: (spring1, spring2, usable) of each row."""
+        r = self.r
+        ends = [r.lookup.find(refs) for refs in table.points]
+        for refs, found, column in zip(table.points, ends, ("point_i", "point_j", "point_k")):
+            _unknown_rows(r.problems, path, table, found, refs, column, "point")
+        pi, pj, pk = ends
+        known = (pi >= 0) & (pj >= 0) & (pk >= 0)
+        alike = known & ((pi == pj) | (pj == pk) | (pi == pk))
+        if alike.any():
+            r.problems.append(row_problem(path, table, alike, "point_k", "the three points must be different"))
+        usable = known & ~alike
+        s1, s2 = self.springs.pairs().find(pi, pj), self.springs.pairs().find(pj, pk)
+        for found, (p, q) in ((s1, (pi, pj)), (s2, (pj, pk))):
+            missing = usable & (found < 0)
+            if missing.any():
+                first = int(np.flatnonzero(missing)[0])
+                r.problems.append(row_problem(path, table, missing, "point_j",
+                                              f"no spring joins '{r.point_ids[p[first]]}' and "
+                                              f"'{r.point_ids[q[first]]}'"))
+        return s1, s2, usable & (s1 >= 0) & (s2 >= 0)
+
+    def _yaml(self, n: int, rot, position: int) -> None:
+        r = self.r
+        self.layout.add(n, position)
+        self.yaml_items.add(len(self.layout.items) - 1)
         rid = rot.id if rot.id is not None else f"r{position}"
-        if rid in seen_rot:
-            add(("rotational_springs", n, "id"), f"duplicate rotational spring id '{rid}' "
-                                                  f"(first at {rot_layout.describe(seen_rot[rid])})")
-        seen_rot.setdefault(rid, position)
-        rotational_ids.extend([rid])
-        named_rotational = named_rotational or rot.id is not None
-        law_ref(("rotational_springs", n, "function"), rot.function)
-        rot_law[position] = rot_laws.slot(rot.function)
+        if rid in self.seen:
+            r.add(("rotational_springs", n, "id"), f"duplicate rotational spring id '{rid}' "
+                                                   f"(first at {self.layout.describe(self.seen[rid])})")
+        self.seen.setdefault(rid, position)
+        self.ids.extend([rid])
+        self.named = self.named or rot.id is not None
+        r.law_ref(("rotational_springs", n, "function"), rot.function)
+        self.law[position] = self.laws.slot(rot.function)
         if rot.rest_angle is not None:
-            rot_rest[position] = rot.rest_angle
-        rot_correct[position] = rot.correct_angle
-        joint = None
-        if rot.springs is not None:
-            refs = []
-            for m, sref in enumerate(rot.springs):
-                found = springs_by_id().get(sref)
-                if found is None:
-                    add(("rotational_springs", n, "springs", m), f"unknown spring '{sref}'")
-                else:
-                    refs.append(found)
-            if len(refs) == 2:
-                joint = _joint(refs[0], refs[1], spring_i, spring_j)
-                if joint is None:
-                    s1, s2 = rot.springs
-                    shared = {spring_i[refs[0]], spring_j[refs[0]]} & {spring_i[refs[1]], spring_j[refs[1]]}
-                    why = "are the same spring" if refs[0] == refs[1] else (
-                        "join the same two points" if len(shared) == 2 else "share no point")
-                    if -1 not in shared:
-                        add(("rotational_springs", n, "springs"), f"springs '{s1}' and '{s2}' {why}")
-        else:
-            idx = [point_ref(("rotational_springs", n, "points", m), ref) for m, ref in enumerate(rot.points)]
-            if None not in idx:
-                i, j, k = idx
-                if len({i, j, k}) < 3:
-                    add(("rotational_springs", n, "points"), "the three points must be different")
-                else:
-                    found = []
-                    for a, b in ((i, j), (j, k)):
-                        s = pair_index().get(a, b)
-                        if s is None:
-                            add(("rotational_springs", n, "points"),
-                                f"no spring joins '{point_ids[a]}' and '{point_ids[b]}'")
-                        found.append(s)
-                    if None not in found:
-                        joint = _joint(found[0], found[1], spring_i, spring_j)
+            self.rest[position] = rot.rest_angle
+        self.correct[position] = rot.correct_angle
+        joint = self._yaml_by_springs(n, rot) if rot.springs is not None else self._yaml_by_points(n, rot)
         if joint is not None:
-            columns["spring1"][position], columns["spring2"][position] = joint.spring1, joint.spring2
-            store(position, (joint.i, joint.j, joint.k, joint.flip1, joint.flip2))
-        position += 1
-    if tables.rotational_springs and named_rotational and len(set(rotational_ids)) < len(rotational_ids):
-        _duplicates(rotational_ids, rot_layout, yaml_rot, "rotational spring",
-                    lambda n: ("rotational_springs", n, "id"), problems)
+            self._store(position, (joint.spring1, joint.spring2),
+                        (joint.i, joint.j, joint.k, joint.flip1, joint.flip2))
 
-    for n, load in enumerate(scenario.loads):
-        point_ref(("loads", n, "point"), load.point)
+    def _yaml_by_springs(self, n: int, rot) -> RotationalJoint | None:
+        r, si, sj = self.r, self.springs.i, self.springs.j
+        refs = []
+        for m, sref in enumerate(rot.springs):
+            found = self.springs.by_id().get(sref)
+            if found is None:
+                r.add(("rotational_springs", n, "springs", m), f"unknown spring '{sref}'")
+            else:
+                refs.append(found)
+        if len(refs) < 2:
+            return None
+        joint = _joint(refs[0], refs[1], si, sj)
+        if joint is None:
+            s1, s2 = rot.springs
+            shared = {si[refs[0]], sj[refs[0]]} & {si[refs[1]], sj[refs[1]]}
+            why = "are the same spring" if refs[0] == refs[1] else (
+                "join the same two points" if len(shared) == 2 else "share no point")
+            if -1 not in shared:
+                r.add(("rotational_springs", n, "springs"), f"springs '{s1}' and '{s2}' {why}")
+        return joint
 
-    for path, message in timeline.problems(scenario.solver, scenario.output):  # counts the engine can run
-        add(path, message)
+    def _yaml_by_points(self, n: int, rot) -> RotationalJoint | None:
+        r = self.r
+        idx = [r.point_ref(("rotational_springs", n, "points", m), ref) for m, ref in enumerate(rot.points)]
+        if None in idx:
+            return None
+        i, j, k = idx
+        if len({i, j, k}) < 3:
+            r.add(("rotational_springs", n, "points"), "the three points must be different")
+            return None
+        found = []
+        for a, b in ((i, j), (j, k)):
+            s = self.springs.pairs().get(a, b)
+            if s is None:
+                r.add(("rotational_springs", n, "points"),
+                      f"no spring joins '{r.point_ids[a]}' and '{r.point_ids[b]}'")
+            found.append(s)
+        if None in found:
+            return None
+        return _joint(found[0], found[1], self.springs.i, self.springs.j)
 
-    if scenario.metrics:
-        from .metrics import metric_problems
-
-        problems.extend(metric_problems(scenario, lookup.index, spring_ids, rotational_ids))
-
-    springs = SpringColumns(spring_i, spring_j, spring_rest, spring_law, spring_laws.laws)
-    rotational = RotationalColumns(columns["spring1"], columns["spring2"], columns["i"], columns["j"], columns["k"],
-                                   flips[0], flips[1], rot_rest, rot_correct, rot_law, rot_laws.laws)
-    topology = Topology(point_ids, spring_ids, rotational_ids, points, springs, rotational, lookup.index)
-    return topology, problems
+    def columns(self) -> RotationalColumns:
+        e = self.ends
+        return RotationalColumns(e["spring1"], e["spring2"], e["i"], e["j"], e["k"], self.flips[0], self.flips[1],
+                                 self.rest, self.correct, self.law, self.laws.laws)
 
 
 def _may_repeat(ids: Names, named: bool, lookup: _Lookup, i: np.ndarray, j: np.ndarray, n_points: int) -> bool:
@@ -667,66 +723,88 @@ def _may_repeat(ids: Names, named: bool, lookup: _Lookup, i: np.ndarray, j: np.n
     return len(set(ids)) < len(ids)
 
 
-def _points(scenario: Scenario, tables: Tables, add, problems) -> tuple[PointColumns, list[str], _Lookup]:
-    """The points' columns, ids and id lookup; duplicate ids and conflicting motions reported."""
-    items = scenario.points
-    sizes = [len(tables.points[n]) if n in tables.points else 0 if isinstance(item, PointsFromTable) else 1
-             for n, item in enumerate(items)]
-    total = sum(sizes)
-    x, y, mass, vx, vy = (np.zeros(total) for _ in range(5))
-    fixed = np.zeros((total, 4), dtype=bool)
-    damping = np.zeros((total, 4))
-    if scenario.damping is not None:
-        damping[:] = _damping_row(scenario.damping)
-    prescribed: dict[int, dict] = {}
-    ids: list[str] = []
-    index: dict[str, int] = {}
-    int_keys = np.zeros(total, dtype=np.int64)
-    all_int = True
-    layout = _Layout("points")
-    yaml_at, yaml_points = [], []
-    starts = {}
-    position = 0
-    for n, item in enumerate(items):
-        if isinstance(item, PointsFromTable):
-            table = tables.points.get(n)
-            if table is None:
-                continue
-            stop = position + len(table)
-            part = slice(position, stop)
-            layout.add(n, position, table)
-            starts[n] = position
-            for column, values in ((x, table.x), (y, table.y), (mass, table.mass), (vx, table.vx), (vy, table.vy)):
-                column[part] = values
-            fixed[part] = table.fixed
-            if item.damping is not None:
-                damping[part] = _damping_row(item.damping)
-            new = id_strings(table.ids)
-            if table.ids.dtype.kind in "iu":
-                int_keys[part] = table.ids
+class _Points:
+    """The points: their columns, ids and id lookup; duplicate ids and conflicting motions
+    reported."""
+
+    def __init__(self, scenario: Scenario, tables: Tables, resolver: _Resolver):
+        self.r, self.items, self.tables = resolver, scenario.points, tables
+        total = self.total = _sizes(self.items, tables.points, PointsFromTable)
+        self.x, self.y, self.mass, self.vx, self.vy = (np.zeros(total) for _ in range(5))
+        self.fixed = np.zeros((total, 4), dtype=bool)
+        self.damping = np.zeros((total, 4))
+        if scenario.damping is not None:
+            self.damping[:] = _damping_row(scenario.damping)
+        self.ids: list[str] = []
+        self.index: dict[str, int] = {}
+        self.int_keys = np.zeros(total, dtype=np.int64)
+        self.all_int = True
+        self.layout = _Layout("points")
+        self.yaml_at: list[int] = []
+        self.yaml_points: list = []
+        self.starts: dict[int, int] = {}
+
+    def resolve(self) -> tuple[PointColumns, list[str], _Lookup]:
+        position = 0
+        for n, item in enumerate(self.items):
+            if isinstance(item, PointsFromTable):
+                table = self.tables.points.get(n)
+                if table is not None:
+                    self._table(n, item, table, position)
+                    position += len(table)
             else:
-                all_int = False
-            fresh = dict(zip(new, range(position, stop)))
-            if len(fresh) < len(new) or not fresh.keys().isdisjoint(index):
-                rows, earlier = [], []
-                for row, pid in enumerate(new):
-                    first = index.setdefault(pid, position + row)
-                    if first != position + row:
-                        rows.append(row)
-                        earlier.append(first)
-                problems.append(row_problem(("points", n), table, rows, "id", f"duplicate point id "
-                                            f"'{new[rows[0]]}' (first at {layout.describe(earlier[0])})"))
-            else:
-                index.update(fresh)
-            ids.extend(new)
-            position = stop
-            continue
-        point = item
-        layout.add(n, position)
-        if point.id in index:
-            add(("points", n, "id"), f"duplicate point id '{point.id}' (first at {layout.describe(index[point.id])})")
+                self._yaml(n, item, position)
+                position += 1
+        prescribed = self._yaml_columns()
+        for (n, row), motion in self.tables.prescribed.items():
+            if n in self.starts:
+                prescribed[self.starts[n] + row] = motion
+        mass = self.mass
+        if self.total and not math.isfinite(float(mass.max()) / float(mass.min())):
+            self.r.problems.append(_mass_ratio_problem(mass, self.ids, self.layout))
+        columns = PointColumns(self.x, self.y, mass, self.vx, self.vy, self.fixed, self.damping,
+                               dict(sorted(prescribed.items())))
+        return columns, self.ids, _Lookup(self.index, self.int_keys if self.all_int and self.total else None)
+
+    def _table(self, n: int, item: PointsFromTable, table, position: int) -> None:
+        stop = position + len(table)
+        part = slice(position, stop)
+        self.layout.add(n, position, table)
+        self.starts[n] = position
+        for column, values in ((self.x, table.x), (self.y, table.y), (self.mass, table.mass), (self.vx, table.vx),
+                               (self.vy, table.vy)):
+            column[part] = values
+        self.fixed[part] = table.fixed
+        if item.damping is not None:
+            self.damping[part] = _damping_row(item.damping)
+        new = id_strings(table.ids)
+        if table.ids.dtype.kind in "iu":
+            self.int_keys[part] = table.ids
         else:
-            index[point.id] = position
+            self.all_int = False
+        index = self.index
+        fresh = dict(zip(new, range(position, stop)))
+        if len(fresh) < len(new) or not fresh.keys().isdisjoint(index):
+            rows, earlier = [], []
+            for row, pid in enumerate(new):
+                first = index.setdefault(pid, position + row)
+                if first != position + row:
+                    rows.append(row)
+                    earlier.append(first)
+            self.r.problems.append(row_problem(("points", n), table, rows, "id", f"duplicate point id "
+                                               f"'{new[rows[0]]}' (first at {self.layout.describe(earlier[0])})"))
+        else:
+            index.update(fresh)
+        self.ids.extend(new)
+
+    def _yaml(self, n: int, point, position: int) -> None:
+        add = self.r.add
+        self.layout.add(n, position)
+        if point.id in self.index:
+            add(("points", n, "id"), f"duplicate point id '{point.id}' "
+                                     f"(first at {self.layout.describe(self.index[point.id])})")
+        else:
+            self.index[point.id] = position
         held = set(point.fixed)
         for var in point.prescribed:
             if var in held:
@@ -737,36 +815,35 @@ def _points(scenario: Scenario, tables: Tables, add, problems) -> tuple[PointCol
                     f"prescribing {pos} also sets {vel}; do not fix or prescribe {vel} as well")
             if pos in held and vel in point.prescribed:
                 add(("points", n, "prescribed", vel), f"{pos} is fixed, so {vel} is 0; it cannot be prescribed")
-        if all_int:
+        if self.all_int:
             key = _canonical_int(point.id)
             if key is None:
-                all_int = False
+                self.all_int = False
             else:
-                int_keys[position] = key
-        ids.append(point.id)
-        yaml_at.append(position)
-        yaml_points.append(point)
-        position += 1
-    if yaml_points:
-        at = np.array(yaml_at, dtype=np.int64)
-        for column, name in ((x, "x"), (y, "y"), (mass, "mass")):
-            column[at] = [getattr(p, name) for p in yaml_points]
-        vx[at] = [p.velocity[0] for p in yaml_points]
-        vy[at] = [p.velocity[1] for p in yaml_points]
+                self.int_keys[position] = key
+        self.ids.append(point.id)
+        self.yaml_at.append(position)
+        self.yaml_points.append(point)
+
+    def _yaml_columns(self) -> dict[int, dict]:
+        """The columns of the points written in the YAML, filled at once; their motions."""
+        prescribed: dict[int, dict] = {}
+        if not self.yaml_points:
+            return prescribed
+        points = self.yaml_points
+        at = np.array(self.yaml_at, dtype=np.int64)
+        for column, name in ((self.x, "x"), (self.y, "y"), (self.mass, "mass")):
+            column[at] = [getattr(p, name) for p in points]
+        self.vx[at] = [p.velocity[0] for p in points]
+        self.vy[at] = [p.velocity[1] for p in points]
         for k, var in enumerate(STATE_VARIABLES):
-            fixed[at, k] = [var in p.fixed for p in yaml_points]
-        for where, point in zip(yaml_at, yaml_points):
+            self.fixed[at, k] = [var in p.fixed for p in points]
+        for where, point in zip(self.yaml_at, points):
             if point.damping is not None:
-                damping[where] = _damping_row(point.damping)
+                self.damping[where] = _damping_row(point.damping)
             if point.prescribed:
                 prescribed[where] = dict(point.prescribed)
-    for (n, row), motion in tables.prescribed.items():
-        if n in starts:
-            prescribed[starts[n] + row] = motion
-    if total and not math.isfinite(float(mass.max()) / float(mass.min())):
-        problems.append(_mass_ratio_problem(mass, ids, layout))
-    columns = PointColumns(x, y, mass, vx, vy, fixed, damping, dict(sorted(prescribed.items())))
-    return columns, ids, _Lookup(index, int_keys if all_int and total else None)
+        return prescribed
 
 
 def _mass_ratio_problem(mass: np.ndarray, ids: list[str], layout: _Layout) -> Problem:

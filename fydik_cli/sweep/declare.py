@@ -19,7 +19,8 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..errors import Problem, ScenarioError, SweepError
-from ..scenario.sweeps import Arange, Linspace, Logspace, RandomSamples, Sweep, normal_path
+from ..scenario.paths import normal_path
+from ..scenario.sweeps import Arange, Linspace, Logspace, RandomSamples, Sweep
 
 MAX_CASES = 1_000_000
 """More cases than this is almost surely a mistake in the declaration (and a folder of
