@@ -40,12 +40,11 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
         f"end time {compiled.end_time:g} s: {cost}",
         stable,
         f"output: {sc.output.path or sc.name + '.nc'}, {frames:,} frames (every {compiled.every} steps), "
-        f"variables: {', '.join(variables)}, about {byte_size(size)} uncompressed",
+        f"variables: {', '.join(variables)}, about {_size(size)} uncompressed",
     ]
 
 
-def byte_size(nbytes: float) -> str:
-    """'12 MB': a size in bytes as messages write it (decimal units)."""
+def _size(nbytes: float) -> str:
     for unit in ("B", "kB", "MB", "GB"):
         if nbytes < 1000:
             return f"{nbytes:.0f} {unit}"

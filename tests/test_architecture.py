@@ -135,14 +135,17 @@ def _spelled(graph: dict[str, Module], members: set[str]) -> list[str]:
     raise AssertionError("a strongly connected set has a cycle")
 
 
-def private_uses(package: Path) -> list[str]:
-    """Every use of another module's private name: `from .x import _y`, and `x._y` where x
-    is a module or a name imported from one. Dunder names are not private."""
+def private_uses(package: Path, allowed=()) -> list[str]:
+    """Every use of another module's private name in the package below `package`: `from .x
+    import _y`, and `x._y` where x is a module or a name imported from one (dunder names are
+    not private); except the names in `allowed` ('fydik_cli.summary._size'), each a
+    leftover that someone argued for."""
     found = modules(package)
     root = package.name
     uses = []
     for module in found.values():
         tree = ast.parse(module.path.read_text(encoding="utf-8"))
+        where = module.path.relative_to(package.parent)
         imported: dict[str, str] = {}  # local name -> what it is, for the messages
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom):
@@ -150,9 +153,9 @@ def private_uses(package: Path) -> list[str]:
                 if base.split(".")[0] != root:
                     continue
                 for alias in node.names:
-                    if _private(alias.name) and f"{base}.{alias.name}" not in found:
-                        uses.append(f"{module.path.relative_to(package.parent)}:{node.lineno}: "
-                                    f"from {base} import {alias.name}")
+                    if _private(alias.name) and f"{base}.{alias.name}" not in found \
+                            and f"{base}.{alias.name}" not in allowed:
+                        uses.append(f"{where}:{node.lineno}: from {base} import {alias.name}")
                     imported[alias.asname or alias.name] = f"{base}.{alias.name}"
             elif isinstance(node, ast.Import):
                 for alias in node.names:
@@ -164,25 +167,78 @@ def private_uses(package: Path) -> list[str]:
                 while isinstance(owner, ast.Attribute):  # fydik_cli.scenario.loader._x
                     owner = owner.value
                 if isinstance(owner, ast.Name) and owner.id in imported:
-                    uses.append(f"{module.path.relative_to(package.parent)}:{node.lineno}: "
-                                f"{ast.unparse(node)} ({owner.id} is {imported[owner.id]})")
+                    named = f"{_dotted(node.value, imported)}.{node.attr}"
+                    if named not in allowed:
+                        uses.append(f"{where}:{node.lineno}: {ast.unparse(node)} ({owner.id} is {imported[owner.id]})")
     return uses
+
+
+def _dotted(node: ast.expr, imported: dict[str, str]) -> str:
+    """The dotted name an attribute chain stands for: `a.b` with a = toy.x -> 'toy.x.b'."""
+    if isinstance(node, ast.Name):
+        return imported.get(node.id, node.id)
+    return f"{_dotted(node.value, imported)}.{node.attr}"  # type: ignore[attr-defined]
 
 
 def _private(name: str) -> bool:
     return name.startswith("_") and not (name.startswith("__") and name.endswith("__"))
 
 
+def layer_violations(graph: dict[str, Module], package: str, layers: list[list[str]]) -> list[str]:
+    """The imports that go up in `package` ('fydik_cli.scenario'): a module of layer m
+    importing one of a layer above m (modules of one layer may import each other; the cycle
+    check keeps that one way). `layers`: lowest first, names relative to the package ('' is
+    its __init__); each module of the package must be in one."""
+    level = {".".join(filter(None, (package, name))): n for n, names in enumerate(layers) for name in names}
+    problems = [f"{name}: in no layer" for name in graph
+                if (name == package or name.startswith(package + ".")) and name not in level]
+    for name, module in graph.items():
+        for target, line in module.imports.items():
+            if name in level and target in level and level[target] > level[name]:
+                problems.append(f"{name} (layer {level[name]}) imports {target} (layer {level[target]}) "
+                                f"at line {line}")
+    return problems
+
+
 # --- the package ---------------------------------------------------------------------------
 
+SCENARIO_LAYERS = [
+    # base: the field types, the YAML reader, the words of messages, the solver's time grid
+    ["base", "words", "yamlsource", "timeline"],
+    # what a field can hold, and what does not need the models: laws, time functions, the
+    # --set path grammar, parameters, pydantic errors as problems (union tags from the models)
+    ["laws", "timefunctions", "paths", "parameters", "problems"],
+    # the structures: generator, selection and support models
+    ["structures", "selections"],
+    ["sweeps"],
+    ["metrics", "models"],
+    # what is done with a validated model: table files, the builders and the expansion,
+    # cross-references, --set overrides (a list the file leaves at its default is the
+    # models' default), `fydik expand`'s YAML
+    ["tables", "builders", "builders.built", "builders.chains", "builders.frames", "builders.lattices",
+     "builders.random_lattice", "expand", "topology", "overrides", "expanded"],
+    # the way in: the loader, the package, and the old generators module's names
+    ["loader", "generators", ""],
+]
+"""The layers of fydik_cli.scenario, lowest first (names relative to the package; '' is
+its __init__). A module imports from its own layer or below."""
+
+OUTSIDE_SCOPE = {"fydik_cli.summary._size"}
+"""Private names still used across modules: the output-size estimates (issue 19, step 3)."""
+
+
 def test_no_module_uses_a_private_name_of_another():
-    assert private_uses(PACKAGE) == []
+    assert private_uses(PACKAGE, OUTSIDE_SCOPE) == []
 
 
 def test_the_modules_import_each_other_without_a_cycle():
     found = cycles(import_graph(PACKAGE))
     assert found == [], "import cycles:\n" + "\n".join(
         f"{' -> '.join(cycle)} (tangled: {', '.join(members)})" for cycle, members in found)
+
+
+def test_the_scenario_package_is_layered():
+    assert layer_violations(import_graph(PACKAGE), "fydik_cli.scenario", SCENARIO_LAYERS) == []
 
 
 def test_the_graph_sees_the_package():
@@ -199,6 +255,14 @@ def test_every_generator_type_has_a_builder():
     from fydik_cli.scenario.structures import GENERATOR_TYPES
 
     assert list(GENERATOR_TYPES) == list(BUILDERS) and GENERATOR_TYPES
+
+
+def test_the_old_generators_module_still_offers_its_names():
+    """fydik_cli.scenario.generators was split (issue 19); what it offered stays importable."""
+    from fydik_cli.scenario import generators
+
+    assert generators.__all__ and all(hasattr(generators, name) for name in generators.__all__)
+    assert generators.reference_markdown().startswith("### Beam\n")
 
 
 # --- the checkers ----------------------------------------------------------------------------
@@ -250,3 +314,25 @@ def test_the_private_checker_finds_each_kind_of_use(tmp_path):
                 "toy/b.py:8: a._helper (a is toy.a)", "toy/b.py:8: other._hidden (other is toy.a)"):
         assert use in found, found
     assert "__name__" not in found and "c.py" not in found and len(private_uses(root)) == 4
+
+
+def test_the_private_checker_leaves_the_allowed_names(tmp_path):
+    root = _package(tmp_path, {
+        "a.py": "_hidden = 1\n_other = 2\n",
+        "b.py": "from .a import _hidden\nfrom . import a\nx = a._hidden, a._other\n",
+    })
+    found = private_uses(root, {"toy.a._hidden"})
+    assert found == ["toy/b.py:3: a._other (a is toy.a)"], found
+
+
+def test_the_layer_checker_finds_an_import_that_goes_up(tmp_path):
+    root = _package(tmp_path, {
+        "low.py": "def f():\n    from .high import g\n    return g\n",
+        "mid.py": "from .low import f\nfrom .peer import p\n",
+        "peer.py": "p = 1\n",
+        "high.py": "from .mid import f\ng = f\n",
+        "stray.py": "",
+    })
+    layers = [["low"], ["mid", "peer"], ["high", ""]]
+    assert layer_violations(import_graph(root), "toy", layers) == [
+        "toy.stray: in no layer", "toy.low (layer 0) imports toy.high (layer 2) at line 2"]

@@ -528,7 +528,7 @@ def test_union_errors_name_the_member_meant():
 
     from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, ValidationError
 
-    from fydik_cli.scenario.problems import pydantic_problems
+    from fydik_cli.scenario.loader import pydantic_problems
 
     class Inner(BaseModel):
         model_config = ConfigDict(extra="forbid", strict=True)

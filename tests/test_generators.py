@@ -1,4 +1,4 @@
-"""Structure generators (fydik_cli/scenario/structures.py, builders/, expand.py): what each one builds, that it is the
+"""Structure generators (fydik_cli/scenario/generators.py): what each one builds, that it is the
 model its docstring says (counts, stiffnesses, masses, the cantilever and the ring of
 scenarios/), that its elastic constants are the ones derived (a lattice block pulled slowly),
 selections, supports and loads on selections, reproducible random lattices, and that
@@ -19,9 +19,8 @@ from typer.testing import CliRunner
 import fydik_cli as fydik
 from fydik_cli.cli import app
 from fydik_cli.errors import ScenarioError
-from fydik_cli import reference
-from fydik_cli.scenario import expand
-from fydik_cli.scenario.expanded import expanded_data, to_yaml
+from fydik_cli.scenario import generators
+from fydik_cli.scenario.generators import expanded_data, to_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
@@ -808,7 +807,7 @@ def test_simply_supported_beam_under_a_line_load_settles_at_5qL4_over_384EI():
 
 def test_files_without_generators_are_left_as_they_are():
     data = {"name": "t", "points": [{"id": "a", "x": 0, "y": 0, "mass": 1}], "loads": [{"point": "a", "force": [1, 0]}]}
-    out, found = expand.expand(data, {}, None)
+    out, found = generators.expand(data, {}, None)
     assert out is data and found == []
 
 
@@ -854,9 +853,9 @@ def test_docs_reference_tables_are_current():
     begin, end = "<!-- reference: begin -->\n", "<!-- reference: end -->"
     assert begin in text and end in text
     committed = text.split(begin, 1)[1].split(end, 1)[0]
-    assert committed == reference.generators_markdown(), (
+    assert committed == generators.reference_markdown(), (
         "regenerate the tables of docs/generators.md with "
-        "`python -c 'from fydik_cli.reference import generators_markdown as r; print(r(), end=\"\")'`")
+        "`python -c 'from fydik_cli.scenario.generators import reference_markdown as r; print(r(), end=\"\")'`")
 
 
 def test_schema_documents_the_new_keys():
