@@ -11,7 +11,6 @@ the points of table files visible to supports and selections.
 """
 from __future__ import annotations
 
-import math
 import re
 import typing
 from dataclasses import dataclass

@@ -14,13 +14,13 @@ from pydantic import ValidationError
 from ..errors import Problem, ScenarioError
 from .expand import expand_with_tables
 from .models import Scenario
-from .overrides import apply_override, apply_overrides  # noqa: F401 (apply_override: also imported from here)
+from .overrides import apply_override, apply_overrides  # noqa: F401 (apply_override: still importable from here)
 from .parameters import resolve_parameters
-from .paths import parse_path  # noqa: F401 (also imported from here)
+from .paths import parse_path  # noqa: F401 (still importable from here)
 from .problems import pydantic_problems, with_lines
 from .tables import read_tables
 from .topology import Topology, resolve
-from .words import did_you_mean  # noqa: F401 (also imported from here)
+from .words import did_you_mean  # noqa: F401 (still importable from here)
 from .yamlsource import MAX_BYTES, Source, parse
 
 

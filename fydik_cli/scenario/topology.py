@@ -422,30 +422,32 @@ def _sizes(items: list, tables: dict, table_kind: type) -> int:
                for n, item in enumerate(items))
 
 
-class _Springs:
-    """The translational springs: ends, rest lengths, laws and ids, in declaration order."""
+class _Elements:
+    """One list of spring-like elements (springs, rotational springs) being resolved: YAML
+    items and table items in declaration order, each element's law slot, its id."""
+
+    key: str
+    """The list in the YAML: 'springs', 'rotational_springs'."""
+    from_table: type
+    """The model of an item that names a table file."""
 
     def __init__(self, resolver: _Resolver):
         self.r = resolver
-        self.items = resolver.scenario.springs
-        self.tables = resolver.tables.springs
-        total = self.total = _sizes(self.items, self.tables, SpringsFromTable)
-        self.i, self.j = np.full(total, -1, dtype=np.int64), np.full(total, -1, dtype=np.int64)
-        self.rest, self.law = np.full(total, np.nan), np.zeros(total, dtype=np.int64)
+        self.items = getattr(resolver.scenario, self.key)
+        self.tables = getattr(resolver.tables, self.key)
+        self.total = _sizes(self.items, self.tables, self.from_table)
+        self.law = np.zeros(self.total, dtype=np.int64)
         self.laws = _Laws(resolver.scenario.functions)
-        self.layout = _Layout("springs")
-        self.index: dict[str, int] = {}
+        self.layout = _Layout(self.key)
         self.ids = Names()
-        self.named = False  # some spring gives its id (else all ids are '<point1>-<point2>')
+        self.named = False  # some element gives its id (else all ids are the default ones)
         self.yaml_items: set[int] = set()
-        self.point_names = None
-        self._by_id: _Lookup | None = None
-        self._pairs: _Pairs | None = None
 
-    def resolve(self) -> _Springs:
+    def _each_item(self) -> None:
+        """Resolve the items in order: `_table` for a table item read, `_yaml` for the others."""
         position = 0
         for n, item in enumerate(self.items):
-            if isinstance(item, SpringsFromTable):
+            if isinstance(item, self.from_table):
                 table = self.tables.get(n)
                 if table is not None:
                     self._table(n, item, table, position)
@@ -453,6 +455,30 @@ class _Springs:
             else:
                 self._yaml(n, item, position)
                 position += 1
+
+    def _table(self, n: int, item, table, position: int) -> None:
+        raise NotImplementedError
+
+    def _yaml(self, n: int, item, position: int) -> None:
+        raise NotImplementedError
+
+
+class _Springs(_Elements):
+    """The translational springs: ends, rest lengths, laws and ids, in declaration order."""
+
+    key, from_table = "springs", SpringsFromTable
+
+    def __init__(self, resolver: _Resolver):
+        super().__init__(resolver)
+        self.i, self.j = np.full(self.total, -1, dtype=np.int64), np.full(self.total, -1, dtype=np.int64)
+        self.rest = np.full(self.total, np.nan)
+        self.index: dict[str, int] = {}
+        self.point_names = None
+        self._by_id: _Lookup | None = None
+        self._pairs: _Pairs | None = None
+
+    def resolve(self) -> _Springs:
+        self._each_item()
         r = self.r
         if self.tables and _may_repeat(self.ids, self.named, r.lookup, self.i, self.j, len(r.point_ids)):
             _duplicates(list(self.ids), self.layout, self.yaml_items, "spring", lambda n: ("springs", n, "id"),
@@ -539,36 +565,22 @@ class _Springs:
         return SpringColumns(self.i, self.j, self.rest, self.law, self.laws.laws)
 
 
-class _RotationalSprings:
+class _RotationalSprings(_Elements):
     """The rotational springs: their two springs, oriented around the shared point."""
 
+    key, from_table = "rotational_springs", RotationalSpringsFromTable
+
     def __init__(self, resolver: _Resolver, springs: _Springs):
-        self.r, self.springs = resolver, springs
-        self.items = resolver.scenario.rotational_springs
-        self.tables = resolver.tables.rotational_springs
-        total = _sizes(self.items, self.tables, RotationalSpringsFromTable)
+        super().__init__(resolver)
+        self.springs = springs
+        total = self.total
         self.ends = {name: np.full(total, -1, dtype=np.int64) for name in ("spring1", "spring2", "i", "j", "k")}
         self.flips = np.zeros((2, total), dtype=bool)
         self.rest, self.correct = np.full(total, np.nan), np.zeros(total, dtype=bool)
-        self.law = np.zeros(total, dtype=np.int64)
-        self.laws = _Laws(resolver.scenario.functions)
-        self.layout = _Layout("rotational_springs")
-        self.ids = Names()
-        self.named = False
         self.seen: dict[str, int] = {}
-        self.yaml_items: set[int] = set()
 
     def resolve(self) -> _RotationalSprings:
-        position = 0
-        for n, item in enumerate(self.items):
-            if isinstance(item, RotationalSpringsFromTable):
-                table = self.tables.get(n)
-                if table is not None:
-                    self._table(n, item, table, position)
-                    position += len(table)
-            else:
-                self._yaml(n, item, position)
-                position += 1
+        self._each_item()
         if self.tables and self.named and len(set(self.ids)) < len(self.ids):
             _duplicates(self.ids, self.layout, self.yaml_items, "rotational spring",
                         lambda n: ("rotational_springs", n, "id"), self.r.problems)
