@@ -422,6 +422,22 @@ def _sizes(items: list, tables: dict, table_kind: type) -> int:
                for n, item in enumerate(items))
 
 
+def _each_item(items: list, tables: dict, from_table: type, on_table, on_yaml) -> None:
+    """Visit a list's items in order with the position of their first element:
+    `on_table(n, item, table, position)` for a table item that was read (one element per
+    row), `on_yaml(n, item, position)` for the others (one element each)."""
+    position = 0
+    for n, item in enumerate(items):
+        if isinstance(item, from_table):
+            table = tables.get(n)
+            if table is not None:
+                on_table(n, item, table, position)
+                position += len(table)
+        else:
+            on_yaml(n, item, position)
+            position += 1
+
+
 class _Elements:
     """One list of spring-like elements (springs, rotational springs) being resolved: YAML
     items and table items in declaration order, each element's law slot, its id."""
@@ -444,17 +460,7 @@ class _Elements:
         self.yaml_items: set[int] = set()
 
     def _each_item(self) -> None:
-        """Resolve the items in order: `_table` for a table item read, `_yaml` for the others."""
-        position = 0
-        for n, item in enumerate(self.items):
-            if isinstance(item, self.from_table):
-                table = self.tables.get(n)
-                if table is not None:
-                    self._table(n, item, table, position)
-                    position += len(table)
-            else:
-                self._yaml(n, item, position)
-                position += 1
+        _each_item(self.items, self.tables, self.from_table, self._table, self._yaml)
 
     def _table(self, n: int, item, table, position: int) -> None:
         raise NotImplementedError
@@ -757,16 +763,7 @@ class _Points:
         self.starts: dict[int, int] = {}
 
     def resolve(self) -> tuple[PointColumns, list[str], _Lookup]:
-        position = 0
-        for n, item in enumerate(self.items):
-            if isinstance(item, PointsFromTable):
-                table = self.tables.points.get(n)
-                if table is not None:
-                    self._table(n, item, table, position)
-                    position += len(table)
-            else:
-                self._yaml(n, item, position)
-                position += 1
+        _each_item(self.items, self.tables.points, PointsFromTable, self._table, self._yaml)
         prescribed = self._yaml_columns()
         for (n, row), motion in self.tables.prescribed.items():
             if n in self.starts:
