@@ -444,7 +444,8 @@ def _point_references(lists: dict[str, list], selector: Selector, context: dict)
                 if refs != entry["points"]:
                     lists[key][n] = {**entry, "points": refs}
     for n, entry in enumerate(lists["metrics"]):
-        if isinstance(entry, dict) and entry.get("variable") in POINT_METRICS and "at" in entry:
+        variable = entry.get("variable") if isinstance(entry, dict) else None
+        if isinstance(variable, str) and variable in POINT_METRICS and "at" in entry:
             pid, problem = one_point(entry["at"], selector, ("metrics", n, "at"), context)
             if problem:
                 problems.append(problem)

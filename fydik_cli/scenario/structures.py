@@ -405,7 +405,7 @@ class StrengthScatter(StrictModel):
     """Weibull modulus m (weibull only)."""
     cov: Optional[Positive] = None
     """Coefficient of variation (normal and uniform; uniform needs cov < 1/√3)."""
-    seed: StrictInt = 0
+    seed: StrictInt = Field(0, ge=0)
     """Seed: the same seed gives the same factors."""
 
     @model_validator(mode="after")
@@ -503,7 +503,7 @@ class RandomLattice(Continuum):
     side about `spacing`, each point moved at random; jitter 0 is the triangular lattice)."""
     jitter: Annotated[NonNegative, AfterValidator(_at_most_half)] = 0.3
     """jittered_grid: each point moves by up to ± jitter·spacing/2 in x and y (<= 0.5)."""
-    seed: StrictInt = 0
+    seed: StrictInt = Field(0, ge=0)
     """Seed of the points: the same seed gives the same lattice."""
 
 
