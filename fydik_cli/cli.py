@@ -329,7 +329,7 @@ def schema(
 
         text = schema_text()
     else:
-        from .reference import markdown
+        from .scenario.reference import markdown
 
         text = markdown()
     if output is None:

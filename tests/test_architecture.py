@@ -217,8 +217,9 @@ SCENARIO_LAYERS = [
     # models' default), `fydik expand`'s YAML
     ["tables", "builders", "builders.built", "builders.chains", "builders.frames", "builders.lattices",
      "builders.random_lattice", "expand", "topology", "overrides", "expanded"],
-    # the way in: the loader, the package, and the old generators module's names
-    ["loader", "generators", ""],
+    # the way in: the loader, the package, the key tables of the docs, and the old generators
+    # module's names
+    ["loader", "reference", "generators", ""],
 ]
 """The layers of fydik_cli.scenario, lowest first (names relative to the package; '' is
 its __init__). A module imports from its own layer or below."""

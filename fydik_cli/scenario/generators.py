@@ -4,7 +4,7 @@ are in structures.py and selections.py, the builders in builders/, the expansion
 expand.py, `fydik expand`'s YAML in expanded.py and the doc tables in reference.py."""
 from __future__ import annotations
 
-from ..reference import generators_markdown as reference_markdown
+from .reference import generators_markdown as reference_markdown
 from .base import StateVariable
 from .builders.built import MAX_POINTS
 from .builders.lattices import ISOTROPIC_NU, LIMIT_FIELDS, NU_TOLERANCE, STIFFNESS_FIELD
