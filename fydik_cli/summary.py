@@ -9,7 +9,7 @@ from .frames import scene_sizes
 from .scenario import LoadedScenario
 from .solvers import METHODS
 from .stability import estimate
-from .variables import frame_bytes
+from .variables import frame_bytes, size_text
 
 
 def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
@@ -41,16 +41,8 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
         f"end time {compiled.end_time:g} s: {cost}",
         stable,
         f"output: {sc.output.path or sc.name + '.nc'}, {frames:,} frames (every {compiled.every} steps), "
-        f"variables: {', '.join(variables)}, about {_size(size)} uncompressed",
+        f"variables: {', '.join(variables)}, about {size_text(size)} uncompressed",
     ]
-
-
-def _size(nbytes: float) -> str:
-    for unit in ("B", "kB", "MB", "GB"):
-        if nbytes < 1000:
-            return f"{nbytes:.0f} {unit}"
-        nbytes /= 1000
-    return f"{nbytes:.0f} TB"
 
 
 def warnings(compiled: CompiledScene) -> list[str]:

@@ -154,3 +154,12 @@ def frame_bytes(sizes: dict[str, int], chosen=None, precision: str = "float64") 
     itemsize = 4 if precision == "float32" else 8
     return 8 + sum(v.width(sizes) * (itemsize if v.stored_at_precision else 8)
                    for v in in_groups(chosen) if v.present(sizes))
+
+
+def size_text(nbytes: float) -> str:
+    """A size estimate as people read it (decimal units, no decimals): '12 kB'."""
+    for unit in ("B", "kB", "MB", "GB"):
+        if nbytes < 1000:
+            return f"{nbytes:.0f} {unit}"
+        nbytes /= 1000
+    return f"{nbytes:.0f} TB"

@@ -224,8 +224,8 @@ SCENARIO_LAYERS = [
 """The layers of fydik_cli.scenario, lowest first (names relative to the package; '' is
 its __init__). A module imports from its own layer or below."""
 
-OUTSIDE_SCOPE = {"fydik_cli.summary._size"}
-"""Private names still used across modules: the output-size estimates (issue 19, step 3)."""
+OUTSIDE_SCOPE: set[str] = set()
+"""Private names still used across modules: none (the output-size text is variables.size_text)."""
 
 
 def test_no_module_uses_a_private_name_of_another():

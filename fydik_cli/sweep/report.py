@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ..errors import InvalidCases
-from ..summary import _size
+from ..variables import size_text
 from .cases import Plan
 from .declare import show
 from .manifest import CaseRecord
@@ -26,7 +26,7 @@ def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, work
     size = sum(c.bytes for c in cases)
     frames = sorted({c.frames for c in cases})
     shown = f"{frames[0]:,}" if len(frames) == 1 else f"{frames[0]:,} to {frames[-1]:,}"
-    lines.append(f"output: about {_size(size)} uncompressed, one file per case of {shown} frames")
+    lines.append(f"output: about {size_text(size)} uncompressed, one file per case of {shown} frames")
     if rate:
         compute = sum(c.work for c in cases) / rate
         why = f" ({workers_why})" if workers_why else ""
@@ -46,7 +46,7 @@ def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, work
         lines.append(f"({len(cases):,} cases: --list shows every one)")
         return lines
     header = ["case", "id", *plan.paths, "frames", "size", "status"]
-    rows = [[str(c.index), c.id, *(_value(c.values[p]) for p in plan.paths), f"{c.frames:,}", _size(c.bytes),
+    rows = [[str(c.index), c.id, *(_value(c.values[p]) for p in plan.paths), f"{c.frames:,}", size_text(c.bytes),
              status.get(c.id, "to run")] for c in cases]
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
     lines.append("")
