@@ -14,9 +14,7 @@ import numpy as np
 from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario
-from .scenario import laws as law_models
 from .scenario import timeline
-from .scenario import timefunctions as tf_models
 from .scenario.models import Gravity, Scenario
 
 INT = np.int64
@@ -86,42 +84,13 @@ class _Pool:
 
 
 def _encode_law(law, pool: _Pool) -> tuple[int, int]:
-    if isinstance(law, law_models.Linear):
-        return codes.LINEAR, pool.add([law.k])
-    if isinstance(law, law_models.AsymmetricLinear):
-        return codes.ASYMMETRIC_LINEAR, pool.add([law.k_tension, law.k_compression])
-    if isinstance(law, law_models.Polynomial):
-        return codes.POLYNOMIAL, pool.add([len(law.coefficients), *law.coefficients])
-    if isinstance(law, law_models.Table):
-        return codes.TABLE, pool.add([len(law.x), 1.0 if law.extrapolate == "constant" else 0.0, *law.x, *law.y])
-    if isinstance(law, law_models.TensionOnly):
-        return codes.TENSION_ONLY, pool.add([law.k, law.gap])
-    if isinstance(law, law_models.CompressionOnly):
-        return codes.COMPRESSION_ONLY, pool.add([law.k, law.gap])
-    if isinstance(law, law_models.Brittle):
-        return codes.BRITTLE, pool.add([law.k, law.tension_elongation, law.compression_elongation])
-    if isinstance(law, law_models.Softening):
-        limit = law.peak_elongation
-        if law.softening == "linear":
-            shape, width = 0.0, 2.0 * law.fracture_energy / (law.k * limit)  # u_f: G = k·limit·u_f/2
-        else:
-            shape, width = 1.0, (law.fracture_energy - 0.5 * law.k * limit * limit) / (law.k * limit)  # u_c
-        return codes.SOFTENING, pool.add([law.k, limit, shape, width, 1.0 if law.symmetric else 0.0])
-    if isinstance(law, law_models.Plastic):
-        return codes.PLASTIC, pool.add([law.k, law.yield_force, law.hardening])
-    raise TypeError(f"no engine code for law {type(law).__name__}")
+    """(engine code, pool offset) of a law model (scenario/laws.py names both)."""
+    return codes.LAW_CODES[law.type], pool.add(law.pool_values())
 
 
 def _encode_time(fn, pool: _Pool) -> tuple[int, int]:
-    if isinstance(fn, tf_models.Constant):
-        return codes.T_CONSTANT, pool.add([fn.value])
-    if isinstance(fn, tf_models.Ramp):
-        return codes.T_RAMP, pool.add([fn.start, fn.duration, fn.amplitude])
-    if isinstance(fn, tf_models.Harmonic):
-        return codes.T_HARMONIC, pool.add([TWO_PI * fn.frequency, fn.amplitude, fn.phase, fn.offset])
-    if isinstance(fn, tf_models.TimeTable):
-        return codes.T_TABLE, pool.add([len(fn.times), *fn.times, *fn.values])
-    raise TypeError(f"no engine code for time function {type(fn).__name__}")
+    """(engine code, pool offset) of a time function model (scenario/timefunctions.py)."""
+    return codes.TIME_FUNCTION_CODES[fn.type], pool.add(fn.pool_values())
 
 
 def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> CompiledScene:

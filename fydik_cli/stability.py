@@ -48,7 +48,6 @@ from functools import lru_cache
 import numpy as np
 
 from .compile import CompiledScene
-from .engine import codes
 from .solvers import METHODS
 
 TOLERANCE = 1e-12  # |amplification| may exceed 1 by round-off
@@ -279,34 +278,15 @@ def imposed_initial_state(compiled: CompiledScene) -> np.ndarray:
 
 
 def law_slopes(kinds: np.ndarray, starts: np.ndarray, pool: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """dF/dx of each element's law at x (asymmetric laws: the stiffer branch; tables: the
-    steeper of the segments meeting at x)."""
-    slope = np.zeros(x.shape)
-    # laws whose largest slope is their k: linear, one-sided, and the history laws (their
-    # elastic stiffness; damage and plasticity only soften them)
-    sel = np.isin(kinds, (codes.LINEAR, codes.TENSION_ONLY, codes.COMPRESSION_ONLY)) | (kinds >= codes.HISTORY)
-    slope[sel] = pool[starts[sel]]
-    sel = kinds == codes.ASYMMETRIC_LINEAR
-    slope[sel] = np.maximum(pool[starts[sel]], pool[starts[sel] + 1])
-    sel = np.flatnonzero(kinds == codes.POLYNOMIAL)
-    if sel.size:
-        n = pool[starts[sel]].astype(int)
-        for m in range(1, int(n.max())):
-            has = m < n
-            coefficient = np.where(has, pool[np.minimum(starts[sel] + 1 + m, pool.size - 1)], 0.0)
-            slope[sel] += m * coefficient * x[sel] ** (m - 1)
-    sel = np.flatnonzero(kinds == codes.TABLE)
-    for start in np.unique(starts[sel]):
-        members = sel[starts[sel] == start]
-        n = int(pool[start])
-        xs, ys = pool[start + 2:start + 2 + n], pool[start + 2 + n:start + 2 + 2 * n]
-        segment = np.diff(ys) / np.diff(xs)
-        constant = pool[start + 1] != 0.0
-        padded = np.concatenate([[0.0 if constant else segment[0]], segment, [0.0 if constant else segment[-1]]])
-        right = np.searchsorted(xs, x[members], side="right")  # segment index + 1 to the right of x
-        left = np.searchsorted(xs, x[members], side="left")
-        slope[members] = np.maximum(padded[right], padded[left])
-    return slope
+    """dF/dx of each element's law at x, as engine/laws.law_slope defines it: the stiffest
+    slope a step from x may meet (asymmetric laws: the stiffer branch; tables: the steeper
+    of the segments meeting at x)."""
+    from .engine.laws import element_slopes
+
+    slopes = np.empty(len(x))
+    element_slopes(np.ascontiguousarray(kinds, dtype=np.int64), np.ascontiguousarray(starts, dtype=np.int64), pool,
+                   np.ascontiguousarray(x, dtype=np.float64), slopes)
+    return slopes
 
 
 CHUNK = 1 << 15  # elements per batch of element matrices (bounded memory at 10^5+ points)

@@ -1,7 +1,8 @@
 """Integer codes shared by the compiler and the kernels (laws, time functions, state layout).
 
 Parameter pools: every law and time function stores its numbers in a flat float64 pool,
-starting at its offset:
+starting at its offset, in the order its model's `pool_values()` gives them
+(scenario/laws.py, scenario/timefunctions.py):
   LINEAR            [k]
   ASYMMETRIC_LINEAR [k_tension, k_compression]
   POLYNOMIAL        [n, c0 … c(n-1)]
@@ -23,6 +24,13 @@ BRITTLE, SOFTENING, PLASTIC = 10, 11, 12
 N_SLOTS = 4  # history slots per element: [s0, s1, active, broken]
 T_CONSTANT, T_RAMP, T_HARMONIC, T_TABLE = 0, 1, 2, 3
 NO_TIME_FUNCTION = -1  # f(t) = 0: a fixed value
+
+LAW_CODES = {"linear": LINEAR, "asymmetric_linear": ASYMMETRIC_LINEAR, "polynomial": POLYNOMIAL, "table": TABLE,
+             "tension_only": TENSION_ONLY, "compression_only": COMPRESSION_ONLY, "brittle": BRITTLE,
+             "softening": SOFTENING, "plastic": PLASTIC}
+"""The code of each force law, by its model's `type` (the compiler's only table of laws)."""
+TIME_FUNCTION_CODES = {"constant": T_CONSTANT, "ramp": T_RAMP, "harmonic": T_HARMONIC, "table": T_TABLE}
+"""The code of each time function, by its model's `type`."""
 
 # The flat state: x[0:n], y[n:2n], vx[2n:3n], vy[3n:4n], then the energy integrals.
 AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK = 0, 1, 2

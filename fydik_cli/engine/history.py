@@ -31,7 +31,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .codes import BRITTLE, N_SLOTS, SOFTENING
+from .codes import BRITTLE, N_SLOTS, PLASTIC, SOFTENING
 from .jit import internal, kernel
 
 S0, S1, ACTIVE, BROKEN = range(N_SLOTS)
@@ -76,16 +76,17 @@ def response(kind, pool, start, x, s0, s1):
         if x >= 0.0 or symmetric:
             return remaining / kappa * x, kappa, 0.0, active, 0.0
         return k * x, kappa, 0.0, active, 0.0  # a crack closes: compression at full stiffness
-    # PLASTIC: return mapping with linear isotropic hardening H
-    plastic, alpha = s0, s1
-    force = k * (x - plastic)
-    excess = abs(force) - (pool[start + 1] + pool[start + 2] * alpha)
-    if excess > 0.0:
-        flow = excess / (k + pool[start + 2])
-        plastic += flow if force > 0.0 else -flow
-        alpha += flow
-        return k * (x - plastic), plastic, alpha, 1.0, 0.0
-    return force, plastic, alpha, 0.0, 0.0
+    if kind == PLASTIC:  # return mapping with linear isotropic hardening H
+        plastic, alpha = s0, s1
+        force = k * (x - plastic)
+        excess = abs(force) - (pool[start + 1] + pool[start + 2] * alpha)
+        if excess > 0.0:
+            flow = excess / (k + pool[start + 2])
+            plastic += flow if force > 0.0 else -flow
+            alpha += flow
+            return k * (x - plastic), plastic, alpha, 1.0, 0.0
+        return force, plastic, alpha, 0.0, 0.0
+    return math.nan, s0, s1, 0.0, 0.0  # a code without a branch: reported as non-finite
 
 
 @kernel
@@ -100,7 +101,9 @@ def stored_energy(kind, pool, start, x, s0, s1, broken):
         if s0 <= pool[start + 1] or (x < 0.0 and pool[start + 4] == 0.0):
             return 0.5 * k * x * x
         return 0.5 * envelope(pool, start, s0) / s0 * x * x
-    return 0.5 * k * (x - s0) * (x - s0)
+    if kind == PLASTIC:
+        return 0.5 * k * (x - s0) * (x - s0)
+    return math.nan
 
 
 @kernel
@@ -123,7 +126,9 @@ def dissipated_energy(kind, pool, start, s0, s1, broken):
         if broken != 0.0:
             return work
         return work - 0.5 * envelope(pool, start, kappa) * kappa
-    return pool[start + 1] * s1 + 0.5 * pool[start + 2] * s1 * s1
+    if kind == PLASTIC:
+        return pool[start + 1] * s1 + 0.5 * pool[start + 2] * s1 * s1
+    return math.nan
 
 
 @internal

@@ -1,11 +1,18 @@
-"""Force/moment laws and time functions for one element: small scalar kernels, inlined."""
+"""Force/moment laws and time functions for one element: small scalar kernels, inlined.
+
+Each law has a branch in `law_value` (F), `law_energy` (its integral) and `law_slope`
+(dF/dx for the stable-step estimate); the laws with history are evaluated by
+engine/history.py, but have their `law_slope` here. Each time function has a branch in
+`time_value`. A code without a branch gives NaN, which the kernels report as a non-finite
+state (and tests/test_law_declarations.py catches first).
+"""
 from __future__ import annotations
 
 import math
 
-from .codes import (ASYMMETRIC_LINEAR, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, POLYNOMIAL, T_CONSTANT, T_HARMONIC,
-                    T_RAMP, TENSION_ONLY)
-from .jit import internal, kernel
+from .codes import (ASYMMETRIC_LINEAR, BRITTLE, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, PLASTIC, POLYNOMIAL,
+                    SOFTENING, T_CONSTANT, T_HARMONIC, T_RAMP, T_TABLE, TABLE, TENSION_ONLY)
+from .jit import inlined, internal, kernel
 
 
 @kernel
@@ -25,7 +32,9 @@ def law_value(kind, pool, start, x):
         return pool[start] * (x - pool[start + 1]) if x > pool[start + 1] else 0.0
     if kind == COMPRESSION_ONLY:
         return pool[start] * (x + pool[start + 1]) if x < -pool[start + 1] else 0.0
-    return _table_value(pool, start, x)
+    if kind == TABLE:
+        return _table_value(pool, start, x)
+    return math.nan
 
 
 @kernel
@@ -47,7 +56,92 @@ def law_energy(kind, pool, start, x):
     if kind == COMPRESSION_ONLY:
         d = min(0.0, x + pool[start + 1])
         return 0.5 * pool[start] * d * d
-    return _table_antiderivative(pool, start, x) - _table_antiderivative(pool, start, 0.0)
+    if kind == TABLE:
+        return _table_antiderivative(pool, start, x) - _table_antiderivative(pool, start, 0.0)
+    return math.nan
+
+
+@inlined
+def law_slope(kind, pool, start, x):
+    """dF/dx of one law at x as the stable-step estimate needs it: the stiffest slope that a
+    step from x may meet, so that the frequency bound holds over the step.
+
+    - linear, tension_only, compression_only, brittle, softening, plastic: k (the stiffest
+      branch: a step may cross the kink or close the gap; damage and plasticity only soften);
+    - asymmetric_linear: the larger of k_tension and k_compression;
+    - polynomial: F'(x) = sum of m·c_m·x^(m−1);
+    - table: the larger of the segment slopes meeting at x (one inside a segment, both at a
+      knot; beyond the ends the end segment's, or 0 where the end values are held).
+
+    Computed as the numpy version before it was (stability.py, up to version 1), bit for
+    bit: x^0, x^1, x^2 as 1, x, x·x; higher powers by libm's pow (numpy's SIMD pow may
+    differ by an ulp). NaN propagates as np.maximum propagates it."""
+    if kind == LINEAR or kind == TENSION_ONLY or kind == COMPRESSION_ONLY:
+        return pool[start]
+    if kind == BRITTLE or kind == SOFTENING or kind == PLASTIC:
+        return pool[start]
+    if kind == ASYMMETRIC_LINEAR:
+        return _maximum(pool[start], pool[start + 1])
+    if kind == POLYNOMIAL:
+        n = int(pool[start])
+        slope = 0.0
+        for m in range(1, n):
+            if m == 1:
+                power = 1.0
+            elif m == 2:
+                power = x
+            elif m == 3:
+                power = x * x
+            else:
+                power = x ** float(m - 1)
+            slope += m * pool[start + 1 + m] * power
+        return slope
+    if kind == TABLE:
+        return _table_slope(pool, start, x)
+    return math.nan
+
+
+@kernel
+def element_slopes(kinds, starts, pool, x, slopes):
+    """slopes[e] = law_slope of element e at x[e] (the loop of stability.law_slopes)."""
+    for e in range(x.size):
+        slopes[e] = law_slope(kinds[e], pool, starts[e], x[e])
+
+
+@inlined
+def _maximum(a, b):
+    """np.maximum of two floats: NaN if either is."""
+    return a if a >= b or a != a else b
+
+
+@inlined
+def _table_slope(pool, start, x):
+    n = int(pool[start])
+    constant = pool[start + 1] != 0.0
+    xs, ys = start + 2, start + 2 + n
+    # right: how many knots are <= x; left: how many are < x (NaN: beyond the last knot)
+    right = n
+    if x == x:
+        low, high = 0, n
+        while low < high:
+            middle = (low + high) // 2
+            if pool[xs + middle] <= x:
+                low = middle + 1
+            else:
+                high = middle
+        right = low
+    left = right - 1 if right > 0 and pool[xs + right - 1] == x else right
+    return _maximum(_segment_slope(pool, xs, ys, n, constant, right), _segment_slope(pool, xs, ys, n, constant, left))
+
+
+@inlined
+def _segment_slope(pool, xs, ys, n, constant, p):
+    """The slope of the table between its knots p − 1 and p; p = 0 or n: beyond an end."""
+    if p == 0 or p == n:
+        if constant:
+            return 0.0
+        p = 1 if p == 0 else n - 1
+    return (pool[ys + p] - pool[ys + p - 1]) / (pool[xs + p] - pool[xs + p - 1])
 
 
 @internal
@@ -129,13 +223,14 @@ def time_value(kind, pool, start, t):
         omega, amplitude, phase, offset = pool[start], pool[start + 1], pool[start + 2], pool[start + 3]
         s, c = math.sin(omega * t + phase), math.cos(omega * t + phase)
         return offset + amplitude * s, amplitude * omega * c, -amplitude * omega * omega * s
-    # T_TABLE: piecewise linear, end values held
-    n = int(pool[start])
-    ts, vs = start + 1, start + 1 + n  # offsets of the time and value columns
-    if t <= pool[ts]:
-        return pool[vs], 0.0, 0.0
-    if t >= pool[ts + n - 1]:
-        return pool[vs + n - 1], 0.0, 0.0
-    seg = segment(pool, ts, n, t)
-    slope = (pool[vs + seg + 1] - pool[vs + seg]) / (pool[ts + seg + 1] - pool[ts + seg])
-    return pool[vs + seg] + slope * (t - pool[ts + seg]), slope, 0.0
+    if kind == T_TABLE:  # piecewise linear, end values held
+        n = int(pool[start])
+        ts, vs = start + 1, start + 1 + n  # offsets of the time and value columns
+        if t <= pool[ts]:
+            return pool[vs], 0.0, 0.0
+        if t >= pool[ts + n - 1]:
+            return pool[vs + n - 1], 0.0, 0.0
+        seg = segment(pool, ts, n, t)
+        slope = (pool[vs + seg + 1] - pool[vs + seg]) / (pool[ts + seg + 1] - pool[ts + seg])
+        return pool[vs + seg] + slope * (t - pool[ts + seg]), slope, 0.0
+    return math.nan, math.nan, math.nan

@@ -1,8 +1,12 @@
 """Force and moment laws: F(dl) of a spring's elongation, M(dphi) of a rotational spring's rotation.
 
-Each law is a plain value model; the engine evaluates it (engine/laws.py). Units: for a
-translational spring F in N and dl in m; for a rotational spring M in N·m and dphi in rad.
-Positive F is tension; positive M turns the two springs back toward the rest angle.
+Each law is a plain value model that names its engine code by its `type`
+(engine/codes.LAW_CODES) and lists its parameters in the engine's pool order
+(`pool_values`, the layout in engine/codes.py); the engine evaluates it (engine/laws.py:
+force, energy, slope; engine/history.py for the laws with history). How to add a law:
+docs/architecture.md. Units: for a translational spring F in N and dl in m; for a
+rotational spring M in N·m and dphi in rad. Positive F is tension; positive M turns the
+two springs back toward the rest angle.
 
 History-dependent laws (brittle, softening, plastic) carry a state per element that is
 committed once per accepted step, never inside the trial stages of a step or in a
@@ -20,15 +24,27 @@ from pydantic import Discriminator, Field, StrictBool, Tag, model_validator
 from .base import NonNegative, Num, Positive, StrictModel
 
 
-class Linear(StrictModel):
+class LawModel(StrictModel):
+    """What every force law has: a `type: Literal[...]` field (its YAML tag and, through
+    engine/codes.LAW_CODES, its engine code) and its parameters in the engine's pool order."""
+
+    def pool_values(self) -> list[float]:
+        """The numbers the engine reads, in the order of the law's line in engine/codes.py."""
+        raise NotImplementedError(f"{type(self).__name__} does not say how the engine stores it")
+
+
+class Linear(LawModel):
     """F = k · dl (energy k·dl²/2)."""
 
     type: Literal["linear"]
     k: Num
     """Stiffness: N/m for springs, N·m/rad for rotational springs."""
 
+    def pool_values(self) -> list[float]:
+        return [self.k]
 
-class AsymmetricLinear(StrictModel):
+
+class AsymmetricLinear(LawModel):
     """F = k_tension · dl for dl > 0, k_compression · dl otherwise.
 
     k_compression = 0 is a cable (no force in compression); k_tension = 0 is a contact.
@@ -40,16 +56,22 @@ class AsymmetricLinear(StrictModel):
     k_compression: NonNegative
     """Stiffness for dl <= 0."""
 
+    def pool_values(self) -> list[float]:
+        return [self.k_tension, self.k_compression]
 
-class Polynomial(StrictModel):
+
+class Polynomial(LawModel):
     """F = c0 + c1·dl + c2·dl² + … (energy: the integral from 0 to dl)."""
 
     type: Literal["polynomial"]
     coefficients: Annotated[list[Num], Field(min_length=1, max_length=16)]
     """[c0, c1, c2, …]; c0 is a prestress force (the spring pulls even at dl = 0)."""
 
+    def pool_values(self) -> list[float]:
+        return [len(self.coefficients), *self.coefficients]
 
-class Table(StrictModel):
+
+class Table(LawModel):
     """Piecewise-linear F(dl) through the points (x[i], y[i]); x strictly increasing."""
 
     type: Literal["table"]
@@ -68,8 +90,11 @@ class Table(StrictModel):
             raise ValueError("x must be strictly increasing")
         return self
 
+    def pool_values(self) -> list[float]:
+        return [len(self.x), 1.0 if self.extrapolate == "constant" else 0.0, *self.x, *self.y]
 
-class TensionOnly(StrictModel):
+
+class TensionOnly(LawModel):
     """F = k·(dl − gap) for dl > gap, else 0: a cable that is slack up to `gap`."""
 
     type: Literal["tension_only"]
@@ -78,8 +103,11 @@ class TensionOnly(StrictModel):
     gap: NonNegative = 0.0
     """Slack: the elongation at which the cable becomes taut (m or rad)."""
 
+    def pool_values(self) -> list[float]:
+        return [self.k, self.gap]
 
-class CompressionOnly(StrictModel):
+
+class CompressionOnly(LawModel):
     """F = k·(dl + gap) for dl < −gap, else 0: a contact that closes after `gap`."""
 
     type: Literal["compression_only"]
@@ -87,6 +115,9 @@ class CompressionOnly(StrictModel):
     """Stiffness once in contact."""
     gap: NonNegative = 0.0
     """Opening: the shortening at which contact begins (m or rad)."""
+
+    def pool_values(self) -> list[float]:
+        return [self.k, self.gap]
 
 
 def _limit(elongation, force, k, what) -> float:
@@ -99,7 +130,7 @@ def _limit(elongation, force, k, what) -> float:
     return math.inf
 
 
-class Brittle(StrictModel):
+class Brittle(LawModel):
     """F = k·dl up to a limit, then F = 0 for good (the element breaks).
 
     Limits in tension and in compression, each as an elongation (`*_limit`) or a force
@@ -136,8 +167,11 @@ class Brittle(StrictModel):
     def compression_elongation(self) -> float:
         return _limit(self.compression_limit, self.compression_strength, self.k, "compression")
 
+    def pool_values(self) -> list[float]:
+        return [self.k, self.tension_elongation, self.compression_elongation]  # inf: unlimited
 
-class Softening(StrictModel):
+
+class Softening(LawModel):
     """Quasi-brittle damage: F = k·dl up to the peak, then softening along an envelope.
 
     Damage is driven by the largest elongation reached, kappa (irreversible): past the
@@ -184,8 +218,16 @@ class Softening(StrictModel):
     def peak_elongation(self) -> float:
         return float(self.limit) if self.limit is not None else float(self.strength) / self.k
 
+    def pool_values(self) -> list[float]:
+        limit = self.peak_elongation
+        if self.softening == "linear":
+            shape, width = 0.0, 2.0 * self.fracture_energy / (self.k * limit)  # u_f: G = k·limit·u_f/2
+        else:
+            shape, width = 1.0, (self.fracture_energy - 0.5 * self.k * limit * limit) / (self.k * limit)  # u_c
+        return [self.k, limit, shape, width, 1.0 if self.symmetric else 0.0]
 
-class Plastic(StrictModel):
+
+class Plastic(LawModel):
     """Elastic–plastic with linear isotropic hardening (a plastic hinge for rotational springs).
 
     F = k·(dl − dl_p); the plastic elongation dl_p grows when |F| would exceed
@@ -201,9 +243,15 @@ class Plastic(StrictModel):
     hardening: NonNegative = 0.0
     """Plastic modulus H (N/m; N·m/rad): the yield force grows by H per unit of plastic elongation."""
 
+    def pool_values(self) -> list[float]:
+        return [self.k, self.yield_force, self.hardening]
 
-Law = Annotated[Union[Linear, AsymmetricLinear, Polynomial, Table, TensionOnly, CompressionOnly, Brittle, Softening,
-                      Plastic], Field(discriminator="type")]
+
+LAWS: tuple[type[LawModel], ...] = (Linear, AsymmetricLinear, Polynomial, Table, TensionOnly, CompressionOnly,
+                                    Brittle, Softening, Plastic)
+"""Every force law, in the order of the reference and the schema: the one list of laws."""
+
+Law = Annotated[Union[LAWS], Field(discriminator="type")]
 """A force or moment law, chosen by its `type`."""
 
 

@@ -1,6 +1,12 @@
-"""Functions of time f(t) that scale loads and drive prescribed motions."""
+"""Functions of time f(t) that scale loads and drive prescribed motions.
+
+As the force laws (scenario/laws.py): each names its engine code by its `type`
+(engine/codes.TIME_FUNCTION_CODES) and lists its parameters in the engine's pool order
+(`pool_values`); engine/laws.time_value evaluates it. How to add one: docs/architecture.md.
+"""
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal, Union
 
 from pydantic import Field, model_validator
@@ -8,14 +14,26 @@ from pydantic import Field, model_validator
 from .base import Num, Positive, StrictModel
 
 
-class Constant(StrictModel):
+class TimeFunctionModel(StrictModel):
+    """What every time function has: a `type: Literal[...]` field (its YAML tag and, through
+    engine/codes.TIME_FUNCTION_CODES, its engine code) and its parameters in pool order."""
+
+    def pool_values(self) -> list[float]:
+        """The numbers the engine reads, in the order of the function's line in engine/codes.py."""
+        raise NotImplementedError(f"{type(self).__name__} does not say how the engine stores it")
+
+
+class Constant(TimeFunctionModel):
     """f(t) = value."""
 
     type: Literal["constant"]
     value: Num = 1.0
 
+    def pool_values(self) -> list[float]:
+        return [self.value]
 
-class Ramp(StrictModel):
+
+class Ramp(TimeFunctionModel):
     """f(t) = amplitude · clip((t − start) / duration, 0, 1): 0 before start, amplitude after."""
 
     type: Literal["ramp"]
@@ -25,8 +43,11 @@ class Ramp(StrictModel):
     """Time at which the rise begins (s)."""
     amplitude: Num = 1.0
 
+    def pool_values(self) -> list[float]:
+        return [self.start, self.duration, self.amplitude]
 
-class Harmonic(StrictModel):
+
+class Harmonic(TimeFunctionModel):
     """f(t) = offset + amplitude · sin(2π · frequency · t + phase)."""
 
     type: Literal["harmonic"]
@@ -37,8 +58,11 @@ class Harmonic(StrictModel):
     """Phase (rad)."""
     offset: Num = 0.0
 
+    def pool_values(self) -> list[float]:
+        return [2.0 * math.pi * self.frequency, self.amplitude, self.phase, self.offset]  # omega, not Hz
 
-class TimeTable(StrictModel):
+
+class TimeTable(TimeFunctionModel):
     """Piecewise-linear f(t) through (times[i], values[i]); the end values hold outside."""
 
     type: Literal["table"]
@@ -54,6 +78,12 @@ class TimeTable(StrictModel):
             raise ValueError("times must be strictly increasing")
         return self
 
+    def pool_values(self) -> list[float]:
+        return [len(self.times), *self.times, *self.values]
 
-TimeFunction = Annotated[Union[Constant, Ramp, Harmonic, TimeTable], Field(discriminator="type")]
+
+TIME_FUNCTIONS: tuple[type[TimeFunctionModel], ...] = (Constant, Ramp, Harmonic, TimeTable)
+"""Every time function, in the order of the reference and the schema: the one list of them."""
+
+TimeFunction = Annotated[Union[TIME_FUNCTIONS], Field(discriminator="type")]
 """A function of time, chosen by its `type`."""
