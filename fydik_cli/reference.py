@@ -23,9 +23,7 @@ def _models() -> list[type[BaseModel]]:
     return [models.Scenario, models.Point, models.Damping, models.Spring, models.RotationalSpring,
             models.PointsFromTable, models.SpringsFromTable, models.RotationalSpringsFromTable,
             models.Load, models.Gravity, models.Solver, models.Output, models.Checkpoint,
-            laws.Linear, laws.AsymmetricLinear, laws.Polynomial, laws.Table, laws.TensionOnly,
-            laws.CompressionOnly, laws.Brittle, laws.Softening, laws.Plastic,
-            timefunctions.Constant, timefunctions.Ramp, timefunctions.Harmonic, timefunctions.TimeTable,
+            *laws.LAWS, *timefunctions.TIME_FUNCTIONS,
             metrics.Metric, sweeps.Sweep, sweeps.Linspace, sweeps.Logspace, sweeps.Arange,
             sweeps.RandomSamples, sweeps.Uniform, sweeps.LogUniform, sweeps.Normal]
 

@@ -37,6 +37,10 @@ def _unpack_law(kind, pool, start):
         n = int(pool[start])
         return {"x": np.array(pool[start + 2:start + 2 + n]), "y": np.array(pool[start + 2 + n:start + 2 + 2 * n]),
                 "constant": pool[start + 1] != 0.0}
+    if kind in (codes.TENSION_ONLY, codes.COMPRESSION_ONLY):
+        return {"k": pool[start], "gap": pool[start + 1]}
+    if kind in (codes.BRITTLE, codes.SOFTENING, codes.PLASTIC):
+        return {"k": pool[start]}  # the elastic stiffness (the rest is engine/history.py's)
     raise ValueError(f"unknown law kind {kind}")
 
 
@@ -59,6 +63,26 @@ def law(kind, pool, start, x):
     if kind == codes.POLYNOMIAL:
         return sum(c * x ** m for m, c in enumerate(p["coefficients"]))
     return _table(p, x)
+
+
+def law_slope(kind, pool, start, x):
+    """The stiffness the stable-step estimate uses at x (MODEL.md): dF/dx of a smooth law,
+    the stiffest branch of a law with branches (a step may cross the kink or close the gap;
+    damage and plasticity only soften), at a table's knot the steeper of its two segments."""
+    p = _unpack_law(kind, pool, start)
+    if kind == codes.ASYMMETRIC_LINEAR:
+        return max(p["k_tension"], p["k_compression"])
+    if kind == codes.POLYNOMIAL:
+        return sum(m * c * x ** (m - 1) for m, c in enumerate(p["coefficients"]) if m > 0)
+    if kind == codes.TABLE:
+        xs, ys = p["x"], p["y"]
+        slopes = list(np.diff(ys) / np.diff(xs))
+        outside = [0.0, 0.0] if p["constant"] else [slopes[0], slopes[-1]]
+        pieces = [outside[0], *slopes, outside[1]]  # piece m lies between knots m - 1 and m
+        touching = [m for m in range(len(pieces))
+                    if (m == 0 or xs[m - 1] <= x) and (m == len(xs) or x <= xs[m])]
+        return max(pieces[m] for m in touching)
+    return p["k"]  # linear, tension_only, compression_only, brittle, softening, plastic
 
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(16)  # exact for degree <= 31
@@ -344,6 +368,29 @@ def _initial_and_rest(data, rot):
     elif rot.get("correct_angle", False) and abs(initial - rest) > np.pi:
         rest = rest + TWO_PI * np.round((initial - rest) / TWO_PI)
     return initial, rest
+
+
+# --- one example of every law ---------------------------------------------------------------
+
+LAW_EXAMPLES = [
+    # (law, intervals of x in [-2, 2] on which F is smooth and law_slope is its dF/dx, bound on |F'''| there)
+    ({"type": "linear", "k": 3.0}, [(-2.0, 2.0)], 0.0),
+    ({"type": "asymmetric_linear", "k_tension": 2.5, "k_compression": 0.7}, [(0.0, 2.0)], 0.0),
+    ({"type": "asymmetric_linear", "k_tension": 0.0, "k_compression": 1.5}, [(-2.0, 0.0)], 0.0),
+    ({"type": "polynomial", "coefficients": [0.3, -1.2, 0.8, 2.0, -0.5, 0.25]}, [(-2.0, 2.0)],
+     6 * 2.0 + 24 * 0.5 * 2.0 + 60 * 0.25 * 4.0),  # the sum of m(m-1)(m-2)|c_m| 2^(m-3)
+    ({"type": "table", "x": [-1.5, -0.4, 0.3, 1.1], "y": [-2.0, -0.5, 0.2, 1.9]},
+     [(-2.0, -1.5), (-1.5, -0.4), (-0.4, 0.3), (0.3, 1.1), (1.1, 2.0)], 0.0),
+    ({"type": "table", "x": [-1.0, 0.5, 1.2], "y": [1.0, -0.5, 2.0], "extrapolate": "constant"},
+     [(-2.0, -1.0), (-1.0, 0.5), (0.5, 1.2), (1.2, 2.0)], 0.0),
+    ({"type": "tension_only", "k": 4.0, "gap": 0.3}, [(0.3, 2.0)], 0.0),
+    ({"type": "compression_only", "k": 5.0, "gap": 0.2}, [(-2.0, -0.2)], 0.0),
+    ({"type": "brittle", "k": 3.0, "tension_limit": 1.0, "compression_limit": 0.8}, [(-0.8, 1.0)], 0.0),
+    ({"type": "softening", "k": 2.0, "limit": 0.5, "fracture_energy": 1.0}, [(-2.0, 0.5)], 0.0),
+    ({"type": "plastic", "k": 3.0, "yield_force": 1.5, "hardening": 0.5}, [(-0.5, 0.5)], 0.0),
+]
+"""Every law type, for tests/test_law_slope.py (a new law adds its example here). The
+intervals of a law with history are its elastic range from a fresh history."""
 
 
 # --- random networks -------------------------------------------------------------------

@@ -17,7 +17,7 @@ law's curve.
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Optional, Union
+from typing import Annotated, Literal, Optional, Union, get_args
 
 from pydantic import Discriminator, Field, StrictBool, Tag, model_validator
 
@@ -250,6 +250,12 @@ class Plastic(LawModel):
 LAWS: tuple[type[LawModel], ...] = (Linear, AsymmetricLinear, Polynomial, Table, TensionOnly, CompressionOnly,
                                     Brittle, Softening, Plastic)
 """Every force law, in the order of the reference and the schema: the one list of laws."""
+
+
+def law_tags() -> set[str]:
+    """The YAML `type` of every law (the tags pydantic names in its union errors)."""
+    return {get_args(model.model_fields["type"].annotation)[0] for model in LAWS}
+
 
 Law = Annotated[Union[LAWS], Field(discriminator="type")]
 """A force or moment law, chosen by its `type`."""

@@ -15,8 +15,10 @@ from pydantic import ValidationError
 
 from ..errors import Problem, ScenarioError
 from ..expressions import ExpressionError, evaluate, names_in
+from .laws import law_tags
 from .models import Scenario
 from .overrides import apply_override, did_you_mean, parse_path  # noqa: F401 (parse_path: also imported from here)
+from .timefunctions import time_function_tags
 from .topology import Topology, resolve
 from .yamlsource import MAX_BYTES, Source, parse
 
@@ -431,9 +433,8 @@ def _expected(error: dict) -> str:
             "list_type": "a list"}.get(kind, error["msg"].removeprefix("Input should be "))
 
 
-_UNION_TAGS = {"law-name", "law-inline", "linear", "asymmetric_linear", "polynomial", "table",
-               "tension_only", "compression_only", "brittle", "softening", "plastic",
-               "constant", "ramp", "harmonic", "linspace", "logspace", "arange", "uniform", "loguniform",
+_UNION_TAGS = {"law-name", "law-inline", *law_tags(), *time_function_tags(),
+               "linspace", "logspace", "arange", "uniform", "loguniform",
                "normal", "bool", "list", "range", "yaml-element", "table-file", "gravity-vector",
                "gravity-with-time"}
 _OWN_TYPE_ERRORS = {"number_type", "id_type", "scalar_type", "values_type"}  # their messages already quote the input

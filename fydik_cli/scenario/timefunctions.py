@@ -7,7 +7,7 @@ As the force laws (scenario/laws.py): each names its engine code by its `type`
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from typing import Annotated, Literal, Union, get_args
 
 from pydantic import Field, model_validator
 
@@ -84,6 +84,11 @@ class TimeTable(TimeFunctionModel):
 
 TIME_FUNCTIONS: tuple[type[TimeFunctionModel], ...] = (Constant, Ramp, Harmonic, TimeTable)
 """Every time function, in the order of the reference and the schema: the one list of them."""
+
+
+def time_function_tags() -> set[str]:
+    """The YAML `type` of every time function (the tags pydantic names in its union errors)."""
+    return {get_args(model.model_fields["type"].annotation)[0] for model in TIME_FUNCTIONS}
 
 TimeFunction = Annotated[Union[TIME_FUNCTIONS], Field(discriminator="type")]
 """A function of time, chosen by its `type`."""
