@@ -281,12 +281,9 @@ def law_slopes(kinds: np.ndarray, starts: np.ndarray, pool: np.ndarray, x: np.nd
     """dF/dx of each element's law at x, as engine/laws.law_slope defines it: the stiffest
     slope a step from x may meet (asymmetric laws: the stiffer branch; tables: the steeper
     of the segments meeting at x)."""
-    from .engine.laws import element_slopes
+    from .engine.laws import element_slopes  # numba: imported when first needed, as rhs below
 
-    slopes = np.empty(len(x))
-    element_slopes(np.ascontiguousarray(kinds, dtype=np.int64), np.ascontiguousarray(starts, dtype=np.int64), pool,
-                   np.ascontiguousarray(x, dtype=np.float64), slopes)
-    return slopes
+    return element_slopes(kinds, starts, pool, x)
 
 
 CHUNK = 1 << 15  # elements per batch of element matrices (bounded memory at 10^5+ points)

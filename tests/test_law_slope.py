@@ -90,3 +90,7 @@ def test_stability_law_slopes_is_the_engine_law_slope_per_element():
         slopes = law_slopes(np.array(kinds), np.array(starts), pool, x)
         expected = [law_slope(kind, pool, start, value) for kind, start, value in zip(kinds, starts, x)]
         np.testing.assert_array_equal(slopes, expected)
+    linear = np.flatnonzero(np.array(kinds) == codes.LINEAR)  # linear laws only: read without the kernel
+    x = rng.uniform(-2.0, 2.0, linear.size)
+    np.testing.assert_array_equal(law_slopes(np.array(kinds)[linear], np.array(starts)[linear], pool, x),
+                                  [law_slope(kinds[e], pool, starts[e], 0.0) for e in linear])

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .codes import (ASYMMETRIC_LINEAR, BRITTLE, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, PLASTIC, POLYNOMIAL,
                     SOFTENING, T_CONSTANT, T_HARMONIC, T_RAMP, T_TABLE, TABLE, TENSION_ONLY)
 from .jit import inlined, internal, kernel
@@ -101,9 +103,21 @@ def law_slope(kind, pool, start, x):
     return math.nan
 
 
+def element_slopes(kinds: np.ndarray, starts: np.ndarray, pool: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """law_slope of each element e at x[e] (the stiffnesses of the stable-step estimate).
+    Linear laws only (most scenes): their k, read without the kernel, so that such a
+    scene compiles no kernel for its estimate (the cold start stays as it was)."""
+    kinds = np.ascontiguousarray(kinds, dtype=np.int64)
+    starts = np.ascontiguousarray(starts, dtype=np.int64)
+    if np.all(kinds == LINEAR):
+        return pool[starts].astype(np.float64)
+    slopes = np.empty(kinds.size)
+    _element_slopes(kinds, starts, pool, np.ascontiguousarray(x, dtype=np.float64), slopes)
+    return slopes
+
+
 @kernel
-def element_slopes(kinds, starts, pool, x, slopes):
-    """slopes[e] = law_slope of element e at x[e] (the loop of stability.law_slopes)."""
+def _element_slopes(kinds, starts, pool, x, slopes):
     for e in range(x.size):
         slopes[e] = law_slope(kinds[e], pool, starts[e], x[e])
 
