@@ -3,8 +3,9 @@
 Each law has a branch in `law_value` (F), `law_energy` (its integral) and `law_slope`
 (dF/dx for the stable-step estimate); the laws with history are evaluated by
 engine/history.py, but have their `law_slope` here. Each time function has a branch in
-`time_value`. A code without a branch gives NaN, which the kernels report as a non-finite
-state (and tests/test_law_declarations.py catches first).
+`time_value`. A code without a branch gives NaN, which a run reports as a non-finite
+state (tests/test_law_slope.py catches a law without an example first). How to add a
+law: docs/architecture.md.
 """
 from __future__ import annotations
 
@@ -75,9 +76,9 @@ def law_slope(kind, pool, start, x):
     - table: the larger of the segment slopes meeting at x (one inside a segment, both at a
       knot; beyond the ends the end segment's, or 0 where the end values are held).
 
-    Computed as the numpy version before it was (stability.py, up to version 1), bit for
-    bit: x^0, x^1, x^2 as 1, x, x·x; higher powers by libm's pow (numpy's SIMD pow may
-    differ by an ulp). NaN propagates as np.maximum propagates it."""
+    The same numbers as the numpy formulas stability.py had before (x^0, x^1, x^2 as 1, x,
+    x·x; NaN propagates as np.maximum propagates it), except that x^3 and higher powers are
+    libm's pow, which may differ from numpy's SIMD pow by an ulp."""
     if kind == LINEAR or kind == TENSION_ONLY or kind == COMPRESSION_ONLY:
         return pool[start]
     if kind == BRITTLE or kind == SOFTENING or kind == PLASTIC:
