@@ -7,7 +7,7 @@ runs it through the CLI, predicts its stable step, and passes the law tests of
 tests/test_law_slope.py. The run is checked against the exact period of the cubic
 oscillator u'' = −(k/m)·u³ of amplitude A:
 
-    T = 4/A · sqrt(2m/k) · ∫₀¹ du / sqrt(1 − u⁴),   ∫₀¹ du / sqrt(1 − u⁴) = Γ(1/4)² / (4 sqrt(2π)),
+    T = 4/A · sqrt(2m/k) · ∫₀¹ du / sqrt(1 − u⁴),  where ∫₀¹ du / sqrt(1 − u⁴) = Γ(1/4)² / (4√(2π)),
 
 its elastic energy k·A⁴/4, and the stiffness the estimate must use at the start, 3k·A².
 """
@@ -49,6 +49,13 @@ ENGINE_BRANCHES = {  # function of engine/laws.py → its branch for the new cod
     "law_energy": "    if kind == CUBIC:\n        return 0.25 * pool[start] * x * x * x * x\n",
     "law_slope": "    if kind == CUBIC:\n        return 3.0 * pool[start] * x * x\n",
 }
+
+NAIVE_BRANCHES = [  # (the text of tests/naive.py it goes before, the new law's lines)
+    ('    raise ValueError(f"unknown law kind', '    if kind == codes.CUBIC:\n        return {"k": pool[start]}\n'),
+    ("    return _table(p, x)\n", '    if kind == codes.CUBIC:\n        return p["k"] * x ** 3\n'),
+    ('    return p["k"]  # linear', '    if kind == codes.CUBIC:\n        return 3 * p["k"] * x ** 2\n'),
+    (']\n"""Every law type', '    ({"type": "cubic", "k": 2.0}, [(-2.0, 2.0)], 6 * 2.0),\n'),  # LAW_EXAMPLES
+]
 
 K, MASS, A, L = 16.0, 1.0, 0.5, 1.0
 SCENARIO = f"""
@@ -101,11 +108,10 @@ def add_cubic_law(root: Path) -> None:
         insert(engine, "    return math.nan\n", branch, after=f"def {function}(")
     # 4. tests/naive.py: the plain formulas and an example
     naive = root / "naive.py"
-    insert(naive, '    raise ValueError(f"unknown law kind', '    if kind == codes.CUBIC:\n        return {"k": pool[start]}\n')
-    insert(naive, "    return _table(p, x)\n", '    if kind == codes.CUBIC:\n        return p["k"] * x ** 3\n')
-    insert(naive, '    return p["k"]  # linear', '    if kind == codes.CUBIC:\n        return 3 * p["k"] * x ** 2\n')
-    replace(naive, "    if kind == codes.POLYNOMIAL:\n        nodes", "    if kind in (codes.POLYNOMIAL, codes.CUBIC):\n        nodes")
-    insert(naive, ']\n"""Every law type', '    ({"type": "cubic", "k": 2.0}, [(-2.0, 2.0)], 6 * 2.0),\n')
+    for anchor, branch in NAIVE_BRANCHES:
+        insert(naive, anchor, branch)
+    replace(naive, "    if kind == codes.POLYNOMIAL:\n        nodes",  # law_energy: Gauss–Legendre, exact
+            "    if kind in (codes.POLYNOMIAL, codes.CUBIC):\n        nodes")
 
 
 @pytest.fixture(scope="module")
