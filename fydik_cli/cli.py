@@ -874,6 +874,182 @@ def animate(
         _err(f"wrote {target}: {len(movie.frames)} frames at {fps:g} fps")
 
 
+# --- the viewer and the export -----------------------------------------------------------
+
+ExportFormat = _one_of("ExportFormat", "vtu", "xdmf")   # export.FORMATS
+
+
+def _viewer_parts():
+    """starlette and uvicorn (the `view` extra); a clear message when they are missing."""
+    try:
+        import starlette  # noqa: F401
+        import uvicorn  # noqa: F401
+        import matplotlib  # noqa: F401  (the colour maps of plot.py)
+    except ImportError as exc:
+        _err(f"error: the viewer needs {exc.name}: pip install 'fydik[view]'")
+        raise typer.Exit(1) from None
+
+
+def _viewed_case(path: Path, case: str | None) -> int | None:
+    """The `case` coordinate value of --case (by index, case_id or swept values), checked
+    as fydik plot checks it; None for one run's file or no --case."""
+    from .plot import PlotError, one_case
+
+    ds = _open_result(path)
+    with ds:
+        if "case" not in ds.dims:
+            if case is not None:
+                _err(f"error: --case {case}: {path} is one run, not a collected sweep (fydik collect)")
+                raise typer.Exit(2)
+            return None
+        if "x" not in ds.variables:
+            _err(f"error: {path} holds the summaries of {ds.sizes['case']} cases only (no time histories): view a "
+                 "case from its own file in the sweep folder (<case_id>.nc)")
+            raise typer.Exit(2)
+        try:
+            return int(one_case(ds, case or str(int(ds["case"].values[0])), str(path))["case"])
+        except PlotError as exc:
+            _err(f"error: {exc}")
+            raise typer.Exit(exc.exit_code) from None
+
+
+@app.command()
+def view(
+    result: Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run), a partial file to "
+                                           "follow (--follow), or a collected sweep (fydik collect).",
+                                           show_default=False)],
+    follow: Annotated[bool, typer.Option("--follow", "-f", help="Follow a run going on elsewhere: show new "
+                      "frames as it writes them into its partial file (<name>.partial.nc), and go on after it "
+                      "ends (renamed to its final name), fails or is resumed.")] = False,
+    port: Annotated[int, typer.Option("--port", "-p", min=0, max=65535, help="Port on 127.0.0.1 (0: a free "
+                                      "one).")] = 0,
+    browser: Annotated[bool, typer.Option("--browser/--no-browser", help="Open the page in the web browser.")] = True,
+    case: CaseOption = None,
+    html: Annotated[Optional[Path], typer.Option("--html", metavar="FILE", help="Instead of serving, write one "
+                    "self-contained HTML file with the frames embedded (subsampled to stay under --max-size).")]
+    = None,
+    max_size: Annotated[float, typer.Option("--max-size", metavar="MB", min=1, help="With --html: the largest "
+                        "file to write, in MB; frames are subsampled evenly to fit.")] = 50.0,
+    quiet: QuietOption = False,
+):
+    """Look at a result in the web browser: the structure over time (springs coloured by
+    force, elongation or damage, rotational springs by moment), time histories of any
+    element by clicking it, the energy balance; a running simulation with --follow; a
+    collected sweep case by case. Serves on 127.0.0.1 until Ctrl-C (docs/viewer.md)."""
+    _viewer_parts()
+    if follow:
+        from .view.source import final_path, reading_without_locks
+
+        if html is not None:
+            _err("error: --html writes a finished file's frames: it does not go with --follow")
+            raise typer.Exit(2)
+        if not reading_without_locks():
+            _err("error: HDF5 was started with file locking on: set HDF5_USE_FILE_LOCKING=FALSE to follow a run")
+            raise typer.Exit(2)
+        if not (result.exists() or final_path(result).exists() or ".partial." in result.name):
+            _err(f"error: cannot follow {result}: no such file (a run writes <name>.partial.nc while it runs)")
+            raise typer.Exit(2)
+        if result.exists() and result.is_dir():
+            _err(f"error: cannot follow {result}: it is a folder")
+            raise typer.Exit(2)
+        chosen = None
+    else:
+        chosen = _viewed_case(result, case)
+    from .plot import PlotError
+    from .view.source import FileSource, SourceError
+
+    try:
+        source = FileSource(result, follow=follow, case=chosen)
+        if html is not None:
+            from .view.standalone import write_html
+
+            written = write_html(source, html, int(max_size * 1e6))
+            if not quiet:
+                _err(f"wrote {html}: {written.frames} of {written.total} frames, {written.size / 1e6:.1f} MB"
+                     + (f" (subsampled to stay under {max_size:g} MB)" if written.frames < written.total else ""))
+            return
+        if not follow:
+            from .view.scene import describe
+
+            describe(source.dataset(), source.refresh(), light=True)  # a file the viewer cannot show: said now
+    except (PlotError, SourceError) as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(2) from None
+    except KeyError as exc:
+        _err(f"error: {result} has no {exc}: is it a fydik result?")
+        raise typer.Exit(2) from None
+    except OSError as exc:
+        _err(f"error: cannot write {html}: {exc}")
+        raise typer.Exit(1) from None
+    _serve(source, port, browser, quiet)
+
+
+def _serve(source, port: int, browser: bool, quiet: bool, note: str = ""):
+    """Serve the viewer of `source` until Ctrl-C (exit code 130, as any interrupted command)."""
+    from .view.server import listening_socket, serve
+
+    try:
+        sock = listening_socket(port)
+    except OSError as exc:
+        _err(f"error: cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}")
+        raise typer.Exit(2 if port else 1) from None
+    url = f"http://127.0.0.1:{sock.getsockname()[1]}/"
+
+    def ready():
+        typer.echo(url)  # on standard output, even with -q: the one thing a script needs
+        if not quiet:
+            _err(f"viewing {source.path}{note}: Ctrl-C to stop")
+        if browser:
+            import webbrowser
+
+            webbrowser.open(url)
+    try:
+        serve(source, sock, on_ready=ready)
+    except KeyboardInterrupt:
+        if not quiet:
+            _err("stopped")
+        raise typer.Exit(130) from None
+    finally:
+        source.close()
+
+
+@app.command()
+def export(
+    result: ResultArg,
+    format_: Annotated[ExportFormat, typer.Option("--format", "-f", callback=_plain, help="vtu: a ParaView time "
+                       "series (.pvd, one .vtu per frame); xdmf: one .xdmf with one .h5 holding every frame "
+                       "(the mesh once: better for long or large runs).")] = "vtu",
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Folder to write into (default: "
+                      "<result name>-vtu or -xdmf beside the result).")] = None,
+    case: CaseOption = None,
+    quiet: QuietOption = False,
+):
+    """Export a result for ParaView (and pyvista): points as points, springs as line cells,
+    rotational springs as vertex cells at their centre point; point data displacement and
+    velocity, cell data spring force, elongation, damage (and moment, rotation)."""
+    try:
+        import meshio  # noqa: F401
+    except ImportError:
+        _err("error: the export needs meshio: pip install 'fydik[view]'")
+        raise typer.Exit(1) from None
+    from .export import export_result
+    from .plot import PlotError, one_case
+
+    ds = _open_result(result)
+    target = output or result.with_name(f"{result.stem}-{format_}")
+    try:
+        with ds:
+            written = export_result(one_case(ds, case, str(result)), target, format_)
+    except PlotError as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(exc.exit_code) from None
+    except OSError as exc:
+        _err(f"error: cannot write {target}: {exc.strerror or exc}")
+        raise typer.Exit(1) from None
+    if not quiet:
+        _err(f"wrote {written.index}: {written.frames} frames (open it in ParaView)")
+
+
 def main():
     app(prog_name="fydik")  # also under `python -m fydik_cli`
 

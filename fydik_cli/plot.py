@@ -227,24 +227,45 @@ def _choice(value, options, option):
     return value
 
 
-def _initial_positions(ds):
+def initial_positions(ds):
+    """The points' initial coordinates (node_x, node_y; else the first frame)."""
     if "node_x" in ds.variables and "node_y" in ds.variables:
         return np.asarray(ds["node_x"].values, float), np.asarray(ds["node_y"].values, float)
     return np.asarray(ds["x"].isel(time=0).values, float), np.asarray(ds["y"].isel(time=0).values, float)
 
 
-def _connectivity(ds, name: str, width: int) -> np.ndarray:
+def connectivity(ds, name: str, width: int) -> np.ndarray:
+    """spring_points or rotational_spring_points as indices from 0 (none: an empty array)."""
     if name in ds.variables:
         values = np.asarray(ds[name].values, dtype=np.int64)
         return values - int(ds[name].attrs.get("start_index", 0))
     return np.zeros((0, width), dtype=np.int64)
 
 
-def _ids(ds, kind: str) -> list[str]:
+def element_ids(ds, kind: str) -> list[str]:
+    """The scenario's ids of the points, springs or rotational springs (kind as in ELEMENTS)."""
     dim, name, _ = ELEMENTS[kind]
     if name in ds.variables:
         return [str(v) for v in ds[name].values]
     return [str(i) for i in range(ds.sizes.get(dim, 0))]
+
+
+def stored_scenario(ds):
+    """The scenario the file was made from (`fydik_scenario` with `fydik_overrides`,
+    validated again), or None when it is absent or no longer valid (a file from another
+    fydik version): for decorations (supports, loads), never a reason to fail."""
+    text = ds.attrs.get("fydik_scenario")
+    if not text:
+        return None
+    from .scenario import load_text
+
+    overrides = [line for line in str(ds.attrs.get("fydik_overrides", "")).split("\n") if line.strip()]
+    for attempt in (overrides, []):
+        try:
+            return load_text(str(text), attempt)
+        except Exception:  # noqa: BLE001 - a best-effort decoration, never a reason to fail
+            continue
+    return None
 
 
 def supports(ds) -> dict[str, np.ndarray]:
@@ -252,22 +273,10 @@ def supports(ds) -> dict[str, np.ndarray]:
     read from the scenario stored in the file's attributes. The netCDF file does not carry
     supports as variables, so this re-validates `fydik_scenario` with `fydik_overrides`;
     when that is absent or fails (a file from another fydik version), nothing is marked."""
-    text = ds.attrs.get("fydik_scenario")
-    if not text or "point_id" not in ds.variables:
-        return {}
-    from .scenario import load_text
-
-    overrides = [line for line in str(ds.attrs.get("fydik_overrides", "")).split("\n") if line.strip()]
-    loaded = None
-    for attempt in (overrides, []):
-        try:
-            loaded = load_text(str(text), attempt)
-            break
-        except Exception:  # noqa: BLE001 - a best-effort decoration, never a reason to fail
-            continue
+    loaded = stored_scenario(ds) if "point_id" in ds.variables else None
     if loaded is None:
         return {}
-    index = {pid: i for i, pid in enumerate(_ids(ds, "point"))}
+    index = {pid: i for i, pid in enumerate(element_ids(ds, "point"))}
     kinds: dict[str, list[int]] = {"fixed": [], "partly fixed": [], "prescribed": []}
     columns = loaded.topology.points  # YAML points, table rows and generated points alike
     for n, pid in enumerate(loaded.topology.point_ids):
@@ -340,9 +349,9 @@ class Structure:
         """support_points: `supports(ds)`, when the caller has it already (it re-reads the scenario)."""
         self.ds, self.ax, self.style = ds, ax, style
         self.t = seconds(ds)
-        self.x0, self.y0 = _initial_positions(ds)
-        self.springs = _connectivity(ds, "spring_points", 2)
-        self.joints = _connectivity(ds, "rotational_spring_points", 3)
+        self.x0, self.y0 = initial_positions(ds)
+        self.springs = connectivity(ds, "spring_points", 2)
+        self.joints = connectivity(ds, "rotational_spring_points", 3)
         n_springs, n_points = len(self.springs), len(self.x0)
         self.width = 2.2 if n_springs < 200 else 1.2 if n_springs < 3000 else 0.5
         self.damage = ds["spring_damage"] if "spring_damage" in ds.variables and n_springs else None
@@ -470,7 +479,7 @@ def limits(ds, frames, scale: float = 1.0):
     x = np.asarray(ds["x"].isel(time=frames).values, float)
     y = np.asarray(ds["y"].isel(time=frames).values, float)
     if scale != 1:
-        x0, y0 = _initial_positions(ds)
+        x0, y0 = initial_positions(ds)
         x, y = x0 + scale * (x - x0), y0 + scale * (y - y0)
     finite = np.isfinite(x) & np.isfinite(y)
     if not finite.any():
@@ -596,7 +605,7 @@ def history(ds, spec: HistorySpec | str):
     """(values over time, axis label) of one history spec; PlotError if the file lacks it."""
     spec = HistorySpec.parse(spec) if isinstance(spec, str) else spec
     dim, _, what = ELEMENTS[spec.kind]
-    ids = _ids(ds, spec.kind)
+    ids = element_ids(ds, spec.kind)
     if spec.element not in ids:
         if not ids:
             raise PlotError(f"--history {spec}: the file has no {what}s")
@@ -607,7 +616,7 @@ def history(ds, spec: HistorySpec | str):
     if name is None:  # displacement from the initial position
         for needed in ("x", "y"):
             _require(ds, needed, f"--history {spec}")
-        x0, y0 = _initial_positions(ds)
+        x0, y0 = initial_positions(ds)
         x = np.asarray(ds["x"].isel(point=index).values, float)
         y = np.asarray(ds["y"].isel(point=index).values, float)
         return np.hypot(x - x0[index], y - y0[index]), "displacement (m)"
