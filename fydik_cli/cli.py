@@ -112,6 +112,13 @@ def run(
                                 help="Save a checkpoint every N steps (500), every TIME of wall time (30s, 5min, "
                                      "2h) or never (off); replaces output.checkpoint's intervals (default: "
                                      "every 30 s).")] = None,
+    view_: Annotated[bool, typer.Option("--view", help="Watch the run in the web browser as it computes (fydik "
+                     "view --follow on its partial file, in a process of its own); after the run the viewer goes "
+                     "on until Ctrl-C.")] = False,
+    view_port: Annotated[int, typer.Option("--view-port", min=0, max=65535, help="With --view: the port on "
+                         "127.0.0.1 (0: a free one).")] = 0,
+    browser: Annotated[bool, typer.Option("--browser/--no-browser", help="With --view: open the page in the web "
+                       "browser.")] = True,
 ):
     """Run a scenario and write its time history to netCDF.
 
@@ -124,12 +131,10 @@ def run(
     checkpoint path the run must not use (a folder, the scenario, a file fydik did not
     write) is refused before anything runs (exit code 2).
     """
-    import signal
+    from contextlib import nullcontext
 
     from .checkpoint import parse_every, settings as checkpoint_settings
-    from .errors import FydikError, RunError
-    from .output import output_path
-    from .runner import Interrupted, run as run_scenario
+    from .output import output_path, partial_path
 
     if threads_short is not None:
         _warn(DEPRECATED_SHORT_FLAGS["run"]["-t"])
@@ -144,9 +149,22 @@ def run(
             _err(f"error: {exc}")
             raise typer.Exit(2) from None
     loaded = _load(scenario, (set_ or []) + ([f"solver.threads={threads}"] if threads else []))
-    solver = loaded.scenario.solver
     checkpoint = checkpoint_settings(loaded.scenario.output, output_path(loaded, output), checkpoint_every)
     options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
+    watching = _live_view(partial_path(output_path(loaded, output)), view_port, browser, quiet) if view_ \
+        else nullcontext()
+    with watching:
+        _run_and_report(loaded, output, quiet, options, checkpoint)
+
+
+def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
+    """The run of `fydik run` and what it prints (errors, the summary), exits as documented there."""
+    import signal
+
+    from .errors import FydikError, RunError
+    from .runner import Interrupted, run as run_scenario
+
+    solver = loaded.scenario.solver
     with _terminate_as_interrupt():
         try:
             if quiet:
@@ -931,6 +949,8 @@ def view(
     max_size: Annotated[float, typer.Option("--max-size", metavar="MB", min=1, help="With --html: the largest "
                         "file to write, in MB; frames are subsampled evenly to fit.")] = 50.0,
     quiet: QuietOption = False,
+    fd: Annotated[Optional[int], typer.Option("--fd", hidden=True, help="Serve on this inherited listening "
+                  "socket (fydik run --view).")] = None,
 ):
     """Look at a result in the web browser: the structure over time (springs coloured by
     force, elongation or damage, rotational springs by moment), time histories of any
@@ -981,24 +1001,90 @@ def view(
     except OSError as exc:
         _err(f"error: cannot write {html}: {exc}")
         raise typer.Exit(1) from None
-    _serve(source, port, browser, quiet)
+    _serve(source, port, browser, quiet, fd)
 
 
-def _serve(source, port: int, browser: bool, quiet: bool, note: str = ""):
-    """Serve the viewer of `source` until Ctrl-C (exit code 130, as any interrupted command)."""
-    from .view.server import listening_socket, serve
+def _live_view(partial: Path, port: int, browser: bool, quiet: bool):
+    """`fydik run --view`: a viewer following the run's partial file, in a child process of its
+    own (its reads then cost the run no interpreter time, and it reads without HDF5's file
+    locks without turning them off for the run's writer), on a socket opened here (so the
+    URL is known at once). After the run it goes on until Ctrl-C; an interrupted run stops it."""
+    import os
+    import subprocess
+    from contextlib import contextmanager
+
+    _viewer_parts()
+    sock = _listen(port)
+    url = f"http://127.0.0.1:{sock.getsockname()[1]}/"
+
+    @contextmanager
+    def context():
+        env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE"}
+        child = subprocess.Popen([sys.executable, "-m", "fydik_cli", "view", "--follow", str(partial), "--no-browser",
+                                  "-q", "--fd", str(sock.fileno())], pass_fds=[sock.fileno()], env=env,
+                                 stdout=subprocess.DEVNULL, start_new_session=True)  # Ctrl-C here is the run's
+        sock.close()
+        typer.echo(url)
+        if not quiet:
+            _err(f"viewing the run at {url}")
+        if browser:
+            import webbrowser
+
+            webbrowser.open(url)
+        interrupted = False
+        try:
+            yield url
+        except typer.Exit as exc:
+            interrupted = exc.exit_code >= 128
+            raise
+        finally:
+            try:
+                if not interrupted and child.poll() is None:
+                    _err(f"the run has ended; the viewer goes on at {url}: Ctrl-C to stop")
+                    child.wait()
+            except KeyboardInterrupt:
+                pass
+            finally:
+                _stop(child)
+    return context()
+
+
+def _stop(child):
+    import signal
+    import subprocess
+
+    if child.poll() is None:
+        child.send_signal(signal.SIGINT)  # uvicorn's graceful shutdown
+        try:
+            child.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            child.kill()
+            child.wait()
+
+
+def _listen(port: int):
+    from .view.server import listening_socket
 
     try:
-        sock = listening_socket(port)
+        return listening_socket(port)
     except OSError as exc:
         _err(f"error: cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}")
         raise typer.Exit(2 if port else 1) from None
+
+
+def _serve(source, port: int, browser: bool, quiet: bool, fd: int | None = None):
+    """Serve the viewer of `source` until Ctrl-C (exit code 130, as any interrupted command)."""
+    import socket
+
+    from .view.server import serve
+
+    sock = socket.socket(fileno=fd) if fd is not None else _listen(port)
     url = f"http://127.0.0.1:{sock.getsockname()[1]}/"
 
     def ready():
         typer.echo(url)  # on standard output, even with -q: the one thing a script needs
         if not quiet:
-            _err(f"viewing {source.path}{note}: Ctrl-C to stop")
+            _err(f"viewing {source.path}: Ctrl-C to stop")
         if browser:
             import webbrowser
 
@@ -1046,6 +1132,8 @@ def export(
     except OSError as exc:
         _err(f"error: cannot write {target}: {exc.strerror or exc}")
         raise typer.Exit(1) from None
+    if written.note:
+        _err(f"note: {written.note}")
     if not quiet:
         _err(f"wrote {written.index}: {written.frames} frames (open it in ParaView)")
 

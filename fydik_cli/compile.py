@@ -48,6 +48,10 @@ class CompiledScene:
     rtol: float = 1.0e-6
     """dopri5's tolerances (unused by the fixed-step methods)."""
     atol: float = 1.0e-9
+    load_force: np.ndarray | None = None
+    """(points, 2): the force vectors of the scenario's loads summed per point, a time-dependent
+    load at its nominal force (f = 1), gravity left out: what the output records of loads
+    (the engine's own arrays fold gravity and constant loads together)."""
 
     @property
     def n_points(self) -> int:
@@ -158,8 +162,10 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     ramped = gravity.time is not None and bool(gx or gy)
     constant_fx, constant_fy = (np.zeros(n), np.zeros(n)) if ramped else (mass * gx, mass * gy)
     load_point, load_fx, load_fy, load_tf = [], [], [], []
+    load_force = np.zeros((n, 2))
     for load in sc.loads:
         i = index[load.point]
+        load_force[i] += load.force
         if load.time is None:
             constant_fx[i] += load.force[0]
             constant_fy[i] += load.force[1]
@@ -324,4 +330,4 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     }
     return CompiledScene(scene, state, floats(initial_angles), topo.point_ids, topo.spring_ids,
                          topo.rotational_ids, solver.method, solver.step, solver.end_time, total_steps,
-                         every, features, rtol=solver.rtol, atol=solver.atol)
+                         every, features, rtol=solver.rtol, atol=solver.atol, load_force=load_force)

@@ -59,6 +59,24 @@ GROUPS = {"position": ("x", "y"), "velocity": ("vx", "vy"), "spring_force": ("sp
           "energy": tuple(ENERGY_VARIABLES), "damage": tuple(HISTORY_VARIABLES)}
 
 
+SUPPORT_FLAGS = {1: "x_fixed", 2: "y_fixed", 4: "velocity_fixed", 8: "prescribed_motion"}
+"""The bits of `point_support`: position held in x, in y; a velocity held; a prescribed motion."""
+
+
+def support_flags(compiled: CompiledScene) -> np.ndarray:
+    """`point_support` of every point, from the compiled prescriptions (a prescribed motion
+    has a time function; a fixed value has none)."""
+    sc = compiled.scene
+    flags = np.zeros(compiled.n_points, dtype=np.int8)
+    moved = sc.presc_tf >= 0
+    held = ~moved
+    position = ~sc.presc_velocity
+    for bit, chosen in ((1, held & position & (sc.presc_axis == 0)), (2, held & position & (sc.presc_axis == 1)),
+                        (4, held & sc.presc_velocity), (8, moved)):
+        np.bitwise_or.at(flags, sc.presc_point[chosen], np.int8(bit))
+    return flags
+
+
 def partial_path(path: Path) -> Path:
     return path.with_name(path.stem + ".partial" + (path.suffix or ".nc"))
 
@@ -156,6 +174,20 @@ class NetcdfWriter:
             conn[:] = np.stack([sc.rot_i, sc.rot_j, sc.rot_k], axis=1)
             conn.setncatts({"start_index": np.int32(0),
                             "long_name": "indices of points i, j (centre), k of each rotational spring"})
+
+        # how the structure is held and loaded (for pictures: fydik view draws them)
+        support = ds.createVariable("point_support", "i1", ("point",))
+        support[:] = support_flags(compiled)
+        support.setncatts({"long_name": "how the mass point is supported (0: free)",
+                           "flag_masks": np.array(list(SUPPORT_FLAGS), "i1"),
+                           "flag_meanings": " ".join(SUPPORT_FLAGS.values()), **on_node})
+        if compiled.load_force is not None and np.any(compiled.load_force):
+            for axis, name in enumerate(("load_fx", "load_fy")):
+                var = ds.createVariable(name, "f8", ("point",))
+                var[:] = compiled.load_force[:, axis]
+                var.setncatts({"units": "N", "long_name": f"{'xy'[axis]} component of the loads on the mass point "
+                               "(nominal: each times its time function, if it has one; gravity not included)",
+                               **on_node})
 
         self.vars = {"time": time}
         for name in self.variables:

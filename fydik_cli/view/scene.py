@@ -35,30 +35,37 @@ def colormap(cmap, n: int = 256) -> list[list[int]]:
     return (np.asarray(cmap(np.linspace(0.0, 1.0, n)))[:, :3] * 255).round().astype(int).tolist()
 
 
+def support_points(ds) -> dict[str, list[int]]:
+    """Point indices by kind of support ("fixed", "partly fixed", "prescribed", as
+    `plot.supports` names them), from the file's `point_support`; a file written before it
+    has them from its stored scenario (`plot.supports`, slow for large scenes)."""
+    if "point_support" not in ds.variables:
+        return {kind: points.tolist() for kind, points in supports(ds).items()}
+    flags = np.asarray(ds["point_support"].values).astype(int)
+    moved, both, any_held = (flags & 8) != 0, (flags & 3) == 3, (flags & 7) != 0
+    kinds = {"fixed": ~moved & both, "partly fixed": ~moved & any_held & ~both, "prescribed": moved}
+    return {kind: np.flatnonzero(chosen).tolist() for kind, chosen in kinds.items() if chosen.any()}
+
+
 def loads(ds) -> dict:
-    """The scenario's point loads, by point index: their force vectors summed (a
-    time-dependent load at its nominal force, f(t) = 1), and whether there is gravity. Read
-    from the stored scenario as `plot.supports` reads supports (the file has no load
-    variables); empty when the scenario cannot be read again."""
-    loaded = stored_scenario(ds)
-    if loaded is None:
-        return {"points": [], "fx": [], "fy": [], "timed": [], "gravity": None}
-    index = {pid: i for i, pid in enumerate(element_ids(ds, "point"))}
-    forces: dict[int, list] = {}
-    for load in loaded.scenario.loads:
-        i = index.get(str(load.point))
-        if i is None or load.force is None:
-            continue
-        entry = forces.setdefault(i, [0.0, 0.0, False])
-        entry[0] += float(load.force[0])
-        entry[1] += float(load.force[1])
-        entry[2] = entry[2] or load.time is not None
-    gravity = loaded.scenario.gravity
-    g = getattr(gravity, "acceleration", gravity)
-    g = [float(v) for v in g] if g is not None and any(g) else None
+    """The loads by point index (their force vectors summed, nominal), from the file's
+    `load_fx`, `load_fy`; a file written before them has them from its stored scenario."""
+    if "load_fx" in ds.variables:
+        fx, fy = (np.asarray(ds[name].values, float) for name in ("load_fx", "load_fy"))
+        points = np.flatnonzero((fx != 0) | (fy != 0))
+        return {"points": points.tolist(), "fx": fx[points].tolist(), "fy": fy[points].tolist()}
+    loaded = stored_scenario(ds) if "point_support" not in ds.variables else None  # new files: no loads
+    forces: dict[int, list[float]] = {}
+    if loaded is not None:
+        index = {pid: i for i, pid in enumerate(element_ids(ds, "point"))}
+        for load in loaded.scenario.loads:
+            i = index.get(str(load.point))
+            if i is not None and load.force is not None:
+                entry = forces.setdefault(i, [0.0, 0.0])
+                entry[0] += float(load.force[0])
+                entry[1] += float(load.force[1])
     points = sorted(forces)
-    return {"points": points, "fx": [forces[i][0] for i in points], "fy": [forces[i][1] for i in points],
-            "timed": [forces[i][2] for i in points], "gravity": g}
+    return {"points": points, "fx": [forces[i][0] for i in points], "fy": [forces[i][1] for i in points]}
 
 
 def frame_variables(ds) -> dict[str, str]:
@@ -97,7 +104,7 @@ def describe(ds, state, light: bool = False) -> dict:
                "breaks": [[float(time), int(kind), int(element)] for time, kind, element in breaks]}
     if light:
         return growing
-    marked = supports(ds)
+    marked = support_points(ds)
     default = plot.default_color(ds)
     has_energy = all(name in ds.variables for name in plot.ENERGY_REQUIRED)
     return {
@@ -115,7 +122,7 @@ def describe(ds, state, light: bool = False) -> dict:
         "default_color": default if default in colors else "none",
         "damage": {"spring": "spring_damage" in variables, "rotational": "rotational_damage" in variables},
         "histories": histories,
-        "supports": {kind: points.tolist() for kind, points in marked.items()},
+        "supports": marked,
         "loads": loads(ds),
         **growing,
         "energy": has_energy,

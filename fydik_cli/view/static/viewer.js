@@ -241,9 +241,57 @@
     }
   }
 
+  const packedLuts = new Map();
+  function packed(map) {  // a colour map as the 32-bit RGBA pixels of an ImageData (little-endian)
+    if (!packedLuts.has(map)) packedLuts.set(map, Uint32Array.from(map, ([r, g, b]) => (0xff000000 | (b << 16) | (g << 8) | r) >>> 0));
+    return packedLuts.get(map);
+  }
+
+  class Raster {  // large scenes without a GPU: one-pixel lines written straight into an ImageData
+    constructor(canvas) { this.canvas = canvas; this.ctx = canvas.getContext("2d"); this.kind = "raster"; this.image = null; }
+    draw(xy, values, t) {
+      const { canvas, ctx } = this, w = canvas.width, h = canvas.height;
+      if (!this.image || this.image.width !== w || this.image.height !== h) {
+        this.image = ctx.createImageData(w, h); this.pixels = new Uint32Array(this.image.data.buffer);
+      }
+      const px = this.pixels, m = view.meta, sp = m.springs.points, ns = m.springs.count;
+      px.fill(0xffffffff);
+      const color = m.colors[view.color], spring = color && color.kind === "spring" ? values[color.variable] : null;
+      const damage = values.spring_damage, [lo, hi] = range(), colors = packed(lut()), k = 255 / (hi - lo);
+      const plain = 0xff404040, grey = 0xff8c8c8c, dashed = view.broken === "mark";
+      for (let s = 0; s < ns; s++) {
+        const broken = damage && damage[s] >= 1;
+        if (broken && !dashed) continue;
+        let c = plain;
+        if (broken) c = grey;
+        else if (spring) { const v = spring[s]; c = v === v ? colors[Math.max(0, Math.min(255, Math.round((v - lo) * k)))] : grey; }
+        const i = sp[2 * s], j = sp[2 * s + 1];
+        const x0 = t.ox + t.scale * xy[2 * i], y0 = t.oy - t.scale * xy[2 * i + 1];
+        const x1 = t.ox + t.scale * xy[2 * j], y1 = t.oy - t.scale * xy[2 * j + 1];
+        const n = Math.ceil(Math.max(Math.abs(x1 - x0), Math.abs(y1 - y0))) || 1;
+        if (!(n < 4 * (w + h))) continue;  // not finite, or far off the canvas
+        const dx = (x1 - x0) / n, dy = (y1 - y0) / n;
+        for (let q = 0; q <= n; q++) {
+          if (broken && (q & 4)) continue;  // dashes of 4 pixels
+          const X = Math.floor(x0 + q * dx), Y = Math.floor(y0 + q * dy);
+          if (X >= 0 && X < w && Y >= 0 && Y < h) px[Y * w + X] = c;
+        }
+      }
+      ctx.putImageData(this.image, 0, 0);
+    }
+  }
+
+  function hardwareWebGL() {  // a software WebGL (SwiftShader, llvmpipe) draws 10^5 lines slower than Raster
+    const gl = document.createElement("canvas").getContext("webgl");
+    if (!gl) return false;
+    const info = gl.getExtension("WEBGL_debug_renderer_info");
+    const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "";
+    return !/swiftshader|llvmpipe|software/i.test(name);
+  }
+
   class WebGL {
     constructor(canvas) {
-      const gl = canvas.getContext("webgl", { antialias: true, preserveDrawingBuffer: true });
+      const gl = canvas.getContext("webgl", { antialias: false, preserveDrawingBuffer: true });
       if (!gl) throw new Error("no WebGL");
       this.gl = gl; this.canvas = canvas; this.kind = "webgl";
       const vs = `attribute vec2 pos; attribute float value; attribute float broken;
@@ -340,7 +388,7 @@
     ctx.clearRect(0, 0, canvas.width, canvas.height);
     const X = (i) => t.ox + t.scale * xy[2 * i], Y = (i) => t.oy - t.scale * xy[2 * i + 1];
     const dot = Math.min(4, Math.max(1, 60 / Math.sqrt(m.points.count)));
-    if (view.renderer.kind === "webgl") {
+    if (view.renderer.kind !== "2d") {
       if (m.points.count <= 5000) {
         ctx.fillStyle = "#111"; ctx.beginPath();
         for (let i = 0; i < m.points.count; i++) { ctx.moveTo(X(i) + dot, Y(i)); ctx.arc(X(i), Y(i), dot, 0, 2 * Math.PI); }
@@ -349,19 +397,18 @@
       drawJoints(ctx, X, Y, values, dot);
     }
     const size = 2 * dot + 4;
-    for (const [kind, points] of Object.entries(m.supports)) {
+    for (const [kind, points] of Object.entries(m.supports)) {  // one path per kind of support
+      ctx.beginPath();
       for (const i of points) {
         const x = X(i), y = Y(i);
-        ctx.beginPath();
-        if (kind === "fixed") { ctx.rect(x - size, y - size, 2 * size, 2 * size); ctx.fillStyle = "#1a1a1a"; ctx.fill(); }
+        if (kind === "fixed") { ctx.rect(x - size, y - size, 2 * size, 2 * size); }
         else if (kind === "prescribed") {
-          ctx.moveTo(x, y - size - 1); ctx.lineTo(x + size + 1, y); ctx.lineTo(x, y + size + 1); ctx.lineTo(x - size - 1, y);
-          ctx.closePath(); ctx.fillStyle = "#e08a00"; ctx.fill();
-        } else {
-          ctx.moveTo(x, y); ctx.lineTo(x + size + 2, y + 2 * size + 2); ctx.lineTo(x - size - 2, y + 2 * size + 2); ctx.closePath();
-          ctx.fillStyle = "white"; ctx.fill(); ctx.strokeStyle = "#1a1a1a"; ctx.lineWidth = 1; ctx.stroke();
-        }
+          ctx.moveTo(x, y - size - 1); ctx.lineTo(x + size + 1, y); ctx.lineTo(x, y + size + 1); ctx.lineTo(x - size - 1, y); ctx.closePath();
+        } else { ctx.moveTo(x, y); ctx.lineTo(x + size + 2, y + 2 * size + 2); ctx.lineTo(x - size - 2, y + 2 * size + 2); ctx.closePath(); }
       }
+      ctx.fillStyle = { fixed: "#1a1a1a", prescribed: "#e08a00" }[kind] || "white";
+      ctx.fill();
+      if (kind === "partly fixed") { ctx.strokeStyle = "#1a1a1a"; ctx.lineWidth = 1; ctx.stroke(); }
     }
     const loads = m.loads, top = Math.max(1e-300, ...loads.points.map((_, k) => Math.hypot(loads.fx[k], loads.fy[k])));
     ctx.strokeStyle = ctx.fillStyle = "#0a7d32"; ctx.lineWidth = 1.6;
@@ -369,9 +416,7 @@
       const f = Math.hypot(loads.fx[k], loads.fy[k]);
       if (!(f > 0)) return;
       const len = 14 + 26 * f / top, ux = loads.fx[k] / f, uy = -loads.fy[k] / f, x = X(i), y = Y(i);
-      ctx.setLineDash(loads.timed[k] ? [3, 2] : []);
       ctx.beginPath(); ctx.moveTo(x - ux * len, y - uy * len); ctx.lineTo(x, y); ctx.stroke();
-      ctx.setLineDash([]);
       ctx.beginPath(); ctx.moveTo(x, y); ctx.lineTo(x - ux * 7 - uy * 4, y - uy * 7 + ux * 4);
       ctx.lineTo(x - ux * 7 + uy * 4, y - uy * 7 - ux * 4); ctx.closePath(); ctx.fill();
     });
@@ -398,11 +443,12 @@
     const values = cached(view.frame);
     load(view.frame);
     if (!values) return;  // drawn when its block arrives
+    const began = performance.now();
     const xy = positions(values), t = fit(xy);
     view.transform = t; view.values = values;
     view.renderer.draw(xy, values, t);
     drawOverlay(xy, values, t);
-    view.drawn++; view.drawnFrame = view.frame;
+    view.drawn++; view.drawnFrame = view.frame; view.drawTime = performance.now() - began;
     $("clock").textContent = `t = ${(m.time[view.frame] ?? 0).toPrecision(6)} s`;
     if (view.hover) tip(view.hover);
   }
@@ -414,6 +460,15 @@
     }
     const marks = $("marks"); marks.width = marks.clientWidth;
     drawMarks(); draw();
+  }
+
+  function chooseRenderer(m) {  // small scenes: 2D canvas; large ones: WebGL on a GPU, else Raster (?renderer= overrides)
+    const asked = new URLSearchParams(location.search).get("renderer"), canvas = $("structure");
+    const kind = asked || (m.springs.count < GL_FROM ? "2d" : hardwareWebGL() ? "webgl" : "raster");
+    if (kind === "webgl") {
+      try { return new WebGL(canvas); } catch (error) { return new Raster(canvas); }
+    }
+    return kind === "raster" ? new Raster(canvas) : new Canvas2D(canvas);
   }
 
   // --- colour bar and time line --------------------------------------------------------
@@ -484,14 +539,16 @@
     const m = view.meta, n = Math.min(count, m.frames);
     for (let f = 0; f < n; f += blockFrames()) load(f);
     await Promise.all([...view.pending.values()]);
-    const stamps = [];
+    const stamps = [], costs = [];
     await new Promise((done) => {
       let f = 0;
-      function step(now) { setFrame(f); stamps.push(performance.now()); f++; if (f < n) requestAnimationFrame(step); else done(); }
+      function step(now) { setFrame(f); stamps.push(performance.now()); costs.push(view.drawTime); f++; if (f < n) requestAnimationFrame(step); else done(); }
       requestAnimationFrame(step);
     });
     const span = (stamps[stamps.length - 1] - stamps[0]) / 1000;
-    return { frames: n, seconds: span, fps: (n - 1) / span, renderer: view.renderer.kind, springs: m.springs.count };
+    const drawing = costs.reduce((a, b) => a + b, 0) / costs.length;
+    return { frames: n, seconds: span, fps: (n - 1) / span, draw_ms: drawing, renderer: view.renderer.kind,
+             springs: m.springs.count, canvas: [$("structure").width, $("structure").height] };
   };
 
   // --- hover and click -------------------------------------------------------------------
@@ -701,13 +758,7 @@
     $("slider").max = Math.max(0, m.frames - 1);
     view.frame = Math.min(view.frame, Math.max(0, m.frames - 1)); $("slider").value = view.frame;
     view.bounds = null; view.xy = null;
-    if (!view.renderer) {
-      let renderer = null;
-      if (m.springs.count >= GL_FROM || new URLSearchParams(location.search).get("renderer") === "webgl") {
-        try { renderer = new WebGL($("structure")); } catch (error) { renderer = null; }
-      }
-      view.renderer = renderer || new Canvas2D($("structure"));
-    }
+    if (!view.renderer) view.renderer = chooseRenderer(m);
     resize();
     await rescale();
     showEnergy();
