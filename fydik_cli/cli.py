@@ -86,10 +86,15 @@ def _load(path: Path, overrides: list[str] | None):
     try:
         return load_file(path, overrides or [])
     except ScenarioError as exc:
-        _err(f"error: {path} is not a valid scenario:")
-        for problem in exc.problems:
-            _err(f"  {problem}")
-        raise typer.Exit(2) from None
+        _invalid(path, exc)
+
+
+def _invalid(path: Path, exc) -> typer.Exit:
+    """Print a ScenarioError's problems, one a line, and exit with code 2."""
+    _err(f"error: {path} is not a valid scenario:")
+    for problem in exc.problems:
+        _err(f"  {problem}")
+    raise typer.Exit(2) from None
 
 
 @app.command()
@@ -134,6 +139,7 @@ def run(
     from contextlib import nullcontext
 
     from .checkpoint import parse_every, settings as checkpoint_settings
+    from .errors import ScenarioError
     from .output import output_path, partial_path
 
     if threads_short is not None:
@@ -149,9 +155,13 @@ def run(
             _err(f"error: {exc}")
             raise typer.Exit(2) from None
     loaded = _load(scenario, (set_ or []) + ([f"solver.threads={threads}"] if threads else []))
-    checkpoint = checkpoint_settings(loaded.scenario.output, output_path(loaded, output), checkpoint_every)
+    try:
+        path = output_path(loaded, output)
+    except ScenarioError as exc:
+        _invalid(scenario, exc)
+    checkpoint = checkpoint_settings(loaded.scenario.output, path, checkpoint_every)
     options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
-    watching = _live_view(partial_path(output_path(loaded, output)), view_port, browser, quiet) if view_ \
+    watching = _live_view(partial_path(path), view_port, browser, quiet) if view_ \
         else nullcontext()
     with watching:
         _run_and_report(loaded, output, quiet, options, checkpoint)
@@ -313,13 +323,15 @@ def _progress(console, end_time: float):
 def validate(scenario: ScenarioArg, set_: SetOption = None):
     """Check a scenario and print a summary of what it declares and what a run will cost."""
     from .compile import compile_scene
-    from .summary import describe
+    from .summary import describe, warnings
 
     loaded = _load(scenario, set_)
     compiled = compile_scene(loaded)
     typer.echo(f"{scenario}: valid")
     for line in describe(loaded, compiled):
         typer.echo(f"  {line}")
+    for line in warnings(compiled):
+        _warn(line)
 
 
 @app.command()

@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 from .compile import CompiledScene
+from .cost import long_run_warning
 from .scenario import LoadedScenario
 from .runner import Frames
 from .solvers import METHODS
@@ -49,3 +50,9 @@ def _size(nbytes: float) -> str:
             return f"{nbytes:.0f} {unit}"
         nbytes /= 1000
     return f"{nbytes:.0f} TB"
+
+
+def warnings(compiled: CompiledScene) -> list[str]:
+    """What `fydik validate` warns about besides the summary (as `fydik run` does before it starts)."""
+    return [text for text in (long_run_warning(compiled),) if text is not None]
+

@@ -8,6 +8,7 @@ and runs of the engine just below and above the predicted limits.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -205,7 +206,7 @@ def test_methods_never_stable_undamped_say_so_and_grow(method):
 def test_validate_prints_the_stable_step():
     result = cli.invoke(app, ["validate", str(OSCILLATOR)])
     assert result.exit_code == 0
-    assert "stability: stable step h <= 0.45 s for rk4 (highest frequency <= 6.283 rad/s" in result.output
+    assert "stability: stable step h <= 0.45 s for rk4 (highest frequency <= 6.284 rad/s" in result.output
     result = cli.invoke(app, ["validate", str(OSCILLATOR), "--set", "solver.method=euler"])
     assert "euler is never stable for an undamped oscillation" in result.output
     result = cli.invoke(app, ["validate", str(OSCILLATOR), "--set", "solver.step=0.5"])
@@ -260,3 +261,205 @@ def test_no_warning_below_the_limit_and_dopri5_reports_its_steps(tmp_path):
                               "--set", "solver.step=0.05", "--set", "output.every=1"])
     assert result.exit_code == 0, result.output
     assert "dopri5:" in result.output and "accepted and" in result.output and "rejected steps" in result.output
+
+
+# --- bounds are printed rounded toward safety -----------------------------------------
+
+ROOT = Path(__file__).resolve().parent.parent
+TEN_RAD = """\
+name: ten
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: mass, x: 1, y: 0, mass: 1, velocity: [0.1, 0]}
+springs:
+  - {points: [wall, mass], function: {type: linear, k: 100}}
+solver: {method: rk4, step: 0.01, end_time: 1}
+"""
+"""omega = 10 rad/s exactly: rk4's limit is 2 sqrt(2) / 10 = 0.28284 s, which rounds to
+nearest as 0.283, an unstable step."""
+
+
+def fydik_process(args, cwd):
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_rounded_bounds_never_cross_the_value(seed):
+    from fydik_cli.stability import bound_text, rounded
+
+    rng = np.random.default_rng(seed)
+    values = np.concatenate([10.0 ** rng.uniform(-300, 300, 2000), rng.uniform(0, 10, 2000),
+                             [0.28284271247461906, 0.45015815807855303, 2.0, 1e-320, 5e-324, 1.7976931348623157e308]])
+    for value in values.tolist():
+        for digits in (2, 3, 4):
+            down, up = float(bound_text(value, "down", digits)), float(bound_text(value, "up", digits))
+            assert down <= value <= up, (value, digits)
+            assert down == rounded(value, "down", digits) and up == rounded(value, "up", digits)
+            if value >= 1e-300:  # normal numbers: off by less than one unit of the last digit
+                unit = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+                assert value - down < unit * (1 + 1e-9)
+                assert up - value < unit * (1 + 1e-9) or up == math.inf  # 1.8e308 is beyond the floats
+    assert bound_text(0.28284271247461906, "down") == "0.282"
+    assert bound_text(6.283185307179586, "up", 4) == "6.284"
+    from fydik_cli.stability import StableStep
+
+    predicted = StableStep("rk4", 0.28284271247461906, 10.0, (0.0, 0.0))
+    assert predicted.step_text() == "0.282" and predicted.suggestion() == 0.28
+    # a step within the estimate (the blow-up advice for a structure that stiffened) is
+    # never printed as above it: more digits, still rounded down
+    assert predicted.step_text(at_least=0.2828) == "0.2828" and predicted.step_text(at_least=0.28284) == "0.28284"
+
+
+def test_validate_prints_a_stable_step_that_is_stable(tmp_path):
+    (tmp_path / "ten.yaml").write_text(TEN_RAD)
+    done = fydik_process(["validate", "ten.yaml"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "stable step h <= 0.282 s for rk4 (highest frequency <= 10 rad/s" in done.stdout
+    # what is printed is stable, the value rounded to nearest is not
+    assert amplification_excess("rk4", 0.282, 10.0, 0.0) <= 1e-12 < amplification_excess("rk4", 0.283, 10.0, 0.0)
+    done = fydik_process(["validate", str(OSCILLATOR)], tmp_path)
+    assert "highest frequency <= 6.284 rad/s" in done.stdout  # 2 pi = 6.28318…: a bound rounds up
+
+
+def test_run_warning_and_blow_up_advice_print_the_step_rounded_down(tmp_path):
+    (tmp_path / "ten.yaml").write_text(TEN_RAD)
+    done = fydik_process(["run", "ten.yaml", "-q", "-o", "ten.nc", "--set", "solver.step=0.3",
+                          "--set", "solver.end_time=300"], tmp_path)
+    assert done.returncode == 1, done.stderr
+    warning, error = (next(line for line in done.stderr.splitlines() if line.startswith(start))
+                      for start in ("warning: solver.step", "error: the run blew up"))
+    assert "exceeds the estimated stable step 0.282 s of rk4" in warning and "try solver.step=0.28" in warning
+    assert "above the stable step of rk4 estimated at 0.282 s" in error and "try solver.step=0.28" in error
+    assert "0.283" not in done.stderr
+
+
+# --- any finite positive input --------------------------------------------------------
+
+EXTREMES = [1e-320, 5e-324, 1e-300, 1e-150, 1.0, 1e150, 1e300, 1.7e308]
+
+
+def one_spring(mass: float, k: float, method: str = "rk4", damping: float = 0.0):
+    """The wall-and-mass oscillator with any mass (set in the compiled scene, past the
+    validation that refuses subnormal masses): omega = sqrt(k / m) exactly for Gershgorin."""
+    text = TEN_RAD.replace("k: 100", f"k: {k!r}").replace("rk4", method)
+    if damping:
+        text += f"damping: {{c: {damping!r}}}\n"
+    compiled = compile_scene(fydik.load_text(text))
+    with np.errstate(all="ignore"):
+        masses = np.full(2, mass)
+        compiled.scene = compiled.scene._replace(mass=masses, inverse_mass=1.0 / masses)
+        if damping:
+            compiled.scene.linear_damp_cm[:] = damping * masses
+    return compiled
+
+
+@pytest.mark.parametrize("mass", EXTREMES)
+@pytest.mark.parametrize("k", EXTREMES)
+def test_the_estimate_survives_any_finite_mass_and_stiffness(mass, k):
+    """No exception, no numpy warning, and the true bound: omega = sqrt(k / m) (computed in
+    logarithms here), rk4's step 2 sqrt(2) / omega; beyond the float range (omega^2 > 1e616)
+    it says so and gives no stable step."""
+    import warnings
+
+    log_omega = 0.5 * (math.log(k) - math.log(mass))
+    omega = math.exp(log_omega) if log_omega < 709.0 else math.inf
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        predicted = estimate(one_spring(mass, k))
+        text = predicted.describe()
+    if omega > 1.7e308:
+        assert predicted.beyond_floats and predicted.step == 0.0 and "no step is stable" in text
+        return
+    assert predicted.omega_max == pytest.approx(omega, rel=1e-12)
+    assert predicted.step == pytest.approx(2 * math.sqrt(2) / omega, rel=1e-12) or \
+        (predicted.step == 0.0 and 2 * math.sqrt(2) / omega < 5e-324)
+
+
+@pytest.mark.parametrize("method", ["euler", "heun", "verlet", "dopri5"])
+@pytest.mark.parametrize("mass, k", [(1e-300, 1e300), (1e-300, 1e-300), (1e300, 1e-300), (1e-320, 1.0)])
+def test_a_damped_estimate_is_scale_free(method, mass, k):
+    """With damping c = omega / 2 the limit is h = L / omega, L the method's limit at
+    omega = 1, c = 1/2, at any scale of omega."""
+    import warnings
+
+    omega = math.exp(0.5 * (math.log(k) - math.log(mass)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        predicted = estimate(one_spring(mass, k, method, damping=omega / 2))
+    unit = method_limit(method, 1.0, 0.5, 0.5)
+    assert predicted.damping == pytest.approx((omega / 2, omega / 2), rel=1e-12)
+    assert predicted.step * omega == pytest.approx(unit, rel=1e-9)
+
+
+# --- a collapsed spring stops the run -------------------------------------------------
+
+COLLAPSE = """\
+name: collapse
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: mass, x: 1, y: 0, mass: 1, prescribed: {x: {type: ramp, duration: 0.5, amplitude: -0.999999999}}}
+springs:
+  - {id: s, points: [wall, mass], function: {type: linear, k: 100}}
+solver: {method: rk4, step: 0.01, end_time: 1}
+"""
+"""The mass is driven to 1e-9 m from the wall (a millionth of a millionth of the rest
+length 1 m) and held there: the spring went on at 1e-9 m before (only exactly zero
+stopped a run)."""
+
+
+@pytest.mark.parametrize("method", ["euler", "heun", "rk4", "verlet", "dopri5"])
+@pytest.mark.parametrize("law", ["{type: linear, k: 100}", "{type: polynomial, coefficients: [0, 100, 0, 5]}",
+                                 "{type: brittle, k: 100, tension_limit: 10}"])
+def test_a_spring_shorter_than_a_millionth_of_the_rest_length_stops_the_run(method, law):
+    text = COLLAPSE.replace("{type: linear, k: 100}", law).replace("rk4", method)
+    with pytest.raises(RunError) as info:
+        fydik.simulate(fydik.load_text(text))
+    message = str(info.value)
+    # the step that reaches t = 0.5 s (euler evaluates at its start, the others within it too)
+    assert re.match(r"spring 's' collapsed at t = 0\.(49|5) s \(", message), message
+    assert "shorter than 1e-06 m, 1e-06 of the shortest rest length in the scene (its own is 1 m;" in message, message
+
+
+def test_a_slack_cable_may_pass_through_any_length():
+    """No force, no direction needed: a tension-only spring at 1e-9 m is no failure."""
+    ds = fydik.simulate(fydik.load_text(COLLAPSE.replace("{type: linear, k: 100}", "{type: tension_only, k: 100}")))
+    assert ds["spring_elongation"].values[-1, 0] + 1.0 == pytest.approx(1e-9, abs=1e-12)
+
+
+def test_a_collapse_through_the_cli_names_the_spring_and_keeps_the_frames(tmp_path):
+    (tmp_path / "c.yaml").write_text(COLLAPSE)
+    done = fydik_process(["run", "c.yaml", "-q", "-o", "c.nc"], tmp_path)
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
+    assert done.stderr.splitlines()[0] == (
+        "error: spring 's' collapsed at t = 0.49 s (step 49): in an evaluation of this step it was shorter than "
+        "1e-06 m, 1e-06 of the shortest rest length in the scene (its own is 1 m; at the start of the step it was "
+        "0.02 m long): its two points nearly coincide and its direction is lost in round-off; the structure has "
+        "collapsed there (a load beyond what it carries, a step far too large, or a point driven onto another)")
+    assert not (tmp_path / "c.nc").exists()
+    with xr.open_dataset(tmp_path / "c.partial.nc", decode_times=False) as ds:
+        assert ds.sizes["time"] == 50 and ds.attrs["fydik_status"].startswith("failed: spring 's' collapsed")
+
+
+def test_points_driven_together_at_the_start_name_the_collapsed_spring_not_a_later_one():
+    """The prescribed motion puts 'mass' onto 'wall' at t = 0: spring 's' has no length;
+    the NaN it makes in the later stages is not a second collapse (spring 't', 1.41 m long,
+    was reported before: the largest index of any spring with a NaN length)."""
+    text = COLLAPSE.replace("{type: ramp, duration: 0.5, amplitude: -0.999999999}",
+                            "{type: harmonic, frequency: 1, amplitude: -1, phase: 1.5707963267948966}")
+    text = text.replace("springs:\n", "  - {id: c, x: 1, y: 1, mass: 1}\nsprings:\n")
+    text += ("  - {id: t, points: [mass, c], function: {type: linear, k: 100}}\n"
+             "rotational_springs:\n  - {springs: [s, t], function: {type: linear, k: 1}}\n")
+    text = text.replace("solver: {method: rk4, step: 0.01, end_time: 1}\n", "") + \
+        "solver: {method: rk4, step: 0.01, end_time: 1}\n"
+    loaded = fydik.load_text(text)
+    assert "no step is stable" in estimate(compile_scene(loaded)).describe()  # and no exception
+    with pytest.raises(RunError) as info:
+        fydik.simulate(loaded)
+    assert str(info.value).startswith("spring 's' collapsed at t = 0 s (step 0)") and \
+        "at the start of the step it was 0 m long" in str(info.value), str(info.value)

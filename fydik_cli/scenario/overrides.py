@@ -14,9 +14,8 @@ from __future__ import annotations
 import difflib
 import re
 
-import yaml
-
-from ..errors import Problem
+from ..errors import Problem, ScenarioError
+from .yamlsource import parse_value
 
 _TOKEN = re.compile(r"\s*(?:\.?([A-Za-z_][\w]*)|\[([^\]]+)\])")
 DECLARATIONS = {"parameters": "parameter", "functions": "function"}
@@ -64,27 +63,46 @@ def listing(names, limit: int = _SHOWN, count: bool = True) -> str:
     return ", ".join(names[:limit]) + (f", … ({len(names)} in all)" if count else ", …")
 
 
-def apply_override(data: dict, item: str) -> list[Problem]:
-    """Apply one 'path=value' to the parsed YAML `data` (in place); the problems, if any."""
+def apply_override(data: dict, item: str, values: int = 0) -> tuple[list[Problem], int]:
+    """Apply one 'path=value' to the parsed YAML `data` (in place): the problems, if any,
+    and the values spent in all. The value is read as a YAML document under the limits of
+    the file, which it shares with the file and the earlier overrides (`values` spent)."""
     where = ("--set",)
     if "=" not in item:
-        return [Problem(where, f"'{item}' is not of the form path=value")]
+        return [Problem(where, f"{_shown(item)} is not of the form path=value")], values
     path_text, value_text = item.split("=", 1)
-    try:
-        parts = parse_path(path_text.strip())
-        value = yaml.safe_load(value_text) if value_text.strip() else ""
-    except ValueError as exc:
-        return [Problem(where, f"bad override '{item}': {exc}")]
-    except yaml.YAMLError as exc:
-        reason = ", ".join(filter(None, [getattr(exc, "context", None), getattr(exc, "problem", None)]))
-        return [Problem(where, f"bad override '{item}': the value is not valid YAML ({reason or 'syntax error'})")]
     shown = path_text.strip()
+    try:
+        parts = parse_path(shown)
+    except ValueError as exc:
+        return [Problem(where, f"bad override {_shown(item)}: {exc}")], values
+    try:
+        value, values = parse_value(value_text, values) if value_text.strip() else ("", values)
+    except ScenarioError as exc:
+        return [Problem(where, f"bad override {_shown(item)}: {_value_problem(p, shown)}")
+                for p in exc.problems], values
     try:
         node, key = _walk(data, parts)
     except _PathError as exc:
-        return [Problem(where, f"'{shown}': {exc}")]
+        return [Problem(where, f"'{shown}': {exc}")], values
     node[key] = value
-    return []
+    return [], values
+
+
+def _shown(item: str, limit: int = 80) -> str:
+    """An override as quoted in a message (a long one shortened)."""
+    return f"'{item}'" if len(item) <= limit else f"'{item[:limit]}…' ({len(item):,} characters)"
+
+
+def _value_problem(problem: Problem, path: str) -> str:
+    """A problem of a --set value, placed at the overridden path."""
+    message = problem.message.removeprefix("YAML syntax error: ").removeprefix("YAML error: ")
+    if problem.message.startswith("YAML syntax error"):
+        message = f"the value is not valid YAML ({message})"
+    if not problem.path:
+        return message
+    within = "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in problem.path)
+    return f"{path}{within}: {message}"
 
 
 class _PathError(Exception):
