@@ -69,7 +69,10 @@ def frame_data(ds, frame: int, blocks):
         point_data["velocity"] = _vectors(np.asarray(ds["vx"].isel(time=frame).values, float),
                                           np.asarray(ds["vy"].isel(time=frame).values, float))
     cell_data = {}
+    kinds = [kind for kind, _ in blocks]
     for names, target, dim in ((SPRING_DATA, "line", "spring"), (ROTATIONAL_DATA, "vertex", "rotational_spring")):
+        if target not in kinds:  # (XDMF: the rotational springs left out)
+            continue
         for name in names:
             if name in ds.variables and ds.sizes.get(dim, 0):
                 values = np.asarray(ds[name].isel(time=frame).values, float)

@@ -128,8 +128,8 @@ def one_case(ds, case: str | None = None, name: str = "the file"):
     k = matches[0]
     chosen = ds.isel(case=k)
     label = ", ".join(f"{c}={_shown(chosen[c].values.item())}" for c in swept)
-    chosen.attrs["title"] = f"{ds.attrs.get('title', '') or 'sweep'}, case {int(chosen['case'])}" + \
-        (f" ({label})" if label else "")
+    title = f"{ds.attrs.get('title', '') or 'sweep'}, case {int(chosen['case'])}" + (f" ({label})" if label else "")
+    chosen.attrs = {**ds.attrs, "title": title}  # a new dict: isel shares the sweep's own
     return chosen
 
 

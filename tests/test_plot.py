@@ -451,12 +451,14 @@ def test_plot_and_animate_one_case_of_a_sweep(collected, tmp_path):
     folder, plan = collected
     case = plan.cases[3]
     with fydik.open_result(folder / "all.nc") as ds, fydik.open_result(folder / "out" / f"{case.id}.nc") as own:
+        before = dict(ds.attrs)
         for spec in ("3", case.id, "k=100,points_mass_velocity_0=1.5", "parameters.k=1e2,points_mass_velocity_0=1.5",
                      " points[mass].velocity[0] = 1.5 , k = 100 "):
             chosen = one_case(ds, spec)
             assert int(chosen.case) == 3 and str(chosen.case_id.values) == case.id, spec
             np.testing.assert_array_equal(chosen.x.values, own.x.values)
-        assert one_case(ds, "3").attrs["title"].endswith("case 3 (k=100, points_mass_velocity_0=1.5)")
+        assert one_case(ds, "3").attrs["title"] == f"{before['title']}, case 3 (k=100, points_mass_velocity_0=1.5)"
+        assert ds.attrs == before  # the sweep's own attributes left as they were (the viewer picks case after case)
     out = tmp_path / "three.png"
     result = _fydik("plot", folder / "all.nc", "--case", "k=100,points_mass_velocity_0=1.5", "-o", out,
                     "-H", "point:mass:x")

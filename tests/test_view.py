@@ -20,6 +20,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import urllib.error
 import urllib.request
 import xml.etree.ElementTree as ET
 from contextlib import contextmanager
@@ -141,25 +142,34 @@ def test_no_loads_no_load_variables(results):
 
 # --- fydik export ----------------------------------------------------------------------
 
-def _compare_frame(ds, frame, points, point_data, cells, cell_data):
+SPRING_ARRAYS = ("spring_force", "spring_elongation", "spring_damage", "spring_plastic_elongation")
+ROTATIONAL_ARRAYS = ("moment", "rotation", "rotational_damage", "rotational_plastic_rotation")
+
+
+def _compare_frame(ds, frame, points, point_data, cells, cell_data, rotational=True):
+    """Every array of one exported frame against the netCDF file, and no array beside them."""
     x, y = ds["x"].values[frame], ds["y"].values[frame]
-    np.testing.assert_array_equal(points[:, 0], x)
-    np.testing.assert_array_equal(points[:, 1], y)
-    np.testing.assert_array_equal(point_data["displacement"][:, :2], np.column_stack([x - ds.node_x, y - ds.node_y]))
-    np.testing.assert_array_equal(point_data["velocity"][:, :2], np.column_stack([ds.vx[frame], ds.vy[frame]]))
+    np.testing.assert_array_equal(points, np.column_stack([x, y, np.zeros_like(x)]))
+    assert set(point_data) == {"displacement", "velocity"}
+    np.testing.assert_array_equal(point_data["displacement"], np.column_stack([x - ds.node_x, y - ds.node_y, 0 * x]))
+    np.testing.assert_array_equal(point_data["velocity"], np.column_stack([ds.vx[frame], ds.vy[frame], 0 * x]))
     kinds = [c.type for c in cells]
     line = kinds.index("line")
     np.testing.assert_array_equal(cells[line].data, ds["spring_points"].values)
-    for name in ("spring_force", "spring_elongation", "spring_damage"):
-        if name in ds:
-            np.testing.assert_array_equal(cell_data[name][line], ds[name].values[frame])
-    if "vertex" in kinds:
-        vertex = kinds.index("vertex")
-        np.testing.assert_array_equal(cells[vertex].data[:, 0], ds["rotational_spring_points"].values[:, 1])
-        for name in ("moment", "rotation"):
-            np.testing.assert_array_equal(cell_data[name][vertex], ds[name].values[frame])
+    expected = {n for n in SPRING_ARRAYS if n in ds} | ({n for n in ROTATIONAL_ARRAYS if n in ds} if rotational else set())
+    assert set(cell_data) == expected and {"spring_force", "spring_elongation"} <= expected
+    for name in expected & set(SPRING_ARRAYS):
+        np.testing.assert_array_equal(cell_data[name][line], ds[name].values[frame])
+    if rotational and "rotational_spring" in ds.dims:
+        assert kinds == ["line", "vertex"]
+        np.testing.assert_array_equal(cells[1].data[:, 0], ds["rotational_spring_points"].values[:, 1])
+        for name in expected & set(ROTATIONAL_ARRAYS):
+            np.testing.assert_array_equal(cell_data[name][1], ds[name].values[frame])
             assert np.isnan(cell_data[name][line]).all()
-        assert np.isnan(cell_data["spring_force"][vertex]).all()
+        for name in expected & set(SPRING_ARRAYS):
+            assert np.isnan(cell_data[name][1]).all()
+    else:
+        assert kinds == ["line"]
 
 
 def test_export_vtu_reads_back_as_the_netcdf_file(results, tmp_path):
@@ -173,7 +183,8 @@ def test_export_vtu_reads_back_as_the_netcdf_file(results, tmp_path):
     with fydik.open_result(results["fracture"]) as ds:
         assert len(entries) == ds.sizes["time"]
         np.testing.assert_array_equal([float(e.get("timestep")) for e in entries], ds.time.values)
-        for frame in (0, 57, ds.sizes["time"] - 1):
+        assert "rotational_spring" in ds.dims and "spring_damage" in ds
+        for frame in range(ds.sizes["time"]):
             mesh = meshio.read(tmp_path / "out" / entries[frame].get("file"))
             _compare_frame(ds, frame, mesh.points, mesh.point_data, mesh.cells, mesh.cell_data)
 
@@ -191,12 +202,11 @@ def test_export_xdmf_reads_back_as_the_netcdf_file(results, tmp_path):
         points, cells = reader.read_points_cells()
         np.testing.assert_array_equal(points[:, :2], np.column_stack([ds.node_x, ds.node_y]))
         assert reader.num_steps == ds.sizes["time"]
-        for frame in (0, 100, ds.sizes["time"] - 1):
+        for frame in range(ds.sizes["time"]):
             t, point_data, cell_data = reader.read_data(frame)
             assert t == ds.time.values[frame]
             position = point_data.pop("position")
-            _compare_frame(ds, frame, position, point_data, cells,
-                           {k: v for k, v in cell_data.items() if k.startswith("spring")})
+            _compare_frame(ds, frame, position, point_data, cells, cell_data, rotational=False)
 
 
 def test_export_errors(results, tmp_path):
@@ -307,7 +317,12 @@ def wait_for(check, what: str, polls: int = 2400):
     import time
 
     for _ in range(polls):  # a bound on the count of looks (0.05 s apart): a hang, not a slow machine
-        value = check()
+        try:
+            value = check()
+        except urllib.error.HTTPError as exc:  # 503: the file is being created or written; ask again, as the page does
+            if exc.code != 503:
+                raise
+            value = None
         if value:
             return value
         time.sleep(0.05)
@@ -390,10 +405,14 @@ def artifacts(request):
 
 @pytest.fixture(scope="module")
 def browser(tmp_path_factory):
+    required = os.environ.get("FYDIK_REQUIRE_BROWSER") == "1"  # set by .ci/run once chromium is installed
     if CHROMIUM is None:
-        pytest.skip("BROWSER TESTS SKIPPED: no chromium on this machine (apt-get install chromium, as root; "
-                    ".ci/run installs it)")
-    playwright_api = pytest.importorskip("playwright.sync_api", reason="BROWSER TESTS SKIPPED: pip install playwright")
+        (pytest.fail if required else pytest.skip)(
+            "BROWSER TESTS SKIPPED: no chromium on this machine (apt-get install chromium, as root; .ci/run installs it)")
+    try:
+        import playwright.sync_api as playwright_api
+    except ImportError:
+        (pytest.fail if required else pytest.skip)("BROWSER TESTS SKIPPED: pip install playwright (in the test extra)")
     with playwright_api.sync_playwright() as p:
         context = p.chromium.launch_persistent_context(
             str(tmp_path_factory.mktemp("chromium-profile")), executable_path=CHROMIUM, headless=True, args=ARGS,
@@ -471,13 +490,22 @@ def _spring_on_screen(page, index: int):
                   box.top + (t.oy - t.scale * (0.6 * xy[2*i+1] + 0.4 * xy[2*j+1])) / r]; }""", index)
 
 
-def test_hover_and_click_on_a_spring_show_its_id_and_history(browser, served, artifacts):
+def test_hover_and_click_on_a_spring_show_its_id_and_history(browser, served, results, artifacts):
+    with fydik.open_result(results["fracture"]) as ds:
+        force = float(ds["spring_force"].values[60, 31])
+    assert force != 0
     with page_of(browser, served) as page:
+        page.select_option("#color", "force")
+        page.evaluate("() => { const e = document.getElementById('slider'); e.value = 60; e.dispatchEvent(new Event('input')); }")
+        page.wait_for_function("fydik.color === 'force' && fydik.drawnFrame === 60 && 'spring_force' in fydik.values")
         x, y = _spring_on_screen(page, 31)  # a diagonal (0-6), broken at t = 1.5 s
         page.mouse.move(x, y)
         page.wait_for_function("!document.getElementById('tip').hidden")
-        tip = page.inner_text("#tip")
-        assert tip.startswith("spring 0-6") and "spring force" in tip
+        tip = page.inner_text("#tip").splitlines()
+        assert tip[0] == "spring 0-6"  # its id, and the value of the quantity shown, at the frame shown
+        shown = dict(line.split(" = ") for line in tip[1:])
+        assert float(shown["spring force"].split()[0]) == pytest.approx(force, rel=1e-4)
+        assert float(shown["spring damage"]) == 0
         page.mouse.click(x, y)
         page.wait_for_function("document.querySelector('#history-chart .u-wrap') !== null")
         assert page.inner_text("#history-title") == "spring 0-6"

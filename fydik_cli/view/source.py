@@ -9,8 +9,9 @@ follows a partial file as the run appends to it, block by block:
 
 - HDF5 locks the files it writes, so this process must read without locks: set
   `HDF5_USE_FILE_LOCKING=FALSE` before netCDF4 is first imported (`reading_without_locks`);
-  it never holds the file open between reads, so a resume's check that nobody writes the
-  partial file (runner's `_in_use`) is not disturbed either.
+  it reopens the file whenever it changed, closing its old handle first (HDF5 shares one
+  handle per file within a process, with the metadata it read: a second open beside the
+  first would never see the new frames).
 - The writer syncs after each block; a read that lands in the middle of one (a torn
   read: an HDF5 error, or frames not yet filled) is retried on a freshly opened file.
 - When the run ends, the partial file is renamed to the final name (followed there), or
@@ -126,6 +127,9 @@ class FileSource:
     def _open(self, path: Path):
         from .. import open_result
 
+        if self._ds is not None:  # first: HDF5 shares one handle (and its stale metadata) per file
+            self._ds.close()
+            self._ds = None
         last = None
         for attempt in range(RETRIES if self.follow else 1):
             try:
@@ -139,10 +143,7 @@ class FileSource:
                 time.sleep(0.05 * (attempt + 1))
         else:
             raise SourceError(f"cannot read {path}: {last}")
-        old = self._ds
         self._ds = ds
-        if old is not None:
-            old.close()
         generation = self._state.generation
         if self._state.frames and (frames < self._state.frames or (self._signature and before[0] != self._signature[0]
                                                                    and path == self._reading)):

@@ -740,10 +740,15 @@
   function message(text) { const box = $("message"); box.textContent = text; box.hidden = !text; }
 
   // --- start -----------------------------------------------------------------------------
-  async function start() {
+  let starts = 0;
+  async function start() {  // (again on a new case or generation: only the latest start goes on)
+    const mine = ++starts;
     forget();
+    view.ready = false;
     message("loading ...");
-    const m = view.meta = await api.meta();
+    const m = await api.meta();
+    if (mine !== starts) return;
+    view.meta = m;
     message(m.frames ? "" : "waiting for the first frames ...");
     document.title = `${m.title} · fydik viewer`;
     $("title").textContent = m.title;
@@ -756,11 +761,14 @@
     view.color = keep && (keep in m.colors || keep === "none") ? keep : m.default_color;
     select.value = view.color;
     $("slider").max = Math.max(0, m.frames - 1);
-    view.frame = Math.min(view.frame, Math.max(0, m.frames - 1)); $("slider").value = view.frame;
+    const latest = Math.max(0, m.frames - 1);  // a running simulation is shown at its newest frame
+    view.frame = view.live && $("follow").checked ? latest : Math.min(view.frame, latest);
+    $("slider").value = view.frame;
     view.bounds = null; view.xy = null;
     if (!view.renderer) view.renderer = chooseRenderer(m);
     resize();
     await rescale();
+    if (mine !== starts) return;
     showEnergy();
     if (!view.sweep) showSweep();
     else overlayMetric();
