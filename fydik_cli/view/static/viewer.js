@@ -259,6 +259,7 @@
       const color = m.colors[view.color], spring = color && color.kind === "spring" ? values[color.variable] : null;
       const damage = values.spring_damage, [lo, hi] = range(), colors = packed(lut()), k = 255 / (hi - lo);
       const plain = 0xff404040, grey = 0xff8c8c8c, dashed = view.broken === "mark";
+      const thick = ns * 40 < w * h;  // two-pixel lines where the springs leave room for them
       for (let s = 0; s < ns; s++) {
         const broken = damage && damage[s] >= 1;
         if (broken && !dashed) continue;
@@ -274,7 +275,10 @@
         for (let q = 0; q <= n; q++) {
           if (broken && (q & 4)) continue;  // dashes of 4 pixels
           const X = Math.floor(x0 + q * dx), Y = Math.floor(y0 + q * dy);
-          if (X >= 0 && X < w && Y >= 0 && Y < h) px[Y * w + X] = c;
+          if (X >= 0 && X < w - 1 && Y >= 0 && Y < h - 1) {
+            px[Y * w + X] = c;
+            if (thick) { px[Y * w + X + 1] = c; px[(Y + 1) * w + X] = c; }
+          }
         }
       }
       ctx.putImageData(this.image, 0, 0);
