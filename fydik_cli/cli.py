@@ -910,14 +910,14 @@ ExportFormat = _one_of("ExportFormat", "vtu", "xdmf")   # export.FORMATS
 
 
 def _viewer_parts():
-    """starlette and uvicorn (the `view` extra); a clear message when they are missing."""
-    try:
-        import starlette  # noqa: F401
-        import uvicorn  # noqa: F401
-        import matplotlib  # noqa: F401  (the colour maps of plot.py)
-    except ImportError as exc:
-        _err(f"error: the viewer needs {exc.name}: pip install 'fydik[view]'")
-        raise typer.Exit(1) from None
+    """starlette, uvicorn, websockets, matplotlib (the `view` extra): a clear message when one is
+    missing. Looked up, not imported: `fydik run --view` pays nothing for them (its viewer does)."""
+    from importlib.util import find_spec
+
+    for name in ("starlette", "uvicorn", "websockets", "matplotlib"):  # (matplotlib: plot.py's colour maps)
+        if find_spec(name) is None:
+            _err(f"error: the viewer needs {name}: pip install 'fydik[view]'")
+            raise typer.Exit(1)
 
 
 def _viewed_case(path: Path, case: str | None) -> int | None:
@@ -948,7 +948,7 @@ def view(
     result: Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run), a partial file to "
                                            "follow (--follow), or a collected sweep (fydik collect).",
                                            show_default=False)],
-    follow: Annotated[bool, typer.Option("--follow", "-f", help="Follow a run going on elsewhere: show new "
+    follow: Annotated[bool, typer.Option("--follow", help="Follow a run going on elsewhere: show new "
                       "frames as it writes them into its partial file (<name>.partial.nc), and go on after it "
                       "ends (renamed to its final name), fails or is resumed.")] = False,
     port: Annotated[int, typer.Option("--port", "-p", min=0, max=65535, help="Port on 127.0.0.1 (0: a free "
@@ -961,8 +961,6 @@ def view(
     max_size: Annotated[float, typer.Option("--max-size", metavar="MB", min=1, help="With --html: the largest "
                         "file to write, in MB; frames are subsampled evenly to fit.")] = 50.0,
     quiet: QuietOption = False,
-    fd: Annotated[Optional[int], typer.Option("--fd", hidden=True, help="Serve on this inherited listening "
-                  "socket (fydik run --view).")] = None,
 ):
     """Look at a result in the web browser: the structure over time (springs coloured by
     force, elongation or damage, rotational springs by moment), time histories of any
@@ -1013,7 +1011,7 @@ def view(
     except OSError as exc:
         _err(f"error: cannot write {html}: {exc}")
         raise typer.Exit(1) from None
-    _serve(source, port, browser, quiet, fd)
+    _serve(source, port, browser, quiet, _inherited_socket())
 
 
 def _live_view(partial: Path, port: int, browser: bool, quiet: bool):
@@ -1031,9 +1029,9 @@ def _live_view(partial: Path, port: int, browser: bool, quiet: bool):
 
     @contextmanager
     def context():
-        env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE"}
+        env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE", VIEW_SOCKET: str(sock.fileno())}
         child = subprocess.Popen([sys.executable, "-m", "fydik_cli", "view", "--follow", str(partial), "--no-browser",
-                                  "-q", "--fd", str(sock.fileno())], pass_fds=[sock.fileno()], env=env,
+                                  "-q"], pass_fds=[sock.fileno()], env=env,
                                  stdout=subprocess.DEVNULL, start_new_session=True)  # Ctrl-C here is the run's
         sock.close()
         typer.echo(url)
@@ -1075,13 +1073,24 @@ def _stop(child):
 
 
 def _listen(port: int):
-    from .view.server import listening_socket
+    from .view import listening_socket
 
     try:
         return listening_socket(port)
     except OSError as exc:
         _err(f"error: cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}")
         raise typer.Exit(2 if port else 1) from None
+
+
+VIEW_SOCKET = "FYDIK_VIEW_SOCKET"
+"""`fydik run --view` hands its viewer the listening socket's descriptor in this variable."""
+
+
+def _inherited_socket() -> int | None:
+    import os
+
+    fd = os.environ.pop(VIEW_SOCKET, None)
+    return int(fd) if fd and fd.isdigit() else None
 
 
 def _serve(source, port: int, browser: bool, quiet: bool, fd: int | None = None):

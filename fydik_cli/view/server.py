@@ -142,17 +142,6 @@ def make_app(source) -> Starlette:
     return Starlette(routes=routes)
 
 
-def listening_socket(port: int = 0, host: str = "127.0.0.1"):
-    """A socket listening on host:port (0: a free port chosen by the system)."""
-    import socket
-
-    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-    sock.bind((host, port))
-    sock.listen(64)
-    return sock
-
-
 def serve(source, sock, on_ready=None):
     """Serve the viewer on the listening socket until Ctrl-C (uvicorn stops gracefully,
     then re-raises the signal: KeyboardInterrupt here). on_ready(): once it accepts."""
