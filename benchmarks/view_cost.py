@@ -102,7 +102,13 @@ def main():
         browser.close()
     med = [statistics.median(r[i] for r in rows) for i in range(4)]
     print(f"medians: without {med[0]:.2f} s CPU, {med[1]:.2f} s wall; with --view {med[2]:.2f} s CPU, {med[3]:.2f} s wall")
-    print(f"ratio with/without --view: CPU time of the run {med[2] / med[0]:.3f}, wall time {med[3] / med[1]:.3f}")
+    print(f"ratio of the medians with/without --view: CPU time of the run {med[2] / med[0]:.3f}, wall time "
+          f"{med[3] / med[1]:.3f}")
+    cpu = [r[2] / r[0] for r in rows]
+    wall = [r[3] / r[1] for r in rows]
+    print(f"ratios within each pair (the two runs next in time, under the same load): CPU "
+          f"{', '.join(f'{q:.3f}' for q in cpu)} (median {statistics.median(cpu):.3f}); wall "
+          f"{', '.join(f'{q:.3f}' for q in wall)} (median {statistics.median(wall):.3f})")
 
 
 if __name__ == "__main__":

@@ -546,8 +546,8 @@ def test_follow_in_the_browser_shows_new_frames_while_the_run_goes_on(browser, r
         page.wait_for_function("fydik.meta.frames === 50 && fydik.drawnFrame === 49")  # followed to the newest
         page.screenshot(path=str(artifacts / "follow-running.png"))
         writer.finish(final)
-        page.wait_for_function("document.getElementById('status').textContent.includes('complete')")
-        assert str(final) in page.inner_text("#status")
+        # (the status may say 'complete' of the partial file for a moment: the run marks it, then renames it)
+        page.wait_for_function("s => document.getElementById('status').textContent === s", arg=f"{final} · complete")
 
 
 def test_run_view_shows_the_running_simulation(browser, tmp_path, artifacts):
