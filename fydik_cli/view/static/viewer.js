@@ -254,30 +254,35 @@
       if (!this.image || this.image.width !== w || this.image.height !== h) {
         this.image = ctx.createImageData(w, h); this.pixels = new Uint32Array(this.image.data.buffer);
       }
-      const px = this.pixels, m = view.meta, sp = m.springs.points, ns = m.springs.count;
+      const px = this.pixels, m = view.meta, ns = m.springs.count, np = m.points.count;
+      if (!m.springs.indices) m.springs.indices = Int32Array.from(m.springs.points);
+      const sp = m.springs.indices;
+      if (!this.sx || this.sx.length !== np) { this.sx = new Float32Array(np); this.sy = new Float32Array(np); }
+      const sx = this.sx, sy = this.sy, scale = t.scale, ox = t.ox, oy = t.oy;
+      for (let i = 0; i < np; i++) { sx[i] = ox + scale * xy[2 * i]; sy[i] = oy - scale * xy[2 * i + 1]; }  // once a point
       px.fill(0xffffffff);
       const color = m.colors[view.color], spring = color && color.kind === "spring" ? values[color.variable] : null;
       const damage = values.spring_damage, [lo, hi] = range(), colors = packed(lut()), k = 255 / (hi - lo);
-      const plain = 0xff404040, grey = 0xff8c8c8c, dashed = view.broken === "mark";
+      const plain = 0xff404040, grey = 0xff8c8c8c, dashed = view.broken === "mark", far = 4 * (w + h);
       const thick = ns * 40 < w * h;  // two-pixel lines where the springs leave room for them
       for (let s = 0; s < ns; s++) {
-        const broken = damage && damage[s] >= 1;
+        const broken = damage ? damage[s] >= 1 : false;
         if (broken && !dashed) continue;
         let c = plain;
         if (broken) c = grey;
         else if (spring) { const v = spring[s]; c = v === v ? colors[Math.max(0, Math.min(255, Math.round((v - lo) * k)))] : grey; }
         const i = sp[2 * s], j = sp[2 * s + 1];
-        const x0 = t.ox + t.scale * xy[2 * i], y0 = t.oy - t.scale * xy[2 * i + 1];
-        const x1 = t.ox + t.scale * xy[2 * j], y1 = t.oy - t.scale * xy[2 * j + 1];
+        const x0 = sx[i], y0 = sy[i], x1 = sx[j], y1 = sy[j];
         const n = Math.ceil(Math.max(Math.abs(x1 - x0), Math.abs(y1 - y0))) || 1;
-        if (!(n < 4 * (w + h))) continue;  // not finite, or far off the canvas
+        if (!(n < far)) continue;  // not finite, or far off the canvas
         const dx = (x1 - x0) / n, dy = (y1 - y0) / n;
         for (let q = 0; q <= n; q++) {
           if (broken && (q & 4)) continue;  // dashes of 4 pixels
           const X = Math.floor(x0 + q * dx), Y = Math.floor(y0 + q * dy);
           if (X >= 0 && X < w - 1 && Y >= 0 && Y < h - 1) {
-            px[Y * w + X] = c;
-            if (thick) { px[Y * w + X + 1] = c; px[(Y + 1) * w + X] = c; }
+            const at = Y * w + X;
+            px[at] = c;
+            if (thick) { px[at + 1] = c; px[at + w] = c; }
           }
         }
       }
