@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import FydikError, RunError
+from .errors import AccuracyError, RunError
 from .solvers import METHODS
 
 FIXED_METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet")
@@ -30,12 +30,6 @@ REFERENCE_METHOD = "rk4"
 DOPRI5_RTOL = 1.0e-3     # the loosest tolerance of dopri5's ladder; each level is 100 times tighter
 DOPRI5_FACTOR = 100.0
 ROUNDOFF = 1.0e3 * np.finfo(float).eps   # errors below this times the size of the scene: at round-off
-
-
-class AccuracyError(FydikError, ValueError):
-    """Bad options of a study (unknown method, no levels, ...)."""
-
-    exit_code = 2
 
 
 @dataclass(frozen=True)

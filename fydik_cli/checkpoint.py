@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .errors import RunError
+from .errors import CheckpointError, OptionError
 
 FORMAT = 2
 """2: with the checksums of the partial output, and a checksum of every attribute."""
@@ -51,13 +51,6 @@ _SECTION_TEXT_LIMIT = 4096
 DISK_FULL_BYTES = 1 << 20
 """A write that fails with less than this free on its disk is reported as a full disk
 (netCDF reports a full disk only as 'NetCDF: HDF error')."""
-
-
-class CheckpointError(RunError):
-    """A run cannot resume (no checkpoint, a corrupt one, a changed scenario, an unusable
-    partial file), or a checkpoint cannot be written."""
-
-    exit_code = 1
 
 
 @dataclass(frozen=True)
@@ -83,21 +76,21 @@ _EVERY = re.compile(r"^\s*(?P<number>\d+(\.\d*)?|\.\d+)\s*(?P<unit>steps?|s|sec|
 
 def parse_every(text: str) -> tuple[int | None, float | None] | None:
     """`--checkpoint-every`: '500' or '500steps' (steps), '30s', '5min', '2h' (wall time),
-    'off' (None). Raises ValueError with what it accepts."""
+    'off' (None). Raises OptionError (a ValueError) with what it accepts."""
     if text.strip().lower() in ("off", "no", "none", "false", "0"):
         return None
     match = _EVERY.match(text.lower())
     if not match:
-        raise ValueError(f"--checkpoint-every takes a number of steps (500), a wall time (30s, 5min, 2h) or "
-                         f"'off', not '{text}'")
+        raise OptionError(f"--checkpoint-every takes a number of steps (500), a wall time (30s, 5min, 2h) or "
+                          f"'off', not '{text}'")
     number, unit = match["number"], match["unit"] or "steps"
     if unit.startswith("step"):
         if "." in number or int(number) < 1:
-            raise ValueError(f"--checkpoint-every {text}: a number of steps must be a whole number >= 1")
+            raise OptionError(f"--checkpoint-every {text}: a number of steps must be a whole number >= 1")
         return int(number), None
     seconds = float(number) * {"s": 1, "sec": 1, "m": 60, "min": 60, "h": 3600}[unit]
     if seconds <= 0:
-        raise ValueError(f"--checkpoint-every {text}: the wall time must be > 0")
+        raise OptionError(f"--checkpoint-every {text}: the wall time must be > 0")
     return None, seconds
 
 

@@ -1,16 +1,40 @@
 """The `fydik` command line: the only module that prints, shows progress or exits."""
 from __future__ import annotations
 
+import signal
 import sys
+from collections.abc import Callable
+from contextlib import contextmanager
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
+from typer.core import TyperCommand
 
 from . import __version__
+from .errors import (FydikError, InvalidCases, Interrupted, NotInstalled, OptionError, OutputError, PlotError, RunError,
+                     ScenarioError, Stopped)
 
-app = typer.Typer(
+
+class _Command(TyperCommand):
+    """Every command runs inside `_failures`: the one place where an error becomes its
+    message and its exit code."""
+
+    def invoke(self, ctx):
+        with _failures(ctx.params.get("scenario")):
+            return super().invoke(ctx)
+
+
+class _App(typer.Typer):
+    """typer.Typer whose commands are `_Command`s (tests/test_cli.py checks every one is)."""
+
+    def command(self, *args, **kwargs):
+        kwargs["cls"] = kwargs.get("cls") or _Command
+        return super().command(*args, **kwargs)
+
+
+app = _App(
     name="fydik",
     help="Simulate 2D structures as discrete dynamical systems (FyDiK2D): mass points, springs "
          "and rotational springs, integrated in time, written to netCDF.",
@@ -79,22 +103,78 @@ def _warn(message: str):
     typer.echo(f"warning: {message}", err=True)
 
 
+# --- failures: the one handler, and what leads to it ------------------------------------
+
+@contextmanager
+def _failures(scenario: Path | None):
+    """The CLI's one failure handler: a FydikError that a command raises is printed as its
+    lines on stderr (`_failure_lines`) and exits with its exit code. Anything else is a bug
+    and keeps its traceback. `scenario`: the command's scenario argument, named by a
+    ScenarioError's header."""
+    try:
+        yield
+    except FydikError as exc:
+        for line in _failure_lines(exc, scenario):
+            _err(line)
+        raise typer.Exit(exc.exit_code) from None
+
+
+def _failure_lines(exc: FydikError, scenario: Path | None) -> list[str]:
+    """What the user reads for an error: 'error: ' and its message, with, for each kind,
+    what is known besides (the problems of a scenario, the files a failed or stopped run
+    left, how to resume)."""
+    if isinstance(exc, ScenarioError):
+        name = scenario if scenario is not None else exc.source or "the scenario"
+        return [f"error: {name} is not a valid scenario:", *(f"  {problem}" for problem in exc.problems)]
+    if isinstance(exc, InvalidCases):
+        from .sweep.report import invalid_lines
+
+        return invalid_lines(exc)
+    if isinstance(exc, Interrupted):
+        how = " by SIGTERM" if exc.signum == signal.SIGTERM else ""
+        lines = [f"interrupted{how} at t = {exc.time:g} s; the frames so far are in {exc.partial}"]
+        if exc.note:
+            lines.append(f"note: {exc.note}")
+        if exc.checkpoint is not None:
+            lines.append(f"{_checkpoint_line(exc.checkpoint)}: run the same command with --resume to continue")
+        return lines
+    if isinstance(exc, Stopped):
+        return [str(exc)]
+    lines = [f"error: {exc}"]
+    if isinstance(exc, RunError):
+        if exc.partial is not None:
+            lines.append(f"the frames up to the failure are in {exc.partial}")
+        if exc.checkpoint is not None and Path(exc.checkpoint).exists():
+            lines.append(f"{_checkpoint_line(exc.checkpoint)}: once that is fixed, run the same command with --resume")
+    return lines
+
+
+@contextmanager
+def _stopping(says: Callable[[int | None], str]):
+    """Ctrl-C (or a signal raised as one, runner.SignalInterrupt) inside stops the command
+    with the message `says(signum)`: Stopped, exit code 130 or 128 + the signal."""
+    try:
+        yield
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", None)
+        raise Stopped(says(signum), signum) from None
+
+
+@contextmanager
+def _writing(target: Path | None = None, reason_only: bool = False):
+    """An OSError inside is an output that cannot be written: OutputError naming `target`
+    (None: the run's output, which the system's message names), with the system's message,
+    or with its reason only (`reason_only`: 'Not a directory')."""
+    try:
+        yield
+    except OSError as exc:
+        raise OutputError(target, (exc.strerror or str(exc)) if reason_only else str(exc)) from None
+
+
 def _load(path: Path, overrides: list[str] | None):
-    from .errors import ScenarioError
     from .scenario import load_file
 
-    try:
-        return load_file(path, overrides or [])
-    except ScenarioError as exc:
-        _invalid(path, exc)
-
-
-def _invalid(path: Path, exc) -> typer.Exit:
-    """Print a ScenarioError's problems, one a line, and exit with code 2."""
-    _err(f"error: {path} is not a valid scenario:")
-    for problem in exc.problems:
-        _err(f"  {problem}")
-    raise typer.Exit(2) from None
+    return load_file(path, overrides or [])
 
 
 @app.command()
@@ -129,71 +209,35 @@ def run(
     checkpoint path the run must not use (a folder, the scenario, a file fydik did not
     write) is refused before anything runs (exit code 2).
     """
-    import signal
-
     from .checkpoint import parse_every, settings as checkpoint_settings
-    from .errors import FydikError, RunError, ScenarioError
     from .output import output_path
-    from .runner import Interrupted, run as run_scenario
+    from .runner import run as run_scenario
 
     if threads_short is not None:
         _warn(DEPRECATED_SHORT_FLAGS["run"]["-t"])
         threads = threads if threads is not None else threads_short
     if force and not resume:
-        _err("error: --force goes with --resume (continue a checkpoint even though the scenario changed)")
-        raise typer.Exit(2)
+        raise OptionError("--force goes with --resume (continue a checkpoint even though the scenario changed)")
     if checkpoint_every is not None:
-        try:
-            parse_every(checkpoint_every)
-        except ValueError as exc:
-            _err(f"error: {exc}")
-            raise typer.Exit(2) from None
+        parse_every(checkpoint_every)
     loaded = _load(scenario, (set_ or []) + ([f"solver.threads={threads}"] if threads else []))
     solver = loaded.scenario.solver
-    try:
-        path = output_path(loaded, output)
-    except ScenarioError as exc:
-        _invalid(scenario, exc)
+    path = output_path(loaded, output)
     checkpoint = checkpoint_settings(loaded.scenario.output, path, checkpoint_every)
     options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
-    with _terminate_as_interrupt():
-        try:
-            if quiet:
-                result = run_scenario(loaded, output, **options)
-            else:
-                from rich.console import Console
 
-                with _progress(Console(stderr=True), solver.end_time) as update:
-                    result = run_scenario(loaded, output, progress=update, **options)
-        except Interrupted as exc:
-            signum = exc.signum
-            how = " by SIGTERM" if signum == signal.SIGTERM else ""
-            _err(f"interrupted{how} at t = {exc.time:g} s; the frames so far are in {exc.partial}")
-            if exc.note:
-                _err(f"note: {exc.note}")
-            if exc.checkpoint is not None:
-                _err(f"{_checkpoint_line(exc.checkpoint)}: run the same command with --resume to continue")
-            raise typer.Exit(128 + signum if signum else 130) from None
-        except KeyboardInterrupt as exc:  # while compiling or preparing, or finishing
-            signum = getattr(exc, "signum", None)
-            _err(f"interrupted{' by SIGTERM' if signum == signal.SIGTERM else ''} outside the time loop "
-                 "(while preparing or finishing the run)")
-            raise typer.Exit(128 + signum if signum else 130) from None
-        except RunError as exc:
-            _err(f"error: {exc}")
-            partial = getattr(exc, "partial", None)
-            if partial is not None:
-                _err(f"the frames up to the failure are in {partial}")
-            saved = getattr(exc, "checkpoint", None)
-            if saved is not None and Path(saved).exists():
-                _err(f"{_checkpoint_line(saved)}: once that is fixed, run the same command with --resume")
-            raise typer.Exit(exc.exit_code) from None
-        except FydikError as exc:  # an output or checkpoint path the run must not use (runfiles.check)
-            _err(f"error: {exc}")
-            raise typer.Exit(exc.exit_code) from None
-        except OSError as exc:
-            _err(f"error: cannot write the output: {exc}")
-            raise typer.Exit(1) from None
+    def outside(signum):  # stopped while compiling or preparing, or finishing (in the loop: Interrupted)
+        return (f"interrupted{' by SIGTERM' if signum == signal.SIGTERM else ''} outside the time loop "
+                "(while preparing or finishing the run)")
+
+    with _terminate_as_interrupt(), _stopping(outside), _writing():
+        if quiet:
+            result = run_scenario(loaded, output, **options)
+        else:
+            from rich.console import Console
+
+            with _progress(Console(stderr=True), solver.end_time) as update:
+                result = run_scenario(loaded, output, progress=update, **options)
     if not quiet:
         done = result.steps - (result.resumed_from[1] if result.resumed_from else 0)
         rate = done / result.wall_time if result.wall_time > 0 else float("inf")
@@ -335,7 +379,8 @@ def schema(
     if output is None:
         sys.stdout.write(text)
     else:
-        output.write_text(text)
+        with _writing(output):
+            output.write_text(text)
         if not quiet:
             _err(f"wrote {output}")
 
@@ -352,17 +397,10 @@ def expand(
 ):
     """Print the scenario with its generators, supports and selections written out as ordinary
     points, springs, rotational springs and loads (YAML that loads to the same scenario)."""
-    from .errors import ScenarioError
     from .scenario.generators import expanded_data, to_yaml
 
     loaded = _load(scenario, set_)  # every problem reported with its line, as by validate
-    try:
-        data = expanded_data(loaded.text, set_ or [])
-    except ScenarioError as exc:  # not reached for a file that loaded
-        _err(f"error: {scenario} is not a valid scenario:")
-        for problem in exc.problems:
-            _err(f"  {problem}")
-        raise typer.Exit(2) from None
+    data = expanded_data(loaded.text, set_ or [])  # (a ScenarioError here is not reached for a file that loaded)
     overrides = "".join(f" --set {item}" for item in set_ or [])
     header = (f"# Expanded by `fydik expand {scenario}{overrides}`: generators, supports and selections\n"
               "# written out as ordinary points, springs, rotational springs and loads.\n")
@@ -370,11 +408,8 @@ def expand(
     if output is None:
         sys.stdout.write(text)
     else:
-        try:
+        with _writing(output, reason_only=True):
             output.write_text(text, encoding="utf-8")
-        except OSError as exc:
-            _err(f"error: cannot write {output}: {exc.strerror or exc}")
-            raise typer.Exit(1) from None
         if not quiet:
             _err(f"wrote {output}")
 
@@ -416,21 +451,20 @@ def accuracy(
     from rich.table import Table
 
     from . import accuracy as acc
-    from .errors import RunError
 
     loaded = _load(scenario, set_)
     chosen = [m.strip() for m in methods.split(",") if m.strip()] if methods else None
     console = Console(stderr=True, quiet=quiet)
-    try:
-        with console.status("accuracy") as status:
-            study = acc.study(scenario, set_ or [], chosen, levels, end_time, repeat=3,
-                              progress=None if quiet else lambda text: status.update(f"running {text}"))
-    except acc.AccuracyError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
-    except RunError as exc:
-        _err(f"error: a run of the study failed: {exc}")
-        raise typer.Exit(1) from None
+    stopped = "interrupted: the accuracy study was stopped; nothing was written"
+    with _stopping(lambda signum: stopped):
+        try:
+            with console.status("accuracy") as status:
+                study = acc.study(scenario, set_ or [], chosen, levels, end_time, repeat=3,
+                                  progress=None if quiet else lambda text: status.update(f"running {text}"))
+        except RunError as exc:  # its partial file was in a temporary folder, gone now
+            raise RunError(f"a run of the study failed: {exc}") from None
+        except Interrupted as exc:  # likewise
+            raise Stopped(stopped, exc.signum) from None
     name = loaded.scenario.name
     out = Console()
     if not out.is_terminal:
@@ -480,11 +514,15 @@ def accuracy(
                       f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
                       f"about {choice.full_run_time:.3g} s. Chosen by the count of {acc.COST}, not by wall time: "
                       "the wall times of short runs are mostly noise", highlight=False)
-    csv_path = acc.write_csv(study, csv_ or Path(f"{name}-accuracy.csv"))
+    csv_path = csv_ or Path(f"{name}-accuracy.csv")
+    with _writing(csv_path):
+        csv_path = acc.write_csv(study, csv_path)
     if not quiet:
         _err(f"wrote {csv_path}")
     try:
-        plot_path = acc.plot(study, plot_ or Path(f"{name}-accuracy.png"))
+        plot_path = plot_ or Path(f"{name}-accuracy.png")
+        with _writing(plot_path):
+            plot_path = acc.plot(study, plot_path)
         if not quiet:
             _err(f"wrote {plot_path}")
     except ImportError:
@@ -543,43 +581,24 @@ def sweep(
     cases are skipped); a changed scenario is refused unless --replan. Collect the results
     with `fydik collect FOLDER` (into <name>-sweep.nc).
     """
-    import signal
-
-    from .errors import InvalidCases, ScenarioError, SweepError
+    from .errors import SweepError
     from .sweep import from_options, make_executor, run_sweep, select
     from .sweep.cases import calibrate
     from .sweep.executors import default_workers
-    from .sweep.report import failure_line, failures, invalid_lines, plan_lines, summary_rows
+    from .sweep.report import failure_line, failures, plan_lines, summary_rows
     from .sweep.snapshot import plan_in, read_snapshot, refusal, same_cases
 
-    try:
-        declared = from_options(grid or (), zip_ or (), sample or (), samples, seed, sampling, cases)
-        shard_pair = _shard(shard)
-        executor = make_executor(workers, dask, scheduler)
-        if list_ and not plan:
-            raise SweepError("--list goes with --plan (it lists the planned cases)")
-        base = _load(scenario, set_)
-        folder = output or Path(f"{base.scenario.name}-sweep")
-        the_plan, changed = plan_in(folder, scenario, set_ or [], declared, base)
-    except InvalidCases as exc:
-        for line in invalid_lines(exc):
-            _err(line)
-        raise typer.Exit(2) from None
-    except ScenarioError as exc:
-        _err(f"error: {scenario} is not a valid scenario:")
-        for problem in exc.problems:
-            _err(f"  {problem}")
-        raise typer.Exit(2) from None
-    except SweepError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
+    declared = from_options(grid or (), zip_ or (), sample or (), samples, seed, sampling, cases)
+    shard_pair = _shard(shard)
+    executor = make_executor(workers, dask, scheduler)
+    if list_ and not plan:
+        raise SweepError("--list goes with --plan (it lists the planned cases)")
+    base = _load(scenario, set_)
+    folder = output or Path(f"{base.scenario.name}-sweep")
+    the_plan, changed = plan_in(folder, scenario, set_ or [], declared, base)
     if plan:
-        try:
-            selection = select(the_plan, folder, shard_pair, retry_failed, force) if folder.is_dir() else None
-            snapshot = read_snapshot(folder) if changed else None
-        except SweepError as exc:
-            _err(f"error: {exc}")
-            raise typer.Exit(exc.exit_code) from None
+        selection = select(the_plan, folder, shard_pair, retry_failed, force) if folder.is_dir() else None
+        snapshot = read_snapshot(folder) if changed else None
         rate = calibrate(the_plan)
         why = default_workers()[1] if workers is None and dask is None and scheduler is None else None
         for line in plan_lines(the_plan, selection, rate, executor.workers, shard_pair, list_, why):
@@ -594,22 +613,18 @@ def sweep(
     console = Console(stderr=True)
     events = None if quiet else _SweepProgress(console)
     options = dict(shard=shard_pair, retry_failed=retry_failed, force=force, replan=replan)
-    with _terminate_as_interrupt():  # SIGTERM (scancel, a walltime limit) stops the sweep as Ctrl-C does
-        try:
-            if events is None:
-                outcome = run_sweep(the_plan, folder, executor, **options)
-            else:
-                with events:
-                    outcome = run_sweep(the_plan, folder, executor, events=events, **options)
-        except KeyboardInterrupt as exc:
-            signum = getattr(exc, "signum", None)
-            how = f" by {signal.Signals(signum).name}" if signum else ""
-            _err(f"interrupted{how}: the running cases were stopped; finished cases are in "
-                 f"{folder}/manifest*.jsonl: run the same command to resume")
-            raise typer.Exit(128 + signum if signum else 130) from None
-        except SweepError as exc:
-            _err(f"error: {exc}")
-            raise typer.Exit(exc.exit_code) from None
+
+    def stopped(signum):
+        return (f"interrupted{f' by {signal.Signals(signum).name}' if signum else ''}: the running cases were "
+                f"stopped; finished cases are in {folder}/manifest*.jsonl: run the same command to resume")
+
+    # SIGTERM (scancel, a walltime limit) stops the sweep as Ctrl-C does
+    with _terminate_as_interrupt(), _stopping(stopped):
+        if events is None:
+            outcome = run_sweep(the_plan, folder, executor, **options)
+        else:
+            with events:
+                outcome = run_sweep(the_plan, folder, executor, events=events, **options)
     for note in outcome.notes:
         _err(f"note: {note}")
     if quiet:
@@ -718,18 +733,11 @@ def collect(
 ):
     """Collect a sweep into one netCDF dataset with a `case` dimension, the swept values as
     coordinates, the metrics, and (when the cases share their topology) the time histories."""
-    from .errors import SweepError
     from .sweep.collect import collect as collect_sweep
 
     output = output or _collected_name(folder)
-    try:
+    with _writing(output):
         done = collect_sweep(folder, output, summaries)
-    except SweepError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
-    except OSError as exc:
-        _err(f"error: cannot write {output}: {exc}")
-        raise typer.Exit(1) from None
     what = "time histories and summaries" if done.histories else "summaries only"
     for manifest, line in done.torn:
         _err(f"note: {manifest} line {line} is an unfinished record (the last write of a killed driver): "
@@ -765,8 +773,7 @@ def _pictures():
     try:
         import matplotlib
     except ImportError:
-        _err("error: pictures need matplotlib: pip install 'fydik[plot]'")
-        raise typer.Exit(1) from None
+        raise NotInstalled("pictures need matplotlib: pip install 'fydik[plot]'") from None
     matplotlib.use("Agg")
 
 
@@ -774,13 +781,11 @@ def _open_result(path: Path):
     from . import open_result
 
     if not path.is_file():
-        _err(f"error: cannot read {path}: no such file")
-        raise typer.Exit(2)
+        raise PlotError(f"cannot read {path}: no such file")
     try:
         return open_result(path)
     except Exception as exc:  # noqa: BLE001 - netCDF4/xarray raise many kinds for a bad file
-        _err(f"error: {path} is not a readable netCDF file: {exc}")
-        raise typer.Exit(2) from None
+        raise PlotError(f"{path} is not a readable netCDF file: {exc}") from None
 
 
 @app.command()
@@ -812,21 +817,14 @@ def plot(
     """Draw a result: the structure at chosen times (springs coloured by force, elongation,
     damage or moment), time histories and the energy balance, into one PNG."""
     _pictures()
-    from .plot import PlotError, one_case, plot_result
+    from .plot import one_case, plot_result
 
     ds = _open_result(result)
     target = output or result.with_suffix(".png")
-    try:
-        with ds:
-            figure = plot_result(one_case(ds, case, str(result)), time_, color=color, broken=broken, scale=scale,
-                                 events=events, histories=history or (), energy=energy, structure=structure, dpi=dpi)
-            figure.savefig(target)
-    except PlotError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
-    except OSError as exc:
-        _err(f"error: cannot write {target}: {exc}")
-        raise typer.Exit(1) from None
+    with _writing(target), ds:
+        figure = plot_result(one_case(ds, case, str(result)), time_, color=color, broken=broken, scale=scale,
+                             events=events, histories=history or (), energy=energy, structure=structure, dpi=dpi)
+        figure.savefig(target)
     if not quiet:
         _err(f"wrote {target}")
 
@@ -852,35 +850,25 @@ def animate(
     colour scale covering every frame."""
     _pictures()
     from .animate import Movie
-    from .plot import PlotError, one_case
+    from .plot import one_case
 
     ds = _open_result(result)
     target = output or result.with_suffix(".gif")
-    try:
-        with ds:
-            movie = Movie(one_case(ds, case, str(result)), target, fps=fps, frames=frames, color=color,
-                          broken=broken, scale=scale, events=events, dpi=dpi)
-            if quiet:
-                movie.write()
-            else:
-                from rich.console import Console
-                from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, \
-                    TimeElapsedColumn, TimeRemainingColumn
+    with _stopping(lambda signum: f"interrupted; {target} holds the frames drawn so far"), _writing(target), ds:
+        movie = Movie(one_case(ds, case, str(result)), target, fps=fps, frames=frames, color=color,
+                      broken=broken, scale=scale, events=events, dpi=dpi)
+        if quiet:
+            movie.write()
+        else:
+            from rich.console import Console
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
+                TimeRemainingColumn
 
-                columns = (TextColumn("[bold]frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                           TextColumn("ETA"), TimeRemainingColumn())
-                with Progress(*columns, console=Console(stderr=True), refresh_per_second=4) as progress:
-                    task = progress.add_task("frames", total=len(movie.frames))
-                    movie.write(lambda done, total: progress.update(task, completed=done))
-    except KeyboardInterrupt:
-        _err(f"interrupted; {target} holds the frames drawn so far")
-        raise typer.Exit(130) from None
-    except PlotError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
-    except OSError as exc:
-        _err(f"error: cannot write {target}: {exc}")
-        raise typer.Exit(1) from None
+            columns = (TextColumn("[bold]frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                       TextColumn("ETA"), TimeRemainingColumn())
+            with Progress(*columns, console=Console(stderr=True), refresh_per_second=4) as progress:
+                task = progress.add_task("frames", total=len(movie.frames))
+                movie.write(lambda done, total: progress.update(task, completed=done))
     if not quiet:
         _err(f"wrote {target}: {len(movie.frames)} frames at {fps:g} fps")
 

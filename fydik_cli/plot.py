@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import FydikError
+from .errors import PlotError
 
 try:
     import matplotlib
@@ -73,16 +73,6 @@ _plasma = matplotlib.colormaps["plasma"]
 DAMAGE = ListedColormap(_plasma(np.linspace(0.0, 0.82, 256)), name="fydik_damage")
 PLAIN = "0.25"
 BROKEN_STYLE = {"colors": "0.55", "linestyles": (0, (3, 3)), "alpha": 0.7}
-
-
-class PlotError(FydikError):
-    """The file cannot answer the request (a missing variable, an unknown id, a bad option)."""
-
-    exit_code = 2
-
-    def __init__(self, message: str, exit_code: int = 2):
-        super().__init__(message)
-        self.exit_code = exit_code
 
 
 # --- reading the file --------------------------------------------------------------------

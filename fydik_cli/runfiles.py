@@ -22,24 +22,11 @@ import socket
 from datetime import datetime
 from pathlib import Path
 
-from .errors import FydikError, Problem, RunError
+from .errors import Busy, FydikError, PathError, Problem, RunError  # Busy, PathError: raised here
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 """The first bytes of every HDF5 (netCDF-4) file: what a partial output or a checkpoint
 starts with."""
-
-
-class PathError(FydikError):
-    """A path a run must not use (empty, a folder, the scenario itself, a file fydik did
-    not write, ...): bad input, refused before anything runs."""
-
-    exit_code = 2
-
-
-class Busy(RunError):
-    """Another process holds one of the run's files (`claim`)."""
-
-    exit_code = 1
 
 
 # --- 1. which paths a run may use -----------------------------------------------------

@@ -15,11 +15,12 @@ from pathlib import Path
 import numpy as np
 
 from .compile import CompiledScene, compile_scene
-from .engine.codes import ENERGIES, EVENTS_FULL
-from .errors import RunError
+from .engine.codes import ENERGIES
+from .errors import CheckpointError, Interrupted, RunError  # Interrupted: also importable from here
 from .scenario import LoadedScenario
 from .scenario.models import VARIABLES
 from .solvers import METHODS
+from .status import LARGEST_FORCE, STATUSES, WHERE, WHERE_ADAPTIVE, is_failure, step_advice
 
 BLOCK_SECONDS = 0.25
 PARALLEL_FROM_POINTS = 10_000
@@ -263,15 +264,16 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
 
 def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resume: bool, force: bool) -> RunResult:
     """`run`, once its files are checked and claimed."""
-    from .checkpoint import CheckpointError, Checkpointer, write_failure
+    from .checkpoint import Checkpointer, write_failure
     from .digest import Digest
     from .engine.rhs import measure
     from .cost import long_run_warning
     from .output import NetcdfWriter, provenance
+    from .resume import checkpoint_to_resume, continue_from, discard_stale
     from .stability import estimate, step_warning
 
     out = loaded.scenario.output
-    saved = _resumable(loaded, path, checkpoint, force, notice) if resume else None
+    saved = checkpoint_to_resume(loaded, path, checkpoint, force, notice) if resume else None
     compiled = compile_scene(loaded)
     variables = list(out.variables or VARIABLES)
     predicted = estimate(compiled)
@@ -296,11 +298,11 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
         attributes["solver_stable_step_estimate"] = predicted.step
     if saved is None:
         if checkpoint is not None:
-            _discard_stale(checkpoint.path, notice)
+            discard_stale(checkpoint.path, notice)
         _storage_notice(path, compiled, variables, out.precision, checkpoint, notice)
         writer = NetcdfWriter(path, compiled, variables, attributes, out.precision, out.compression)
     else:
-        writer = _continue(integrator, saved, path, compiled, variables, attributes, out, notice)
+        writer = continue_from(integrator, saved, path, compiled, variables, attributes, out, notice)
     started = wallclock.perf_counter()
     step = 0 if saved is None else saved.step
     last_frame = 0.0 if saved is None else saved.last_frame_time
@@ -337,7 +339,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
             integrator.drain_events(writer)
             writer.sync()  # the block's frames and events together, before a checkpoint counts them
             step += taken
-            if status not in (0, EVENTS_FULL):  # EVENTS_FULL: drained, go on
+            if is_failure(status):  # EVENTS_FULL is not: drained, go on
                 raise _failure(integrator, predicted, status, step, element)
             if recorded:
                 last_frame = float(frames.time[recorded - 1])
@@ -371,20 +373,17 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
             or writer.partial
         raise Interrupted(partial, t, saved_now or (checkpoints and checkpoints.saved),
                           interrupts.signum or getattr(exc, "signum", None), note) from None
-    except RunError as exc:
+    except RunError as exc:  # a checkpoint that could not be saved can still be resumed from the last one
         _count_steps(writer, integrator)
-        exc.partial = _abandon(writer, f"failed: {exc}")
-        if isinstance(exc, CheckpointError):
-            exc.checkpoint = checkpoints.saved if checkpoints is not None else None
-        raise
+        saved_last = checkpoints.saved if checkpoints is not None and isinstance(exc, CheckpointError) else None
+        raise exc.with_files(_abandon(writer, f"failed: {exc}"), saved_last) from None
     except (OSError, RuntimeError) as exc:
         if not _write_error(exc):
             _abandon(writer, "failed: internal error")
             raise
-        error = RunError(write_failure(exc, writer.partial))
-        error.partial = _abandon(writer, f"failed: {error}")
-        error.checkpoint = checkpoints.saved if checkpoints is not None else None
-        raise error from None
+        message = write_failure(exc, writer.partial)
+        raise RunError(message, partial=_abandon(writer, f"failed: {message}"),
+                       checkpoint=checkpoints.saved if checkpoints is not None else None) from None
     except BaseException:
         _abandon(writer, "failed: internal error")
         raise
@@ -395,10 +394,8 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
         metrics = _store_metrics(writer, loaded.scenario.metrics)
         final = writer.finish()
     except (OSError, RuntimeError) as exc:
-        error = RunError(write_failure(exc, writer.partial))
-        error.partial = writer.partial if writer.partial.exists() else None
-        error.checkpoint = checkpoints.saved if checkpoints is not None else None
-        raise error from None
+        raise RunError(write_failure(exc, writer.partial), partial=writer.partial if writer.partial.exists() else None,
+                       checkpoint=checkpoints.saved if checkpoints is not None else None) from None
     if checkpoints is not None:
         checkpoints.discard()
     elif saved is not None:  # resumed with checkpoints off: the one it came from is done with
@@ -426,17 +423,6 @@ def _count_steps(writer, integrator: _Integrator):
     accepted, rejected = integrator.counts()
     if accepted is not None:
         writer.ds.setncatts({"solver_accepted_steps": np.int64(accepted), "solver_rejected_steps": np.int64(rejected)})
-
-
-class Interrupted(Exception):
-    """The user stopped the run (Ctrl-C, or SIGTERM through `raise_interrupt`); the partial
-    file holds the frames so far, `checkpoint` (if any) the state to resume from, `signum`
-    the signal (None when not stopped by one), `note` why no checkpoint was written."""
-
-    def __init__(self, partial: Path, time: float, checkpoint: Path | None = None, signum: int | None = None,
-                 note: str | None = None):
-        self.partial, self.time, self.checkpoint, self.signum, self.note = partial, time, checkpoint, signum, note
-        super().__init__(f"interrupted at t = {time:g} s; frames so far are in {partial}")
 
 
 class SignalInterrupt(KeyboardInterrupt):
@@ -506,153 +492,6 @@ def _write_error(exc: BaseException) -> bool:
     return isinstance(exc, OSError) or "NetCDF" in str(exc) or "HDF" in str(exc)
 
 
-def _resumable(loaded: LoadedScenario, path: Path, settings, force: bool, notice):
-    """The checkpoint to resume from, checked against this run; CheckpointError saying why not."""
-    from .checkpoint import CheckpointError, changes, read
-    from .output import partial_path
-
-    partial = partial_path(path)
-    again = "run without --resume to start over"
-    if not settings.path.exists():
-        if path.exists() and not partial.exists():
-            raise CheckpointError(f"nothing to resume: the run is complete ({path}); {again}")
-        held = f" (the partial output {partial} has frames, but they cannot be continued without one)" \
-            if partial.exists() else ""
-        raise CheckpointError(f"no checkpoint at {settings.path}: nothing to resume{held}; {again}")
-    saved = read(settings.path)
-    changed = changes(saved, loaded)
-    if changed and not force:
-        raise CheckpointError(f"the scenario changed since the checkpoint {settings.path} was written: "
-                              f"{'; '.join(changed)}. Resuming would not give the run that was started: {again}, "
-                              f"or add --force to continue the saved state under the changed scenario")
-    if changed and notice is not None:
-        notice(f"--force: resuming under changes since the checkpoint: {'; '.join(changed)}")
-    if not partial.exists():
-        if path.exists():
-            raise CheckpointError(f"nothing to resume: the run is complete ({path}); {again}")
-        raise CheckpointError(f"the partial output {partial} is missing: the checkpoint alone cannot rebuild the "
-                              f"{saved.counters.get('frames', 0)} frames before t = {saved.time:g} s; {again}")
-    return saved
-
-
-def _continue(integrator: _Integrator, saved, path: Path, compiled: CompiledScene, variables, attributes: dict,
-              output, notice=None):
-    """Restore the checkpoint into the integrator and reopen the partial file after it,
-    once what the checkpoint vouches for is verified (output.verify_partial); a partial
-    file that cannot be continued in place (damaged after the checkpoint) is rebuilt from
-    its verified frames (`output`: the scenario's output settings, for the new file).
-    CheckpointError, saying what to do, when neither can be done."""
-    from datetime import datetime, timezone
-
-    from .checkpoint import CheckpointError
-    from .output import NetcdfWriter, PartialMismatch, partial_path, verify_partial
-
-    partial = partial_path(path)
-    again = "run without --resume to start over"
-    frames = saved.counters.get("frames", 0)
-    if saved.step > compiled.total_steps:
-        raise CheckpointError(f"the checkpoint is at step {saved.step}, beyond the end of this run "
-                              f"({compiled.total_steps} steps); {again}")
-    try:
-        integrator.restore(saved.arrays)
-    except ValueError as exc:
-        raise CheckpointError(f"the checkpoint does not fit this scenario ({exc}): its structure or method "
-                              f"changed, which even --force cannot continue; {again}") from None
-    if _in_use(partial):  # written by another program (fydik runs are kept out by the claim); asked before
-        # this process opens it: a failed open can leave HDF5's own lock behind
-        raise CheckpointError(f"the partial output {partial} is in use by another process: stop it or let it "
-                              "finish, then --resume") from None
-    try:
-        verified = verify_partial(partial, compiled, saved.counters, saved.checksums, saved.last_frame_time)
-    except PartialMismatch as exc:
-        raise CheckpointError(f"the partial output {partial} does not hold what the checkpoint vouches for "
-                              f"({exc}); {again}") from None
-    except Exception as exc:  # noqa: BLE001 - netCDF's errors on a damaged file are of many types
-        raise CheckpointError(
-            f"the partial output {partial} is unreadable ({type(exc).__name__}: {exc}): a run killed while writing "
-            f"can leave it so, and its {frames} frames up to the checkpoint (t = {saved.time:g} s) cannot be "
-            f"rebuilt from the checkpoint. If `h5clear -s {partial}` (HDF5 tools) makes it readable, --resume "
-            f"again; else {again}") from None
-    attributes = dict(attributes)
-    now = attributes.pop("history", "")
-    stamp = datetime.now(timezone.utc).isoformat(timespec="seconds")
-    resumed = now.split(" ", 1)[1] if " " in now else "fydik run"
-    line = f"{stamp} {resumed} --resume (from t = {saved.time:g} s, step {saved.step})"
-    writer = None
-    try:
-        writer = NetcdfWriter.reopen(path, compiled, variables, attributes, saved.counters, verified)
-        writer.add_history(line)
-        return writer
-    except ValueError as exc:
-        _close_quietly(writer)
-        raise CheckpointError(f"the partial output {partial} does not belong to the checkpoint ({exc}); "
-                              f"{again}") from None
-    except Exception as exc:  # noqa: BLE001 - readable, verified, but not writable in place: rebuilt
-        _close_quietly(writer)
-        damage = f"{type(exc).__name__}: {exc}"
-    try:
-        copied = NetcdfWriter.rebuild(path, compiled, variables, attributes, saved.counters, output.precision,
-                                      output.compression)
-        wrong = sorted(name for name, value in copied.sums.items() if verified.sums.get(name, value) != value)
-        if wrong:  # read differently from the verification: the failed attempt to append changed them
-            raise ValueError(f"{', '.join(wrong)} read back differently")
-        writer = NetcdfWriter.reopen(path, compiled, variables, attributes, saved.counters, copied)
-        writer.add_history(line)
-    except Exception as exc:  # noqa: BLE001 - reported with what can be done
-        _close_quietly(writer)
-        raise CheckpointError(f"the partial output {partial} cannot be continued ({damage}) nor written again from "
-                              f"its {frames} verified frames ({type(exc).__name__}: {exc}); {again}") from None
-    if notice is not None:
-        notice(f"the partial output {partial} was damaged after the checkpoint ({damage}): written again from its "
-               f"{frames} frames up to the checkpoint, verified against the checkpoint's checksums")
-    return writer
-
-
-def _close_quietly(writer):
-    if writer is not None:
-        try:
-            writer.ds.close()
-        except Exception:  # noqa: BLE001 - a damaged file: its error is the one reported
-            pass
-
-
-def _in_use(path: Path) -> bool:
-    """Another process holds the file locked (HDF5 locks the files it writes, with flock)."""
-    try:
-        import fcntl
-    except ImportError:
-        return False
-    try:
-        with open(path, "rb") as handle:
-            try:
-                fcntl.flock(handle.fileno(), fcntl.LOCK_SH | fcntl.LOCK_NB)
-            except BlockingIOError:
-                return True
-            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
-    except OSError:
-        return False
-    return False
-
-
-def _discard_stale(path: Path, notice):
-    """A fresh run replaces the partial file, so an earlier run's checkpoint is of no use."""
-    from .checkpoint import peek
-
-    if not path.exists():
-        return
-    found = peek(path)
-    if found is not None and notice is not None:
-        step, t, total = found
-        notice(f"discarding the checkpoint {path} of an earlier run (at t = {t:g} s, step {step} of {total}); "
-               "--resume would have continued it")
-    elif notice is not None:
-        notice(f"discarding the unreadable checkpoint {path} of an earlier run")
-    try:
-        path.unlink()
-    except OSError:
-        pass
-
-
 def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: str, checkpoint, notice):
     """Warn before the run when the output (uncompressed) and a checkpoint may not fit on their disks."""
     import shutil
@@ -682,86 +521,113 @@ def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: s
 
 
 def _failure(integrator: _Integrator, predicted, status: int, step: int, element: int) -> RunError:
-    from .engine.codes import DEGENERATE_SPRING, ENERGY_GROWTH, STEP_TOO_SMALL
-    from .engine.guard import G_FACTOR, G_KINETIC, G_LIMIT
-
-    compiled = integrator.compiled
-    t = integrator.time(step)
-    where = f"t = {t:g} s (step {step})"
-    if integrator.kind == "adaptive":
-        accepted, rejected = integrator.counts()
-        where = f"t = {t:g} s (after {accepted} accepted and {rejected} rejected steps)"
-    if status == DEGENERATE_SPRING:
-        return RunError(_degenerate(integrator, element, where))
-    if status == STEP_TOO_SMALL:
-        return RunError(f"dopri5 could not meet rtol = {compiled.rtol:g}, atol = {compiled.atol:g} at {where}: "
-                        f"the step fell below {compiled.step * 1e-12:.3g} s; loosen solver.rtol/atol, or look for "
-                        "a singular event (points meeting, a law with a jump)")
-    largest = _largest_force(integrator)
-    if status == ENERGY_GROWTH:
-        guard = integrator.guard
-        what = (f"the run blew up at {where}: its kinetic energy, {guard[G_KINETIC]:.3g} J, is more than "
-                f"{guard[G_FACTOR]:g} times all the energy the initial state, the loads and the supports put "
-                f"in (limit {guard[G_LIMIT]:.3g} J)")
-    else:
-        what = f"the state became non-finite at {where}"
-    return RunError(f"{what}{largest}; {_advice(compiled, predicted)}")
+    """The RunError of a failed kernel status: its message and advice from status.STATUSES,
+    filled in with the facts of this run."""
+    return RunError(STATUSES[status].text(FailureFacts(integrator, predicted, step, element)))
 
 
-def _degenerate(integrator: _Integrator, spring: int, where: str) -> str:
-    """The message of DEGENERATE_SPRING: which spring, how short it was, why that stops the run."""
-    from .engine.codes import DEGENERATE_FRACTION
+class FailureFacts:
+    """The facts of a failed block that the templates of status.STATUSES name (status.py
+    lists them), each computed only when a template asks for it: the largest force costs
+    a force evaluation, and the collapsed spring's facts exist only for DEGENERATE_SPRING.
+    `step` is the step reached, `element` the index the kernel returned (-1: none)."""
 
-    compiled = integrator.compiled
-    sc, n = compiled.scene, compiled.n_points
-    i, j = int(sc.spring_i[spring]), int(sc.spring_j[spring])
-    state = integrator.state
-    length = math.hypot(state[j] - state[i], state[n + j] - state[n + i])
-    return (f"spring '{compiled.spring_ids[spring]}' collapsed at {where}: in an evaluation of this step it was "
-            f"shorter than {math.sqrt(sc.degenerate_length2):.3g} m, {DEGENERATE_FRACTION:g} of the shortest rest "
-            f"length in the scene (its own is {sc.spring_rest[spring]:.3g} m; at the start of the step it was "
-            f"{length:.3g} m long): its two points nearly coincide and its direction is lost in round-off; the "
-            f"structure has collapsed there (a load beyond what it carries, a step far too large, or a point "
-            f"driven onto another)")
+    def __init__(self, integrator: _Integrator, predicted, step: int, element: int):
+        self._integrator, self._predicted, self._step, self._element = integrator, predicted, step, element
+        self._compiled = integrator.compiled
 
+    def __getitem__(self, name: str):
+        if not isinstance(getattr(type(self), name, None), property):
+            raise KeyError(name)
+        return getattr(self, name)
 
-def _largest_force(integrator: _Integrator) -> str:
-    """', the largest force is in spring ...' at the integrator's current state."""
-    from .engine.rhs import measure
+    @property
+    def where(self) -> str:
+        t = self._integrator.time(self._step)
+        accepted, rejected = self._integrator.counts()
+        if accepted is None:
+            return WHERE.format(time=t, step=self._step)
+        return WHERE_ADAPTIVE.format(time=t, accepted=accepted, rejected=rejected)
 
-    sc = integrator.compiled.scene
-    if sc.spring_i.size == 0:
-        return ""
-    force = np.zeros(sc.spring_i.size)
-    empty = np.zeros(0)
-    with np.errstate(all="ignore"):
-        measure(sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty,
-                empty)
-        magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
-    s = int(np.argmax(magnitude))
-    if magnitude[s] < 0:
-        return ""
-    return f"; the largest force is in spring '{integrator.compiled.spring_ids[s]}' ({force[s]:.3g} N)"
+    @property
+    def largest_force(self) -> str:
+        """The largest spring force at the integrator's current state, or '' (no spring, none finite)."""
+        from .engine.rhs import measure
 
+        integrator = self._integrator
+        sc = self._compiled.scene
+        if sc.spring_i.size == 0:
+            return ""
+        force = np.zeros(sc.spring_i.size)
+        empty = np.zeros(0)
+        with np.errstate(all="ignore"):
+            measure(sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty,
+                    empty)
+            magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
+        s = int(np.argmax(magnitude))
+        if magnitude[s] < 0:
+            return ""
+        return LARGEST_FORCE.format(spring=self._compiled.spring_ids[s], force=force[s])
 
-def _advice(compiled: CompiledScene, predicted) -> str:
-    from .stability import BEYOND_FLOATS
+    @property
+    def step_advice(self) -> str:
+        c = self._compiled
+        return step_advice(c.method, c.step, self._predicted, c.rtol, c.atol)
 
-    method, h = compiled.method, compiled.step
-    if predicted.adaptive:
-        return (f"dopri5 keeps its error within rtol/atol only for accepted steps: tighten solver.rtol "
-                f"(now {compiled.rtol:g}) and solver.atol (now {compiled.atol:g}), or lower solver.step")
-    if predicted.beyond_floats:
-        return f"no step is stable: {BEYOND_FLOATS}; check the masses, stiffnesses and damping"
-    if predicted.never:
-        return (f"{method} is never stable for an undamped oscillation (its energy grows at every step): "
-                "use solver.method=rk4 or verlet, or damp every point")
-    if h > predicted.step:
-        return (f"the step h = {h:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
-                f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}")
-    return (f"the step h = {h:g} is within the stable step of {method} estimated at the initial state "
-            f"({predicted.step_text(at_least=h)} s), so the structure has probably stiffened since (large "
-            f"deformation, a stiffening law, growing tension): try a smaller solver.step, e.g. {h / 4:g}")
+    @property
+    def spring(self) -> str:
+        return self._compiled.spring_ids[self._element]
+
+    @property
+    def rest_length(self) -> float:
+        return float(self._compiled.scene.spring_rest[self._element])
+
+    @property
+    def length(self) -> float:
+        """The spring's length at the start of the failed step."""
+        sc, n, state = self._compiled.scene, self._compiled.n_points, self._integrator.state
+        i, j = int(sc.spring_i[self._element]), int(sc.spring_j[self._element])
+        return math.hypot(state[j] - state[i], state[n + j] - state[n + i])
+
+    @property
+    def limit(self) -> float:
+        return math.sqrt(self._compiled.scene.degenerate_length2)
+
+    @property
+    def fraction(self) -> float:
+        from .engine.codes import DEGENERATE_FRACTION
+
+        return DEGENERATE_FRACTION
+
+    @property
+    def kinetic(self) -> float:
+        from .engine.guard import G_KINETIC
+
+        return float(self._integrator.guard[G_KINETIC])
+
+    @property
+    def factor(self) -> float:
+        from .engine.guard import G_FACTOR
+
+        return float(self._integrator.guard[G_FACTOR])
+
+    @property
+    def energy_limit(self) -> float:
+        from .engine.guard import G_LIMIT
+
+        return float(self._integrator.guard[G_LIMIT])
+
+    @property
+    def rtol(self) -> float:
+        return self._compiled.rtol
+
+    @property
+    def atol(self) -> float:
+        return self._compiled.atol
+
+    @property
+    def step_floor(self) -> float:
+        return self._compiled.step * 1e-12
 
 
 def simulate(loaded: LoadedScenario, progress: bool | Callable[[float, int], None] = False):

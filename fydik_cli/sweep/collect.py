@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import SweepError
+from ..errors import SweepError, UnreadableCase
 from ..scenario.metrics import RESERVED
 from .declare import show
 from .manifest import CaseRecord, scan_manifests
@@ -99,10 +99,6 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
         raise
     os.replace(partial, output)
     return Collected(output, len(chosen), histories, reason if not histories else None, left_out, manifests.torn)
-
-
-class UnreadableCase(SweepError):
-    """A finished case's file cannot be read (damaged, truncated)."""
 
 
 def _unreadable(folder: Path, cases: list[tuple["_Case", Exception]]) -> UnreadableCase:

@@ -21,7 +21,7 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-from ..errors import SweepError
+from ..errors import FolderBusy
 
 try:
     import fcntl
@@ -30,12 +30,6 @@ except ImportError:  # Windows
 
 SWEEP_LOCK = "sweep.lock"
 PLAN_LOCK = "plan.lock"
-
-
-class FolderBusy(SweepError):
-    """Another driver runs these cases now."""
-
-    exit_code = 1
 
 
 def shard_lock_name(shard: tuple[int, int]) -> str:

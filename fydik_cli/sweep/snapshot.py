@@ -17,7 +17,7 @@ import json
 import os
 from pathlib import Path
 
-from ..errors import SweepError
+from ..errors import PlanChanged, SweepError
 from .cases import Plan, PlannedCase, Template, file_digest, make_plan
 from .declare import override
 
@@ -26,10 +26,6 @@ FORMAT = "fydik-sweep-2"
 FORMATS = ("fydik-sweep-1", FORMAT)
 """fydik-sweep-1 (before snapshots) lists the cases only: its folders are compared by case ids."""
 MAX_DIFF_LINES = 8
-
-
-class PlanChanged(SweepError):
-    """The folder's sweep was planned from other inputs, and its cases differ."""
 
 
 def describe(plan: Plan) -> dict:

@@ -75,9 +75,8 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
             # that stopped part-way looks like a real outcome and is not one (NaN in `collect`)
             record.status, record.error = "failed", str(exc)
             record.metrics = dict.fromkeys(m.name for m in loaded.scenario.metrics)
-            partial = getattr(exc, "partial", None)
-            if partial is not None and Path(partial).exists():  # kept to look at, not measured
-                os.replace(partial, folder / f"{task.id}.partial.nc")
+            if exc.partial is not None and Path(exc.partial).exists():  # kept to look at, not measured
+                os.replace(exc.partial, folder / f"{task.id}.partial.nc")
         else:
             record.metrics = dict(result.metrics)  # computed by the run, as it stored them in its file
             os.replace(result.path, folder / f"{task.id}.nc")
