@@ -130,13 +130,12 @@ class Stopped(FydikError):
     """Ctrl-C, or a signal (`signum`: SIGTERM from a batch system's stop or `kill`), stopped
     a command. Exit code 130 (as a shell reports Ctrl-C), or 128 + the signal."""
 
+    exit_code = 130
+
     def __init__(self, message: str, signum: int | None = None):
         super().__init__(message)
         self.signum = signum
-
-    @property
-    def exit_code(self) -> int:
-        return 128 + self.signum if self.signum else 130
+        self.exit_code = 128 + signum if signum else 130
 
 
 class Interrupted(Stopped):
