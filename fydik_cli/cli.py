@@ -17,7 +17,7 @@ from .errors import (FydikError, InvalidCases, Interrupted, NotInstalled, Option
                      ScenarioError, Stopped)
 
 
-class _Command(TyperCommand):
+class HandledCommand(TyperCommand):
     """Every command runs inside `_failures`: the one place where an error becomes its
     message and its exit code."""
 
@@ -27,10 +27,10 @@ class _Command(TyperCommand):
 
 
 class _App(typer.Typer):
-    """typer.Typer whose commands are `_Command`s (tests/test_cli.py checks every one is)."""
+    """typer.Typer whose commands are `HandledCommand`s (tests/test_cli_failures.py checks every one is)."""
 
     def command(self, *args, **kwargs):
-        kwargs["cls"] = kwargs.get("cls") or _Command
+        kwargs["cls"] = kwargs.get("cls") or HandledCommand
         return super().command(*args, **kwargs)
 
 
@@ -379,7 +379,7 @@ def schema(
     if output is None:
         sys.stdout.write(text)
     else:
-        with _writing(output):
+        with _writing(output, reason_only=True):
             output.write_text(text)
         if not quiet:
             _err(f"wrote {output}")
