@@ -9,18 +9,18 @@ CheckpointError that says what to do (docs/checkpoints.md).
 """
 from __future__ import annotations
 
+from datetime import datetime, timezone
 from pathlib import Path
 
+from .checkpoint import changes, peek, read
 from .errors import CheckpointError
+from .output import NetcdfWriter, PartialMismatch, partial_path, verify_partial
 
 AGAIN = "run without --resume to start over"
 
 
 def checkpoint_to_resume(loaded, path: Path, settings, force: bool, notice=None):
     """The checkpoint to resume from, checked against this run; CheckpointError saying why not."""
-    from .checkpoint import changes, read
-    from .output import partial_path
-
     partial = partial_path(path)
     if not settings.path.exists():
         if path.exists() and not partial.exists():
@@ -50,10 +50,6 @@ def continue_from(integrator, saved, path: Path, compiled, variables, attributes
     file that cannot be continued in place (damaged after the checkpoint) is rebuilt from
     its verified frames (`output`: the scenario's output settings, for the new file).
     CheckpointError, saying what to do, when neither can be done."""
-    from datetime import datetime, timezone
-
-    from .output import NetcdfWriter, PartialMismatch, partial_path, verify_partial
-
     partial = partial_path(path)
     frames = saved.counters.get("frames", 0)
     if saved.step > compiled.total_steps:
@@ -142,8 +138,6 @@ def in_use(path: Path) -> bool:
 
 def discard_stale(path: Path, notice):
     """A fresh run replaces the partial file, so an earlier run's checkpoint is of no use."""
-    from .checkpoint import peek
-
     if not path.exists():
         return
     found = peek(path)
