@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .engine import codes
+from .stability import BEYOND_FLOATS
 
 
 @dataclass(frozen=True)
@@ -91,8 +92,6 @@ def is_failure(code: int) -> bool:
 def step_advice(method: str, step: float, predicted, rtol: float, atol: float) -> str:
     """What to change when a run blew up or went non-finite, from the stable-step estimate
     `predicted` (stability.StableStep) of `method` with the step `step`."""
-    from .stability import BEYOND_FLOATS
-
     if predicted.adaptive:
         return (f"dopri5 keeps its error within rtol/atol only for accepted steps: tighten solver.rtol "
                 f"(now {rtol:g}) and solver.atol (now {atol:g}), or lower solver.step")
