@@ -17,7 +17,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "fydik_cli"
 
 INTERNAL = {
     "fydik_cli.scenario.tables._Unreadable": "raised and caught inside tables.py, reported as a Problem",
-    "fydik_cli.scenario.generators._GenError": "raised and caught inside generators.py, reported as a Problem",
+    "fydik_cli.scenario.builders.built.BuildError": "raised by the generator builders, caught by scenario/expand.py "
+                                                    "and reported as a Problem with its place in the generator",
     "fydik_cli.scenario.overrides._PathError": "raised and caught inside overrides.py, reported as a Problem",
     "fydik_cli.scenario.yamlsource._Bad": "raised and caught inside yamlsource.py, reported as a Problem",
     "fydik_cli.expressions.ExpressionError": "a ValueError of the expression evaluator; the scenario loader "
