@@ -44,7 +44,7 @@ def test_each_row_is_the_code_of_its_name():
 
 def test_failures_have_a_message_and_the_others_do_not_stop_the_run():
     assert not is_failure(codes.OK) and not is_failure(codes.EVENTS_FULL)
-    for code, status in STATUSES.items():
+    for status in STATUSES.values():
         if status.failure:
             assert status.message, status.name
 
