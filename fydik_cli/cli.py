@@ -197,6 +197,13 @@ def run(
                                 help="Save a checkpoint every N steps (500), every TIME of wall time (30s, 5min, "
                                      "2h) or never (off); replaces output.checkpoint's intervals (default: "
                                      "every 30 s).")] = None,
+    view_: Annotated[bool, typer.Option("--view", help="Watch the run in the web browser as it computes (fydik "
+                     "view --follow on its partial file, in a process of its own); after the run the viewer goes "
+                     "on until Ctrl-C.")] = False,
+    view_port: Annotated[int, typer.Option("--view-port", min=0, max=65535, help="With --view: the port on "
+                         "127.0.0.1 (0: a free one).")] = 0,
+    browser: Annotated[bool, typer.Option("--browser/--no-browser", help="With --view: open the page in the web "
+                       "browser.")] = True,
 ):
     """Run a scenario and write its time history to netCDF.
 
@@ -209,9 +216,10 @@ def run(
     checkpoint path the run must not use (a folder, the scenario, a file fydik did not
     write) is refused before anything runs (exit code 2).
     """
+    from contextlib import nullcontext
+
     from .checkpoint import parse_every, settings as checkpoint_settings
-    from .output import output_path
-    from .runner import run as run_scenario
+    from .output import output_path, partial_path
 
     if threads_short is not None:
         _warn(DEPRECATED_SHORT_FLAGS["run"]["-t"])
@@ -221,10 +229,21 @@ def run(
     if checkpoint_every is not None:
         parse_every(checkpoint_every)
     loaded = _load(scenario, (set_ or []) + ([f"solver.threads={threads}"] if threads else []))
-    solver = loaded.scenario.solver
     path = output_path(loaded, output)
     checkpoint = checkpoint_settings(loaded.scenario.output, path, checkpoint_every)
     options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
+    watching = _live_view(partial_path(path), view_port, browser, quiet) if view_ \
+        else nullcontext()
+    with watching, _failures(scenario):  # the error printed while the viewer still runs (it says how it ends)
+        _run_and_report(loaded, output, quiet, options, checkpoint)
+
+
+def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
+    """The run of `fydik run` and what it prints (the summary); its errors go to the one
+    failure handler, with the exit codes documented there."""
+    from .runner import run as run_scenario
+
+    solver = loaded.scenario.solver
 
     def outside(signum):  # stopped while compiling or preparing, or finishing (in the loop: Interrupted)
         return (f"interrupted{' by SIGTERM' if signum == signal.SIGTERM else ''} outside the time loop "
@@ -871,6 +890,261 @@ def animate(
                 movie.write(lambda done, total: progress.update(task, completed=done))
     if not quiet:
         _err(f"wrote {target}: {len(movie.frames)} frames at {fps:g} fps")
+
+
+# --- the viewer and the export -----------------------------------------------------------
+
+ExportFormat = _one_of("ExportFormat", "vtu", "xdmf")   # export.FORMATS
+
+
+def _viewer_parts():
+    """starlette, uvicorn, websockets, matplotlib (the `view` extra): a clear message when one is
+    missing. Looked up, not imported: `fydik run --view` pays nothing for them (its viewer does)."""
+    from importlib.util import find_spec
+
+    for name in ("starlette", "uvicorn", "websockets", "matplotlib"):  # (matplotlib: plot.py's colour maps)
+        if find_spec(name) is None:
+            _err(f"error: the viewer needs {name}: pip install 'fydik[view]'")
+            raise typer.Exit(1)
+
+
+def _viewed_case(path: Path, case: str | None) -> int | None:
+    """The `case` coordinate value of --case (by index, case_id or swept values), checked
+    as fydik plot checks it; None for one run's file or no --case."""
+    from .plot import PlotError, one_case
+
+    ds = _open_result(path)
+    with ds:
+        if "case" not in ds.dims:
+            if case is not None:
+                _err(f"error: --case {case}: {path} is one run, not a collected sweep (fydik collect)")
+                raise typer.Exit(2)
+            return None
+        if "x" not in ds.variables:
+            _err(f"error: {path} holds the summaries of {ds.sizes['case']} cases only (no time histories): view a "
+                 "case from its own file in the sweep folder (<case_id>.nc)")
+            raise typer.Exit(2)
+        try:
+            return int(one_case(ds, case or str(int(ds["case"].values[0])), str(path))["case"])
+        except PlotError as exc:
+            _err(f"error: {exc}")
+            raise typer.Exit(exc.exit_code) from None
+
+
+@app.command()
+def view(
+    result: Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run), a partial file to "
+                                           "follow (--follow), or a collected sweep (fydik collect).",
+                                           show_default=False)],
+    follow: Annotated[bool, typer.Option("--follow", help="Follow a run going on elsewhere: show new "
+                      "frames as it writes them into its partial file (<name>.partial.nc), and go on after it "
+                      "ends (renamed to its final name), fails or is resumed.")] = False,
+    port: Annotated[int, typer.Option("--port", "-p", min=0, max=65535, help="Port on 127.0.0.1 (0: a free "
+                                      "one).")] = 0,
+    browser: Annotated[bool, typer.Option("--browser/--no-browser", help="Open the page in the web browser.")] = True,
+    case: CaseOption = None,
+    html: Annotated[Optional[Path], typer.Option("--html", metavar="FILE", help="Instead of serving, write one "
+                    "self-contained HTML file with the frames embedded (subsampled to stay under --max-size).")]
+    = None,
+    max_size: Annotated[float, typer.Option("--max-size", metavar="MB", min=1, help="With --html: the largest "
+                        "file to write, in MB; frames are subsampled evenly to fit.")] = 50.0,
+    quiet: QuietOption = False,
+):
+    """Look at a result in the web browser: the structure over time (springs coloured by
+    force, elongation or damage, rotational springs by moment), time histories of any
+    element by clicking it, the energy balance; a running simulation with --follow; a
+    collected sweep case by case. Serves on 127.0.0.1 until Ctrl-C (docs/viewer.md)."""
+    _viewer_parts()
+    if follow:
+        from .view.source import final_path, reading_without_locks
+
+        if html is not None:
+            _err("error: --html writes a finished file's frames: it does not go with --follow")
+            raise typer.Exit(2)
+        if not reading_without_locks():
+            _err("error: HDF5 was started with file locking on: set HDF5_USE_FILE_LOCKING=FALSE to follow a run")
+            raise typer.Exit(2)
+        if not (result.exists() or final_path(result).exists() or ".partial." in result.name):
+            _err(f"error: cannot follow {result}: no such file (a run writes <name>.partial.nc while it runs)")
+            raise typer.Exit(2)
+        if result.exists() and result.is_dir():
+            _err(f"error: cannot follow {result}: it is a folder")
+            raise typer.Exit(2)
+        chosen = None
+    else:
+        chosen = _viewed_case(result, case)
+    from .plot import PlotError
+    from .view.source import FileSource, SourceError
+
+    try:
+        source = FileSource(result, follow=follow, case=chosen)
+        if html is not None:
+            from .view.standalone import write_html
+
+            written = write_html(source, html, int(max_size * 1e6))
+            if not quiet:
+                _err(f"wrote {html}: {written.frames} of {written.total} frames, {written.size / 1e6:.1f} MB"
+                     + (f" (subsampled to stay under {max_size:g} MB)" if written.frames < written.total else ""))
+            return
+        if not follow:
+            from .view.scene import describe
+
+            describe(source.dataset(), source.refresh(), light=True)  # a file the viewer cannot show: said now
+    except (PlotError, SourceError) as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(2) from None
+    except KeyError as exc:
+        _err(f"error: {result} has no {exc}: is it a fydik result?")
+        raise typer.Exit(2) from None
+    except OSError as exc:
+        _err(f"error: cannot write {html}: {exc}")
+        raise typer.Exit(1) from None
+    _serve(source, port, browser, quiet, _inherited_socket())
+
+
+def _live_view(partial: Path, port: int, browser: bool, quiet: bool):
+    """`fydik run --view`: a viewer following the run's partial file, in a child process of its
+    own (its reads then cost the run no interpreter time, and it reads without HDF5's file
+    locks without turning them off for the run's writer), on a socket opened here (so the
+    URL is known at once). After the run it goes on until Ctrl-C; an interrupted run stops it."""
+    import os
+    import subprocess
+    from contextlib import contextmanager
+
+    _viewer_parts()
+    sock = _listen(port)
+    url = f"http://127.0.0.1:{sock.getsockname()[1]}/"
+
+    @contextmanager
+    def context():
+        env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE", VIEW_SOCKET: str(sock.fileno())}
+        child = subprocess.Popen([sys.executable, "-m", "fydik_cli", "view", "--follow", str(partial), "--no-browser",
+                                  "-q"], pass_fds=[sock.fileno()], env=env,
+                                 stdout=subprocess.DEVNULL, start_new_session=True)  # Ctrl-C here is the run's
+        sock.close()
+        typer.echo(url)
+        if not quiet:
+            _err(f"viewing the run at {url}")
+        if browser:
+            import webbrowser
+
+            webbrowser.open(url)
+        interrupted = False
+        try:
+            yield url
+        except typer.Exit as exc:
+            interrupted = exc.exit_code >= 128
+            raise
+        finally:
+            try:
+                if not interrupted and child.poll() is None:
+                    _err(f"the run has ended; the viewer goes on at {url}: Ctrl-C to stop")
+                    child.wait()
+            except KeyboardInterrupt:
+                pass
+            finally:
+                _stop(child)
+    return context()
+
+
+def _stop(child):
+    import signal
+    import subprocess
+
+    if child.poll() is None:
+        child.send_signal(signal.SIGINT)  # uvicorn's graceful shutdown
+        try:
+            child.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            child.kill()
+            child.wait()
+
+
+def _listen(port: int):
+    from .view import listening_socket
+
+    try:
+        return listening_socket(port)
+    except OSError as exc:
+        _err(f"error: cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}")
+        raise typer.Exit(2 if port else 1) from None
+
+
+VIEW_SOCKET = "FYDIK_VIEW_SOCKET"
+"""`fydik run --view` hands its viewer the listening socket's descriptor in this variable."""
+
+
+def _inherited_socket() -> int | None:
+    import os
+
+    fd = os.environ.pop(VIEW_SOCKET, None)
+    return int(fd) if fd and fd.isdigit() else None
+
+
+def _serve(source, port: int, browser: bool, quiet: bool, fd: int | None = None):
+    """Serve the viewer of `source` until Ctrl-C (exit code 130, as any interrupted command)."""
+    import socket
+
+    from .view.server import serve
+
+    sock = socket.socket(fileno=fd) if fd is not None else _listen(port)
+    url = f"http://127.0.0.1:{sock.getsockname()[1]}/"
+
+    def ready():
+        typer.echo(url)  # on standard output, even with -q: the one thing a script needs
+        if not quiet:
+            _err(f"viewing {source.path}: Ctrl-C to stop")
+        if browser:
+            import webbrowser
+
+            webbrowser.open(url)
+    try:
+        serve(source, sock, on_ready=ready)
+    except KeyboardInterrupt:
+        if not quiet:
+            _err("stopped")
+        raise typer.Exit(130) from None
+    finally:
+        source.close()
+
+
+@app.command()
+def export(
+    result: ResultArg,
+    format_: Annotated[ExportFormat, typer.Option("--format", "-f", callback=_plain, help="vtu: a ParaView time "
+                       "series (.pvd, one .vtu per frame); xdmf: one .xdmf with one .h5 holding every frame "
+                       "(the mesh once: better for long or large runs).")] = "vtu",
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Folder to write into (default: "
+                      "<result name>-vtu or -xdmf beside the result).")] = None,
+    case: CaseOption = None,
+    quiet: QuietOption = False,
+):
+    """Export a result for ParaView (and pyvista): points as points, springs as line cells,
+    rotational springs as vertex cells at their centre point; point data displacement and
+    velocity, cell data spring force, elongation, damage (and moment, rotation)."""
+    try:
+        import meshio  # noqa: F401
+    except ImportError:
+        _err("error: the export needs meshio: pip install 'fydik[view]'")
+        raise typer.Exit(1) from None
+    from .export import export_result
+    from .plot import PlotError, one_case
+
+    ds = _open_result(result)
+    target = output or result.with_name(f"{result.stem}-{format_}")
+    try:
+        with ds:
+            written = export_result(one_case(ds, case, str(result)), target, format_)
+    except PlotError as exc:
+        _err(f"error: {exc}")
+        raise typer.Exit(exc.exit_code) from None
+    except OSError as exc:
+        _err(f"error: cannot write {target}: {exc.strerror or exc}")
+        raise typer.Exit(1) from None
+    if written.note:
+        _err(f"note: {written.note}")
+    if not quiet:
+        _err(f"wrote {written.index}: {written.frames} frames (open it in ParaView)")
 
 
 def main():
