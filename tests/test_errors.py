@@ -25,6 +25,8 @@ INTERNAL = {
                                              "turns it into a Problem with its place in the YAML",
     "fydik_cli.output.PartialMismatch": "a ValueError of output.verify_partial; resume.py turns it into a "
                                         "CheckpointError",
+    "fydik_cli.view.source.SourceError": "the viewer's reader: caught by view/source.py and view/server.py (the "
+                                         "page asks again); it reaches no user as an exit",
     "fydik_cli.runner.SignalInterrupt": "a KeyboardInterrupt raised by the SIGTERM handler: the mechanism of a "
                                         "stop, which the runner and the CLI turn into Interrupted / Stopped",
 }
