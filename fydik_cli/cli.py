@@ -904,31 +904,24 @@ def _viewer_parts():
 
     for name in ("starlette", "uvicorn", "websockets", "matplotlib"):  # (matplotlib: plot.py's colour maps)
         if find_spec(name) is None:
-            _err(f"error: the viewer needs {name}: pip install 'fydik[view]'")
-            raise typer.Exit(1)
+            raise NotInstalled(f"the viewer needs {name}: pip install 'fydik[view]'")
 
 
 def _viewed_case(path: Path, case: str | None) -> int | None:
     """The `case` coordinate value of --case (by index, case_id or swept values), checked
     as fydik plot checks it; None for one run's file or no --case."""
-    from .plot import PlotError, one_case
+    from .plot import one_case
 
     ds = _open_result(path)
     with ds:
         if "case" not in ds.dims:
             if case is not None:
-                _err(f"error: --case {case}: {path} is one run, not a collected sweep (fydik collect)")
-                raise typer.Exit(2)
+                raise OptionError(f"--case {case}: {path} is one run, not a collected sweep (fydik collect)")
             return None
         if "x" not in ds.variables:
-            _err(f"error: {path} holds the summaries of {ds.sizes['case']} cases only (no time histories): view a "
-                 "case from its own file in the sweep folder (<case_id>.nc)")
-            raise typer.Exit(2)
-        try:
-            return int(one_case(ds, case or str(int(ds["case"].values[0])), str(path))["case"])
-        except PlotError as exc:
-            _err(f"error: {exc}")
-            raise typer.Exit(exc.exit_code) from None
+            raise PlotError(f"{path} holds the summaries of {ds.sizes['case']} cases only (no time histories): view "
+                            "a case from its own file in the sweep folder (<case_id>.nc)")
+        return int(one_case(ds, case or str(int(ds["case"].values[0])), str(path))["case"])
 
 
 @app.command()
@@ -959,21 +952,16 @@ def view(
         from .view.source import final_path, reading_without_locks
 
         if html is not None:
-            _err("error: --html writes a finished file's frames: it does not go with --follow")
-            raise typer.Exit(2)
+            raise OptionError("--html writes a finished file's frames: it does not go with --follow")
         if not reading_without_locks():
-            _err("error: HDF5 was started with file locking on: set HDF5_USE_FILE_LOCKING=FALSE to follow a run")
-            raise typer.Exit(2)
+            raise OptionError("HDF5 was started with file locking on: set HDF5_USE_FILE_LOCKING=FALSE to follow a run")
         if not (result.exists() or final_path(result).exists() or ".partial." in result.name):
-            _err(f"error: cannot follow {result}: no such file (a run writes <name>.partial.nc while it runs)")
-            raise typer.Exit(2)
+            raise OptionError(f"cannot follow {result}: no such file (a run writes <name>.partial.nc while it runs)")
         if result.exists() and result.is_dir():
-            _err(f"error: cannot follow {result}: it is a folder")
-            raise typer.Exit(2)
+            raise OptionError(f"cannot follow {result}: it is a folder")
         chosen = None
     else:
         chosen = _viewed_case(result, case)
-    from .plot import PlotError
     from .view.source import FileSource, SourceError
 
     try:
@@ -981,7 +969,8 @@ def view(
         if html is not None:
             from .view.standalone import write_html
 
-            written = write_html(source, html, int(max_size * 1e6))
+            with _writing(html):
+                written = write_html(source, html, int(max_size * 1e6))
             if not quiet:
                 _err(f"wrote {html}: {written.frames} of {written.total} frames, {written.size / 1e6:.1f} MB"
                      + (f" (subsampled to stay under {max_size:g} MB)" if written.frames < written.total else ""))
@@ -990,15 +979,12 @@ def view(
             from .view.scene import describe
 
             describe(source.dataset(), source.refresh(), light=True)  # a file the viewer cannot show: said now
-    except (PlotError, SourceError) as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(2) from None
+    except SourceError as exc:  # the viewer's own (internal) error: the file cannot be shown
+        raise PlotError(str(exc)) from None
     except KeyError as exc:
-        _err(f"error: {result} has no {exc}: is it a fydik result?")
-        raise typer.Exit(2) from None
+        raise PlotError(f"{result} has no {exc}: is it a fydik result?") from None
     except OSError as exc:
-        _err(f"error: cannot write {html}: {exc}")
-        raise typer.Exit(1) from None
+        raise PlotError(f"cannot read {result}: {exc.strerror or exc}", exit_code=1) from None
     _serve(source, port, browser, quiet, _inherited_socket())
 
 
@@ -1065,9 +1051,9 @@ def _listen(port: int):
 
     try:
         return listening_socket(port)
-    except OSError as exc:
-        _err(f"error: cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}")
-        raise typer.Exit(2 if port else 1) from None
+    except OSError as exc:  # a port asked for is an option's value (2); a free one not found is the system's (1)
+        raise (OptionError if port else FydikError)(f"cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}") \
+            from None
 
 
 VIEW_SOCKET = "FYDIK_VIEW_SOCKET"
@@ -1125,22 +1111,14 @@ def export(
     try:
         import meshio  # noqa: F401
     except ImportError:
-        _err("error: the export needs meshio: pip install 'fydik[view]'")
-        raise typer.Exit(1) from None
+        raise NotInstalled("the export needs meshio: pip install 'fydik[view]'") from None
     from .export import export_result
-    from .plot import PlotError, one_case
+    from .plot import one_case
 
     ds = _open_result(result)
     target = output or result.with_name(f"{result.stem}-{format_}")
-    try:
-        with ds:
-            written = export_result(one_case(ds, case, str(result)), target, format_)
-    except PlotError as exc:
-        _err(f"error: {exc}")
-        raise typer.Exit(exc.exit_code) from None
-    except OSError as exc:
-        _err(f"error: cannot write {target}: {exc.strerror or exc}")
-        raise typer.Exit(1) from None
+    with ds, _writing(target, reason_only=True):
+        written = export_result(one_case(ds, case, str(result)), target, format_)
     if written.note:
         _err(f"note: {written.note}")
     if not quiet:

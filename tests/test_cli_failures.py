@@ -36,12 +36,10 @@ def _raises_of_exit(tree: ast.AST) -> list[str]:
 
 def test_only_the_handler_turns_errors_into_exit_codes():
     tree = ast.parse((ROOT / "fydik_cli" / "cli.py").read_text())
-    # the handler; --version (exit 0); a sweep that ran but left cases unfinished (exit 1 after its summary)
-    handled = ["_failures", "_version", "sweep"]
-    # the viewer commands (issue 18) landed with their own print-and-exit sites while the handler was
-    # built: to be moved onto FydikErrors (left, listed, so that no new site joins them unnoticed)
-    viewer = {"view": 7, "_viewed_case": 3, "export": 3, "_viewer_parts": 1, "_listen": 1, "_serve": 1}
-    assert sorted(_raises_of_exit(tree)) == sorted(handled + [name for name, n in viewer.items() for _ in range(n)])
+    # the handler; --version (exit 0); a sweep that ran but left cases unfinished (exit 1 after its summary);
+    # the viewer's server stopped by Ctrl-C (exit 130, silent with -q: a server's normal end, not an error)
+    handled = ["_failures", "_version", "sweep", "_serve"]
+    assert sorted(_raises_of_exit(tree)) == sorted(handled)
     caught = [ast.unparse(node.type) for node in ast.walk(tree) if isinstance(node, ast.ExceptHandler)]
     assert caught.count("FydikError") == 1
 
