@@ -28,6 +28,7 @@ from PIL import Image  # noqa: E402
 
 from fydik_cli.animate import animation_frames  # noqa: E402
 from fydik_cli.plot import PlotError, default_color, energy_balance, history, one_case, supports  # noqa: E402
+from conftest import collected_oscillator_sweep
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 runner = CliRunner()
@@ -409,27 +410,8 @@ def test_decoded_cf_times_are_accepted(files, tmp_path):
 
 @pytest.fixture(scope="module")
 def collected(tmp_path_factory):
-    from fydik_cli.sweep import from_options, make_executor, make_plan, run_sweep
-    from fydik_cli.sweep.collect import collect
-
     folder = tmp_path_factory.mktemp("sweep")
-    scenario = folder / "osc.yaml"
-    scenario.write_text("""
-name: osc
-parameters: {k: 100.0}
-points:
-  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
-  - {id: mass, x: 1, y: 0, mass: 1, velocity: [1.0, 0]}
-springs:
-  - {points: [wall, mass], function: {type: linear, k: k}}
-solver: {method: rk4, step: 1.0e-3, end_time: 0.5}
-output: {every: 10}
-""")
-    plan = make_plan(scenario, [], from_options(grid=["parameters.k=50,100,200", "points[mass].velocity[0]=0.5,1.5"]))
-    run_sweep(plan, folder / "out", make_executor(1))
-    collect(folder / "out", folder / "all.nc")
-    collect(folder / "out", folder / "summaries.nc", summaries_only=True)
-    return folder, plan
+    return folder, collected_oscillator_sweep(folder, summaries=True)
 
 
 def _fydik(*args) -> subprocess.CompletedProcess:

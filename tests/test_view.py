@@ -31,6 +31,7 @@ import pytest
 import xarray as xr
 
 import fydik_cli as fydik
+from conftest import collected_oscillator_sweep
 
 pytest.importorskip("starlette")
 pytest.importorskip("uvicorn")
@@ -593,27 +594,8 @@ def test_html_page_draws_offline(browser, results, tmp_path, artifacts):
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
-    from fydik_cli.sweep import from_options, make_executor, make_plan, run_sweep
-    from fydik_cli.sweep.collect import collect
-
     folder = tmp_path_factory.mktemp("sweep")
-    scenario = folder / "osc.yaml"
-    scenario.write_text("""
-name: osc
-parameters: {k: 100.0}
-points:
-  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
-  - {id: mass, x: 1, y: 0, mass: 1, velocity: [1.0, 0]}
-springs:
-  - {points: [wall, mass], function: {type: linear, k: k}}
-metrics:
-  - {name: peak, variable: spring_force, reduce: max_abs}
-solver: {method: rk4, step: 1.0e-3, end_time: 0.5}
-output: {every: 10}
-""")
-    plan = make_plan(scenario, [], from_options(grid=["parameters.k=50,100,200", "points[mass].velocity[0]=0.5,1.5"]))
-    run_sweep(plan, folder / "out", make_executor(1))
-    collect(folder / "out", folder / "all.nc")
+    collected_oscillator_sweep(folder, metrics=True)
     return folder / "all.nc"
 
 
