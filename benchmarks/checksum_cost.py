@@ -7,6 +7,7 @@ variables: the most output per step a run can write.
     python benchmarks/checksum_cost.py 60 crc      # steps; with the checksums
     python benchmarks/checksum_cost.py 60 none     # the same with the checksums' CRC-32 skipped
 """
+
 from __future__ import annotations
 
 import sys
@@ -67,10 +68,12 @@ def main(steps: int, mode: str, nx: int = 316):
             names = [n for n, v in ds.variables.items() if v.dimensions and v.dimensions[0] == "time"]
             dg.read_back(ds, [*names, *(dg.CREATED + n for n in ds.variables)], result.frames, 0)
         verify = time.perf_counter() - tick
-    print(f"{mode}: {steps} steps, {result.frames} frames ({size / 1e6:.0f} MB): {1e3 * result.wall_time / steps:.1f} "
-          f"ms per step, of which CRC-32 {1e3 * spent['crc'] / steps:.1f} ms; read-back of the file as created "
-          f"{spent['static']:.2f} s (once); the checkpoint's sync {1e3 * spent['sync'] / max(1, spent['saves']):.2f} ms "
-          f"({spent['saves']} checkpoints); a resume's verification {verify:.1f} s ({size / 1e6 / verify:.0f} MB/s)")
+    print(
+        f"{mode}: {steps} steps, {result.frames} frames ({size / 1e6:.0f} MB): {1e3 * result.wall_time / steps:.1f} "
+        f"ms per step, of which CRC-32 {1e3 * spent['crc'] / steps:.1f} ms; read-back of the file as created "
+        f"{spent['static']:.2f} s (once); the checkpoint's sync {1e3 * spent['sync'] / max(1, spent['saves']):.2f} ms "
+        f"({spent['saves']} checkpoints); a resume's verification {verify:.1f} s ({size / 1e6 / verify:.0f} MB/s)"
+    )
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ check the cross-references) and `compile_scene`, and reads the peak RSS. Prints 
     python benchmarks/large_input.py                      # 316×316 (tables and YAML), 1000×1000 (tables)
     python benchmarks/large_input.py --sizes 100 --yaml-up-to 100
 """
+
 from __future__ import annotations
 
 import argparse
@@ -44,18 +45,33 @@ def lattice_columns(nx: int, ny: int) -> dict[str, dict[str, np.ndarray]]:
     """The columns of each table, in the order of lattice_scenario.lattice_data."""
     pid = np.arange(nx * ny).reshape(ny, nx)  # pid[iy, ix] = iy * nx + ix
     iy, ix = np.divmod(pid.ravel(), nx)
-    points = {"id": pid.ravel(), "x": ix.astype(float), "y": iy.astype(float), "mass": np.ones(nx * ny),
-              "vy": np.where(iy == ny - 1, 0.1, 0.0), "fixed_x": iy == 0, "fixed_y": iy == 0}
-    pairs = {"h": (pid[:, :-1], pid[:, 1:]), "v": (pid[:-1, :], pid[1:, :]),
-             "d": (pid[:-1, :-1], pid[1:, 1:]), "e": (pid[:-1, 1:], pid[1:, :-1])}
+    points = {
+        "id": pid.ravel(),
+        "x": ix.astype(float),
+        "y": iy.astype(float),
+        "mass": np.ones(nx * ny),
+        "vy": np.where(iy == ny - 1, 0.1, 0.0),
+        "fixed_x": iy == 0,
+        "fixed_y": iy == 0,
+    }
+    pairs = {
+        "h": (pid[:, :-1], pid[:, 1:]),
+        "v": (pid[:-1, :], pid[1:, :]),
+        "d": (pid[:-1, :-1], pid[1:, 1:]),
+        "e": (pid[:-1, 1:], pid[1:, :-1]),
+    }
 
     def springs(kinds):
-        return {"point1": np.concatenate([pairs[k][0].ravel() for k in kinds]),
-                "point2": np.concatenate([pairs[k][1].ravel() for k in kinds])}
+        return {
+            "point1": np.concatenate([pairs[k][0].ravel() for k in kinds]),
+            "point2": np.concatenate([pairs[k][1].ravel() for k in kinds]),
+        }
 
-    bending = {"point_i": np.concatenate([pid[:, :-2].ravel(), pid[:-2, :].ravel()]),
-               "point_j": np.concatenate([pid[:, 1:-1].ravel(), pid[1:-1, :].ravel()]),
-               "point_k": np.concatenate([pid[:, 2:].ravel(), pid[2:, :].ravel()])}
+    bending = {
+        "point_i": np.concatenate([pid[:, :-2].ravel(), pid[:-2, :].ravel()]),
+        "point_j": np.concatenate([pid[:, 1:-1].ravel(), pid[1:-1, :].ravel()]),
+        "point_k": np.concatenate([pid[:, 2:].ravel(), pid[2:, :].ravel()]),
+    }
     return {"points": points, "springs_axis": springs("hv"), "springs_diagonal": springs("de"), "bending": bending}
 
 
@@ -154,16 +170,24 @@ def measure(scenario: str) -> dict:
         try:
             loaded = fydik.load_file(scenario)
         except ScenarioError as exc:  # e.g. a YAML file beyond the parser's limit of values
-            return {"error": str(exc.problems[0]), "load": time.perf_counter() - started,
-                    "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+            return {
+                "error": str(exc.problems[0]),
+                "load": time.perf_counter() - started,
+                "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            }
     loaded_at = time.perf_counter()
     rss_load = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     compiled = compile_scene(loaded)
     done = time.perf_counter()
-    return {"load": loaded_at - started, "compile": done - loaded_at, "rss_load": rss_load,
-            "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-            "points": compiled.n_points, "springs": len(compiled.spring_ids),
-            "rotational": len(compiled.rotational_ids)}
+    return {
+        "load": loaded_at - started,
+        "compile": done - loaded_at,
+        "rss_load": rss_load,
+        "rss": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "points": compiled.n_points,
+        "springs": len(compiled.spring_ids),
+        "rotational": len(compiled.rotational_ids),
+    }
 
 
 def _size(folder: Path) -> str:
@@ -182,11 +206,15 @@ def main() -> None:
     args = parser.parse_args()
     import platform
 
-    print(f"Python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}; one fresh "
-          "process per row (imports excluded); load = fydik.load_file (YAML, tables, validation, "
-          "cross-references)\n")
-    print("| lattice | points | springs | rot. springs | input | files | load + validate | compile | "
-          "peak RSS (after load) |")
+    print(
+        f"Python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}; one fresh "
+        "process per row (imports excluded); load = fydik.load_file (YAML, tables, validation, "
+        "cross-references)\n"
+    )
+    print(
+        "| lattice | points | springs | rot. springs | input | files | load + validate | compile | "
+        "peak RSS (after load) |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for nx in args.sizes:
@@ -196,17 +224,24 @@ def main() -> None:
                 cases.append(("lists as Python data (no YAML)", lambda n=nx: f"data:{n}"))
             for label, write in cases:
                 scenario = write()
-                out = subprocess.run([sys.executable, __file__, "--one", str(scenario)], check=True,
-                                     capture_output=True, text=True).stdout
+                out = subprocess.run(
+                    [sys.executable, __file__, "--one", str(scenario)], check=True, capture_output=True, text=True
+                ).stdout
                 r = json.loads(out.strip().splitlines()[-1])
                 files = _size(scenario.parent) if isinstance(scenario, Path) else "–"
                 if "error" in r:
-                    print(f"| {nx}×{nx} | | | | {label} | {files} | fails after {r['load']:.1f} s: "
-                          f"{r['error']} | | {r['rss']:.0f} MiB |", flush=True)
+                    print(
+                        f"| {nx}×{nx} | | | | {label} | {files} | fails after {r['load']:.1f} s: "
+                        f"{r['error']} | | {r['rss']:.0f} MiB |",
+                        flush=True,
+                    )
                     continue
-                print(f"| {nx}×{nx} | {r['points']:,} | {r['springs']:,} | {r['rotational']:,} | {label} | "
-                      f"{files} | {r['load']:.2f} s | {r['compile']:.2f} s | "
-                      f"{r['rss']:.0f} MiB ({r['rss_load']:.0f}) |", flush=True)
+                print(
+                    f"| {nx}×{nx} | {r['points']:,} | {r['springs']:,} | {r['rotational']:,} | {label} | "
+                    f"{files} | {r['load']:.2f} s | {r['compile']:.2f} s | "
+                    f"{r['rss']:.0f} MiB ({r['rss_load']:.0f}) |",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

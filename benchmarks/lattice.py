@@ -10,6 +10,7 @@ vectorised numpy implementation for scale.
     python benchmarks/lattice.py                 # sizes 10, 32, 100, 316
     python benchmarks/lattice.py --sizes 10 32 --pairs 3
 """
+
 from __future__ import annotations
 
 import argparse
@@ -60,8 +61,23 @@ def fydik_run(compiled, steps: int, threads: int = 1):
     work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
     frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
     started = time.perf_counter()
-    status = advance(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, steps,
-                     H, steps * H, steps, steps, *frames)
+    status = advance(
+        compiled.scene,
+        tableau.a,
+        tableau.b,
+        tableau.c,
+        state,
+        committed,
+        work,
+        stages,
+        0,
+        steps,
+        H,
+        steps * H,
+        steps,
+        steps,
+        *frames,
+    )
     elapsed = time.perf_counter() - started
     assert status[0] == 0, status
     return elapsed, state
@@ -80,8 +96,9 @@ def c_run(binary: Path, nx: int, steps: int, out: Path | None = None) -> float:
 
 
 def c_kernels(binary: Path, nx: int) -> tuple[float, float]:
-    text = subprocess.run([str(binary), "kern", str(nx), str(nx), "100"], capture_output=True, text=True,
-                          check=True).stdout
+    text = subprocess.run(
+        [str(binary), "kern", str(nx), str(nx), "100"], capture_output=True, text=True, check=True
+    ).stdout
     spring = float(text.split("ns_per_spring median=")[1].split()[0])
     rot = float(text.split("ns_per_rot median=")[1].split()[0])
     return spring, rot
@@ -99,16 +116,26 @@ def fydik_kernels(nx: int, reps: int = 30) -> dict[str, float]:
             evaluate(sc, 0.0, state, deriv, committed, angles, fx, fy)
 
     result = {}
-    for name, variant in (("full", {}), ("no rotational springs", {"rotational": False}),
-                          ("no damping", {"damping": False}),
-                          ("springs only", {"rotational": False, "damping": False})):
+    for name, variant in (
+        ("full", {}),
+        ("no rotational springs", {"rotational": False}),
+        ("no damping", {"damping": False}),
+        ("springs only", {"rotational": False, "damping": False}),
+    ):
         compiled, _ = scene(nx, 1, **variant)
         n = compiled.n_points
         state = compiled.initial_state.copy()
         state[:n] += 0.01 * np.sin(0.7 * np.arange(n))
-        state[n:2 * n] += 0.01 * np.cos(1.3 * np.arange(n))
-        args = (compiled.scene, state, np.zeros_like(state), compiled.initial_angles.copy(),
-                np.zeros(compiled.initial_angles.size), np.zeros(n), np.zeros(n))
+        state[n : 2 * n] += 0.01 * np.cos(1.3 * np.arange(n))
+        args = (
+            compiled.scene,
+            state,
+            np.zeros_like(state),
+            compiled.initial_angles.copy(),
+            np.zeros(compiled.initial_angles.size),
+            np.zeros(n),
+            np.zeros(n),
+        )
         repeat(*args, 1)
         times = []
         for _ in range(7):
@@ -126,8 +153,12 @@ def numpy_step_time(compiled, steps: int) -> float:
     """A vectorised numpy RK4 of the same scene (np.add.at scatter), for scale."""
     sc = compiled.scene
     n = compiled.n_points
-    si, sj, k, l0 = sc.linear_spring_i.astype(np.intp), sc.linear_spring_j.astype(np.intp), sc.linear_spring_k, \
-        sc.linear_spring_rest
+    si, sj, k, l0 = (
+        sc.linear_spring_i.astype(np.intp),
+        sc.linear_spring_j.astype(np.intp),
+        sc.linear_spring_k,
+        sc.linear_spring_rest,
+    )
     ri, rj, rk = sc.rot_i, sc.rot_j, sc.rot_k
     kr, phi0 = sc.linear_rot_k, sc.rot_rest
     cm = sc.linear_damp_cm.copy() if sc.linear_damp_cm.size else np.zeros(n)
@@ -156,7 +187,7 @@ def numpy_step_time(compiled, steps: int) -> float:
         return vx * free, vy * free, fx * inv_m, fy * inv_m
 
     s = compiled.initial_state
-    x, y, vx, vy = s[:n].copy(), s[n:2 * n].copy(), s[2 * n:3 * n].copy(), s[3 * n:4 * n].copy()
+    x, y, vx, vy = s[:n].copy(), s[n : 2 * n].copy(), s[2 * n : 3 * n].copy(), s[3 * n : 4 * n].copy()
     started = time.perf_counter()
     for _ in range(steps):
         k1 = rhs(x, y, vx, vy)
@@ -179,8 +210,10 @@ def machine() -> str:
     import numba
 
     gcc = subprocess.run(["gcc", "--version"], capture_output=True, text=True).stdout.splitlines()[0]
-    return (f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numba {numba.__version__}, "
-            f"numpy {np.__version__}, {gcc}")
+    return (
+        f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numba {numba.__version__}, "
+        f"numpy {np.__version__}, {gcc}"
+    )
 
 
 def main():
@@ -215,16 +248,30 @@ def main():
             ratios = f_times / c_times
             per = 1e9 / (n * steps)
             numpy_ns = numpy_step_time(compiled, max(2, min(steps, 20))) * 1e9 / n
-            rows.append((nx, n, len(compiled.spring_ids), len(compiled.rotational_ids), steps,
-                         np.median(f_times) * per, np.median(c_times) * per, np.median(ratios),
-                         ratios.min(), ratios.max(), numpy_ns, numpy_ns / (np.median(c_times) * per), validation))
+            rows.append(
+                (
+                    nx,
+                    n,
+                    len(compiled.spring_ids),
+                    len(compiled.rotational_ids),
+                    steps,
+                    np.median(f_times) * per,
+                    np.median(c_times) * per,
+                    np.median(ratios),
+                    ratios.min(),
+                    ratios.max(),
+                    numpy_ns,
+                    numpy_ns / (np.median(c_times) * per),
+                    validation,
+                )
+            )
             # the same computation: final states agree
             check_steps = min(steps, 1000)
             out = Path(folder) / f"c{nx}.txt"
             c_run(binary, nx, check_steps, out)
             reference = np.loadtxt(out)
             mine = fydik_run(compiled if check_steps == steps else scene(nx, check_steps)[0], check_steps)[1]
-            mine = mine[:4 * n].reshape(4, n).T
+            mine = mine[: 4 * n].reshape(4, n).T
             agreement.append((nx, check_steps, float(np.abs(mine - reference).max())))
             # cost per element
             spring_c, rot_c = c_kernels(binary, nx)
@@ -236,12 +283,16 @@ def main():
             skips.append((nx, *(1e6 * k[v] for v in ("full", "no rotational springs", "no damping", "springs only"))))
 
     print("## fydik vs C, RK4 h = 1e-3, one thread (ns per point per step; median of alternating pairs)\n")
-    print("| size | points | springs | rot. springs | steps | fydik | C | fydik/C (median) | min–max | "
-          "numpy | numpy/C | validate+compile (s) |")
+    print(
+        "| size | points | springs | rot. springs | steps | fydik | C | fydik/C (median) | min–max | "
+        "numpy | numpy/C | validate+compile (s) |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r[0]}×{r[0]} | {r[1]:,} | {r[2]:,} | {r[3]:,} | {r[4]:,} | {r[5]:.1f} | {r[6]:.1f} | "
-              f"**{r[7]:.2f}** | {r[8]:.2f}–{r[9]:.2f} | {r[10]:.0f} | {r[11]:.1f} | {r[12]:.2f} |")
+        print(
+            f"| {r[0]}×{r[0]} | {r[1]:,} | {r[2]:,} | {r[3]:,} | {r[4]:,} | {r[5]:.1f} | {r[6]:.1f} | "
+            f"**{r[7]:.2f}** | {r[8]:.2f}–{r[9]:.2f} | {r[10]:.0f} | {r[11]:.1f} | {r[12]:.2f} |"
+        )
     print("\n## Same computation: max |fydik − C| of the final state (x, y, vx, vy)\n")
     print("| size | steps | max difference |")
     print("|---|---|---|")
@@ -264,13 +315,14 @@ def main():
 
 # --- beyond one thread: parallel engine, output cost, start-up, memory, scale ----------------
 
+
 def parallel_speedup(nx: int, steps: int, pairs: int = 5):
     """Median speed-up of the parallel engine (2 threads) over the serial one, and their
     largest difference in the final state."""
+    import numba
+
     from fydik_cli.engine.parallel import advance_parallel
     from fydik_cli.engine.stepper import advance, allocate_work
-
-    import numba
 
     threads = numba.config.NUMBA_NUM_THREADS
     data = lattice_data(nx, nx, step=H, end_time=steps * H)
@@ -287,8 +339,23 @@ def parallel_speedup(nx: int, steps: int, pairs: int = 5):
         frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
         fn = advance if count == 1 else advance_parallel
         started = time.perf_counter()
-        fn(c.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, n_steps, H, n_steps * H,
-           n_steps, n_steps, *frames)
+        fn(
+            c.scene,
+            tableau.a,
+            tableau.b,
+            tableau.c,
+            state,
+            committed,
+            work,
+            stages,
+            0,
+            n_steps,
+            H,
+            n_steps * H,
+            n_steps,
+            n_steps,
+            *frames,
+        )
         return time.perf_counter() - started, state
 
     once(1, 1), once(threads, 1)
@@ -299,16 +366,21 @@ def parallel_speedup(nx: int, steps: int, pairs: int = 5):
     ratios = [s[0] / p[0] for s, p in zip(serial, parallel)]
     diff = float(np.abs(serial[-1][1] - parallel[-1][1]).max())
     n = nx * nx
-    return (threads, np.median([s[0] for s in serial]) / steps / n * 1e9,
-            np.median([p[0] for p in parallel]) / steps / n * 1e9, float(np.median(ratios)), diff)
+    return (
+        threads,
+        np.median([s[0] for s in serial]) / steps / n * 1e9,
+        np.median([p[0] for p in parallel]) / steps / n * 1e9,
+        float(np.median(ratios)),
+        diff,
+    )
 
 
 def output_share(nx: int, steps: int):
     """Share of a `fydik run` spent outside the time loop (writing frames), for output every
     step and every 100 steps."""
-    from fydik_cli.runner import run
-
     import yaml
+
+    from fydik_cli.runner import run
 
     rows = []
     with tempfile.TemporaryDirectory() as folder:
@@ -356,13 +428,16 @@ def startup_times():
 
 
 def _ten_points() -> str:
-    points = "\n".join(f"  - {{id: p{i}, x: {i}, y: 0, mass: 1{', fixed: [x, y]' if i == 0 else ''}}}"
-                       for i in range(10))
+    points = "\n".join(
+        f"  - {{id: p{i}, x: {i}, y: 0, mass: 1{', fixed: [x, y]' if i == 0 else ''}}}" for i in range(10)
+    )
     springs = "\n".join(f"  - {{id: s{i}, points: [p{i}, p{i + 1}], function: axial}}" for i in range(9))
     bends = "\n".join(f"  - {{springs: [s{i}, s{i + 1}], function: bending}}" for i in range(8))
-    return (f"name: ten\nfunctions:\n  axial: {{type: linear, k: 1000}}\n  bending: {{type: linear, k: 1}}\n"
-            f"points:\n{points}\nsprings:\n{springs}\nrotational_springs:\n{bends}\n"
-            "gravity: [0, -9.81]\nsolver: {method: rk4, step: 1.0e-3, end_time: 1}\noutput: {every: 10}\n")
+    return (
+        f"name: ten\nfunctions:\n  axial: {{type: linear, k: 1000}}\n  bending: {{type: linear, k: 1}}\n"
+        f"points:\n{points}\nsprings:\n{springs}\nrotational_springs:\n{bends}\n"
+        "gravity: [0, -9.81]\nsolver: {method: rk4, step: 1.0e-3, end_time: 1}\noutput: {every: 10}\n"
+    )
 
 
 def extras(args):

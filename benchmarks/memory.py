@@ -6,6 +6,7 @@ tables (docs/tables.md: numpy columns, no object per element).
     python benchmarks/memory.py 1000 10000      # steps; one subprocess per run and input
     python benchmarks/memory.py 1000 10000 --tables
 """
+
 from __future__ import annotations
 
 import resource
@@ -46,8 +47,11 @@ def one_run(steps: int, source: str, nx: int = 316) -> None:
         wall = time.perf_counter() - started
         size = result.path.stat().st_size
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"| {nx}×{nx} | {source} | {steps:,} | {result.frames} | {wall:.1f} | {1e3 * wall / steps:.1f} | {size / 1e6:.0f} MB "
-          f"| {rss:.0f} MiB |", flush=True)
+    print(
+        f"| {nx}×{nx} | {source} | {steps:,} | {result.frames} | {wall:.1f} | {1e3 * wall / steps:.1f} | {size / 1e6:.0f} MB "  # noqa: E501
+        f"| {rss:.0f} MiB |",
+        flush=True,
+    )
 
 
 def main():

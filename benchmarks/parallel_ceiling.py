@@ -5,6 +5,7 @@ loops compute, its point passes and RK combinations stream.
 
     python benchmarks/parallel_ceiling.py
 """
+
 from __future__ import annotations
 
 import math
@@ -15,8 +16,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import fydik_cli.engine  # noqa: E402,F401  (the engine's numba settings)
 from numba import get_num_threads, njit, prange  # noqa: E402
+
+import fydik_cli.engine  # noqa: E402,F401  (the engine's numba settings)
 
 
 @njit(fastmath=True)

@@ -6,11 +6,11 @@ per step, peak RSS; one thread and, with --threads, the parallel engine.
 
     python benchmarks/scale.py [--size 1000] [--steps 100] [--threads 1 2]
 """
+
 from __future__ import annotations
 
 import argparse
 import json
-import resource
 import subprocess
 import sys
 import tempfile
@@ -45,18 +45,27 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="fydik-scale-") as folder:
         scenario = write_tables(Path(folder) / "tables", args.size, args.size, "npz")
         print(f"## {args.size}×{args.size} lattice, {args.steps} RK4 steps, h = 1e-3, output every 100 steps\n")
-        print("| threads | points | springs | rot. springs | load + validate (s) | run (s) | per step (ms) | "
-              "ns per point per step | total (s) | peak RSS (GiB) |")
+        print(
+            "| threads | points | springs | rot. springs | load + validate (s) | run (s) | per step (ms) | "
+            "ns per point per step | total (s) | peak RSS (GiB) |"
+        )
         print("|---|---|---|---|---|---|---|---|---|---|")
         for threads in args.threads:
             overrides = [f"solver.end_time={args.steps * 1e-3}", "output.every=100", f"solver.threads={threads}"]
-            out = subprocess.run([sys.executable, "-c", CHILD, str(scenario), str(Path(folder) / "out.nc"),
-                                  *overrides], capture_output=True, text=True, check=True)
+            out = subprocess.run(
+                [sys.executable, "-c", CHILD, str(scenario), str(Path(folder) / "out.nc"), *overrides],
+                capture_output=True,
+                text=True,
+                check=True,
+            )
             r = json.loads(out.stdout.strip().splitlines()[-1])
             per_step = r["run"] / r["steps"]
-            print(f"| {threads} | {r['points']:,} | {r['springs']:,} | {r['rotational']:,} | {r['load']:.1f} | "
-                  f"{r['run']:.1f} | {per_step * 1e3:.0f} | {per_step / r['points'] * 1e9:.0f} | {r['total']:.1f} | "
-                  f"{r['rss']:.2f} |", flush=True)
+            print(
+                f"| {threads} | {r['points']:,} | {r['springs']:,} | {r['rotational']:,} | {r['load']:.1f} | "
+                f"{r['run']:.1f} | {per_step * 1e3:.0f} | {per_step / r['points'] * 1e9:.0f} | {r['total']:.1f} | "
+                f"{r['rss']:.2f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -23,6 +23,7 @@ slightly above the true one (most visibly for dopri5, whose amplification exceed
 only ~1e-5 just past its imaginary-axis limit y = 1.0): a conservative prediction must lie
 below the measurement.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -53,16 +54,22 @@ def chain_data(n: int = 30) -> dict:
     """A clamped cantilever of n segments, l = 0.1 m, EA = 1e4 N, EI = 10 N m^2, masses
     alternating 0.1 and 0.2 kg (so no two modes are alike)."""
     l = 0.1
-    points = [{"id": "c", "x": -l, "y": 0.0, "mass": 0.1, "fixed": ["x", "y"]},
-              {"id": 0, "x": 0.0, "y": 0.0, "mass": 0.1, "fixed": ["x", "y"]}]
+    points = [
+        {"id": "c", "x": -l, "y": 0.0, "mass": 0.1, "fixed": ["x", "y"]},
+        {"id": 0, "x": 0.0, "y": 0.0, "mass": 0.1, "fixed": ["x", "y"]},
+    ]
     points += [{"id": i, "x": i * l, "y": 0.0, "mass": 0.1 if i % 2 else 0.2} for i in range(1, n + 1)]
     springs = [{"id": "s0", "points": ["c", 0], "function": "axial"}]
     springs += [{"id": f"s{i}", "points": [i - 1, i], "function": "axial"} for i in range(1, n + 1)]
     rotational = [{"springs": [f"s{i}", f"s{i + 1}"], "function": "bending"} for i in range(n)]
-    return {"name": "chain", "functions": {"axial": {"type": "linear", "k": 1e4 / l},
-                                           "bending": {"type": "linear", "k": 10.0 / l}},
-            "points": points, "springs": springs, "rotational_springs": rotational,
-            "solver": {"method": "rk4", "step": 1e-5, "end_time": 1.0}}
+    return {
+        "name": "chain",
+        "functions": {"axial": {"type": "linear", "k": 1e4 / l}, "bending": {"type": "linear", "k": 10.0 / l}},
+        "points": points,
+        "springs": springs,
+        "rotational_springs": rotational,
+        "solver": {"method": "rk4", "step": 1e-5, "end_time": 1.0},
+    }
 
 
 def compiled_scene(data: dict, damping: float | None):
@@ -83,7 +90,7 @@ def perturbed(compiled, rng, scale: float):
     """Random velocities (normal, `scale` m/s) on every point."""
     n = compiled.n_points
     state = compiled.initial_state.copy()
-    state[2 * n:4 * n] += rng.normal(scale=scale, size=2 * n)
+    state[2 * n : 4 * n] += rng.normal(scale=scale, size=2 * n)
     return dataclasses.replace(compiled, initial_state=state)
 
 
@@ -145,13 +152,17 @@ def main(argv=None):
     parser.add_argument("--methods", nargs="*", default=list(METHODS))
     args = parser.parse_args(argv)
     rng = np.random.default_rng(1)
-    scenes = {f"chain {args.chain}": chain_data(args.chain),
-              f"lattice {args.lattice}x{args.lattice}": lattice_data(args.lattice, args.lattice)}
+    scenes = {
+        f"chain {args.chain}": chain_data(args.chain),
+        f"lattice {args.lattice}x{args.lattice}": lattice_data(args.lattice, args.lattice),
+    }
     rows = []
     omegas = {}
     started = time.perf_counter()
-    print(f"{'scene':<16} {'damping c':>10} {'method':<15} {'predicted h':>12} {'measured h':>12} "
-          f"{'measured/predicted':>19}")
+    print(
+        f"{'scene':<16} {'damping c':>10} {'method':<15} {'predicted h':>12} {'measured h':>12} "
+        f"{'measured/predicted':>19}"
+    )
     for scene, data in scenes.items():
         omega = estimate(compiled_scene(data, None), "rk4").omega_max
         omegas[scene] = omega
@@ -164,19 +175,26 @@ def main(argv=None):
                 if predicted == 0.0:
                     h = 0.1 * 2 / omega
                     growth = grows(compiled, h, args.steps)
-                    print(f"{scene:<16} {label:>10} {method:<15} {'never':>12} {'never':>12} "
-                          f"   (energy x{growth:.3g} in {args.steps} steps at h = {h:.2g})", flush=True)
+                    print(
+                        f"{scene:<16} {label:>10} {method:<15} {'never':>12} {'never':>12} "
+                        f"   (energy x{growth:.3g} in {args.steps} steps at h = {h:.2g})",
+                        flush=True,
+                    )
                     rows.append((scene, damping, method, predicted, None, growth))
                     continue
                 measured = measure_limit(compiled, predicted, args.steps)
                 ratio = measured / predicted
                 flag = "" if 1.0 <= ratio <= 2.0 else "   <-- outside [1, 2]"
-                print(f"{scene:<16} {label:>10} {method:<15} {predicted:>12.4g} {measured:>12.4g} "
-                      f"{ratio:>19.3f}{flag}", flush=True)
+                print(
+                    f"{scene:<16} {label:>10} {method:<15} {predicted:>12.4g} {measured:>12.4g} {ratio:>19.3f}{flag}",
+                    flush=True,
+                )
                 rows.append((scene, damping, method, predicted, measured, ratio))
-    print(f"({time.perf_counter() - started:.0f} s; {args.steps} steps per trial; highest frequency bounds: "
-          + ", ".join(f"{s}: {w:.4g} rad/s" for s, w in omegas.items())
-          + ")")
+    print(
+        f"({time.perf_counter() - started:.0f} s; {args.steps} steps per trial; highest frequency bounds: "
+        + ", ".join(f"{s}: {w:.4g} rad/s" for s, w in omegas.items())
+        + ")"
+    )
     bad = [r for r in rows if r[4] is not None and not 1.0 <= r[5] <= 2.0]
     bad += [r for r in rows if r[4] is None and not r[5] > 1]
     return 1 if bad else 0

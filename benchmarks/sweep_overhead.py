@@ -12,6 +12,7 @@ creation, metrics and the final move). Target (issue 5): wall time
 <= 2 x the summed compute time, on 2 workers. The engine is warmed (compiled) before
 the clock starts, as `fydik sweep` does; the plan (validating every case) is timed apart.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,9 +24,15 @@ from pathlib import Path
 
 def chain_scenario(points: int = 10, steps: int = 2000) -> str:
     """A damped cantilever chain of `points` points under a tip load, swept over its stiffness."""
-    lines = ["name: chain", "parameters: {EI: 100.0, EA: 1.0e5, l: 0.1, P: 1.0}",
-             "functions:", "  axial: {type: linear, k: EA / l}", "  bending: {type: linear, k: EI / l}",
-             "damping: {c: 30.0}", "points:"]
+    lines = [
+        "name: chain",
+        "parameters: {EI: 100.0, EA: 1.0e5, l: 0.1, P: 1.0}",
+        "functions:",
+        "  axial: {type: linear, k: EA / l}",
+        "  bending: {type: linear, k: EI / l}",
+        "damping: {c: 30.0}",
+        "points:",
+    ]
     for i in range(points):
         fixed = ", fixed: [x, y]" if i < 2 else ""
         lines.append(f"  - {{id: p{i}, x: {i} * l, y: 0.0, mass: 0.1{fixed}}}")
@@ -36,7 +43,7 @@ def chain_scenario(points: int = 10, steps: int = 2000) -> str:
     lines.append(f"loads:\n  - {{point: p{points - 1}, force: [0.0, -P], time: {{type: ramp, duration: 0.05}}}}")
     lines.append(f"solver: {{method: rk4, step: 1.0e-4, end_time: {steps * 1e-4!r}}}")
     lines.append("output: {every: 100}")
-    lines.append("metrics:\n  - {name: tip, variable: y, at: p%d, reduce: final}" % (points - 1))
+    lines.append(f"metrics:\n  - {{name: tip, variable: y, at: p{points - 1}, reduce: final}}")
     return "\n".join(lines) + "\n"
 
 
@@ -58,12 +65,17 @@ def main():
         tick = time.perf_counter()
         plan = make_plan(scenario, sweep=sweep)
         planning = time.perf_counter() - tick
-        print(f"{len(plan.cases)} cases of a 10-point chain, {args.steps} rk4 steps each; "
-              f"plan (expand + validate + compile every case): {planning:.2f} s "
-              f"({planning / len(plan.cases) * 1e3:.2f} ms per case)\n")
+        print(
+            f"{len(plan.cases)} cases of a 10-point chain, {args.steps} rk4 steps each; "
+            f"plan (expand + validate + compile every case): {planning:.2f} s "
+            f"({planning / len(plan.cases) * 1e3:.2f} ms per case)\n"
+        )
         rows = []
-        executors = {"serial": lambda: make_executor(1), "pool": lambda: make_executor(args.workers),
-                     "dask": lambda: make_executor(args.workers, dask="local")}
+        executors = {
+            "serial": lambda: make_executor(1),
+            "pool": lambda: make_executor(args.workers),
+            "dask": lambda: make_executor(args.workers, dask="local"),
+        }
         for name in args.executors.split(","):
             executor = executors[name]()
             outcome = run_sweep(plan, work / name, executor)
@@ -71,15 +83,33 @@ def main():
             n, compute = len(outcome.records), outcome.compute_time
             overhead = (outcome.wall_time * outcome.workers - compute) / n
             in_worker = sum(r.wall_time - r.compute_time for r in outcome.records) / n
-            rows.append((f"{outcome.executor} ({outcome.workers})", outcome.wall_time, compute,
-                         compute / n * 1e3, overhead * 1e3, in_worker * 1e3, outcome.wall_time / compute))
-        header = ("executor (workers)", "wall s", "compute s (sum)", "compute ms/case", "overhead ms/case",
-                  "of which in the worker", "wall / compute")
+            rows.append(
+                (
+                    f"{outcome.executor} ({outcome.workers})",
+                    outcome.wall_time,
+                    compute,
+                    compute / n * 1e3,
+                    overhead * 1e3,
+                    in_worker * 1e3,
+                    outcome.wall_time / compute,
+                )
+            )
+        header = (
+            "executor (workers)",
+            "wall s",
+            "compute s (sum)",
+            "compute ms/case",
+            "overhead ms/case",
+            "of which in the worker",
+            "wall / compute",
+        )
         print("| " + " | ".join(header) + " |")
         print("|" + "---|" * len(header))
         for label, wall, compute, per_case, overhead, in_worker, ratio in rows:
-            print(f"| {label} | {wall:.2f} | {compute:.2f} | {per_case:.2f} | {overhead:.2f} | {in_worker:.2f} "
-                  f"| {ratio:.2f} |")
+            print(
+                f"| {label} | {wall:.2f} | {compute:.2f} | {per_case:.2f} | {overhead:.2f} | {in_worker:.2f} "
+                f"| {ratio:.2f} |"
+            )
         print("\ntarget: wall / compute <= 2 on 2 workers")
     finally:
         shutil.rmtree(work, ignore_errors=True)

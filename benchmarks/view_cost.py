@@ -11,6 +11,7 @@ says it has ended) and its wall time up to that moment. Printed: both, per pair,
 ratios of the medians (with / without). The wall-time ratio also holds what the viewer
 and the browser take from the run's cores (this machine has 2).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -48,8 +49,12 @@ def plain(scenario: Path, out: Path) -> tuple[float, float]:
 
 def viewed(scenario: Path, out: Path, browser) -> tuple[float, float, int]:
     began = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(out), "-q", "--view",
-                             "--no-browser"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(out), "-q", "--view", "--no-browser"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     url = proc.stdout.readline().strip()
     page = browser.new_page()
     page.goto(url)
@@ -57,8 +62,9 @@ def viewed(scenario: Path, out: Path, browser) -> tuple[float, float, int]:
         if "the run has ended" in line:
             break
     cpu, wall = own_cpu(proc.pid), time.perf_counter() - began
-    page.wait_for_function("fydik.meta && fydik.meta.frames > 0 && fydik.drawnFrame === fydik.meta.frames - 1",
-                           timeout=120_000)
+    page.wait_for_function(
+        "fydik.meta && fydik.meta.frames > 0 && fydik.drawnFrame === fydik.meta.frames - 1", timeout=120_000
+    )
     seen = page.evaluate("fydik.drawn")
     page.close()
     proc.send_signal(signal.SIGINT)
@@ -82,33 +88,46 @@ def main():
     scenario.write_text(yaml.safe_dump(data))
     springs = len(data["springs"])
     steps = round(args.end_time / 1e-3)
-    print(f"lattice {args.size}x{args.size}: {len(data['points']):,} points, {springs:,} springs, {steps:,} RK4 steps, "
-          f"{steps // args.every + 1:,} frames; headless Chromium (software rendering) following the run")
+    print(
+        f"lattice {args.size}x{args.size}: {len(data['points']):,} points, {springs:,} springs, {steps:,} RK4 steps, "
+        f"{steps // args.every + 1:,} frames; headless Chromium (software rendering) following the run"
+    )
     os.environ.setdefault("FYDIK_NUMBA_BASE", str(folder / "numba"))
     plain(scenario, folder / "warm.nc")  # compile once, outside the measurements
     rows = []
     with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
-                                    args=["--no-sandbox", "--disable-gpu"])
+        browser = p.chromium.launch(
+            executable_path="/usr/bin/chromium", headless=True, args=["--no-sandbox", "--disable-gpu"]
+        )
         for k in range(args.pairs):
             first, second = (plain, viewed) if k % 2 == 0 else (viewed, plain)
             done = {}
             for how in (first, second):
-                done[how.__name__] = how(scenario, folder / f"{how.__name__}{k}.nc", *([browser] if how is viewed else []))
+                done[how.__name__] = how(
+                    scenario, folder / f"{how.__name__}{k}.nc", *([browser] if how is viewed else [])
+                )
             (cpu0, wall0), (cpu1, wall1, seen) = done["plain"], done["viewed"]
             rows.append((cpu0, wall0, cpu1, wall1))
-            print(f"pair {k + 1}: without --view {cpu0:6.2f} s CPU {wall0:6.2f} s wall; with --view {cpu1:6.2f} s CPU "
-                  f"{wall1:6.2f} s wall ({seen} frames drawn by the page)")
+            print(
+                f"pair {k + 1}: without --view {cpu0:6.2f} s CPU {wall0:6.2f} s wall; with --view {cpu1:6.2f} s CPU "
+                f"{wall1:6.2f} s wall ({seen} frames drawn by the page)"
+            )
         browser.close()
     med = [statistics.median(r[i] for r in rows) for i in range(4)]
-    print(f"medians: without {med[0]:.2f} s CPU, {med[1]:.2f} s wall; with --view {med[2]:.2f} s CPU, {med[3]:.2f} s wall")
-    print(f"ratio of the medians with/without --view: CPU time of the run {med[2] / med[0]:.3f}, wall time "
-          f"{med[3] / med[1]:.3f}")
+    print(
+        f"medians: without {med[0]:.2f} s CPU, {med[1]:.2f} s wall; with --view {med[2]:.2f} s CPU, {med[3]:.2f} s wall"
+    )
+    print(
+        f"ratio of the medians with/without --view: CPU time of the run {med[2] / med[0]:.3f}, wall time "
+        f"{med[3] / med[1]:.3f}"
+    )
     cpu = [r[2] / r[0] for r in rows]
     wall = [r[3] / r[1] for r in rows]
-    print(f"ratios within each pair (the two runs next in time, under the same load): CPU "
-          f"{', '.join(f'{q:.3f}' for q in cpu)} (median {statistics.median(cpu):.3f}); wall "
-          f"{', '.join(f'{q:.3f}' for q in wall)} (median {statistics.median(wall):.3f})")
+    print(
+        f"ratios within each pair (the two runs next in time, under the same load): CPU "
+        f"{', '.join(f'{q:.3f}' for q in cpu)} (median {statistics.median(cpu):.3f}); wall "
+        f"{', '.join(f'{q:.3f}' for q in wall)} (median {statistics.median(wall):.3f})"
+    )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ the server, as binary blocks), then draws one new frame per animation frame and 
 frames/s and the drawing time per frame. The browser's animation frames are paced at
 60/s, so 60 is the ceiling.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -41,15 +42,19 @@ def main():
         data = lattice_data(args.size, args.size, end_time=(args.frames - 1) * 5e-3)
         data["output"] = {"every": 5, "variables": ["position", "spring_force"]}
         result = fydik.run(fydik.load_data(data), folder / "big.nc").path  # (too large for a YAML file)
-    server = subprocess.Popen([sys.executable, "-m", "fydik_cli", "view", str(result), "--no-browser", "-q"],
-                              stdout=subprocess.PIPE, text=True)
+    server = subprocess.Popen(
+        [sys.executable, "-m", "fydik_cli", "view", str(result), "--no-browser", "-q"],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         url = server.stdout.readline().strip()
         if args.renderer != "auto":
             url += f"?renderer={args.renderer}"
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
-                                        args=["--no-sandbox", "--disable-gpu"])
+            browser = p.chromium.launch(
+                executable_path="/usr/bin/chromium", headless=True, args=["--no-sandbox", "--disable-gpu"]
+            )
             page = browser.new_page(viewport={"width": 1280, "height": 760})
             page.goto(url)
             page.wait_for_function("window.fydik && fydik.ready && fydik.drawn > 0", timeout=600_000)
@@ -59,9 +64,11 @@ def main():
     finally:
         server.send_signal(signal.SIGINT)
         server.wait(timeout=120)
-    print(f"{got['springs']:,} springs, {got['frames']} frames on a {got['canvas'][0]}x{got['canvas'][1]} canvas, "
-          f"renderer {got['renderer']} (headless Chromium, software rendering): {got['fps']:.1f} frames/s, "
-          f"{got['draw_ms']:.1f} ms drawing per frame")
+    print(
+        f"{got['springs']:,} springs, {got['frames']} frames on a {got['canvas'][0]}x{got['canvas'][1]} canvas, "
+        f"renderer {got['renderer']} (headless Chromium, software rendering): {got['fps']:.1f} frames/s, "
+        f"{got['draw_ms']:.1f} ms drawing per frame"
+    )
 
 
 if __name__ == "__main__":

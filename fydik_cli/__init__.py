@@ -12,10 +12,24 @@ The Python API, for notebooks and scripts::
     fig = fydik.plot_result(ds, [0, 0.5], histories=["point:p10:y"], energy=True)  # a Figure
     fydik.write_animation(ds, "out.gif")   # a movie of the structure (needs matplotlib)
 """
+
 __version__ = "0.1.0"
 
-__all__ = ["__version__", "load_file", "load_text", "load_data", "run", "simulate", "open_result",
-           "ScenarioError", "RunError", "plot_result", "plot_structure", "plot_histories", "write_animation"]
+__all__ = [
+    "__version__",
+    "load_file",
+    "load_text",
+    "load_data",
+    "run",
+    "simulate",
+    "open_result",
+    "ScenarioError",
+    "RunError",
+    "plot_result",
+    "plot_structure",
+    "plot_histories",
+    "write_animation",
+]
 
 
 def open_result(path, **kwargs):
@@ -25,10 +39,19 @@ def open_result(path, **kwargs):
     return xr.open_dataset(path, decode_times=False, **kwargs)
 
 
-_LAZY = {"load_file": "scenario", "load_text": "scenario", "load_data": "scenario", "run": "runner",
-         "simulate": "runner",
-         "ScenarioError": "errors", "RunError": "errors", "plot_result": "plot", "plot_structure": "plot",
-         "plot_histories": "plot", "write_animation": "animate"}
+_LAZY = {
+    "load_file": "scenario",
+    "load_text": "scenario",
+    "load_data": "scenario",
+    "run": "runner",
+    "simulate": "runner",
+    "ScenarioError": "errors",
+    "RunError": "errors",
+    "plot_result": "plot",
+    "plot_structure": "plot",
+    "plot_histories": "plot",
+    "write_animation": "animate",
+}
 
 
 def __getattr__(name):  # imported on first use, so `fydik --help` stays fast

@@ -9,6 +9,7 @@ The cost is counted, not timed: the wall times of short runs are mostly noise an
 overhead, and would reorder runs whose cost differs twofold. Nothing here prints:
 the `fydik accuracy` command (cli.py) shows the table, and `write_csv` / `plot` write it.
 """
+
 from __future__ import annotations
 
 import csv
@@ -27,9 +28,9 @@ DEFAULT_METHODS = FIXED_METHODS + ("dopri5",)
 DEFAULT_WINDOW_STEPS = 200
 FRAMES_IN_WINDOW = 20
 REFERENCE_METHOD = "rk4"
-DOPRI5_RTOL = 1.0e-3     # the loosest tolerance of dopri5's ladder; each level is 100 times tighter
+DOPRI5_RTOL = 1.0e-3  # the loosest tolerance of dopri5's ladder; each level is 100 times tighter
 DOPRI5_FACTOR = 100.0
-ROUNDOFF = 1.0e3 * np.finfo(float).eps   # errors below this times the size of the scene: at round-off
+ROUNDOFF = 1.0e3 * np.finfo(float).eps  # errors below this times the size of the scene: at round-off
 
 
 @dataclass(frozen=True)
@@ -38,16 +39,16 @@ class Run:
 
     method: str
     level: int
-    step: float            # h (dopri5: the mean accepted step)
-    rtol: float | None     # dopri5 only
-    steps: int             # steps taken (dopri5: accepted + rejected)
-    evaluations: int       # force evaluations
-    wall_time: float       # s, the time loop only (compilation excluded)
-    error_end: float       # max over points of |r - r_ref| at the end of the window (m)
-    error_max: float       # the same, max over the common frame times (m)
-    order_end: float = math.nan   # log2(error of the level before / this error); nan on level 0
+    step: float  # h (dopri5: the mean accepted step)
+    rtol: float | None  # dopri5 only
+    steps: int  # steps taken (dopri5: accepted + rejected)
+    evaluations: int  # force evaluations
+    wall_time: float  # s, the time loop only (compilation excluded)
+    error_end: float  # max over points of |r - r_ref| at the end of the window (m)
+    error_max: float  # the same, max over the common frame times (m)
+    order_end: float = math.nan  # log2(error of the level before / this error); nan on level 0
     order_max: float = math.nan
-    failure: str | None = None    # the run stopped (blew up): its message; errors are inf
+    failure: str | None = None  # the run stopped (blew up): its message; errors are inf
 
     @property
     def time_per_step(self) -> float:
@@ -61,18 +62,18 @@ class Run:
 @dataclass(frozen=True)
 class Study:
     name: str
-    window: float           # the simulated time of every run (s)
-    full_end_time: float    # the scenario's end time (s)
-    scenario_step: float    # the scenario's h, the first level (s)
+    window: float  # the simulated time of every run (s)
+    full_end_time: float  # the scenario's end time (s)
+    scenario_step: float  # the scenario's h, the first level (s)
     levels: int
-    frame_interval: float   # errors are compared at multiples of this (s)
+    frame_interval: float  # errors are compared at multiples of this (s)
     frames: int
     reference_method: str
     reference_step: float
     reference_steps: int
     reference_evaluations: int
     reference_wall_time: float
-    scale: float            # the size of the scene (m): errors below ROUNDOFF * scale are round-off
+    scale: float  # the size of the scene (m): errors below ROUNDOFF * scale are round-off
     runs: list[Run] = field(default_factory=list)
 
     def rows(self) -> list[dict]:
@@ -125,9 +126,16 @@ def full_evaluations(study: Study, run: Run) -> int:
     return int(round(run.evaluations * study.full_end_time / study.window))
 
 
-def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods: list[str] | None = None,
-          levels: int = 4, end_time: float | None = None, refine: int = 8, repeat: int = 1,
-          progress=None) -> Study:
+def study(
+    path: str | Path,
+    overrides: list[str] | tuple[str, ...] = (),
+    methods: list[str] | None = None,
+    levels: int = 4,
+    end_time: float | None = None,
+    refine: int = 8,
+    repeat: int = 1,
+    progress=None,
+) -> Study:
     """Run the work-precision ladder of a scenario (see the module's docstring).
 
     `end_time`: the window (default: min(end time, DEFAULT_WINDOW_STEPS scenario steps));
@@ -154,8 +162,13 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
         window = n0 * h0
     every0 = max(1, n0 // FRAMES_IN_WINDOW)
     frame_interval = every0 * h0
-    common = list(overrides) + [f"solver.end_time={window!r}", "output.dt=null", "output.variables=[position, energy]",
-                                "output.precision=float64", "solver.threads=1"]
+    common = list(overrides) + [
+        f"solver.end_time={window!r}",
+        "output.dt=null",
+        "output.variables=[position, energy]",
+        "output.precision=float64",
+        "solver.threads=1",
+    ]
     # energy is kept: without it the runner's blow-up guard does not see the work of the loads
     # (gravity) and stops a swinging pendulum as if it blew up
 
@@ -183,10 +196,10 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
         for level in range(levels):
             if spec.kind == "adaptive":
                 # the largest step is one frame interval, so the frames still fall on common times
-                rtol = DOPRI5_RTOL / DOPRI5_FACTOR ** level
+                rtol = DOPRI5_RTOL / DOPRI5_FACTOR**level
                 h, every = frame_interval, 1
             else:
-                rtol, h, every = None, h0 / 2 ** level, every0 * 2 ** level
+                rtol, h, every = None, h0 / 2**level, every0 * 2**level
             if progress:
                 progress(f"{method}, " + (f"rtol = {rtol:g}" if rtol is not None else f"h = {h:.4g} s"))
             try:
@@ -204,15 +217,35 @@ def study(path: str | Path, overrides: list[str] | tuple[str, ...] = (), methods
             else:
                 steps = result.steps
                 evaluations = spec.evaluations_per_step * steps
-            run = Run(method, level, h, rtol, steps, evaluations, result.wall_time, float(err_t[-1]),
-                      float(err_t.max()))
+            run = Run(
+                method, level, h, rtol, steps, evaluations, result.wall_time, float(err_t[-1]), float(err_t.max())
+            )
             if previous is not None and spec.kind != "adaptive":
-                run = Run(**{**asdict(run), "order_end": _order(previous.error_end, run.error_end, floor),
-                             "order_max": _order(previous.error_max, run.error_max, floor)})
+                run = Run(
+                    **{
+                        **asdict(run),
+                        "order_end": _order(previous.error_end, run.error_end, floor),
+                        "order_max": _order(previous.error_max, run.error_max, floor),
+                    }
+                )
             runs.append(run)
             previous = run
-    return Study(base.scenario.name, window, full_end, h0, levels, frame_interval, len(ref_frames),
-                 REFERENCE_METHOD, h_ref, ref_result.steps, ref_evaluations, ref_result.wall_time, scale, runs)
+    return Study(
+        base.scenario.name,
+        window,
+        full_end,
+        h0,
+        levels,
+        frame_interval,
+        len(ref_frames),
+        REFERENCE_METHOD,
+        h_ref,
+        ref_result.steps,
+        ref_evaluations,
+        ref_result.wall_time,
+        scale,
+        runs,
+    )
 
 
 def _timed(loaded, repeat: int):
@@ -270,12 +303,27 @@ def choose(result: Study, target: float) -> Choice:
     if not within:
         return Choice(target, None, None, None)
     best = min(within, key=lambda r: (r.evaluations, r.error_max))
-    return Choice(target, best, full_steps(result, best), predicted_full_time(result, best),
-                  full_evaluations(result, best))
+    return Choice(
+        target, best, full_steps(result, best), predicted_full_time(result, best), full_evaluations(result, best)
+    )
 
 
-COLUMNS = ("method", "level", "step", "rtol", "steps", "evaluations", "wall_time", "time_per_step",
-           "error_end", "error_max", "order_end", "order_max", "full_run_time", "failure")
+COLUMNS = (
+    "method",
+    "level",
+    "step",
+    "rtol",
+    "steps",
+    "evaluations",
+    "wall_time",
+    "time_per_step",
+    "error_end",
+    "error_max",
+    "order_end",
+    "order_max",
+    "full_run_time",
+    "failure",
+)
 
 
 def write_csv(result: Study, path: str | Path) -> Path:
@@ -303,8 +351,11 @@ def plot(result: Study, path: str | Path) -> Path:
             ax.loglog([r.evaluations for r in runs], [r.error_max for r in runs], marker="o", label=method)
     ax.set_xlabel("force evaluations")
     ax.set_ylabel("position error, max over points and time (m)")
-    ax.set_title(f"{result.name}: work-precision over {result.window:g} s "
-                 f"(reference {result.reference_method}, h = {result.reference_step:.3g} s)", fontsize=9)
+    ax.set_title(
+        f"{result.name}: work-precision over {result.window:g} s "
+        f"(reference {result.reference_method}, h = {result.reference_step:.3g} s)",
+        fontsize=9,
+    )
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()

@@ -4,14 +4,24 @@
 The axis limits and the colour scale are fixed over the whole movie (they cover every
 frame drawn), so motion and colour changes read truthfully from frame to frame.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 
-from .plot import PlotError, Structure, StructureStyle, color_label, color_norm, limits, seconds, structure_size, \
-    structure_title
+from .plot import (
+    PlotError,
+    Structure,
+    StructureStyle,
+    color_label,
+    color_norm,
+    limits,
+    seconds,
+    structure_size,
+    structure_title,
+)
 
 FORMATS = (".gif", ".mp4")
 
@@ -36,8 +46,11 @@ def _writer(path: Path, fps: float):
         return animation.PillowWriter(fps=fps)
     if suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
-            raise PlotError(f"{path}: writing .mp4 needs ffmpeg, which is not installed (not on PATH): install "
-                            "it (e.g. apt install ffmpeg, conda install ffmpeg) or write a .gif", exit_code=1)
+            raise PlotError(
+                f"{path}: writing .mp4 needs ffmpeg, which is not installed (not on PATH): install "
+                "it (e.g. apt install ffmpeg, conda install ffmpeg) or write a .gif",
+                exit_code=1,
+            )
         return animation.FFMpegWriter(fps=fps, codec="h264", extra_args=["-pix_fmt", "yuv420p"])
     raise PlotError(f"-o {path}: the movie is written as .gif or .mp4, not '{path.suffix or '(no suffix)'}'")
 
@@ -46,8 +59,19 @@ class Movie:
     """A movie of the structure, checked and laid out on construction (so a bad request
     fails before any frame is drawn); `write` draws and writes its frames."""
 
-    def __init__(self, ds, path, *, fps: float = 20.0, frames: int = 200, color: str | None = None,
-                 broken: str | None = None, scale: float = 1.0, events: bool = False, dpi: int = 100):
+    def __init__(
+        self,
+        ds,
+        path,
+        *,
+        fps: float = 20.0,
+        frames: int = 200,
+        color: str | None = None,
+        broken: str | None = None,
+        scale: float = 1.0,
+        events: bool = False,
+        dpi: int = 100,
+    ):
         from matplotlib.figure import Figure
 
         self.path = Path(path)
@@ -80,8 +104,7 @@ class Movie:
             bar.ax.tick_params(labelsize=8)
         handles = self.structure.legend_handles()
         if handles:
-            fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8,
-                       frameon=False)
+            fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8, frameon=False)
         self.clock = ax.set_title(f"t = {self.t[-1]:.6g} s", fontsize=10)
         fig.draw_without_rendering()  # lay out once: every frame then has the same geometry
         fig.set_layout_engine("none")
@@ -100,12 +123,23 @@ class Movie:
         return self.path
 
 
-def write_animation(ds, path, *, fps: float = 20.0, frames: int = 200, color: str | None = None,
-                    broken: str | None = None, scale: float = 1.0, events: bool = False, dpi: int = 100,
-                    progress=None) -> Path:
+def write_animation(
+    ds,
+    path,
+    *,
+    fps: float = 20.0,
+    frames: int = 200,
+    color: str | None = None,
+    broken: str | None = None,
+    scale: float = 1.0,
+    events: bool = False,
+    dpi: int = 100,
+    progress=None,
+) -> Path:
     """Write a movie of the structure over time to `path` (.gif or .mp4) and return the path.
 
     frames: at most this many frames, evenly subsampled (first and last included);
     progress(done, total) is called after each frame. Options as for `plot.plot_structure`."""
-    return Movie(ds, path, fps=fps, frames=frames, color=color, broken=broken, scale=scale, events=events,
-                 dpi=dpi).write(progress)
+    return Movie(
+        ds, path, fps=fps, frames=frames, color=color, broken=broken, scale=scale, events=events, dpi=dpi
+    ).write(progress)

@@ -19,6 +19,7 @@ checkpoint counts is on disk before the checkpoint says so), and written atomica
 temporary file beside the target, fsync, os.replace, fsync of the folder, so the path holds
 the previous complete checkpoint or the new one, never a mix.
 """
+
 from __future__ import annotations
 
 import errno
@@ -30,7 +31,7 @@ import re
 import shutil
 import weakref
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -81,8 +82,9 @@ def parse_every(text: str) -> tuple[int | None, float | None] | None:
         return None
     match = _EVERY.match(text.lower())
     if not match:
-        raise OptionError(f"--checkpoint-every takes a number of steps (500), a wall time (30s, 5min, 2h) or "
-                          f"'off', not '{text}'")
+        raise OptionError(
+            f"--checkpoint-every takes a number of steps (500), a wall time (30s, 5min, 2h) or 'off', not '{text}'"
+        )
     number, unit = match["number"], match["unit"] or "steps"
     if unit.startswith("step"):
         if "." in number or int(number) < 1:
@@ -138,6 +140,7 @@ def _size(n: float) -> str:
 
 # --- what the run is: the scenario's fingerprint --------------------------------------
 
+
 def fingerprint(loaded) -> tuple[str, dict[str, dict]]:
     """(hash, sections) of the validated scenario: every expression evaluated, every default
     filled in; the output path, `checkpoint`, `sweep` and `metrics` left out. `sections`
@@ -188,6 +191,7 @@ def versions() -> dict[str, str]:
 
 # --- the file -------------------------------------------------------------------------
 
+
 @dataclass
 class Checkpoint:
     """A run's state at the end of a block: what `write` saves and `read` gives back."""
@@ -218,13 +222,22 @@ class Checkpoint:
 def _checksum(checkpoint: Checkpoint) -> str:
     """sha256 of everything the checkpoint holds but the checksum itself."""
     digest = hashlib.sha256(_HASH_SALT)
-    head = {"step": int(checkpoint.step), "time": float(checkpoint.time).hex(),
-            "counters": {k: int(v) for k, v in checkpoint.counters.items()},
-            "last_frame_time": float(checkpoint.last_frame_time).hex(), "scenario": checkpoint.scenario_hash,
-            "method": checkpoint.method, "total_steps": int(checkpoint.total_steps),
-            "checksums": {k: int(v) for k, v in checkpoint.checksums.items()}, "sections": checkpoint.sections,
-            "output": checkpoint.output, "scenario_text": checkpoint.scenario_text,
-            "overrides": list(checkpoint.overrides), "software": checkpoint.software, "created": checkpoint.created}
+    head = {
+        "step": int(checkpoint.step),
+        "time": float(checkpoint.time).hex(),
+        "counters": {k: int(v) for k, v in checkpoint.counters.items()},
+        "last_frame_time": float(checkpoint.last_frame_time).hex(),
+        "scenario": checkpoint.scenario_hash,
+        "method": checkpoint.method,
+        "total_steps": int(checkpoint.total_steps),
+        "checksums": {k: int(v) for k, v in checkpoint.checksums.items()},
+        "sections": checkpoint.sections,
+        "output": checkpoint.output,
+        "scenario_text": checkpoint.scenario_text,
+        "overrides": list(checkpoint.overrides),
+        "software": checkpoint.software,
+        "created": checkpoint.created,
+    }
     digest.update(json.dumps(head, sort_keys=True).encode("utf-8", "surrogatepass"))
     for name in sorted(checkpoint.arrays):
         values = np.ascontiguousarray(checkpoint.arrays[name])
@@ -241,30 +254,32 @@ def write(path: Path, checkpoint: Checkpoint) -> int:
 
     path = Path(path)
     temporary = path.with_name(f".{path.name}.{os.getpid()}{_TEMPORARY}")
-    checkpoint.created = datetime.now(timezone.utc).isoformat(timespec="seconds")
+    checkpoint.created = datetime.now(UTC).isoformat(timespec="seconds")
     try:
         ds = netCDF4.Dataset(temporary, "w", format="NETCDF4")
         try:
-            ds.setncatts({
-                "title": "fydik checkpoint",
-                "summary": "complete state of an interrupted fydik run; `fydik run SCENARIO --resume` continues it",
-                "fydik_checkpoint_format": np.int32(FORMAT),
-                "fydik_created": checkpoint.created,
-                "fydik_step": np.int64(checkpoint.step),
-                "fydik_time": float(checkpoint.time),
-                "fydik_total_steps": np.int64(checkpoint.total_steps),
-                "fydik_method": checkpoint.method,
-                "fydik_last_frame_time": float(checkpoint.last_frame_time),
-                "fydik_counters": json.dumps({k: int(v) for k, v in checkpoint.counters.items()}),
-                "fydik_partial_checksums": json.dumps({k: int(v) for k, v in checkpoint.checksums.items()}),
-                "fydik_scenario_hash": checkpoint.scenario_hash,
-                "fydik_scenario_sections": json.dumps(checkpoint.sections, sort_keys=True),
-                "fydik_scenario": checkpoint.scenario_text,
-                "fydik_overrides": "\n".join(checkpoint.overrides),
-                "fydik_output": checkpoint.output,
-                "fydik_software": json.dumps(checkpoint.software, sort_keys=True),
-                "fydik_checksum": _checksum(checkpoint),
-            })
+            ds.setncatts(
+                {
+                    "title": "fydik checkpoint",
+                    "summary": "complete state of an interrupted fydik run; `fydik run SCENARIO --resume` continues it",
+                    "fydik_checkpoint_format": np.int32(FORMAT),
+                    "fydik_created": checkpoint.created,
+                    "fydik_step": np.int64(checkpoint.step),
+                    "fydik_time": float(checkpoint.time),
+                    "fydik_total_steps": np.int64(checkpoint.total_steps),
+                    "fydik_method": checkpoint.method,
+                    "fydik_last_frame_time": float(checkpoint.last_frame_time),
+                    "fydik_counters": json.dumps({k: int(v) for k, v in checkpoint.counters.items()}),
+                    "fydik_partial_checksums": json.dumps({k: int(v) for k, v in checkpoint.checksums.items()}),
+                    "fydik_scenario_hash": checkpoint.scenario_hash,
+                    "fydik_scenario_sections": json.dumps(checkpoint.sections, sort_keys=True),
+                    "fydik_scenario": checkpoint.scenario_text,
+                    "fydik_overrides": "\n".join(checkpoint.overrides),
+                    "fydik_output": checkpoint.output,
+                    "fydik_software": json.dumps(checkpoint.software, sort_keys=True),
+                    "fydik_checksum": _checksum(checkpoint),
+                }
+            )
             for name, values in checkpoint.arrays.items():
                 values = np.asarray(values)
                 stored = values.view(np.uint8) if values.dtype == np.bool_ else values
@@ -304,7 +319,7 @@ def remove_temporaries(path: Path):
     (runfiles.claim: no other run is writing one)."""
     path = Path(path)
     for stale in path.parent.glob(f".{glob.escape(path.name)}.*{_TEMPORARY}"):
-        if stale.name[len(path.name) + 2:-len(_TEMPORARY)].isdigit():
+        if stale.name[len(path.name) + 2 : -len(_TEMPORARY)].isdigit():
             try:
                 stale.unlink()
             except OSError:
@@ -331,22 +346,27 @@ def read(path: Path) -> Checkpoint:
 
     path = Path(path)
     if not path.exists():
-        raise CheckpointError(f"no checkpoint at {path}: nothing to resume (run without --resume to start "
-                              "the run; checkpoints are written every 30 s of wall time by default)")
+        raise CheckpointError(
+            f"no checkpoint at {path}: nothing to resume (run without --resume to start "
+            "the run; checkpoints are written every 30 s of wall time by default)"
+        )
     advice = "run without --resume to start over"
     try:
         ds = netCDF4.Dataset(path, "r")
     except Exception as exc:  # noqa: BLE001 - netCDF raises OSError, RuntimeError, AttributeError, ... on damage
-        raise CheckpointError(f"the checkpoint {path} is unreadable ({_reason(exc)}): it is corrupt or not a "
-                              f"checkpoint; {advice}") from None
+        raise CheckpointError(
+            f"the checkpoint {path} is unreadable ({_reason(exc)}): it is corrupt or not a checkpoint; {advice}"
+        ) from None
     try:
         ds.set_auto_mask(False)
         attrs = {k: ds.getncattr(k) for k in ds.ncattrs()}
         if attrs.get("title") != "fydik checkpoint" or "fydik_checkpoint_format" not in attrs:
             raise CheckpointError(f"{path} is not a fydik checkpoint; {advice}")
         if int(np.asarray(attrs["fydik_checkpoint_format"]).reshape(-1)[0]) != FORMAT:
-            raise CheckpointError(f"the checkpoint {path} has format {attrs['fydik_checkpoint_format']}, this "
-                                  f"fydik reads format {FORMAT}; {advice}")
+            raise CheckpointError(
+                f"the checkpoint {path} has format {attrs['fydik_checkpoint_format']}, this "
+                f"fydik reads format {FORMAT}; {advice}"
+            )
         arrays = {}
         for name, var in ds.variables.items():
             shape = tuple(json.loads(var.getncattr("shape")))
@@ -356,16 +376,22 @@ def read(path: Path) -> Checkpoint:
                 raise ValueError(f"variable {name} has shape {values.shape}, not {shape}")
             arrays[name] = values.view(np.bool_) if dtype == np.bool_ else values.astype(dtype, copy=False)
         checkpoint = Checkpoint(
-            step=int(attrs["fydik_step"]), time=float(attrs["fydik_time"]),
+            step=int(attrs["fydik_step"]),
+            time=float(attrs["fydik_time"]),
             counters={k: int(v) for k, v in json.loads(attrs["fydik_counters"]).items()},
-            last_frame_time=float(attrs["fydik_last_frame_time"]), arrays=arrays,
+            last_frame_time=float(attrs["fydik_last_frame_time"]),
+            arrays=arrays,
             checksums={k: int(v) for k, v in json.loads(attrs["fydik_partial_checksums"]).items()},
             scenario_hash=str(attrs["fydik_scenario_hash"]),
-            sections=json.loads(attrs["fydik_scenario_sections"]), method=str(attrs["fydik_method"]),
-            total_steps=int(attrs["fydik_total_steps"]), output=str(attrs.get("fydik_output", "")),
+            sections=json.loads(attrs["fydik_scenario_sections"]),
+            method=str(attrs["fydik_method"]),
+            total_steps=int(attrs["fydik_total_steps"]),
+            output=str(attrs.get("fydik_output", "")),
             scenario_text=str(attrs.get("fydik_scenario", "")),
             overrides=tuple(o for o in str(attrs.get("fydik_overrides", "")).split("\n") if o),
-            software=json.loads(attrs["fydik_software"]), created=str(attrs.get("fydik_created", "")))
+            software=json.loads(attrs["fydik_software"]),
+            created=str(attrs.get("fydik_created", "")),
+        )
         expected = str(attrs["fydik_checksum"])
     except CheckpointError:
         raise
@@ -381,8 +407,7 @@ def read(path: Path) -> Checkpoint:
     except Exception:  # noqa: BLE001 - values no checkpoint holds (the checksum cannot even be computed)
         matches = False
     if not matches:
-        raise CheckpointError(f"the checkpoint {path} is corrupt (its checksum does not match its contents); "
-                              f"{advice}")
+        raise CheckpointError(f"the checkpoint {path} is corrupt (its checksum does not match its contents); {advice}")
     return checkpoint
 
 
@@ -398,13 +423,17 @@ def peek(path: Path) -> tuple[int, float, int] | None:
 
     try:
         with netCDF4.Dataset(path, "r") as ds:
-            return int(ds.getncattr("fydik_step")), float(ds.getncattr("fydik_time")), \
-                int(ds.getncattr("fydik_total_steps"))
+            return (
+                int(ds.getncattr("fydik_step")),
+                float(ds.getncattr("fydik_time")),
+                int(ds.getncattr("fydik_total_steps")),
+            )
     except Exception:  # noqa: BLE001 - any unreadable file: nothing to report
         return None
 
 
 # --- what changed ---------------------------------------------------------------------
+
 
 def changes(checkpoint: Checkpoint, loaded) -> list[str]:
     """What differs between the run that wrote the checkpoint and this one: the changed
@@ -433,8 +462,9 @@ def _describe(key: str, old: dict, new: dict) -> str:
     if "value" in old and "value" in new:
         a, b = old["value"], new["value"]
         if isinstance(a, dict) and isinstance(b, dict):
-            parts = [f"{k}: {_short(a.get(k))} → {_short(b.get(k))}" for k in sorted(set(a) | set(b))
-                     if a.get(k) != b.get(k)]
+            parts = [
+                f"{k}: {_short(a.get(k))} → {_short(b.get(k))}" for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)
+            ]
             more = f", and {len(parts) - 4} more" if len(parts) > 4 else ""
             return f"{key} ({', '.join(parts[:4])}{more})"
         if isinstance(a, list) and isinstance(b, list) and len(json.dumps(a) + json.dumps(b)) > 80:
@@ -488,8 +518,10 @@ class Checkpointer:
         s = self.settings
         if step <= self.last_step:
             return False
-        return bool((s.every_steps and step >= self.last_step + s.every_steps)
-                    or (s.every_seconds and now - self.last_time >= s.every_seconds))
+        return bool(
+            (s.every_steps and step >= self.last_step + s.every_steps)
+            or (s.every_seconds and now - self.last_time >= s.every_seconds)
+        )
 
     def save(self, integrator, writer, step: int, last_frame_time: float) -> Path:
         """Write a checkpoint of the run as it is between two blocks."""
@@ -500,17 +532,28 @@ class Checkpointer:
         if len(text) > SCENARIO_TEXT_LIMIT:
             text = f"({len(text):,} characters: see fydik_scenario in the output file)"
         checkpoint = Checkpoint(
-            step=step, time=integrator.time(step), counters=writer.counters(), last_frame_time=last_frame_time,
-            arrays=integrator.snapshot(), scenario_hash=self.identity[0], sections=self.identity[1],
-            method=self.compiled.method, total_steps=self.compiled.total_steps, output=str(self.output),
-            checksums=writer.checksums(), scenario_text=text, overrides=tuple(self.loaded.overrides))
+            step=step,
+            time=integrator.time(step),
+            counters=writer.counters(),
+            last_frame_time=last_frame_time,
+            arrays=integrator.snapshot(),
+            scenario_hash=self.identity[0],
+            sections=self.identity[1],
+            method=self.compiled.method,
+            total_steps=self.compiled.total_steps,
+            output=str(self.output),
+            checksums=writer.checksums(),
+            scenario_text=text,
+            overrides=tuple(self.loaded.overrides),
+        )
         try:  # what the checkpoint counts reaches the file (a killed process), then the disk (a crash)
             writer.sync()
             with open(writer.partial, "rb") as handle:
                 os.fsync(handle.fileno())
         except (OSError, RuntimeError) as exc:
-            raise CheckpointError(f"cannot save the checkpoint {self.settings.path}: "
-                                  f"{write_failure(exc, writer.partial)}") from None
+            raise CheckpointError(
+                f"cannot save the checkpoint {self.settings.path}: {write_failure(exc, writer.partial)}"
+            ) from None
         write(self.settings.path, checkpoint)
         now = wallclock.perf_counter()
         self.write_seconds.append(now - tick)

@@ -1,4 +1,5 @@
 """The `fydik` command line: the only module that prints, shows progress or exits."""
+
 from __future__ import annotations
 
 import signal
@@ -13,8 +14,18 @@ import typer
 from typer.core import TyperCommand
 
 from . import __version__
-from .errors import (FydikError, InvalidCases, Interrupted, NotInstalled, OptionError, OutputError, PlotError, RunError,
-                     ScenarioError, Stopped)
+from .errors import (
+    FydikError,
+    Interrupted,
+    InvalidCases,
+    NotInstalled,
+    OptionError,
+    OutputError,
+    PlotError,
+    RunError,
+    ScenarioError,
+    Stopped,
+)
 
 
 class HandledCommand(TyperCommand):
@@ -37,7 +48,7 @@ class _App(typer.Typer):
 app = _App(
     name="fydik",
     help="Simulate 2D structures as discrete dynamical systems (FyDiK2D): mass points, springs "
-         "and rotational springs, integrated in time, written to netCDF.",
+    "and rotational springs, integrated in time, written to netCDF.",
     no_args_is_help=True,
     add_completion=True,
     pretty_exceptions_enable=False,
@@ -48,17 +59,23 @@ app = _App(
 )
 
 ScenarioArg = Annotated[Path, typer.Argument(help="Scenario file (YAML).", show_default=False)]
-SetOption = Annotated[Optional[list[str]], typer.Option(
-    "--set", "-s", metavar="PATH=VALUE",
-    help="Override a value of the file, e.g. --set solver.step=1e-4 --set 'points[c].velocity[1]=0.2' "
-         "--set parameters.EI=3e3. Repeatable.")]
-QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="Print only errors and warnings (no progress, "
-                                           "no 'wrote ...').")]
+SetOption = Annotated[
+    Optional[list[str]],
+    typer.Option(
+        "--set",
+        "-s",
+        metavar="PATH=VALUE",
+        help="Override a value of the file, e.g. --set solver.step=1e-4 --set 'points[c].velocity[1]=0.2' "
+        "--set parameters.EI=3e3. Repeatable.",
+    ),
+]
+QuietOption = Annotated[
+    bool, typer.Option("--quiet", "-q", help="Print only errors and warnings (no progress, no 'wrote ...').")
+]
 
 
 DEPRECATED_SHORT_FLAGS = {
-    "run": {"-t": "-t for --threads is deprecated and will be removed (in fydik plot, -t is --time): "
-                  "use --threads"},
+    "run": {"-t": "-t for --threads is deprecated and will be removed (in fydik plot, -t is --time): use --threads"},
 }
 """Short flags that changed meaning, kept working (hidden) where they are unambiguous: the warning each prints."""
 
@@ -75,10 +92,10 @@ def _plain(value):
 
 
 SchemaFormat = _one_of("SchemaFormat", "json", "markdown")
-Sampling = _one_of("Sampling", "independent", "latin_hypercube")   # as scenario.sweeps.RandomSamples.method
-DaskCluster = _one_of("DaskCluster", "local")                      # as sweep.make_executor
-Coloring = _one_of("Coloring", "force", "elongation", "damage", "moment", "none")   # plot.COLORS
-BrokenStyle = _one_of("BrokenStyle", "hide", "mark")                                # plot.BROKEN
+Sampling = _one_of("Sampling", "independent", "latin_hypercube")  # as scenario.sweeps.RandomSamples.method
+DaskCluster = _one_of("DaskCluster", "local")  # as sweep.make_executor
+Coloring = _one_of("Coloring", "force", "elongation", "damage", "moment", "none")  # plot.COLORS
+BrokenStyle = _one_of("BrokenStyle", "hide", "mark")  # plot.BROKEN
 # (written out here, not imported: `fydik --help` imports neither pydantic nor matplotlib;
 # tests/test_cli.py checks they equal the values the code accepts)
 
@@ -90,8 +107,11 @@ def _version(value: bool):
 
 
 @app.callback()
-def _main(version: Annotated[bool, typer.Option("--version", "-V", callback=_version, is_eager=True,
-                                                help="Show the version and exit.")] = False):
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", "-V", callback=_version, is_eager=True, help="Show the version and exit.")
+    ] = False,
+):
     """Simulate 2D structures as discrete dynamical systems (FyDiK2D)."""
 
 
@@ -104,6 +124,7 @@ def _warn(message: str):
 
 
 # --- failures: the one handler, and what leads to it ------------------------------------
+
 
 @contextmanager
 def _failures(scenario: Path | None):
@@ -180,30 +201,65 @@ def _load(path: Path, overrides: list[str] | None):
 @app.command()
 def run(
     scenario: ScenarioArg,
-    output: Annotated[Optional[str], typer.Option("--output", "-o", help="Output netCDF file "
-                                                  "(default: output.path of the file, else <name>.nc).")] = None,
+    output: Annotated[
+        Optional[str],
+        typer.Option("--output", "-o", help="Output netCDF file (default: output.path of the file, else <name>.nc)."),
+    ] = None,
     set_: SetOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
-    threads: Annotated[Optional[int], typer.Option("--threads", min=1, help="Threads for the force "
-                       "evaluation (opt-in parallel engine; same as --set solver.threads=N). Its short flag "
-                       "-t is deprecated: -t is --time in fydik plot.")] = None,
+    threads: Annotated[
+        Optional[int],
+        typer.Option(
+            "--threads",
+            min=1,
+            help="Threads for the force "
+            "evaluation (opt-in parallel engine; same as --set solver.threads=N). Its short flag "
+            "-t is deprecated: -t is --time in fydik plot.",
+        ),
+    ] = None,
     threads_short: Annotated[Optional[int], typer.Option("-t", min=1, hidden=True)] = None,
-    resume: Annotated[bool, typer.Option("--resume", help="Continue an interrupted (or killed) run from its "
-                      "checkpoint to the original end time, into the same partial file: the same result as an "
-                      "uninterrupted run. Give the same scenario, --set and -o as the first run.")] = False,
-    force: Annotated[bool, typer.Option("--force", help="With --resume: continue even though the scenario (or "
-                     "the fydik version) changed since the checkpoint; says what changed.")] = False,
-    checkpoint_every: Annotated[Optional[str], typer.Option("--checkpoint-every", metavar="N|TIME|off",
-                                help="Save a checkpoint every N steps (500), every TIME of wall time (30s, 5min, "
-                                     "2h) or never (off); replaces output.checkpoint's intervals (default: "
-                                     "every 30 s).")] = None,
-    view_: Annotated[bool, typer.Option("--view", help="Watch the run in the web browser as it computes (fydik "
-                     "view --follow on its partial file, in a process of its own); after the run the viewer goes "
-                     "on until Ctrl-C.")] = False,
-    view_port: Annotated[int, typer.Option("--view-port", min=0, max=65535, help="With --view: the port on "
-                         "127.0.0.1 (0: a free one).")] = 0,
-    browser: Annotated[bool, typer.Option("--browser/--no-browser", help="With --view: open the page in the web "
-                       "browser.")] = True,
+    resume: Annotated[
+        bool,
+        typer.Option(
+            "--resume",
+            help="Continue an interrupted (or killed) run from its "
+            "checkpoint to the original end time, into the same partial file: the same result as an "
+            "uninterrupted run. Give the same scenario, --set and -o as the first run.",
+        ),
+    ] = False,
+    force: Annotated[
+        bool,
+        typer.Option(
+            "--force",
+            help="With --resume: continue even though the scenario (or "
+            "the fydik version) changed since the checkpoint; says what changed.",
+        ),
+    ] = False,
+    checkpoint_every: Annotated[
+        Optional[str],
+        typer.Option(
+            "--checkpoint-every",
+            metavar="N|TIME|off",
+            help="Save a checkpoint every N steps (500), every TIME of wall time (30s, 5min, "
+            "2h) or never (off); replaces output.checkpoint's intervals (default: "
+            "every 30 s).",
+        ),
+    ] = None,
+    view_: Annotated[
+        bool,
+        typer.Option(
+            "--view",
+            help="Watch the run in the web browser as it computes (fydik "
+            "view --follow on its partial file, in a process of its own); after the run the viewer goes "
+            "on until Ctrl-C.",
+        ),
+    ] = False,
+    view_port: Annotated[
+        int, typer.Option("--view-port", min=0, max=65535, help="With --view: the port on 127.0.0.1 (0: a free one).")
+    ] = 0,
+    browser: Annotated[
+        bool, typer.Option("--browser/--no-browser", help="With --view: open the page in the web browser.")
+    ] = True,
 ):
     """Run a scenario and write its time history to netCDF.
 
@@ -218,7 +274,8 @@ def run(
     """
     from contextlib import nullcontext
 
-    from .checkpoint import parse_every, settings as checkpoint_settings
+    from .checkpoint import parse_every
+    from .checkpoint import settings as checkpoint_settings
     from .output import output_path, partial_path
 
     if threads_short is not None:
@@ -232,8 +289,7 @@ def run(
     path = output_path(loaded, output)
     checkpoint = checkpoint_settings(loaded.scenario.output, path, checkpoint_every)
     options = dict(notice=_warn, checkpoint=checkpoint, resume=resume, force=force)
-    watching = _live_view(partial_path(path), view_port, browser, quiet) if view_ \
-        else nullcontext()
+    watching = _live_view(partial_path(path), view_port, browser, quiet) if view_ else nullcontext()
     with watching, _failures(scenario):  # the error printed while the viewer still runs (it says how it ends)
         _run_and_report(loaded, output, quiet, options, checkpoint)
 
@@ -246,8 +302,10 @@ def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
     solver = loaded.scenario.solver
 
     def outside(signum):  # stopped while compiling or preparing, or finishing (in the loop: Interrupted)
-        return (f"interrupted{' by SIGTERM' if signum == signal.SIGTERM else ''} outside the time loop "
-                "(while preparing or finishing the run)")
+        return (
+            f"interrupted{' by SIGTERM' if signum == signal.SIGTERM else ''} outside the time loop "
+            "(while preparing or finishing the run)"
+        )
 
     with _terminate_as_interrupt(), _stopping(outside), _writing():
         if quiet:
@@ -262,13 +320,18 @@ def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
         rate = done / result.wall_time if result.wall_time > 0 else float("inf")
         if result.resumed_from is not None:
             t0, step0 = result.resumed_from
-            _err(f"resumed from t = {t0:g} s (step {step0:,} of {result.steps:,}) with the checkpoint "
-                 f"{checkpoint.path}")
-        _err(f"wrote {result.path}: {result.frames} frames, {done} steps of {solver.method} "
-             f"in {result.wall_time:.2f} s ({rate:,.0f} steps/s)")
+            _err(
+                f"resumed from t = {t0:g} s (step {step0:,} of {result.steps:,}) with the checkpoint {checkpoint.path}"
+            )
+        _err(
+            f"wrote {result.path}: {result.frames} frames, {done} steps of {solver.method} "
+            f"in {result.wall_time:.2f} s ({rate:,.0f} steps/s)"
+        )
         if result.accepted is not None:
-            _err(f"dopri5: {result.accepted:,} accepted and {result.rejected:,} rejected steps "
-                 f"(rtol {solver.rtol:g}, atol {solver.atol:g})")
+            _err(
+                f"dopri5: {result.accepted:,} accepted and {result.rejected:,} rejected steps "
+                f"(rtol {solver.rtol:g}, atol {solver.atol:g})"
+            )
         history = _history_summary(result.compiled)
         if history:
             _err(history)
@@ -287,16 +350,19 @@ def _metrics_table(metrics, values: dict) -> str:
 
     rows = [(m.name, value(m), describe(m)) for m in metrics]
     widths = [max(len(row[k]) for row in rows) for k in range(2)]
-    return "metrics:\n" + "\n".join(f"  {name:<{widths[0]}}  {value:<{widths[1]}}  {what}"
-                                      for name, value, what in rows)
+    return "metrics:\n" + "\n".join(
+        f"  {name:<{widths[0]}}  {value:<{widths[1]}}  {what}" for name, value, what in rows
+    )
 
 
 def _history_summary(compiled) -> str | None:
     """'history: 12 of 7,106 springs broken, …' for scenes with history-dependent laws."""
     sc = compiled.scene
     parts = []
-    for what, total, live in (("springs", sc.spring_history.shape[0], sc.hist_counts[0]),
-                              ("rotational springs", sc.rot_history.shape[0], sc.hist_counts[1])):
+    for what, total, live in (
+        ("springs", sc.spring_history.shape[0], sc.hist_counts[0]),
+        ("rotational springs", sc.rot_history.shape[0], sc.hist_counts[1]),
+    ):
         if total:
             parts.append(f"{total - int(live):,} of {total:,} {what} with history-dependent laws broken")
     return ("history: " + "; ".join(parts) + " (events in event_time, event_kind, event_element)") if parts else None
@@ -323,6 +389,7 @@ def _terminate_as_interrupt():
         finally:
             if previous is not None:
                 signal.signal(signal.SIGTERM, previous)
+
     return context()
 
 
@@ -341,9 +408,15 @@ def _progress(console, end_time: float):
 
     @contextmanager
     def context():
-        columns = (TextColumn("[bold]t[/] = {task.fields[t]:.4g} / {task.fields[end]:.4g} s"), BarColumn(),
-                   TextColumn("{task.percentage:>5.1f}%"), TextColumn("{task.fields[rate]} steps/s"),
-                   TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn())
+        columns = (
+            TextColumn("[bold]t[/] = {task.fields[t]:.4g} / {task.fields[end]:.4g} s"),
+            BarColumn(),
+            TextColumn("{task.percentage:>5.1f}%"),
+            TextColumn("{task.fields[rate]} steps/s"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+        )
         with Progress(*columns, console=console, transient=False, refresh_per_second=4) as progress:
             task = progress.add_task("run", total=end_time, t=0.0, end=end_time, rate="compiling")
             import time
@@ -360,6 +433,7 @@ def _progress(console, end_time: float):
                 progress.update(task, completed=t, t=t, rate=rate)
 
             yield update
+
     return context()
 
 
@@ -380,10 +454,18 @@ def validate(scenario: ScenarioArg, set_: SetOption = None):
 
 @app.command()
 def schema(
-    output: Annotated[Optional[Path], typer.Option("--output", "-o",
-                                                   help="Write to this file instead of standard output.")] = None,
-    format_: Annotated[SchemaFormat, typer.Option("--format", "-f", callback=_plain, help="json (JSON Schema) or "
-                       "markdown (the reference of every key, as in docs/scenario-format.md).")] = "json",
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", help="Write to this file instead of standard output.")
+    ] = None,
+    format_: Annotated[
+        SchemaFormat,
+        typer.Option(
+            "--format",
+            "-f",
+            callback=_plain,
+            help="json (JSON Schema) or markdown (the reference of every key, as in docs/scenario-format.md).",
+        ),
+    ] = "json",
     quiet: QuietOption = False,
 ):
     """Print (or write) the JSON Schema of the scenario format, for editors and validators."""
@@ -406,11 +488,13 @@ def schema(
 
 # --- expand ------------------------------------------------------------------------------
 
+
 @app.command()
 def expand(
     scenario: ScenarioArg,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o",
-                                                   help="Write to this file instead of standard output.")] = None,
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", help="Write to this file instead of standard output.")
+    ] = None,
     set_: SetOption = None,
     quiet: QuietOption = False,
 ):
@@ -421,8 +505,10 @@ def expand(
     loaded = _load(scenario, set_)  # every problem reported with its line, as by validate
     data = expanded_data(loaded.text, set_ or [])  # (a ScenarioError here is not reached for a file that loaded)
     overrides = "".join(f" --set {item}" for item in set_ or [])
-    header = (f"# Expanded by `fydik expand {scenario}{overrides}`: generators, supports and selections\n"
-              "# written out as ordinary points, springs, rotational springs and loads.\n")
+    header = (
+        f"# Expanded by `fydik expand {scenario}{overrides}`: generators, supports and selections\n"
+        "# written out as ordinary points, springs, rotational springs and loads.\n"
+    )
     text = to_yaml(data, header)
     if output is None:
         sys.stdout.write(text)
@@ -434,6 +520,7 @@ def expand(
 
 
 # --- accuracy ----------------------------------------------------------------------------
+
 
 def _complete_methods(incomplete: str) -> list[str]:
     """Shell completion of a comma-separated list of methods, from the registry."""
@@ -448,20 +535,44 @@ def _complete_methods(incomplete: str) -> list[str]:
 def accuracy(
     scenario: ScenarioArg,
     set_: SetOption = None,
-    methods: Annotated[Optional[str], typer.Option("--methods", "-m", autocompletion=_complete_methods, help=
-                       "Comma-separated methods of euler, modified_euler, heun, rk4, verlet, dopri5 (default: "
-                       "all; dopri5 on a ladder of rtol).")] = None,
-    levels: Annotated[int, typer.Option("--levels", "-l", help="Steps per method: h0, h0/2, ... (h0: the "
-                                        "scenario's step); dopri5: rtol 1e-3, 1e-5, ...")] = 4,
-    end_time: Annotated[Optional[float], typer.Option("--end-time", help="Simulated window (s); default "
-                        "min(end time, 200 scenario steps).")] = None,
-    target: Annotated[Optional[float], typer.Option("--target", help="Target position error (m): which method "
-                      "and step reach it with the fewest force evaluations, and the predicted run time of the "
-                      "full scenario.")] = None,
-    csv_: Annotated[Optional[Path], typer.Option("--csv", help="The table as CSV (default "
-                    "<name>-accuracy.csv).")] = None,
-    plot_: Annotated[Optional[Path], typer.Option("--plot", help="Work-precision diagram, PNG (default "
-                     "<name>-accuracy.png; needs matplotlib).")] = None,
+    methods: Annotated[
+        Optional[str],
+        typer.Option(
+            "--methods",
+            "-m",
+            autocompletion=_complete_methods,
+            help="Comma-separated methods of euler, modified_euler, heun, rk4, verlet, dopri5 (default: "
+            "all; dopri5 on a ladder of rtol).",
+        ),
+    ] = None,
+    levels: Annotated[
+        int,
+        typer.Option(
+            "--levels",
+            "-l",
+            help="Steps per method: h0, h0/2, ... (h0: the scenario's step); dopri5: rtol 1e-3, 1e-5, ...",
+        ),
+    ] = 4,
+    end_time: Annotated[
+        Optional[float],
+        typer.Option("--end-time", help="Simulated window (s); default min(end time, 200 scenario steps)."),
+    ] = None,
+    target: Annotated[
+        Optional[float],
+        typer.Option(
+            "--target",
+            help="Target position error (m): which method "
+            "and step reach it with the fewest force evaluations, and the predicted run time of the "
+            "full scenario.",
+        ),
+    ] = None,
+    csv_: Annotated[
+        Optional[Path], typer.Option("--csv", help="The table as CSV (default <name>-accuracy.csv).")
+    ] = None,
+    plot_: Annotated[
+        Optional[Path],
+        typer.Option("--plot", help="Work-precision diagram, PNG (default <name>-accuracy.png; needs matplotlib)."),
+    ] = None,
     quiet: QuietOption = False,
 ):
     """Work-precision on your scenario: the error of each method over a ladder of steps
@@ -478,8 +589,15 @@ def accuracy(
     with _stopping(lambda signum: stopped):
         try:
             with console.status("accuracy") as status:
-                study = acc.study(scenario, set_ or [], chosen, levels, end_time, repeat=3,
-                                  progress=None if quiet else lambda text: status.update(f"running {text}"))
+                study = acc.study(
+                    scenario,
+                    set_ or [],
+                    chosen,
+                    levels,
+                    end_time,
+                    repeat=3,
+                    progress=None if quiet else lambda text: status.update(f"running {text}"),
+                )
         except RunError as exc:  # its partial file was in a temporary folder, gone now
             raise RunError(f"a run of the study failed: {exc}") from None
         except Interrupted as exc:  # likewise
@@ -488,15 +606,29 @@ def accuracy(
     out = Console()
     if not out.is_terminal:
         out = Console(width=160)
-    out.print(f"{scenario}: {len(study.runs)} runs over the first {study.window:g} s of {study.full_end_time:g} s "
-              f"(h0 = {study.scenario_step:g} s, {study.levels} levels halving h); errors against a reference "
-              f"{study.reference_method} run with h = {study.reference_step:.4g} s = smallest h / "
-              f"{study.scenario_step / 2 ** (study.levels - 1) / study.reference_step:g} "
-              f"({study.reference_steps} steps), compared at {study.frames} common frame times "
-              f"every {study.frame_interval:g} s", highlight=False)
+    out.print(
+        f"{scenario}: {len(study.runs)} runs over the first {study.window:g} s of {study.full_end_time:g} s "
+        f"(h0 = {study.scenario_step:g} s, {study.levels} levels halving h); errors against a reference "
+        f"{study.reference_method} run with h = {study.reference_step:.4g} s = smallest h / "
+        f"{study.scenario_step / 2 ** (study.levels - 1) / study.reference_step:g} "
+        f"({study.reference_steps} steps), compared at {study.frames} common frame times "
+        f"every {study.frame_interval:g} s",
+        highlight=False,
+    )
     table = Table(title=f"accuracy of {name}")
-    for column in ("method", "h (s)", "rtol", "steps", "evals", "wall (s)", "err end (m)", "err max (m)",
-                   "p end", "p max", "full (s)"):
+    for column in (
+        "method",
+        "h (s)",
+        "rtol",
+        "steps",
+        "evals",
+        "wall (s)",
+        "err end (m)",
+        "err max (m)",
+        "p end",
+        "p max",
+        "full (s)",
+    ):
         table.add_column(column, justify="left" if column == "method" else "right", no_wrap=True)
 
     def number(v, fmt):
@@ -504,35 +636,63 @@ def accuracy(
 
     for row in study.rows():
         if row["failure"] is not None:
-            table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), "-", "-", "-",
-                          "[red]blew up[/]", "[red]blew up[/]", "-", "-", "-")
+            table.add_row(
+                row["method"],
+                f"{row['step']:.4g}",
+                number(row["rtol"], "g"),
+                "-",
+                "-",
+                "-",
+                "[red]blew up[/]",
+                "[red]blew up[/]",
+                "-",
+                "-",
+                "-",
+            )
             continue
-        table.add_row(row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"), str(row["steps"]),
-                      str(row["evaluations"]), f"{row['wall_time']:.3g}", f"{row['error_end']:.3g}",
-                      f"{row['error_max']:.3g}", number(row["order_end"], ".2f"), number(row["order_max"], ".2f"),
-                      f"{row['full_run_time']:.3g}")
+        table.add_row(
+            row["method"],
+            f"{row['step']:.4g}",
+            number(row["rtol"], "g"),
+            str(row["steps"]),
+            str(row["evaluations"]),
+            f"{row['wall_time']:.3g}",
+            f"{row['error_end']:.3g}",
+            f"{row['error_max']:.3g}",
+            number(row["order_end"], ".2f"),
+            number(row["order_max"], ".2f"),
+            f"{row['full_run_time']:.3g}",
+        )
     out.print(table)
-    out.print("err end: max over points at the end of the window; err max: also max over the frame times; "
-              "p: observed order, log2 of the error ratio to the level before ('-': first level, dopri5, or at "
-              "round-off); evals: force evaluations; full: the predicted run time of the full scenario, its "
-              f"force evaluations × {study.cost_per_evaluation * 1e6:.3g} µs, the cost of one evaluation measured "
-              f"on the reference run ({study.reference_evaluations:,} evaluations in "
-              f"{study.reference_wall_time:.3g} s)", highlight=False)
+    out.print(
+        "err end: max over points at the end of the window; err max: also max over the frame times; "
+        "p: observed order, log2 of the error ratio to the level before ('-': first level, dopri5, or at "
+        "round-off); evals: force evaluations; full: the predicted run time of the full scenario, its "
+        f"force evaluations × {study.cost_per_evaluation * 1e6:.3g} µs, the cost of one evaluation measured "
+        f"on the reference run ({study.reference_evaluations:,} evaluations in "
+        f"{study.reference_wall_time:.3g} s)",
+        highlight=False,
+    )
     if target is not None:
         choice = acc.choose(study, target)
         if choice.run is None:
             best = min(study.runs, key=lambda r: r.error_max)
-            out.print(f"target {target:g} m: no run reached it (the smallest error is {best.error_max:.3g} m, "
-                      f"{best.method} with h = {best.step:.4g} s): add --levels or lower solver.step",
-                      highlight=False)
+            out.print(
+                f"target {target:g} m: no run reached it (the smallest error is {best.error_max:.3g} m, "
+                f"{best.method} with h = {best.step:.4g} s): add --levels or lower solver.step",
+                highlight=False,
+            )
         else:
             r = choice.run
             how = f"rtol = {r.rtol:g}" if r.rtol is not None else f"h = {r.step:.4g} s"
-            out.print(f"target {target:g} m: cheapest is {r.method} with {how} (error {r.error_max:.3g} m, "
-                      f"{r.evaluations:,} {acc.COST} in the window); the full scenario ({study.full_end_time:g} s, "
-                      f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
-                      f"about {choice.full_run_time:.3g} s. Chosen by the count of {acc.COST}, not by wall time: "
-                      "the wall times of short runs are mostly noise", highlight=False)
+            out.print(
+                f"target {target:g} m: cheapest is {r.method} with {how} (error {r.error_max:.3g} m, "
+                f"{r.evaluations:,} {acc.COST} in the window); the full scenario ({study.full_end_time:g} s, "
+                f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
+                f"about {choice.full_run_time:.3g} s. Chosen by the count of {acc.COST}, not by wall time: "
+                "the wall times of short runs are mostly noise",
+                highlight=False,
+            )
     csv_path = csv_ or Path(f"{name}-accuracy.csv")
     with _writing(csv_path):
         csv_path = acc.write_csv(study, csv_path)
@@ -556,40 +716,98 @@ ListOption = Optional[list[str]]
 @app.command()
 def sweep(
     scenario: ScenarioArg,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Sweep folder: one netCDF per case, "
-                                                   "manifest.jsonl, sweep.json (default: <name>-sweep).")] = None,
+    output: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--output",
+            "-o",
+            help="Sweep folder: one netCDF per case, manifest.jsonl, sweep.json (default: <name>-sweep).",
+        ),
+    ] = None,
     set_: SetOption = None,
-    grid: Annotated[ListOption, typer.Option("--grid", metavar="PATH=VALUES", help="A grid axis: "
-                    "PATH=1,2,3 or PATH=linspace(a,b,n) | logspace(a,b,n) | arange(a,b,step). Repeatable; the "
-                    "sweep options replace the file's sweep: section.")] = None,
-    zip_: Annotated[ListOption, typer.Option("--zip", metavar="PATH=VALUES",
-                                             help="Paired values (every --zip of one length). Repeatable.")] = None,
-    sample: Annotated[ListOption, typer.Option("--sample", metavar="PATH=DIST", help="Random values: "
-                      "PATH=uniform(a,b) | loguniform(a,b) | normal(mean,std); with --samples and --seed.")] = None,
+    grid: Annotated[
+        ListOption,
+        typer.Option(
+            "--grid",
+            metavar="PATH=VALUES",
+            help="A grid axis: "
+            "PATH=1,2,3 or PATH=linspace(a,b,n) | logspace(a,b,n) | arange(a,b,step). Repeatable; the "
+            "sweep options replace the file's sweep: section.",
+        ),
+    ] = None,
+    zip_: Annotated[
+        ListOption,
+        typer.Option("--zip", metavar="PATH=VALUES", help="Paired values (every --zip of one length). Repeatable."),
+    ] = None,
+    sample: Annotated[
+        ListOption,
+        typer.Option(
+            "--sample",
+            metavar="PATH=DIST",
+            help="Random values: PATH=uniform(a,b) | loguniform(a,b) | normal(mean,std); with --samples and --seed.",
+        ),
+    ] = None,
     samples: Annotated[Optional[int], typer.Option(help="Number of random samples.")] = None,
     seed: Annotated[Optional[int], typer.Option(help="Seed of the random samples.")] = None,
-    sampling: Annotated[Optional[Sampling], typer.Option("--sampling", callback=_plain, help="How random "
-                        "samples are drawn: independent or latin_hypercube.")] = None,
-    cases: Annotated[Optional[Path], typer.Option("--cases", help="Explicit cases: a CSV file with a header "
-                                                  "of paths and a row per case.")] = None,
-    plan: Annotated[bool, typer.Option("--plan", help="Show the cases (a summary when there are many), their "
-                                       "count, output size and run time; run nothing.")] = False,
+    sampling: Annotated[
+        Optional[Sampling],
+        typer.Option(
+            "--sampling", callback=_plain, help="How random samples are drawn: independent or latin_hypercube."
+        ),
+    ] = None,
+    cases: Annotated[
+        Optional[Path],
+        typer.Option("--cases", help="Explicit cases: a CSV file with a header of paths and a row per case."),
+    ] = None,
+    plan: Annotated[
+        bool,
+        typer.Option(
+            "--plan",
+            help="Show the cases (a summary when there are many), their count, output size and run time; run nothing.",
+        ),
+    ] = False,
     list_: Annotated[bool, typer.Option("--list", help="With --plan: every case, however many.")] = False,
-    workers: Annotated[Optional[int], typer.Option("--workers", "-w", help="Worker processes (default: the "
-                       "CPUs allocated to the job (SLURM_CPUS_PER_TASK, PBS_NUM_PPN, NCPUS, NSLOTS) or else "
-                       "that this process may use; 1 runs in this process).")] = None,
-    dask: Annotated[Optional[DaskCluster], typer.Option("--dask", callback=_plain, help="local: run on a Dask "
-                    "LocalCluster of --workers processes.")] = None,
-    scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Run on the Dask cluster at "
-                                                     "this address (tcp://host:port).")] = None,
-    shard: Annotated[Optional[str], typer.Option("--shard", metavar="K/N", help="Run only the K-th of N "
-                     "deterministic shards (K from 0), e.g. --shard $SLURM_ARRAY_TASK_ID/100.")] = None,
-    retry_failed: Annotated[bool, typer.Option("--retry-failed", help="Rerun cases that failed before "
-                                               "(errors and unfinished cases are rerun anyway).")] = False,
+    workers: Annotated[
+        Optional[int],
+        typer.Option(
+            "--workers",
+            "-w",
+            help="Worker processes (default: the "
+            "CPUs allocated to the job (SLURM_CPUS_PER_TASK, PBS_NUM_PPN, NCPUS, NSLOTS) or else "
+            "that this process may use; 1 runs in this process).",
+        ),
+    ] = None,
+    dask: Annotated[
+        Optional[DaskCluster],
+        typer.Option("--dask", callback=_plain, help="local: run on a Dask LocalCluster of --workers processes."),
+    ] = None,
+    scheduler: Annotated[
+        Optional[str], typer.Option("--scheduler", help="Run on the Dask cluster at this address (tcp://host:port).")
+    ] = None,
+    shard: Annotated[
+        Optional[str],
+        typer.Option(
+            "--shard",
+            metavar="K/N",
+            help="Run only the K-th of N deterministic shards (K from 0), e.g. --shard $SLURM_ARRAY_TASK_ID/100.",
+        ),
+    ] = None,
+    retry_failed: Annotated[
+        bool,
+        typer.Option(
+            "--retry-failed", help="Rerun cases that failed before (errors and unfinished cases are rerun anyway)."
+        ),
+    ] = False,
     force: Annotated[bool, typer.Option("--force", help="Rerun every case, even finished ones.")] = False,
-    replan: Annotated[bool, typer.Option("--replan", help="Plan the sweep anew from the inputs as they are now, "
-                                         "though the folder was planned from others (finished cases still in "
-                                         "the new plan are kept).")] = False,
+    replan: Annotated[
+        bool,
+        typer.Option(
+            "--replan",
+            help="Plan the sweep anew from the inputs as they are now, "
+            "though the folder was planned from others (finished cases still in "
+            "the new plan are kept).",
+        ),
+    ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")] = False,
 ):
     """Run many cases of a scenario: a grid, paired lists, ranges, random samples or an
@@ -634,8 +852,10 @@ def sweep(
     options = dict(shard=shard_pair, retry_failed=retry_failed, force=force, replan=replan)
 
     def stopped(signum):
-        return (f"interrupted{f' by {signal.Signals(signum).name}' if signum else ''}: the running cases were "
-                f"stopped; finished cases are in {folder}/manifest*.jsonl: run the same command to resume")
+        return (
+            f"interrupted{f' by {signal.Signals(signum).name}' if signum else ''}: the running cases were "
+            f"stopped; finished cases are in {folder}/manifest*.jsonl: run the same command to resume"
+        )
 
     # SIGTERM (scancel, a walltime limit) stops the sweep as Ctrl-C does
     with _terminate_as_interrupt(), _stopping(stopped):
@@ -686,14 +906,27 @@ class _SweepProgress:
     """A live bar over the cases (done, failed, running, ETA); failures printed as they come."""
 
     def __init__(self, console):
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
-            TimeRemainingColumn
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
 
         self.console = console
-        self.progress = Progress(TextColumn("[bold]cases"), BarColumn(), MofNCompleteColumn(),
-                                 TextColumn("{task.fields[failed]} failed, {task.fields[running]} running"),
-                                 TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
-                                 console=console, refresh_per_second=4)
+        self.progress = Progress(
+            TextColumn("[bold]cases"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[failed]} failed, {task.fields[running]} running"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=console,
+            refresh_per_second=4,
+        )
         self.task = None
         self.running = self.failed = 0
 
@@ -707,12 +940,15 @@ class _SweepProgress:
     def begin(self, selection, executor):
         skipped = len(selection.done) + len(selection.failed)
         if skipped:
-            self.console.print(f"resuming: {len(selection.done)} done and {len(selection.failed)} failed cases "
-                               f"kept, {len(selection.to_run)} to run on {executor.workers} "
-                               f"worker{'s' if executor.workers != 1 else ''} ({executor.name})")
+            self.console.print(
+                f"resuming: {len(selection.done)} done and {len(selection.failed)} failed cases "
+                f"kept, {len(selection.to_run)} to run on {executor.workers} "
+                f"worker{'s' if executor.workers != 1 else ''} ({executor.name})"
+            )
         self.failed = len(selection.failed)
-        self.task = self.progress.add_task("cases", total=selection.total, completed=skipped,
-                                           failed=self.failed, running=0)
+        self.task = self.progress.add_task(
+            "cases", total=selection.total, completed=skipped, failed=self.failed, running=0
+        )
 
     def started(self, task):
         self.running += 1
@@ -744,11 +980,23 @@ def _collected_name(folder: Path) -> Path:
 @app.command()
 def collect(
     folder: Annotated[Path, typer.Argument(help="Sweep folder (written by fydik sweep).", show_default=False)],
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="The netCDF file to write (default: "
-                      "<name>-sweep.nc, <name> from the folder's sweep.json, as fydik sweep suggests).")] = None,
+    output: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--output",
+            "-o",
+            help="The netCDF file to write (default: "
+            "<name>-sweep.nc, <name> from the folder's sweep.json, as fydik sweep suggests).",
+        ),
+    ] = None,
     quiet: QuietOption = False,
-    summaries: Annotated[bool, typer.Option("--summaries", help="Only the per-case summaries (swept values, "
-                                            "status, times, metrics), not the time histories.")] = False,
+    summaries: Annotated[
+        bool,
+        typer.Option(
+            "--summaries",
+            help="Only the per-case summaries (swept values, status, times, metrics), not the time histories.",
+        ),
+    ] = False,
 ):
     """Collect a sweep into one netCDF dataset with a `case` dimension, the swept values as
     coordinates, the metrics, and (when the cases share their topology) the time histories."""
@@ -759,8 +1007,10 @@ def collect(
         done = collect_sweep(folder, output, summaries)
     what = "time histories and summaries" if done.histories else "summaries only"
     for manifest, line in done.torn:
-        _err(f"note: {manifest} line {line} is an unfinished record (the last write of a killed driver): "
-             "skipped; its case counts as not run, and the next `fydik sweep` runs it again")
+        _err(
+            f"note: {manifest} line {line} is an unfinished record (the last write of a killed driver): "
+            "skipped; its case counts as not run, and the next `fydik sweep` runs it again"
+        )
     if done.reason and not summaries:
         _err(f"note: {done.reason}: collected the summaries only")
     left = ", ".join(f"{n} {status}" for status, n in done.left_out.items())
@@ -771,20 +1021,47 @@ def collect(
 # --- pictures ----------------------------------------------------------------------------
 
 ResultArg = Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run).", show_default=False)]
-ColorOption = Annotated[Optional[Coloring], typer.Option(
-    "--color", "-c", callback=_plain,
-    help="Colour the springs by force (diverging, centred on 0), elongation or damage, or the rotational "
-         "springs by moment; none: plain. Default: damage when the file has spring_damage, else force.")]
-BrokenOption = Annotated[Optional[BrokenStyle], typer.Option(
-    "--broken", callback=_plain, help="Broken springs (spring_damage >= 1): hidden, or drawn as faint "
-                                      "dashed lines (default: mark).")]
-ScaleOption = Annotated[float, typer.Option("--scale", help="Magnify displacements from the initial "
-                                            "positions by this factor (small deflections made visible).")]
-EventsOption = Annotated[bool, typer.Option("--events", help="Mark where springs broke (the file's event "
-                                            "list, written by scenarios with fracture).")]
-CaseOption = Annotated[Optional[str], typer.Option("--case", metavar="CASE", help="Of a collected sweep (fydik "
-                       "collect): the case to draw, by its index in the sweep (3), its case_id, or its swept "
-                       "values (EI=3e3, or load_factor=1.2,w0=0.001).")]
+ColorOption = Annotated[
+    Optional[Coloring],
+    typer.Option(
+        "--color",
+        "-c",
+        callback=_plain,
+        help="Colour the springs by force (diverging, centred on 0), elongation or damage, or the rotational "
+        "springs by moment; none: plain. Default: damage when the file has spring_damage, else force.",
+    ),
+]
+BrokenOption = Annotated[
+    Optional[BrokenStyle],
+    typer.Option(
+        "--broken",
+        callback=_plain,
+        help="Broken springs (spring_damage >= 1): hidden, or drawn as faint dashed lines (default: mark).",
+    ),
+]
+ScaleOption = Annotated[
+    float,
+    typer.Option(
+        "--scale",
+        help="Magnify displacements from the initial positions by this factor (small deflections made visible).",
+    ),
+]
+EventsOption = Annotated[
+    bool,
+    typer.Option(
+        "--events", help="Mark where springs broke (the file's event list, written by scenarios with fracture)."
+    ),
+]
+CaseOption = Annotated[
+    Optional[str],
+    typer.Option(
+        "--case",
+        metavar="CASE",
+        help="Of a collected sweep (fydik "
+        "collect): the case to draw, by its index in the sweep (3), its case_id, or its swept "
+        "values (EI=3e3, or load_factor=1.2,w0=0.001).",
+    ),
+]
 
 
 def _pictures():
@@ -810,26 +1087,53 @@ def _open_result(path: Path):
 @app.command()
 def plot(
     result: ResultArg,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="PNG to write (default: the "
-                                                   "result's name with .png).")] = None,
-    time_: Annotated[Optional[list[float]], typer.Option("--time", "-t", metavar="T", help="Draw the "
-                     "structure at the frame nearest to T (s); repeatable, a panel each (default: the first "
-                     "and the last frame).")] = None,
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", help="PNG to write (default: the result's name with .png).")
+    ] = None,
+    time_: Annotated[
+        Optional[list[float]],
+        typer.Option(
+            "--time",
+            "-t",
+            metavar="T",
+            help="Draw the "
+            "structure at the frame nearest to T (s); repeatable, a panel each (default: the first "
+            "and the last frame).",
+        ),
+    ] = None,
     color: ColorOption = None,
     broken: BrokenOption = None,
-    history: Annotated[Optional[list[str]], typer.Option("--history", "-H", metavar="SPEC", help="A time "
-                       "history below the structure: point:<id>:x|y|vx|vy|displacement, "
-                       "spring:<id>:force|elongation|damage|plastic_elongation, "
-                       "rotational:<id>:moment|rotation|damage|plastic_rotation. Repeatable; the same "
-                       "quantity of several elements shares a panel.")] = None,
-    energy: Annotated[bool, typer.Option("--energy", help="Every energy variable and the balance residual "
-                                         "(kinetic + elastic + dissipated - work of loads and supports - its "
-                                         "initial value).")] = False,
+    history: Annotated[
+        Optional[list[str]],
+        typer.Option(
+            "--history",
+            "-H",
+            metavar="SPEC",
+            help="A time "
+            "history below the structure: point:<id>:x|y|vx|vy|displacement, "
+            "spring:<id>:force|elongation|damage|plastic_elongation, "
+            "rotational:<id>:moment|rotation|damage|plastic_rotation. Repeatable; the same "
+            "quantity of several elements shares a panel.",
+        ),
+    ] = None,
+    energy: Annotated[
+        bool,
+        typer.Option(
+            "--energy",
+            help="Every energy variable and the balance residual "
+            "(kinetic + elastic + dissipated - work of loads and supports - its "
+            "initial value).",
+        ),
+    ] = False,
     events: EventsOption = False,
     scale: ScaleOption = 1.0,
     quiet: QuietOption = False,
-    structure: Annotated[bool, typer.Option("--structure/--no-structure", help="Draw the structure panels "
-                                            "(--no-structure: only the histories).")] = True,
+    structure: Annotated[
+        bool,
+        typer.Option(
+            "--structure/--no-structure", help="Draw the structure panels (--no-structure: only the histories)."
+        ),
+    ] = True,
     dpi: Annotated[int, typer.Option("--dpi", min=20, max=1200, help="Resolution of the PNG.")] = 150,
     case: CaseOption = None,
 ):
@@ -841,8 +1145,18 @@ def plot(
     ds = _open_result(result)
     target = output or result.with_suffix(".png")
     with _writing(target), ds:
-        figure = plot_result(one_case(ds, case, str(result)), time_, color=color, broken=broken, scale=scale,
-                             events=events, histories=history or (), energy=energy, structure=structure, dpi=dpi)
+        figure = plot_result(
+            one_case(ds, case, str(result)),
+            time_,
+            color=color,
+            broken=broken,
+            scale=scale,
+            events=events,
+            histories=history or (),
+            energy=energy,
+            structure=structure,
+            dpi=dpi,
+        )
         figure.savefig(target)
     if not quiet:
         _err(f"wrote {target}")
@@ -851,12 +1165,24 @@ def plot(
 @app.command()
 def animate(
     result: ResultArg,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Movie to write: .gif, or .mp4 "
-                                                   "when ffmpeg is installed (default: the result's name "
-                                                   "with .gif).")] = None,
+    output: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--output",
+            "-o",
+            help="Movie to write: .gif, or .mp4 when ffmpeg is installed (default: the result's name with .gif).",
+        ),
+    ] = None,
     fps: Annotated[float, typer.Option("--fps", min=0.1, help="Frames per second of the movie.")] = 20.0,
-    frames: Annotated[int, typer.Option("--frames", "-n", min=1, help="At most this many frames, evenly "
-                                        "subsampled from the file (first and last included).")] = 200,
+    frames: Annotated[
+        int,
+        typer.Option(
+            "--frames",
+            "-n",
+            min=1,
+            help="At most this many frames, evenly subsampled from the file (first and last included).",
+        ),
+    ] = 200,
     color: ColorOption = None,
     broken: BrokenOption = None,
     events: EventsOption = False,
@@ -874,17 +1200,38 @@ def animate(
     ds = _open_result(result)
     target = output or result.with_suffix(".gif")
     with _stopping(lambda signum: f"interrupted; {target} holds the frames drawn so far"), _writing(target), ds:
-        movie = Movie(one_case(ds, case, str(result)), target, fps=fps, frames=frames, color=color,
-                      broken=broken, scale=scale, events=events, dpi=dpi)
+        movie = Movie(
+            one_case(ds, case, str(result)),
+            target,
+            fps=fps,
+            frames=frames,
+            color=color,
+            broken=broken,
+            scale=scale,
+            events=events,
+            dpi=dpi,
+        )
         if quiet:
             movie.write()
         else:
             from rich.console import Console
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
-                TimeRemainingColumn
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
 
-            columns = (TextColumn("[bold]frames"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                       TextColumn("ETA"), TimeRemainingColumn())
+            columns = (
+                TextColumn("[bold]frames"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                TextColumn("ETA"),
+                TimeRemainingColumn(),
+            )
             with Progress(*columns, console=Console(stderr=True), refresh_per_second=4) as progress:
                 task = progress.add_task("frames", total=len(movie.frames))
                 movie.write(lambda done, total: progress.update(task, completed=done))
@@ -894,7 +1241,7 @@ def animate(
 
 # --- the viewer and the export -----------------------------------------------------------
 
-ExportFormat = _one_of("ExportFormat", "vtu", "xdmf")   # export.FORMATS
+ExportFormat = _one_of("ExportFormat", "vtu", "xdmf")  # export.FORMATS
 
 
 def _viewer_parts():
@@ -919,28 +1266,53 @@ def _viewed_case(path: Path, case: str | None) -> int | None:
                 raise OptionError(f"--case {case}: {path} is one run, not a collected sweep (fydik collect)")
             return None
         if "x" not in ds.variables:
-            raise PlotError(f"{path} holds the summaries of {ds.sizes['case']} cases only (no time histories): view "
-                            "a case from its own file in the sweep folder (<case_id>.nc)")
+            raise PlotError(
+                f"{path} holds the summaries of {ds.sizes['case']} cases only (no time histories): view "
+                "a case from its own file in the sweep folder (<case_id>.nc)"
+            )
         return int(one_case(ds, case or str(int(ds["case"].values[0])), str(path))["case"])
 
 
 @app.command()
 def view(
-    result: Annotated[Path, typer.Argument(help="Result file (netCDF, written by fydik run), a partial file to "
-                                           "follow (--follow), or a collected sweep (fydik collect).",
-                                           show_default=False)],
-    follow: Annotated[bool, typer.Option("--follow", help="Follow a run going on elsewhere: show new "
-                      "frames as it writes them into its partial file (<name>.partial.nc), and go on after it "
-                      "ends (renamed to its final name), fails or is resumed.")] = False,
-    port: Annotated[int, typer.Option("--port", "-p", min=0, max=65535, help="Port on 127.0.0.1 (0: a free "
-                                      "one).")] = 0,
+    result: Annotated[
+        Path,
+        typer.Argument(
+            help="Result file (netCDF, written by fydik run), a partial file to "
+            "follow (--follow), or a collected sweep (fydik collect).",
+            show_default=False,
+        ),
+    ],
+    follow: Annotated[
+        bool,
+        typer.Option(
+            "--follow",
+            help="Follow a run going on elsewhere: show new "
+            "frames as it writes them into its partial file (<name>.partial.nc), and go on after it "
+            "ends (renamed to its final name), fails or is resumed.",
+        ),
+    ] = False,
+    port: Annotated[int, typer.Option("--port", "-p", min=0, max=65535, help="Port on 127.0.0.1 (0: a free one).")] = 0,
     browser: Annotated[bool, typer.Option("--browser/--no-browser", help="Open the page in the web browser.")] = True,
     case: CaseOption = None,
-    html: Annotated[Optional[Path], typer.Option("--html", metavar="FILE", help="Instead of serving, write one "
-                    "self-contained HTML file with the frames embedded (subsampled to stay under --max-size).")]
-    = None,
-    max_size: Annotated[float, typer.Option("--max-size", metavar="MB", min=1, help="With --html: the largest "
-                        "file to write, in MB; frames are subsampled evenly to fit.")] = 50.0,
+    html: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--html",
+            metavar="FILE",
+            help="Instead of serving, write one "
+            "self-contained HTML file with the frames embedded (subsampled to stay under --max-size).",
+        ),
+    ] = None,
+    max_size: Annotated[
+        float,
+        typer.Option(
+            "--max-size",
+            metavar="MB",
+            min=1,
+            help="With --html: the largest file to write, in MB; frames are subsampled evenly to fit.",
+        ),
+    ] = 50.0,
     quiet: QuietOption = False,
 ):
     """Look at a result in the web browser: the structure over time (springs coloured by
@@ -972,8 +1344,10 @@ def view(
             with _writing(html):
                 written = write_html(source, html, int(max_size * 1e6))
             if not quiet:
-                _err(f"wrote {html}: {written.frames} of {written.total} frames, {written.size / 1e6:.1f} MB"
-                     + (f" (subsampled to stay under {max_size:g} MB)" if written.frames < written.total else ""))
+                _err(
+                    f"wrote {html}: {written.frames} of {written.total} frames, {written.size / 1e6:.1f} MB"
+                    + (f" (subsampled to stay under {max_size:g} MB)" if written.frames < written.total else "")
+                )
             return
         if not follow:
             from .view.scene import describe
@@ -1004,9 +1378,13 @@ def _live_view(partial: Path, port: int, browser: bool, quiet: bool):
     @contextmanager
     def context():
         env = {**os.environ, "HDF5_USE_FILE_LOCKING": "FALSE", VIEW_SOCKET: str(sock.fileno())}
-        child = subprocess.Popen([sys.executable, "-m", "fydik_cli", "view", "--follow", str(partial), "--no-browser",
-                                  "-q"], pass_fds=[sock.fileno()], env=env,
-                                 stdout=subprocess.DEVNULL, start_new_session=True)  # Ctrl-C here is the run's
+        child = subprocess.Popen(
+            [sys.executable, "-m", "fydik_cli", "view", "--follow", str(partial), "--no-browser", "-q"],
+            pass_fds=[sock.fileno()],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            start_new_session=True,
+        )  # Ctrl-C here is the run's
         sock.close()
         typer.echo(url)
         if not quiet:
@@ -1030,6 +1408,7 @@ def _live_view(partial: Path, port: int, browser: bool, quiet: bool):
                 pass
             finally:
                 _stop(child)
+
     return context()
 
 
@@ -1052,8 +1431,9 @@ def _listen(port: int):
     try:
         return listening_socket(port)
     except OSError as exc:  # a port asked for is an option's value (2); a free one not found is the system's (1)
-        raise (OptionError if port else FydikError)(f"cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}") \
-            from None
+        raise (OptionError if port else FydikError)(
+            f"cannot listen on 127.0.0.1:{port}: {exc.strerror or exc}"
+        ) from None
 
 
 VIEW_SOCKET = "FYDIK_VIEW_SOCKET"
@@ -1084,6 +1464,7 @@ def _serve(source, port: int, browser: bool, quiet: bool, fd: int | None = None)
             import webbrowser
 
             webbrowser.open(url)
+
     try:
         serve(source, sock, on_ready=ready)
     except KeyboardInterrupt:
@@ -1097,11 +1478,23 @@ def _serve(source, port: int, browser: bool, quiet: bool, fd: int | None = None)
 @app.command()
 def export(
     result: ResultArg,
-    format_: Annotated[ExportFormat, typer.Option("--format", "-f", callback=_plain, help="vtu: a ParaView time "
-                       "series (.pvd, one .vtu per frame); xdmf: one .xdmf with one .h5 holding every frame "
-                       "(the mesh once: better for long or large runs).")] = "vtu",
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", help="Folder to write into (default: "
-                      "<result name>-vtu or -xdmf beside the result).")] = None,
+    format_: Annotated[
+        ExportFormat,
+        typer.Option(
+            "--format",
+            "-f",
+            callback=_plain,
+            help="vtu: a ParaView time "
+            "series (.pvd, one .vtu per frame); xdmf: one .xdmf with one .h5 holding every frame "
+            "(the mesh once: better for long or large runs).",
+        ),
+    ] = "vtu",
+    output: Annotated[
+        Optional[Path],
+        typer.Option(
+            "--output", "-o", help="Folder to write into (default: <result name>-vtu or -xdmf beside the result)."
+        ),
+    ] = None,
     case: CaseOption = None,
     quiet: QuietOption = False,
 ):

@@ -4,6 +4,7 @@ The only place where dtypes are chosen and defaults are filled in: ids become in
 laws and time functions become codes with parameters in flat pools, the rest angles of
 rotational springs get their orientation offsets and the correct-angle rule.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,8 +14,7 @@ import numpy as np
 
 from .engine import codes
 from .engine.scene import Scene
-from .scenario import LoadedScenario
-from .scenario import timeline
+from .scenario import LoadedScenario, timeline
 from .scenario.models import Gravity, Scenario
 
 INT = np.int64
@@ -139,8 +139,12 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
             load_fy.append(load.force[1])
             load_tf.append(time_function(load.time))
     time_loads = len(load_point)
-    loads = [np.array(load_point, dtype=INT), np.array(load_fx, dtype=FLOAT), np.array(load_fy, dtype=FLOAT),
-             np.array(load_tf, dtype=INT)]
+    loads = [
+        np.array(load_point, dtype=INT),
+        np.array(load_fx, dtype=FLOAT),
+        np.array(load_fy, dtype=FLOAT),
+        np.array(load_tf, dtype=INT),
+    ]
     if ramped:  # gravity in time: a time-dependent load m·g on every point, all with one time function,
         # first (as constant gravity is added first, so that f = 1 gives the same sums). The engine
         # evaluates f(t) per load, as for any load: a kernel that evaluated it once for all would
@@ -187,11 +191,21 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     held = points.fixed & plain[:, None]
     pieces = [[np.array(column, dtype=dtype)] for column, dtype in zip(presc, (INT, INT, np.bool_, INT, FLOAT))]
     for axis in (0, 1):
-        for velocity, chosen, base in ((False, held[:, axis], initial_position[axis]),
-                                       (True, held[:, 2 + axis] & ~held[:, axis], initial_velocity[axis])):
+        for velocity, chosen, base in (
+            (False, held[:, axis], initial_position[axis]),
+            (True, held[:, 2 + axis] & ~held[:, axis], initial_velocity[axis]),
+        ):
             at = np.flatnonzero(chosen)
-            for piece, values in zip(pieces, (at, np.full(at.size, axis), np.full(at.size, velocity),
-                                              np.full(at.size, codes.NO_TIME_FUNCTION), base[at])):
+            for piece, values in zip(
+                pieces,
+                (
+                    at,
+                    np.full(at.size, axis),
+                    np.full(at.size, velocity),
+                    np.full(at.size, codes.NO_TIME_FUNCTION),
+                    base[at],
+                ),
+            ):
                 piece.append(values)
     presc = [np.concatenate(piece) for piece in pieces]
     order = np.lexsort((presc[1], presc[0]))
@@ -213,8 +227,9 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     # rotational springs: the initial rotation as MODEL.md defines it (spring angles in
     # [0, 2π), + π when a spring is declared towards i or from k), and the correct-angle rule
     spring_angle = np.mod(np.arctan2(y0[spring_j] - y0[spring_i], x0[spring_j] - x0[spring_i]), TWO_PI)
-    initial_angles = (spring_angle[rotational.spring2] + math.pi * rotational.flip2) \
-        - (spring_angle[rotational.spring1] + math.pi * rotational.flip1)
+    initial_angles = (spring_angle[rotational.spring2] + math.pi * rotational.flip2) - (
+        spring_angle[rotational.spring1] + math.pi * rotational.flip1
+    )
     rot_rest = np.where(np.isnan(rotational.rest_angle), initial_angles, rotational.rest_angle)
     turn = rotational.correct_angle & (np.abs(initial_angles - rot_rest) > math.pi)
     rot_rest[turn] += TWO_PI * np.round((initial_angles[turn] - rot_rest[turn]) / TWO_PI)
@@ -226,7 +241,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     def floats(values):
         return np.array(values, dtype=FLOAT)
 
-    index_type = INDEX if n < 2 ** 32 else np.uint64
+    index_type = INDEX if n < 2**32 else np.uint64
 
     def indices(values):
         return np.array(values, dtype=index_type)
@@ -244,27 +259,57 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     n_history = hist_spring.size + hist_rot.size
     events = 4 * n_history + 1024 if n_history else 0
     scene = Scene(
-        forced_point=np.flatnonzero(forced), forced_fx=constant_fx[forced], forced_fy=constant_fy[forced],
+        forced_point=np.flatnonzero(forced),
+        forced_fx=constant_fx[forced],
+        forced_fy=constant_fy[forced],
         track_energy=sc.output.variables is None or "energy" in sc.output.variables,
-        mass=mass, inverse_mass=1.0 / mass, constant_fx=constant_fx.astype(FLOAT), constant_fy=constant_fy.astype(FLOAT),
-        load_point=loads[0], load_fx=loads[1], load_fy=loads[2], load_tf=loads[3],
-        tf_kind=ints(tf_kind), tf_start=ints(tf_start), tf_pool=tf_pool.array(),
+        mass=mass,
+        inverse_mass=1.0 / mass,
+        constant_fx=constant_fx.astype(FLOAT),
+        constant_fy=constant_fy.astype(FLOAT),
+        load_point=loads[0],
+        load_fx=loads[1],
+        load_fy=loads[2],
+        load_tf=loads[3],
+        tf_kind=ints(tf_kind),
+        tf_start=ints(tf_start),
+        tf_pool=tf_pool.array(),
         linear_damp_cm=floats(linear_damp_cm),
-        damp_point=ints(damp[0]), damp_c=floats(damp[1]), damp_c2=floats(damp[2]), damp_c3=floats(damp[3]),
+        damp_point=ints(damp[0]),
+        damp_c=floats(damp[1]),
+        damp_c2=floats(damp[2]),
+        damp_c3=floats(damp[3]),
         damp_per_component=np.array(damp[4], dtype=np.bool_),
-        presc_point=ints(presc[0]), presc_axis=ints(presc[1]), presc_velocity=np.array(presc[2], dtype=np.bool_),
-        presc_tf=ints(presc[3]), presc_base=floats(presc[4]),
-        spring_i=spring_i, spring_j=spring_j, spring_rest=spring_rest,
+        presc_point=ints(presc[0]),
+        presc_axis=ints(presc[1]),
+        presc_velocity=np.array(presc[2], dtype=np.bool_),
+        presc_tf=ints(presc[3]),
+        presc_base=floats(presc[4]),
+        spring_i=spring_i,
+        spring_j=spring_j,
+        spring_rest=spring_rest,
         degenerate_length2=float((codes.DEGENERATE_FRACTION * spring_rest.min()) ** 2) if spring_rest.size else 0.0,
-        spring_law=spring_law, spring_start=spring_start, law_pool=pool,
-        linear_spring=linear, linear_spring_i=indices(spring_i[linear]), linear_spring_j=indices(spring_j[linear]),
-        linear_spring_k=pool[spring_start[linear]], linear_spring_rest=spring_rest[linear],
+        spring_law=spring_law,
+        spring_start=spring_start,
+        law_pool=pool,
+        linear_spring=linear,
+        linear_spring_i=indices(spring_i[linear]),
+        linear_spring_j=indices(spring_j[linear]),
+        linear_spring_k=pool[spring_start[linear]],
+        linear_spring_rest=spring_rest[linear],
         nonlinear_spring=np.flatnonzero((spring_law != codes.LINEAR) & (spring_law < codes.HISTORY)),
-        rot_i=ints(rotational.i), rot_j=ints(rotational.j), rot_k=ints(rotational.k),
-        rot_spring1=ints(rotational.spring1), rot_spring2=ints(rotational.spring2),
-        rot_rest=floats(rot_rest), rot_law=rot_law, rot_start=rot_start,
-        linear_rot=linear_rot, linear_rot_k=pool[rot_start[linear_rot]],
-        linear_rot_i=indices(rotational.i[linear_rot]), linear_rot_j=indices(rotational.j[linear_rot]),
+        rot_i=ints(rotational.i),
+        rot_j=ints(rotational.j),
+        rot_k=ints(rotational.k),
+        rot_spring1=ints(rotational.spring1),
+        rot_spring2=ints(rotational.spring2),
+        rot_rest=floats(rot_rest),
+        rot_law=rot_law,
+        rot_start=rot_start,
+        linear_rot=linear_rot,
+        linear_rot_k=pool[rot_start[linear_rot]],
+        linear_rot_i=indices(rotational.i[linear_rot]),
+        linear_rot_j=indices(rotational.j[linear_rot]),
         linear_rot_k_point=indices(rotational.k[linear_rot]),
         linear_rot_rest=floats(rot_rest)[linear_rot],
         nonlinear_rot=np.flatnonzero((rot_law != codes.LINEAR) & (rot_law < codes.HISTORY)),
@@ -273,7 +318,8 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         hist_rot=np.stack([hist_rot, np.arange(hist_rot.size)]).astype(INT),
         spring_history=np.zeros((hist_spring.size, 2, codes.N_SLOTS)),
         rot_history=np.zeros((hist_rot.size, 2, codes.N_SLOTS)),
-        hist_counts=ints([hist_spring.size, hist_rot.size, 0]), events=np.zeros((events, 4)),
+        hist_counts=ints([hist_spring.size, hist_rot.size, 0]),
+        events=np.zeros((events, 4)),
         buffer_x=np.zeros((threads, n) if threads > 1 else (1, 0)),
         buffer_y=np.zeros((threads, n) if threads > 1 else (1, 0)),
     )
@@ -293,6 +339,20 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),
     }
-    return CompiledScene(scene, state, floats(initial_angles), topo.point_ids, topo.spring_ids,
-                         topo.rotational_ids, solver.method, solver.step, solver.end_time, total_steps,
-                         every, features, rtol=solver.rtol, atol=solver.atol, load_force=load_force)
+    return CompiledScene(
+        scene,
+        state,
+        floats(initial_angles),
+        topo.point_ids,
+        topo.spring_ids,
+        topo.rotational_ids,
+        solver.method,
+        solver.step,
+        solver.end_time,
+        total_steps,
+        every,
+        features,
+        rtol=solver.rtol,
+        atol=solver.atol,
+        load_force=load_force,
+    )

@@ -7,6 +7,7 @@ calls of the RK4 loop on one thread of the shared 2-core x86-64 VM of benchmarks
 rotational springs: ~8 µs; the 32×32 lattice: 50–110 µs, by the load of the machine). It
 is meant for orders of magnitude: to say that a run of 10^14 steps takes years, not hours.
 """
+
 from __future__ import annotations
 
 from .compile import CompiledScene
@@ -33,9 +34,14 @@ def seconds_per_evaluation(compiled: CompiledScene) -> float:
     springs, rotational = sc.spring_law.size, sc.rot_law.size
     linear_springs = int((sc.spring_law == codes.LINEAR).sum())
     linear_rotational = int((sc.rot_law == codes.LINEAR).sum())
-    ns = (NS_PER_EVALUATION + NS_PER_POINT * compiled.n_points
-          + NS_PER_LINEAR_SPRING * linear_springs + NS_PER_SPRING * (springs - linear_springs)
-          + NS_PER_LINEAR_ROTATIONAL * linear_rotational + NS_PER_ROTATIONAL * (rotational - linear_rotational))
+    ns = (
+        NS_PER_EVALUATION
+        + NS_PER_POINT * compiled.n_points
+        + NS_PER_LINEAR_SPRING * linear_springs
+        + NS_PER_SPRING * (springs - linear_springs)
+        + NS_PER_LINEAR_ROTATIONAL * linear_rotational
+        + NS_PER_ROTATIONAL * (rotational - linear_rotational)
+    )
     return ns * 1e-9
 
 
@@ -58,7 +64,9 @@ def long_run_warning(compiled: CompiledScene) -> str | None:
     if seconds < LONG_RUN_SECONDS:
         return None
     at_least = "at least " if METHODS[compiled.method].kind == "adaptive" else ""
-    return (f"end_time / step = {compiled.total_steps:.3g} steps ({at_least}{force_evaluations(compiled):.3g} force "
-            f"evaluations of about {seconds_per_evaluation(compiled) * 1e6:.2g} µs each): the run would take "
-            f"{at_least}about {duration(seconds)} on one thread; check solver.step ({compiled.step:g} s) and "
-            f"solver.end_time ({compiled.end_time:g} s)")
+    return (
+        f"end_time / step = {compiled.total_steps:.3g} steps ({at_least}{force_evaluations(compiled):.3g} force "
+        f"evaluations of about {seconds_per_evaluation(compiled) * 1e6:.2g} µs each): the run would take "
+        f"{at_least}about {duration(seconds)} on one thread; check solver.step ({compiled.step:g} s) and "
+        f"solver.end_time ({compiled.end_time:g} s)"
+    )

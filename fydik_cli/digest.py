@@ -29,6 +29,7 @@ benchmarks/checksum_cost.py): 12–13 ms per step of CRC-32 in 145–190 ms per 
 read-back of what the file was created with, once, 0.4–1 s (10^5 points, 4·10^5 springs:
 their ids); a resume reads the file back at 400–600 MB/s.
 """
+
 from __future__ import annotations
 
 import zlib
@@ -62,7 +63,7 @@ class Digest:
     def has_created(self) -> bool:
         return any(name.startswith(CREATED) for name in self.sums)
 
-    def growing(self) -> "Digest":
+    def growing(self) -> Digest:
         """Only the sums of what grows (frames, events)."""
         return Digest({name: value for name, value in self.sums.items() if not name.startswith(CREATED)})
 
@@ -99,18 +100,19 @@ def read_back(ds, names, frames: int, events: int) -> Digest:
     found = Digest()
     for name in names:
         if name.startswith(CREATED):
-            found.sums[name] = created_sum(ds.variables[name[len(CREATED):]])
+            found.sums[name] = created_sum(ds.variables[name[len(CREATED) :]])
             continue
         var = ds.variables[name]
         if not var.dimensions or var.dimensions[0] not in GROWING:
             raise KeyError(name)
         count = frames if var.dimensions[0] == "time" else events
         if var.shape[0] < count:
-            raise ValueError(f"its variable '{name}' has {var.shape[0]} values along {var.dimensions[0]}, "
-                             f"fewer than {count}")
+            raise ValueError(
+                f"its variable '{name}' has {var.shape[0]} values along {var.dimensions[0]}, fewer than {count}"
+            )
         found.sums[name] = 0
         for start in range(0, count, slab(var)):
-            found.add(name, np.asarray(var[start:min(count, start + slab(var))]))
+            found.add(name, np.asarray(var[start : min(count, start + slab(var))]))
     return found
 
 

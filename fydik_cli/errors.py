@@ -27,6 +27,7 @@ list. The modules that raise them re-export theirs (`fydik_cli.plot.PlotError` i
     OutputError         1           cli: an output file cannot be written (`target`, `reason`)
     NotInstalled        1           cli: a command needs an optional package
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -68,6 +69,7 @@ def format_path(path: tuple[str | int, ...]) -> str:
 
 # --- bad input ---------------------------------------------------------------------------
 
+
 class ScenarioError(FydikError):
     """The scenario is invalid: one or more problems, each with its place in the YAML."""
 
@@ -98,6 +100,7 @@ class AccuracyError(OptionError):
 
 
 # --- runs --------------------------------------------------------------------------------
+
 
 class RunError(FydikError):
     """The simulation could not finish (blow-up, non-finite state, degenerate element, a
@@ -144,13 +147,20 @@ class Interrupted(Stopped):
     any) the state to resume from, `signum` the signal (None when not stopped by one),
     `note` why no checkpoint was written."""
 
-    def __init__(self, partial: Path, time: float, checkpoint: Path | None = None, signum: int | None = None,
-                 note: str | None = None):
+    def __init__(
+        self,
+        partial: Path,
+        time: float,
+        checkpoint: Path | None = None,
+        signum: int | None = None,
+        note: str | None = None,
+    ):
         super().__init__(f"interrupted at t = {time:g} s; frames so far are in {partial}", signum)
         self.partial, self.time, self.checkpoint, self.note = partial, time, checkpoint, note
 
 
 # --- sweeps ------------------------------------------------------------------------------
+
 
 class SweepError(FydikError):
     """A sweep cannot run as declared (no values, too many cases, an unusable output folder)."""
@@ -182,6 +192,7 @@ class FolderBusy(SweepError):
 
 
 # --- results and files -------------------------------------------------------------------
+
 
 class PlotError(FydikError):
     """The file cannot answer the request (a missing variable, an unknown id, a bad option);

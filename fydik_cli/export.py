@@ -16,6 +16,7 @@ A structure without springs or rotational springs gets one `vertex` cell per poi
 anywhere); `xdmf`: one `.xdmf` with one `.h5` beside it, the connectivity written once and
 each frame's arrays appended (fewer, smaller files for long or large runs, read lazily).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -66,8 +67,9 @@ def frame_data(ds, frame: int, blocks):
     x0, y0 = initial_positions(ds)
     point_data = {"displacement": _vectors(x - x0, y - y0)}
     if "vx" in ds.variables and "vy" in ds.variables:
-        point_data["velocity"] = _vectors(np.asarray(ds["vx"].isel(time=frame).values, float),
-                                          np.asarray(ds["vy"].isel(time=frame).values, float))
+        point_data["velocity"] = _vectors(
+            np.asarray(ds["vx"].isel(time=frame).values, float), np.asarray(ds["vy"].isel(time=frame).values, float)
+        )
     cell_data = {}
     kinds = [kind for kind, _ in blocks]
     for names, target, dim in ((SPRING_DATA, "line", "spring"), (ROTATIONAL_DATA, "vertex", "rotational_spring")):
@@ -88,8 +90,9 @@ def export_result(ds, folder: str | Path, format_: str = "vtu", progress=None) -
         try:
             import h5py  # noqa: F401  (meshio writes XDMF's heavy data with it)
         except ImportError:
-            raise PlotError("--format xdmf needs h5py: pip install 'fydik[view]' (or pip install h5py)",
-                            exit_code=1) from None
+            raise PlotError(
+                "--format xdmf needs h5py: pip install 'fydik[view]' (or pip install h5py)", exit_code=1
+            ) from None
     if format_ not in FORMATS:
         raise PlotError(f"--format {format_}: choose one of {', '.join(FORMATS)}")
     for needed in ("x", "y"):
@@ -114,8 +117,11 @@ def export_result(ds, folder: str | Path, format_: str = "vtu", progress=None) -
             if progress is not None:
                 progress(frame + 1, t.size)
         index = folder / f"{name}.pvd"
-        index.write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
-                         + "\n".join(entries) + "\n  </Collection>\n</VTKFile>\n")
+        index.write_text(
+            '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
+            + "\n".join(entries)
+            + "\n  </Collection>\n</VTKFile>\n"
+        )
         return Exported(index, t.size)
     index = folder / f"{name}.xdmf"
     x0, y0 = initial_positions(ds)

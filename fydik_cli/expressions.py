@@ -4,6 +4,7 @@ Allowed: numbers, parameter names, + - * / ** (and unary -/+), parentheses, the
 constants pi and e, and the functions sqrt, sin, cos, tan, asin, acos, atan, atan2,
 exp, log, abs, min, max.
 """
+
 from __future__ import annotations
 
 import ast
@@ -13,14 +14,26 @@ from collections.abc import Mapping
 
 CONSTANTS = {"pi": math.pi, "e": math.e}
 FUNCTIONS = {
-    "sqrt": math.sqrt, "sin": math.sin, "cos": math.cos, "tan": math.tan,
-    "asin": math.asin, "acos": math.acos, "atan": math.atan, "atan2": math.atan2,
-    "exp": math.exp, "log": math.log, "abs": abs, "min": min, "max": max,
+    "sqrt": math.sqrt,
+    "sin": math.sin,
+    "cos": math.cos,
+    "tan": math.tan,
+    "asin": math.asin,
+    "acos": math.acos,
+    "atan": math.atan,
+    "atan2": math.atan2,
+    "exp": math.exp,
+    "log": math.log,
+    "abs": abs,
+    "min": min,
+    "max": max,
 }
 _BINARY = {
-    ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b,
-    ast.Mult: lambda a, b: a * b, ast.Div: lambda a, b: a / b,
-    ast.Pow: lambda a, b: a ** b,
+    ast.Add: lambda a, b: a + b,
+    ast.Sub: lambda a, b: a - b,
+    ast.Mult: lambda a, b: a * b,
+    ast.Div: lambda a, b: a / b,
+    ast.Pow: lambda a, b: a**b,
 }
 _UNARY = {ast.USub: lambda a: -a, ast.UAdd: lambda a: a}
 MAX_LENGTH = 1000
@@ -41,8 +54,11 @@ def names_in(text: str) -> set[str]:
 
 @functools.lru_cache(maxsize=4096)
 def _names(text: str) -> frozenset[str]:
-    return frozenset(n.id for n in ast.walk(_checked(text)) if isinstance(n, ast.Name)
-                     and n.id not in CONSTANTS and n.id not in FUNCTIONS)
+    return frozenset(
+        n.id
+        for n in ast.walk(_checked(text))
+        if isinstance(n, ast.Name) and n.id not in CONSTANTS and n.id not in FUNCTIONS
+    )
 
 
 @functools.lru_cache(maxsize=4096)
@@ -88,8 +104,10 @@ def _parse(text: str) -> ast.Expression:
 
 
 def _forbidden(node: ast.AST) -> ExpressionError:
-    return ExpressionError(f"forbidden syntax '{ast.unparse(node)}' (allowed: numbers, names, + - * / **, "
-                           "parentheses and the functions " + ", ".join(FUNCTIONS) + ")")
+    return ExpressionError(
+        f"forbidden syntax '{ast.unparse(node)}' (allowed: numbers, names, + - * / **, "
+        "parentheses and the functions " + ", ".join(FUNCTIONS) + ")"
+    )
 
 
 def _check(node: ast.AST, depth: int = 0) -> None:

@@ -7,6 +7,7 @@ only the variables a metric needs, one element's column where the metric names i
 a block of frames at a time: a few milliseconds for a small run, and bounded memory for a
 large one.
 """
+
 from __future__ import annotations
 
 import math
@@ -17,15 +18,24 @@ import numpy as np
 from .output import ELEMENT_VARIABLES, HISTORY_VARIABLES, POINT_VARIABLES
 from .scenario.metrics import GLOBAL_METRICS, POINT_METRICS, ROTATIONAL_METRICS, Metric
 
-_ELEMENT_IDS = {**{k: "point_id" for k in POINT_METRICS}, "spring_force": "spring_id",
-                "spring_elongation": "spring_id", "spring_damage": "spring_id",
-                **{k: "rotational_spring_id" for k in ROTATIONAL_METRICS}}
+_ELEMENT_IDS = {
+    **{k: "point_id" for k in POINT_METRICS},
+    "spring_force": "spring_id",
+    "spring_elongation": "spring_id",
+    "spring_damage": "spring_id",
+    **{k: "rotational_spring_id" for k in ROTATIONAL_METRICS},
+}
 _KINDS = {"point_id": "point", "spring_id": "spring", "rotational_spring_id": "rotational spring"}
-UNITS = {**{name: units for name, (units, _) in POINT_VARIABLES.items()},
-         **{name: units for name, (_, units, _) in ELEMENT_VARIABLES.items()},
-         **{name: spec[1] for name, spec in HISTORY_VARIABLES.items()},
-         "displacement": "m", "displacement_x": "m", "displacement_y": "m", "speed": "m s-1",
-         **dict.fromkeys(GLOBAL_METRICS, "J")}
+UNITS = {
+    **{name: units for name, (units, _) in POINT_VARIABLES.items()},
+    **{name: units for name, (_, units, _) in ELEMENT_VARIABLES.items()},
+    **{name: spec[1] for name, spec in HISTORY_VARIABLES.items()},
+    "displacement": "m",
+    "displacement_x": "m",
+    "displacement_y": "m",
+    "speed": "m s-1",
+    **dict.fromkeys(GLOBAL_METRICS, "J"),
+}
 """Units of each metric variable (as in the file; times of an event are in s)."""
 BLOCK_VALUES = 1 << 20
 """Values read at once for an extreme over all elements (8 MB of float64)."""
@@ -57,8 +67,13 @@ def units(metric: Metric) -> str:
 def describe(metric: Metric) -> str:
     """'max_abs of spring_force over all springs', 'final y at point p3', … (a long_name)."""
     ids = _ELEMENT_IDS.get(metric.variable)
-    where = "" if ids is None else \
-        f" at {_KINDS[ids]} {metric.at}" if metric.at is not None else f" over all {_KINDS[ids]}s"
+    where = (
+        ""
+        if ids is None
+        else f" at {_KINDS[ids]} {metric.at}"
+        if metric.at is not None
+        else f" over all {_KINDS[ids]}s"
+    )
     level = f" {metric.threshold:g} {UNITS[metric.variable]}" if metric.threshold is not None else ""
     return f"{metric.reduce}{level} of {metric.variable}{where}"
 
@@ -85,8 +100,10 @@ class _Reader:
             dy = np.asarray(self.ds["y"][frames, column], dtype=float) - self.var("node_y")[column]
             return {"displacement": np.hypot(dx, dy), "displacement_x": dx, "displacement_y": dy}[v]
         if v == "speed":
-            return np.hypot(np.asarray(self.ds["vx"][frames, column], dtype=float),
-                            np.asarray(self.ds["vy"][frames, column], dtype=float))
+            return np.hypot(
+                np.asarray(self.ds["vx"][frames, column], dtype=float),
+                np.asarray(self.ds["vy"][frames, column], dtype=float),
+            )
         if v == "spring_damage" and v not in self.ds.variables:
             # no spring has a history-dependent law (nothing is written): none is ever damaged
             whole = (self.ds.dimensions["time"].size, self.ds.dimensions["spring"].size)
@@ -106,8 +123,13 @@ class _Reader:
             return self.values(v, slice(None), self.index(_ELEMENT_IDS[v], metric.at))
         elements = self.ds.dimensions[self.ds[_ELEMENT_IDS[v]].dimensions[0]].size
         rows = max(1, BLOCK_VALUES // max(1, elements))
-        return np.concatenate([_extreme(metric.reduce, self.values(v, slice(a, min(a + rows, frames)), slice(None)))
-                               for a in range(0, frames, rows)] or [np.zeros(0)])
+        return np.concatenate(
+            [
+                _extreme(metric.reduce, self.values(v, slice(a, min(a + rows, frames)), slice(None)))
+                for a in range(0, frames, rows)
+            ]
+            or [np.zeros(0)]
+        )
 
 
 def _extreme(how: str, values: np.ndarray) -> np.ndarray:

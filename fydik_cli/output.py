@@ -7,10 +7,11 @@ writer syncs when the runner says (after each block of frames and its events: wh
 checkpoint then counts is on disk), and, when given a `digest.Digest`, keeps the checksums
 of what it wrote that a checkpoint stores and a resume verifies (`verify_partial`).
 """
+
 from __future__ import annotations
 
 import os
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -54,9 +55,16 @@ HISTORY_VARIABLES = {
     "rotational_plastic_rotation": ("rotational_spring", "rad", "plastic rotation of rotational spring", 3),
 }
 EVENT_KINDS = {1: "yield", 2: "break", 3: "unload"}
-GROUPS = {"position": ("x", "y"), "velocity": ("vx", "vy"), "spring_force": ("spring_force",),
-          "spring_elongation": ("spring_elongation",), "moment": ("moment",), "rotation": ("rotation",),
-          "energy": tuple(ENERGY_VARIABLES), "damage": tuple(HISTORY_VARIABLES)}
+GROUPS = {
+    "position": ("x", "y"),
+    "velocity": ("vx", "vy"),
+    "spring_force": ("spring_force",),
+    "spring_elongation": ("spring_elongation",),
+    "moment": ("moment",),
+    "rotation": ("rotation",),
+    "energy": tuple(ENERGY_VARIABLES),
+    "damage": tuple(HISTORY_VARIABLES),
+}
 
 
 SUPPORT_FLAGS = {1: "x_fixed", 2: "y_fixed", 4: "velocity_fixed", 8: "prescribed_motion"}
@@ -71,8 +79,12 @@ def support_flags(compiled: CompiledScene) -> np.ndarray:
     moved = sc.presc_tf >= 0
     held = ~moved
     position = ~sc.presc_velocity
-    for bit, chosen in ((1, held & position & (sc.presc_axis == 0)), (2, held & position & (sc.presc_axis == 1)),
-                        (4, held & sc.presc_velocity), (8, moved)):
+    for bit, chosen in (
+        (1, held & position & (sc.presc_axis == 0)),
+        (2, held & position & (sc.presc_axis == 1)),
+        (4, held & sc.presc_velocity),
+        (8, moved),
+    ):
         np.bitwise_or.at(flags, sc.presc_point[chosen], np.int8(bit))
     return flags
 
@@ -93,14 +105,28 @@ def output_path(loaded, output: str | Path | None = None) -> Path:
         return Path(output if output is not None else loaded.scenario.output.path)
     name = loaded.scenario.name
     separators = [sep for sep in (os.sep, os.altsep) if sep and sep in name]
-    why = f"it contains '{separators[0]}'" if separators else "it is empty" if not name.strip() else \
-        "it is too long" if len(f"{name}.checkpoint.nc".encode("utf-8", "replace")) > NAME_MAX else None
+    why = (
+        f"it contains '{separators[0]}'"
+        if separators
+        else "it is empty"
+        if not name.strip()
+        else "it is too long"
+        if len(f"{name}.checkpoint.nc".encode("utf-8", "replace")) > NAME_MAX
+        else None
+    )
     if why is not None:
         from .errors import Problem, ScenarioError
 
         shown = name if len(name) <= 40 else name[:40] + "…"
-        raise ScenarioError([Problem(("name",), f"{shown!r} cannot be the name of the output file ({why}): "
-                                                "give the file with -o FILE or output.path")])
+        raise ScenarioError(
+            [
+                Problem(
+                    ("name",),
+                    f"{shown!r} cannot be the name of the output file ({why}): "
+                    "give the file with -o FILE or output.path",
+                )
+            ]
+        )
     return Path(f"{name}.nc")
 
 
@@ -115,8 +141,17 @@ class NetcdfWriter:
     digest: Digest | None = None
     """The checksums of what is appended (None: none kept; a run with checkpoints sets it)."""
 
-    def __init__(self, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
-                 precision: str = "float64", compression: int = 0, mesh_positions=None, partial: Path | None = None):
+    def __init__(
+        self,
+        path: Path,
+        compiled: CompiledScene,
+        variables: list[str],
+        attributes: dict,
+        precision: str = "float64",
+        compression: int = 0,
+        mesh_positions=None,
+        partial: Path | None = None,
+    ):
         import netCDF4
 
         self.path = Path(path)
@@ -142,14 +177,22 @@ class NetcdfWriter:
             ds.createDimension("three", 3)
 
         time = ds.createVariable("time", "f8", ("time",))
-        time.setncatts({"units": TIME_UNITS, "calendar": "standard", "units_metadata": "leap_seconds: none",
-                        "standard_name": "time", "axis": "T",
-                        "long_name": "simulated time since the start of the run"})
+        time.setncatts(
+            {
+                "units": TIME_UNITS,
+                "calendar": "standard",
+                "units_metadata": "leap_seconds: none",
+                "standard_name": "time",
+                "axis": "T",
+                "long_name": "simulated time since the start of the run",
+            }
+        )
 
         def labels(name, dim, ids, what):
             var = ds.createVariable(name, str, (dim,))
             var[:] = np.array(ids, dtype=object)
             var.setncatts({"long_name": f"{what} id"})
+
         labels("point_id", "point", compiled.point_ids, "mass point")
         if compiled.spring_ids:
             labels("spring_id", "spring", compiled.spring_ids, "translational spring")
@@ -158,7 +201,7 @@ class NetcdfWriter:
 
         sc = compiled.scene
         n = compiled.n_points
-        x0, y0 = compiled.initial_state[:n], compiled.initial_state[n:2 * n]
+        x0, y0 = compiled.initial_state[:n], compiled.initial_state[n : 2 * n]
         if compiled.spring_ids:
             # The UGRID-1.0 1D network of the structure: points are its nodes, springs its
             # edges (xugrid and other UGRID tools open it). CF-1.11 takes in UGRID by
@@ -166,10 +209,17 @@ class NetcdfWriter:
             # (6.1) still knows only the discrete-sampling cf_roles and reports this one:
             # the checker's gap, its one finding on these files (tests/test_output.py).
             mesh = ds.createVariable("network", "i4")
-            mesh.setncatts({"cf_role": "mesh_topology", "long_name": "spring network of the structure",
-                            "topology_dimension": np.int32(1), "node_coordinates": "node_x node_y",
-                            "node_dimension": "point", "edge_dimension": "spring",
-                            "edge_node_connectivity": "spring_points"})
+            mesh.setncatts(
+                {
+                    "cf_role": "mesh_topology",
+                    "long_name": "spring network of the structure",
+                    "topology_dimension": np.int32(1),
+                    "node_coordinates": "node_x node_y",
+                    "node_dimension": "point",
+                    "edge_dimension": "spring",
+                    "edge_node_connectivity": "spring_points",
+                }
+            )
         on_node = {"mesh": "network", "location": "node"} if compiled.spring_ids else {}
         on_edge = {"mesh": "network", "location": "edge"}
         for name, values, what in (("node_x", x0, "x"), ("node_y", y0, "y")):
@@ -181,43 +231,65 @@ class NetcdfWriter:
         if compiled.spring_ids:
             conn = ds.createVariable("spring_points", "i4", ("spring", "two"))
             conn[:] = np.stack([sc.spring_i, sc.spring_j], axis=1)
-            conn.setncatts({"start_index": np.int32(0),
-                            "long_name": "indices of the two points of each spring (point 1 -> point 2)"})
+            conn.setncatts(
+                {
+                    "start_index": np.int32(0),
+                    "long_name": "indices of the two points of each spring (point 1 -> point 2)",
+                }
+            )
             rest = ds.createVariable("rest_length", "f8", ("spring",))
             rest[:] = sc.spring_rest
             rest.setncatts({"units": "m", "long_name": "rest length of translational spring", **on_edge})
         if compiled.rotational_ids:
             conn = ds.createVariable("rotational_spring_points", "i4", ("rotational_spring", "three"))
             conn[:] = np.stack([sc.rot_i, sc.rot_j, sc.rot_k], axis=1)
-            conn.setncatts({"start_index": np.int32(0),
-                            "long_name": "indices of points i, j (centre), k of each rotational spring"})
+            conn.setncatts(
+                {
+                    "start_index": np.int32(0),
+                    "long_name": "indices of points i, j (centre), k of each rotational spring",
+                }
+            )
 
         # how the structure is held and loaded (for pictures: fydik view draws them)
         support = ds.createVariable("point_support", "i1", ("point",))
         support[:] = support_flags(compiled)
-        support.setncatts({"long_name": "how the mass point is supported (0: free)",
-                           "flag_masks": np.array(list(SUPPORT_FLAGS), "i1"),
-                           "flag_meanings": " ".join(SUPPORT_FLAGS.values()), **on_node})
+        support.setncatts(
+            {
+                "long_name": "how the mass point is supported (0: free)",
+                "flag_masks": np.array(list(SUPPORT_FLAGS), "i1"),
+                "flag_meanings": " ".join(SUPPORT_FLAGS.values()),
+                **on_node,
+            }
+        )
         if compiled.load_force is not None and np.any(compiled.load_force):
             for axis, name in enumerate(("load_fx", "load_fy")):
                 var = ds.createVariable(name, "f8", ("point",))
                 var[:] = compiled.load_force[:, axis]
-                var.setncatts({"units": "N", "long_name": f"{'xy'[axis]} component of the loads on the mass point "
-                               "(nominal: each times its time function, if it has one; gravity not included)",
-                               **on_node})
+                var.setncatts(
+                    {
+                        "units": "N",
+                        "long_name": f"{'xy'[axis]} component of the loads on the mass point "
+                        "(nominal: each times its time function, if it has one; gravity not included)",
+                        **on_node,
+                    }
+                )
 
         self.vars = {"time": time}
         for name in self.variables:
             if name in POINT_VARIABLES:
                 units, long_name = POINT_VARIABLES[name]
-                var = ds.createVariable(name, dtype, ("time", "point"), chunksizes=self._chunks(n, compiled.n_frames), **comp)
+                var = ds.createVariable(
+                    name, dtype, ("time", "point"), chunksizes=self._chunks(n, compiled.n_frames), **comp
+                )
                 var.setncatts({"units": units, "long_name": long_name, **on_node, "coordinates": "point_id"})
             elif name in ELEMENT_VARIABLES:
                 dim, units, long_name = ELEMENT_VARIABLES[name]
                 size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
                 if size == 0:
                     continue
-                var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
+                var = ds.createVariable(
+                    name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp
+                )
                 var.setncatts({"units": units, "long_name": long_name, **(on_edge if dim == "spring" else {})})
             elif name in HISTORY_VARIABLES:
                 dim, units, long_name, _ = HISTORY_VARIABLES[name]
@@ -225,7 +297,9 @@ class NetcdfWriter:
                 if having == 0:  # no element of this kind has a history-dependent law
                     continue
                 size = len(compiled.spring_ids) if dim == "spring" else len(compiled.rotational_ids)
-                var = ds.createVariable(name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp)
+                var = ds.createVariable(
+                    name, dtype, ("time", dim), chunksizes=self._chunks(size, compiled.n_frames), **comp
+                )
                 var.setncatts({"units": units, "long_name": long_name, **(on_edge if dim == "spring" else {})})
             else:
                 var = ds.createVariable(name, "f8", ("time",))
@@ -243,13 +317,29 @@ class NetcdfWriter:
         ds.createDimension("event", None)
         specs = {
             "event_time": ("f8", {"units": "s", "long_name": "simulated time of the event (an accepted state)"}),
-            "event_kind": ("i1", {"long_name": "kind of event", "flag_values": np.array(list(EVENT_KINDS), "i1"),
-                                  "flag_meanings": " ".join(EVENT_KINDS.values())}),
-            "event_element_type": ("i1", {"long_name": "kind of element of the event",
-                                          "flag_values": np.array([0, 1], "i1"),
-                                          "flag_meanings": "spring rotational_spring"}),
-            "event_element": ("i4", {"long_name": "index of the element (into dimension spring or rotational_spring)",
-                                     "start_index": np.int32(0)}),
+            "event_kind": (
+                "i1",
+                {
+                    "long_name": "kind of event",
+                    "flag_values": np.array(list(EVENT_KINDS), "i1"),
+                    "flag_meanings": " ".join(EVENT_KINDS.values()),
+                },
+            ),
+            "event_element_type": (
+                "i1",
+                {
+                    "long_name": "kind of element of the event",
+                    "flag_values": np.array([0, 1], "i1"),
+                    "flag_meanings": "spring rotational_spring",
+                },
+            ),
+            "event_element": (
+                "i4",
+                {
+                    "long_name": "index of the element (into dimension spring or rotational_spring)",
+                    "start_index": np.int32(0),
+                },
+            ),
         }
         self.event_vars = {}
         for name, (dtype, attributes) in specs.items():
@@ -261,8 +351,12 @@ class NetcdfWriter:
     def append_events(self, times, kinds, types, elements, dropped: int = 0):
         """Append events (recorded by the kernels in time order)."""
         a, b = self.events, self.events + times.size
-        for name, values in (("event_time", times), ("event_kind", kinds), ("event_element_type", types),
-                             ("event_element", elements)):
+        for name, values in (
+            ("event_time", times),
+            ("event_kind", kinds),
+            ("event_element_type", types),
+            ("event_element", elements),
+        ):
             self._put(name, self.event_vars[name], a, b, values)
         self.events = b
         if dropped:
@@ -293,10 +387,14 @@ class NetcdfWriter:
         a, b = self.frames, self.frames + count
         n = state.shape[1] // 4 if state.size else 0
         columns = {
-            "x": lambda: state[:, :n], "y": lambda: state[:, n:2 * n],
-            "vx": lambda: state[:, 2 * n:3 * n], "vy": lambda: state[:, 3 * n:4 * n],
-            "spring_force": lambda: spring_force, "spring_elongation": lambda: spring_elongation,
-            "moment": lambda: moment, "rotation": lambda: rotation,
+            "x": lambda: state[:, :n],
+            "y": lambda: state[:, n : 2 * n],
+            "vx": lambda: state[:, 2 * n : 3 * n],
+            "vy": lambda: state[:, 3 * n : 4 * n],
+            "spring_force": lambda: spring_force,
+            "spring_elongation": lambda: spring_elongation,
+            "moment": lambda: moment,
+            "rotation": lambda: rotation,
         }
         ns, nr = self.n_springs, self.n_rotational
         blocks = (0, ns, 2 * ns, 2 * ns + nr, 2 * ns + 2 * nr)
@@ -306,7 +404,7 @@ class NetcdfWriter:
                 continue
             if name in HISTORY_VARIABLES:
                 block = HISTORY_VARIABLES[name][3]
-                self._put(name, var, a, b, history[:, blocks[block]:blocks[block + 1]])
+                self._put(name, var, a, b, history[:, blocks[block] : blocks[block + 1]])
             elif name in columns:
                 self._put(name, var, a, b, columns[name]())
             else:
@@ -337,8 +435,15 @@ class NetcdfWriter:
         return dict(self.digest.sums)
 
     @classmethod
-    def reopen(cls, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
-               counters: dict[str, int], digest: Digest | None = None) -> "NetcdfWriter":
+    def reopen(
+        cls,
+        path: Path,
+        compiled: CompiledScene,
+        variables: list[str],
+        attributes: dict,
+        counters: dict[str, int],
+        digest: Digest | None = None,
+    ) -> NetcdfWriter:
         """Continue the partial file of an interrupted run (`fydik run --resume`): appending
         starts at the checkpoint's counters, over anything written after the checkpoint
         (`verify_partial` first: it checks what the checkpoint vouches for and gives the
@@ -353,8 +458,11 @@ class NetcdfWriter:
         self.digest = digest
         ds = self.ds = netCDF4.Dataset(self.partial, "a")
         try:
-            sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
-                     "rotational_spring": len(compiled.rotational_ids)}
+            sizes = {
+                "point": compiled.n_points,
+                "spring": len(compiled.spring_ids),
+                "rotational_spring": len(compiled.rotational_ids),
+            }
             for dim, size in sizes.items():  # an absent kind of element has no dimension
                 if (ds.dimensions[dim].size if dim in ds.dimensions else 0) != size:
                     raise ValueError(f"its dimension '{dim}' is not of size {size}")
@@ -401,8 +509,16 @@ class NetcdfWriter:
         self.ds.setncattr("fydik_metrics", " ".join(values))
 
     @classmethod
-    def rebuild(cls, path: Path, compiled: CompiledScene, variables: list[str], attributes: dict,
-                counters: dict[str, int], precision: str = "float64", compression: int = 0) -> Digest:
+    def rebuild(
+        cls,
+        path: Path,
+        compiled: CompiledScene,
+        variables: list[str],
+        attributes: dict,
+        counters: dict[str, int],
+        precision: str = "float64",
+        compression: int = 0,
+    ) -> Digest:
         """Write the partial file again, with its frames and events up to the checkpoint
         (verified before: `verify_partial`), when it cannot be continued in place (its
         metadata was damaged after the checkpoint, by a full disk say): a new file beside
@@ -414,8 +530,15 @@ class NetcdfWriter:
         partial = partial_path(Path(path))
         temporary = rebuild_path(partial)
         frames, events = int(counters["frames"]), int(counters.get("events", 0))
-        new = cls(path, compiled, variables, {k: v for k, v in attributes.items() if k != "history"}, precision,
-                  compression, partial=temporary)
+        new = cls(
+            path,
+            compiled,
+            variables,
+            {k: v for k, v in attributes.items() if k != "history"},
+            precision,
+            compression,
+            partial=temporary,
+        )
         new.digest = Digest()
         try:
             with netCDF4.Dataset(partial, "r") as source:
@@ -483,8 +606,9 @@ class PartialMismatch(ValueError):
     """The partial file is readable but does not hold what the checkpoint vouches for."""
 
 
-def verify_partial(partial: Path, compiled: CompiledScene, counters: dict[str, int], checksums: dict[str, int],
-                   last_frame_time: float) -> Digest:
+def verify_partial(
+    partial: Path, compiled: CompiledScene, counters: dict[str, int], checksums: dict[str, int], last_frame_time: float
+) -> Digest:
     """Read the partial file of an interrupted run (read-only) and check what its
     checkpoint vouches for: this scene's dimensions, at least the frames and events it
     counts, its last frame at the checkpoint's time, and the same checksums of all of it
@@ -497,8 +621,11 @@ def verify_partial(partial: Path, compiled: CompiledScene, counters: dict[str, i
     ds = netCDF4.Dataset(partial, "r")
     try:
         ds.set_auto_mask(False)
-        sizes = {"point": compiled.n_points, "spring": len(compiled.spring_ids),
-                 "rotational_spring": len(compiled.rotational_ids)}
+        sizes = {
+            "point": compiled.n_points,
+            "spring": len(compiled.spring_ids),
+            "rotational_spring": len(compiled.rotational_ids),
+        }
         for dim, size in sizes.items():  # a file may have no dimension for an absent kind of element
             if (ds.dimensions[dim].size if dim in ds.dimensions else 0) != size:
                 raise PartialMismatch(f"its dimension '{dim}' is not of size {size}")
@@ -511,18 +638,22 @@ def verify_partial(partial: Path, compiled: CompiledScene, counters: dict[str, i
             raise PartialMismatch(f"it has fewer than the {events} events the checkpoint counts")
         found_time = float(ds.variables["time"][frames - 1]) if frames else last_frame_time
         if found_time != last_frame_time:
-            raise PartialMismatch(f"its frame {frames} is at t = {found_time:g} s, the checkpoint's last at "
-                                  f"t = {last_frame_time:g} s")
+            raise PartialMismatch(
+                f"its frame {frames} is at t = {found_time:g} s, the checkpoint's last at t = {last_frame_time:g} s"
+            )
         try:
             found = read_back(ds, checksums, frames, events)
         except KeyError as exc:
             raise PartialMismatch(f"it has no variable '{str(exc.args[0]).removeprefix(CREATED)}'") from None
         wrong = differences(checksums, found)
         if wrong:
-            what = ", ".join(f"{name[len(CREATED):]} as created" if name.startswith(CREATED) else name
-                             for name in wrong)
-            raise PartialMismatch(f"its values up to the checkpoint differ from those the checkpoint recorded "
-                                  f"(checksums of {what}): the file was changed or damaged since")
+            what = ", ".join(
+                f"{name[len(CREATED) :]} as created" if name.startswith(CREATED) else name for name in wrong
+            )
+            raise PartialMismatch(
+                f"its values up to the checkpoint differ from those the checkpoint recorded "
+                f"(checksums of {what}): the file was changed or damaged since"
+            )
     finally:
         _close(ds)
     return found
@@ -538,9 +669,9 @@ def provenance(loaded, compiled: CompiledScene) -> dict:
         "title": sc.name,
         "summary": sc.description or f"FyDiK2D simulation '{sc.name}'",
         "source": f"fydik {__version__} (numba {numba.__version__}, numpy {np.__version__})",
-        "history": f"{datetime.now(timezone.utc).isoformat(timespec='seconds')} fydik run"
-                   + (f" {loaded.path}" if loaded.path else "")
-                   + "".join(f" --set {o}" for o in loaded.overrides),
+        "history": f"{datetime.now(UTC).isoformat(timespec='seconds')} fydik run"
+        + (f" {loaded.path}" if loaded.path else "")
+        + "".join(f" --set {o}" for o in loaded.overrides),
         "fydik_version": __version__,
         "numba_version": numba.__version__,
         "fydik_scenario": loaded.text,

@@ -15,6 +15,7 @@ Fracture variables are used when present: `spring_damage`, `rotational_damage` (
 `material_dissipation`, and the event list (`event_time`, `event_kind`,
 `event_element_type`, `event_element`).
 """
+
 from __future__ import annotations
 
 import math
@@ -45,29 +46,41 @@ SPRING_COLORS = {
 # history quantities: kind -> quantity -> variable (None: computed)
 HISTORY = {
     "point": {"x": "x", "y": "y", "vx": "vx", "vy": "vy", "displacement": None},
-    "spring": {"force": "spring_force", "elongation": "spring_elongation", "damage": "spring_damage",
-               "plastic_elongation": "spring_plastic_elongation"},
-    "rotational": {"moment": "moment", "rotation": "rotation", "damage": "rotational_damage",
-                   "plastic_rotation": "rotational_plastic_rotation"},
+    "spring": {
+        "force": "spring_force",
+        "elongation": "spring_elongation",
+        "damage": "spring_damage",
+        "plastic_elongation": "spring_plastic_elongation",
+    },
+    "rotational": {
+        "moment": "moment",
+        "rotation": "rotation",
+        "damage": "rotational_damage",
+        "plastic_rotation": "rotational_plastic_rotation",
+    },
 }
-KIND_ALIASES = {"point": "point", "spring": "spring", "rotational": "rotational",
-                "rotational_spring": "rotational"}
+KIND_ALIASES = {"point": "point", "spring": "spring", "rotational": "rotational", "rotational_spring": "rotational"}
 ELEMENTS = {  # kind -> (dimension, id variable, what it is called)
     "point": ("point", "point_id", "point"),
     "spring": ("spring", "spring_id", "spring"),
     "rotational": ("rotational_spring", "rotational_spring_id", "rotational spring"),
 }
 # energy balance: stored + dissipated - supplied = its initial value
-ENERGY_TERMS = (("kinetic_energy", +1, "kinetic"), ("elastic_energy", +1, "elastic"),
-                ("damping_dissipation", +1, "damping dissipation"),
-                ("material_dissipation", +1, "material dissipation"),
-                ("load_work", -1, "work of loads"), ("support_work", -1, "work of supports"))
+ENERGY_TERMS = (
+    ("kinetic_energy", +1, "kinetic"),
+    ("elastic_energy", +1, "elastic"),
+    ("damping_dissipation", +1, "damping dissipation"),
+    ("material_dissipation", +1, "material dissipation"),
+    ("load_work", -1, "work of loads"),
+    ("support_work", -1, "work of supports"),
+)
 ENERGY_REQUIRED = ("kinetic_energy", "elastic_energy", "damping_dissipation", "load_work", "support_work")
 
 # blue (compression) - grey - red (tension): a diverging map whose centre, zero, stays
 # visible on white paper (RdBu's white centre would make unloaded springs vanish)
-DIVERGING = LinearSegmentedColormap.from_list("fydik_diverging", ["#1f4e9c", "#8e8e8e", "#c0282d"]
-                                              ).with_extremes(bad="#8e8e8e")
+DIVERGING = LinearSegmentedColormap.from_list("fydik_diverging", ["#1f4e9c", "#8e8e8e", "#c0282d"]).with_extremes(
+    bad="#8e8e8e"
+)
 # intact (dark blue) -> broken (orange): plasma without its pale yellow end
 _plasma = matplotlib.colormaps["plasma"]
 DAMAGE = ListedColormap(_plasma(np.linspace(0.0, 0.82, 256)), name="fydik_damage")
@@ -76,6 +89,7 @@ BROKEN_STYLE = {"colors": "0.55", "linestyles": (0, (3, 3)), "alpha": 0.7}
 
 
 # --- reading the file --------------------------------------------------------------------
+
 
 def seconds(ds) -> np.ndarray:
     """Frame times in seconds since the start of the run (also for a dataset opened with
@@ -99,12 +113,16 @@ def one_case(ds, case: str | None = None, name: str = "the file"):
         return ds
     count = ds.sizes["case"]
     swept = [c for c in ds.coords if "fydik_path" in ds[c].attrs]
-    how = (f"choose one with --case: its index in the sweep ({_index_range(ds)}), its case_id, or its swept "
-           f"values ({', '.join(swept) or 'none'}), e.g. --case {int(ds['case'].values[0])}"
-           + (f" or --case {_example(ds, swept)}" if swept else ""))
+    how = (
+        f"choose one with --case: its index in the sweep ({_index_range(ds)}), its case_id, or its swept "
+        f"values ({', '.join(swept) or 'none'}), e.g. --case {int(ds['case'].values[0])}"
+        + (f" or --case {_example(ds, swept)}" if swept else "")
+    )
     if "x" not in ds.variables:
-        raise PlotError(f"{name} holds the summaries of {count} cases only (no time histories): draw a case from "
-                        "its own file in the sweep folder (<case_id>.nc)")
+        raise PlotError(
+            f"{name} holds the summaries of {count} cases only (no time histories): draw a case from "
+            "its own file in the sweep folder (<case_id>.nc)"
+        )
     if case is None:
         raise PlotError(f"{name} is a collected sweep of {count} case{'s' if count != 1 else ''}: {how}")
     matches = _matching_cases(ds, case.strip(), swept)
@@ -112,8 +130,10 @@ def one_case(ds, case: str | None = None, name: str = "the file"):
         if matches:
             shown = ", ".join(str(int(ds["case"].values[k])) for k in matches[:10])
             more = ", ..." if len(matches) > 10 else ""
-            raise PlotError(f"--case {case} matches {len(matches)} cases ({shown}{more}): give more swept values, "
-                            f"e.g. --case {_example(ds, swept, matches[0])}")
+            raise PlotError(
+                f"--case {case} matches {len(matches)} cases ({shown}{more}): give more swept values, "
+                f"e.g. --case {_example(ds, swept, matches[0])}"
+            )
         raise PlotError(f"--case {case}: no such case in {name}; {how}")
     k = matches[0]
     chosen = ds.isel(case=k)
@@ -149,8 +169,9 @@ def _matching_cases(ds, case: str, swept: list[str]) -> list[int]:
         key, _, text = (part.strip() for part in condition.partition("="))
         coordinate = key if key in swept else by_path.get(key)
         if coordinate is None:
-            raise PlotError(f"--case {case}: '{key}' is not a swept value of the sweep (swept: "
-                            f"{', '.join(swept) or 'none'})")
+            raise PlotError(
+                f"--case {case}: '{key}' is not a swept value of the sweep (swept: {', '.join(swept) or 'none'})"
+            )
         values = ds[coordinate].values
         chosen = [k for k in chosen if _equal(values[k].item(), text)]
     return chosen
@@ -176,14 +197,21 @@ def time_variables(ds) -> list[str]:
 
 def _require(ds, name: str, asked: str):
     if name not in ds.variables:
-        dim = "spring" if name.startswith("spring_") else \
-            "rotational_spring" if name.startswith("rotational_") or name in ("moment", "rotation") else None
+        dim = (
+            "spring"
+            if name.startswith("spring_")
+            else "rotational_spring"
+            if name.startswith("rotational_") or name in ("moment", "rotation")
+            else None
+        )
         if dim is not None and not ds.sizes.get(dim, 0):
             what = dim.replace("_", " ")
             raise PlotError(f"{asked}: the structure has no {what}s, so the file has no '{name}'")
         have = ", ".join(time_variables(ds)) or "none"
-        raise PlotError(f"{asked}: the file has no '{name}' (its time-dependent variables: {have}; "
-                        f"output.variables of the scenario selects what is written)")
+        raise PlotError(
+            f"{asked}: the file has no '{name}' (its time-dependent variables: {have}; "
+            f"output.variables of the scenario selects what is written)"
+        )
     return ds[name]
 
 
@@ -288,8 +316,9 @@ def break_events(ds) -> list[tuple[float, int, int]]:
     names = ("event_time", "event_kind", "event_element_type", "event_element")
     missing = [name for name in names if name not in ds.variables]
     if missing:
-        raise PlotError(f"--events: the file has no event list (no {', '.join(missing)}); "
-                        "it is written by scenarios with fracture")
+        raise PlotError(
+            f"--events: the file has no event list (no {', '.join(missing)}); it is written by scenarios with fracture"
+        )
     kind = ds["event_kind"]
     code = 2
     meanings = str(kind.attrs.get("flag_meanings", "")).split()
@@ -299,12 +328,17 @@ def break_events(ds) -> list[tuple[float, int, int]]:
     kinds = np.asarray(kind.values).astype(int)
     chosen = kinds == code
     elements = np.asarray(ds["event_element"].values).astype(int) - int(ds["event_element"].attrs.get("start_index", 0))
-    return list(zip(np.asarray(ds["event_time"].values, float)[chosen].tolist(),
-                    np.asarray(ds["event_element_type"].values).astype(int)[chosen].tolist(),
-                    elements[chosen].tolist()))
+    return list(
+        zip(
+            np.asarray(ds["event_time"].values, float)[chosen].tolist(),
+            np.asarray(ds["event_element_type"].values).astype(int)[chosen].tolist(),
+            elements[chosen].tolist(),
+        )
+    )
 
 
 # --- the structure -----------------------------------------------------------------------
+
 
 @dataclass
 class StructureStyle:
@@ -315,7 +349,7 @@ class StructureStyle:
     scale: float = 1.0
     events: bool = False
 
-    def resolve(self, ds) -> "StructureStyle":
+    def resolve(self, ds) -> StructureStyle:
         color = default_color(ds) if self.color is None else _choice(self.color, COLORS, "--color")
         broken = "mark" if self.broken is None else _choice(self.broken, BROKEN, "--broken")
         if not (math.isfinite(self.scale) and self.scale > 0):
@@ -368,19 +402,32 @@ class Structure:
         self.joint_markers = None
         if style.color == "moment" or (style.color == "damage" and self.joint_damage is not None):
             cmap = DIVERGING if style.color == "moment" else DAMAGE
-            self.joint_markers = ax.scatter([], [], c=np.empty(0), s=4 * dot + 12, cmap=cmap, norm=self.norm, zorder=5,
-                                            edgecolors="0.1", linewidths=0.4)
+            self.joint_markers = ax.scatter(
+                [],
+                [],
+                c=np.empty(0),
+                s=4 * dot + 12,
+                cmap=cmap,
+                norm=self.norm,
+                zorder=5,
+                edgecolors="0.1",
+                linewidths=0.4,
+            )
         self.support_markers = {}
         for kind, points in (supports(ds) if support_points is None else support_points).items():
-            marker = {"fixed": dict(marker="s", c="0.1", s=6 * dot + 30),
-                      "partly fixed": dict(marker="^", facecolors="white", edgecolors="0.1", s=7 * dot + 34),
-                      "prescribed": dict(marker="D", c="#e08a00", s=6 * dot + 26)}[kind]
+            marker = {
+                "fixed": dict(marker="s", c="0.1", s=6 * dot + 30),
+                "partly fixed": dict(marker="^", facecolors="white", edgecolors="0.1", s=7 * dot + 34),
+                "prescribed": dict(marker="D", c="#e08a00", s=6 * dot + 26),
+            }[kind]
             # under the points and the joint markers, larger, so both show
-            self.support_markers[kind] = (points, ax.scatter([], [], zorder=3, linewidths=0.8, label=kind,
-                                                             **marker))
+            self.support_markers[kind] = (points, ax.scatter([], [], zorder=3, linewidths=0.8, label=kind, **marker))
         self.breaks = break_events(ds) if style.events else []
-        self.break_markers = ax.scatter([], [], marker="x", c="#d62020", s=5 * dot + 25, linewidths=1.6,
-                                        zorder=7, label="break") if style.events else None
+        self.break_markers = (
+            ax.scatter([], [], marker="x", c="#d62020", s=5 * dot + 25, linewidths=1.6, zorder=7, label="break")
+            if style.events
+            else None
+        )
         ax.set_aspect("equal", adjustable="box")
         ax.tick_params(labelsize=8)
 
@@ -420,9 +467,11 @@ class Structure:
             marker.set_offsets(xy[points])
         if self.break_markers is not None:
             now = self.t[frame] + 1e-12 * max(abs(self.t[frame]), 1.0)
-            where = [(xy[self.springs[e]].mean(axis=0) if etype == 0 else xy[self.joints[e, 1]])
-                     for time, etype, e in self.breaks if time <= now
-                     and ((etype == 0 and e < len(self.springs)) or (etype == 1 and e < len(self.joints)))]
+            where = [
+                (xy[self.springs[e]].mean(axis=0) if etype == 0 else xy[self.joints[e, 1]])
+                for time, etype, e in self.breaks
+                if time <= now and ((etype == 0 and e < len(self.springs)) or (etype == 1 and e < len(self.joints)))
+            ]
             self.break_markers.set_offsets(np.array(where) if where else np.zeros((0, 2)))
         return self
 
@@ -489,7 +538,8 @@ def structure_title(ds, style: StructureStyle) -> str:
     (plot_structure and the movie of animate.py)."""
     name = ds.attrs.get("title", "") or "result"
     what = {"none": "", "moment": "rotational springs coloured by moment"}.get(
-        style.color, f"springs coloured by {style.color}")
+        style.color, f"springs coloured by {style.color}"
+    )
     scale = f" (displacements x{style.scale:g})" if style.scale != 1 else ""
     return f"{name}" + (f": {what}" if what else "") + scale
 
@@ -528,8 +578,7 @@ def _draw_structures(ds, container, frames, style: StructureStyle):
         bar.ax.tick_params(labelsize=8)
     handles = drawn[0].legend_handles()
     if handles:
-        container.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8,
-                         frameon=False)
+        container.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8, frameon=False)
     container.suptitle(structure_title(ds, style), fontsize=11)
     return axes
 
@@ -553,8 +602,16 @@ def structure_size(ds, frames, style: StructureStyle, panels: int | None = None)
     return width, nrows * height + 0.9  # + suptitle, x label and legend
 
 
-def plot_structure(ds, times=None, *, color: str | None = None, broken: str | None = None,
-                   scale: float = 1.0, events: bool = False, dpi: int = 100) -> Figure:
+def plot_structure(
+    ds,
+    times=None,
+    *,
+    color: str | None = None,
+    broken: str | None = None,
+    scale: float = 1.0,
+    events: bool = False,
+    dpi: int = 100,
+) -> Figure:
     """The structure at the frames nearest to `times` (default: the first and the last), one
     panel per time with shared limits and one colour bar.
 
@@ -566,6 +623,7 @@ def plot_structure(ds, times=None, *, color: str | None = None, broken: str | No
 
 # --- time histories ----------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class HistorySpec:
     """One time history: `point:ID:x`, `spring:ID:force`, `rotational:ID:moment`, …"""
@@ -575,7 +633,7 @@ class HistorySpec:
     quantity: str
 
     @classmethod
-    def parse(cls, text: str) -> "HistorySpec":
+    def parse(cls, text: str) -> HistorySpec:
         kind, sep, rest = text.partition(":")
         element, sep2, quantity = rest.rpartition(":")
         kinds = ", ".join(f"{k}:ID:{'|'.join(q)}" for k, q in HISTORY.items())
@@ -585,8 +643,7 @@ class HistorySpec:
             raise PlotError(f"--history {text}: unknown kind '{kind}' (point, spring or rotational)")
         kind = KIND_ALIASES[kind]
         if quantity not in HISTORY[kind]:
-            raise PlotError(f"--history {text}: a {ELEMENTS[kind][2]} has {', '.join(HISTORY[kind])}, "
-                            f"not '{quantity}'")
+            raise PlotError(f"--history {text}: a {ELEMENTS[kind][2]} has {', '.join(HISTORY[kind])}, not '{quantity}'")
         return cls(kind, element, quantity)
 
     def __str__(self) -> str:
@@ -626,8 +683,10 @@ def energy_balance(ds) -> tuple[dict[str, np.ndarray], np.ndarray]:
     missing = [name for name in ENERGY_REQUIRED if name not in ds.variables]
     if missing:
         have = ", ".join(time_variables(ds)) or "none"
-        raise PlotError(f"--energy: the file has no {', '.join(missing)} (its time-dependent variables: "
-                        f"{have}; add 'energy' to output.variables)")
+        raise PlotError(
+            f"--energy: the file has no {', '.join(missing)} (its time-dependent variables: "
+            f"{have}; add 'energy' to output.variables)"
+        )
     curves, total = {}, 0.0
     for name, sign, label in ENERGY_TERMS:
         if name in ds.variables:
@@ -646,7 +705,7 @@ def _draw_histories(ds, container, specs, energy: bool, marks=()):
         groups.setdefault((spec.kind, spec.quantity), []).append(spec)
     count = len(groups) + (2 if energy else 0)
     axes = np.atleast_1d(container.subplots(count, 1, sharex=True, squeeze=False).ravel())
-    for ax, ((kind, quantity), members) in zip(axes, groups.items()):
+    for ax, ((kind, _quantity), members) in zip(axes, groups.items()):
         label = ""
         for spec in members:
             values, label = history(ds, spec)
@@ -681,9 +740,19 @@ def plot_histories(ds, histories=(), energy: bool = False, dpi: int = 100) -> Fi
     return plot_result(ds, histories=histories, energy=energy, structure=False, dpi=dpi)
 
 
-def plot_result(ds, times=None, *, color: str | None = None, broken: str | None = None,
-                scale: float = 1.0, events: bool = False, histories=(), energy: bool = False,
-                structure: bool = True, dpi: int = 100) -> Figure:
+def plot_result(
+    ds,
+    times=None,
+    *,
+    color: str | None = None,
+    broken: str | None = None,
+    scale: float = 1.0,
+    events: bool = False,
+    histories=(),
+    energy: bool = False,
+    structure: bool = True,
+    dpi: int = 100,
+) -> Figure:
     """One figure: the structure panels on top (unless structure=False), the time histories
     and the energy balance below, on a common time axis with the panels' times dotted."""
     specs = [HistorySpec.parse(s) if isinstance(s, str) else s for s in histories]

@@ -3,6 +3,7 @@
 In a terminal rich draws it live. In a Jupyter notebook rich's own live display needs
 ipywidgets, so there the bar is one output that IPython's display updates in place
 (`display_id`), which every notebook front end supports."""
+
 from __future__ import annotations
 
 import time
@@ -20,9 +21,15 @@ def run_progress(end_time: float, console=None):
 
     console = console or Console()
     notebook = console.is_jupyter
-    columns = (TextColumn("[bold]t[/] = {task.fields[t]:.4g} / {task.fields[end]:.4g} s"), BarColumn(),
-               TextColumn("{task.percentage:>5.1f}%"), TextColumn("{task.fields[rate]} steps/s"),
-               TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn())
+    columns = (
+        TextColumn("[bold]t[/] = {task.fields[t]:.4g} / {task.fields[end]:.4g} s"),
+        BarColumn(),
+        TextColumn("{task.percentage:>5.1f}%"),
+        TextColumn("{task.fields[rate]} steps/s"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+    )
     progress = Progress(*columns, console=console, transient=False, refresh_per_second=4, auto_refresh=not notebook)
     task = progress.add_task("run", total=end_time, t=0.0, end=end_time, rate="compiling")
     start, first, shown = None, 0, 0.0

@@ -15,6 +15,7 @@ replaces or deletes these files as it goes. So:
    mixing its frames into the first's or deleting its checkpoint. The kernel drops a lock
    when its process ends, killed or not: a lock file left by a killed run claims nothing.
 """
+
 from __future__ import annotations
 
 import os
@@ -31,6 +32,7 @@ starts with."""
 
 # --- 1. which paths a run may use -----------------------------------------------------
 
+
 def check(loaded, given, output: Path, checkpoint=None) -> None:
     """Before anything runs: PathError for a path the run must not use, RunError for a
     folder it cannot write in. `given` is the output as the user wrote it (`-o`, which
@@ -46,14 +48,23 @@ def check(loaded, given, output: Path, checkpoint=None) -> None:
     for path, what in ((output, "output"), (partial, "partial output")):
         for source, kind in inputs:
             if _same_file(path, source):
-                raise PathError(out_where.say(f"the {what} {path} would overwrite {kind} {source}: give another "
-                                              "output file"))
+                raise PathError(
+                    out_where.say(f"the {what} {path} would overwrite {kind} {source}: give another output file")
+                )
     if output.exists() and file_kind(output) == "checkpoint":
-        raise PathError(out_where.say(f"{output} is a fydik checkpoint (the state of an interrupted run): "
-                                      "writing the output there would destroy it; give another output file"))
+        raise PathError(
+            out_where.say(
+                f"{output} is a fydik checkpoint (the state of an interrupted run): "
+                "writing the output there would destroy it; give another output file"
+            )
+        )
     if partial.exists() and not _may_be_partial(partial):
-        raise PathError(out_where.say(f"the partial output {partial} exists and is not a netCDF file fydik wrote: "
-                                      "a run replaces it; remove it yourself or give another output file"))
+        raise PathError(
+            out_where.say(
+                f"the partial output {partial} exists and is not a netCDF file fydik wrote: "
+                "a run replaces it; remove it yourself or give another output file"
+            )
+        )
     if checkpoint is not None:
         declared = loaded.scenario.output.checkpoint
         custom = not isinstance(declared, bool) and declared.path is not None
@@ -67,32 +78,47 @@ def check(loaded, given, output: Path, checkpoint=None) -> None:
                 raise PathError(ck_where.say(f"{label} {ck} is {what} of the run: give the checkpoint its own file"))
         for source, kind in inputs:
             if _same_file(ck, source):
-                raise PathError(ck_where.say(f"{label} {ck} is {kind}: a run deletes its checkpoint when it "
-                                             "completes; give the checkpoint its own file"))
+                raise PathError(
+                    ck_where.say(
+                        f"{label} {ck} is {kind}: a run deletes its checkpoint when it "
+                        "completes; give the checkpoint its own file"
+                    )
+                )
         if ck.is_dir():
             raise PathError(ck_where.say(f"{label} path {ck} is a folder; give a file name"))
         if ck.exists() and file_kind(ck) not in ("checkpoint", "damaged"):
-            raise PathError(ck_where.say(
-                f"{label} path {ck} holds a file that is not a fydik checkpoint: a run replaces its checkpoint and "
-                f"deletes it when it completes, so it leaves alone a file it did not write; remove it yourself "
-                f"or {'choose another output.checkpoint.path' if custom else 'set output.checkpoint.path'}"))
+            raise PathError(
+                ck_where.say(
+                    f"{label} path {ck} holds a file that is not a fydik checkpoint: a run replaces its checkpoint and "
+                    f"deletes it when it completes, so it leaves alone a file it did not write; remove it yourself "
+                    f"or {'choose another output.checkpoint.path' if custom else 'set output.checkpoint.path'}"
+                )
+            )
     _check_writable(output.parent, "output", "with -o")
     if checkpoint is not None and checkpoint.enabled:
         _check_writable(Path(checkpoint.path).parent, "checkpoint", "with output.checkpoint.path")
 
 
-def _check_name(text: str | None, path: Path, where: "_Where", what: str):
+def _check_name(text: str | None, path: Path, where: _Where, what: str):
     if text is not None and not str(text).strip():
         raise PathError(where.say(f"the {what} path is empty: give a file name, e.g. run.nc"))
     if text is not None and str(text).endswith(("/", os.sep) + ((os.altsep,) if os.altsep else ())):
-        raise PathError(where.say(f"the {what} path '{text}' ends with a slash, so it names a folder: give a file "
-                                  f"name (e.g. {text}run.nc)"))
+        raise PathError(
+            where.say(
+                f"the {what} path '{text}' ends with a slash, so it names a folder: give a file "
+                f"name (e.g. {text}run.nc)"
+            )
+        )
     try:  # netCDF/HDF5 take file names as UTF-8: bytes that are not (a surrogate escape) cannot be opened
         str(path.absolute()).encode("utf-8")
     except UnicodeEncodeError as exc:
         bad = str(path.absolute())[exc.start]
-        raise PathError(where.say(f"the {what} path {ascii(str(path.absolute()))} holds the byte 0x{ord(bad) & 0xFF:02x}, which is "
-                                  "not UTF-8 (netCDF file names are UTF-8): give a name in UTF-8")) from None
+        raise PathError(
+            where.say(
+                f"the {what} path {ascii(str(path.absolute()))} holds the byte 0x{ord(bad) & 0xFF:02x}, which is "
+                "not UTF-8 (netCDF file names are UTF-8): give a name in UTF-8"
+            )
+        ) from None
     if path.name in ("", ".", "..") or path.is_dir():
         raise PathError(where.say(f"the {what} path {path} is a folder: give a file name (e.g. {path / 'run.nc'})"))
     folder = path.parent
@@ -104,8 +130,10 @@ def _check_name(text: str | None, path: Path, where: "_Where", what: str):
 
 def _check_writable(folder: Path, what: str, elsewhere: str):
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise RunError(f"cannot write the {what} in {folder}: permission denied (choose another folder, e.g. "
-                       f"{elsewhere}, or make it writable)")
+        raise RunError(
+            f"cannot write the {what} in {folder}: permission denied (choose another folder, e.g. "
+            f"{elsewhere}, or make it writable)"
+        )
 
 
 class _Where:
@@ -196,6 +224,7 @@ def file_kind(path: Path) -> str:
 
 # --- 2. one run at a time per file ------------------------------------------------------
 
+
 def lock_path(path: Path) -> Path:
     """'.<name>.lock' beside the file."""
     path = Path(path)
@@ -251,17 +280,20 @@ def _lock(path: Path, what: str, notice) -> int | None:
             fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
         except OSError as exc:  # a folder the run does not write in (checked before for those it does)
             if notice is not None:
-                notice(f"cannot create the lock file {lock} ({exc.strerror or exc}): make sure no other run "
-                       f"writes {path}")
+                notice(
+                    f"cannot create the lock file {lock} ({exc.strerror or exc}): make sure no other run writes {path}"
+                )
             return None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             holder = _holder(fd)
             os.close(fd)
-            raise Busy(f"the {what} {path} is in use by another fydik run ({holder}): wait for it to end (or stop "
-                       f"it: --resume then continues it); to run both at once, give this one another "
-                       f"{'output.checkpoint.path' if what == 'checkpoint' else '-o'}") from None
+            raise Busy(
+                f"the {what} {path} is in use by another fydik run ({holder}): wait for it to end (or stop "
+                f"it: --resume then continues it); to run both at once, give this one another "
+                f"{'output.checkpoint.path' if what == 'checkpoint' else '-o'}"
+            ) from None
         except OSError as exc:  # a file system without flock (some network file systems)
             os.close(fd)
             if notice is not None:

@@ -4,6 +4,7 @@ The time loop runs compiled, a block of steps per call; between blocks (a fracti
 second each) frames go to disk and Ctrl-C is honoured, so memory never grows with the
 number of steps and an interrupted run leaves a readable partial file.
 """
+
 from __future__ import annotations
 
 import math
@@ -69,8 +70,16 @@ class Frames:
         self.energy = np.zeros((capacity, len(ENERGIES) if "energy" in want else 0))
 
     def arrays(self):
-        return (self.time, self.state, self.spring_force, self.spring_elongation, self.moment,
-                self.rotation, self.history, self.energy)
+        return (
+            self.time,
+            self.state,
+            self.spring_force,
+            self.spring_elongation,
+            self.moment,
+            self.rotation,
+            self.history,
+            self.energy,
+        )
 
     def head(self, count: int):
         return [a[:count] for a in self.arrays()]
@@ -106,14 +115,16 @@ class _Integrator:
         sc = compiled.scene
         self.state = imposed_initial_state(compiled)  # prescriptions imposed
         self.committed = compiled.initial_angles.copy()
-        self.work, self.stages = allocate_work(self.state.size, compiled.n_points, self.committed.size,
-                                               self.method.stages)
+        self.work, self.stages = allocate_work(
+            self.state.size, compiled.n_points, self.committed.size, self.method.stages
+        )
         energy = np.zeros(len(ENERGIES))
         empty = np.zeros(0)
         measure(sc, self.state, self.committed, self.work[0].copy(), empty, empty, empty, empty, empty, energy)
         interval = max(1, CHECK_EVALUATIONS // self.method.evaluations_per_step)
-        self.guard = new_guard(energy[0] + energy[1], GROWTH_FACTOR,
-                               GROWTH_FLOOR * elastic_scale(compiled) + 1e-300, interval)
+        self.guard = new_guard(
+            energy[0] + energy[1], GROWTH_FACTOR, GROWTH_FLOOR * elastic_scale(compiled) + 1e-300, interval
+        )
         if self.kind == "adaptive":
             from .engine.adaptive import C_STEP, N_CONTROL
 
@@ -135,17 +146,36 @@ class _Integrator:
             else:
                 from .engine.guard import guarded_advance as loop
 
-            return loop(c.scene, m.a, m.b, m.c, self.state, self.committed, self.work, self.stages, self.guard,
-                        *common)
+            return loop(c.scene, m.a, m.b, m.c, self.state, self.committed, self.work, self.stages, self.guard, *common)
         if self.kind == "verlet":
             from .engine.verlet import verlet_advance
 
             return verlet_advance(c.scene, self.state, self.committed, self.work, self.stages, self.guard, *common)
         from .engine.adaptive import adaptive_advance
 
-        return adaptive_advance(c.scene, m.a, m.b, m.error_weights, m.c, self.state, self.committed, self.work,
-                                self.stages, self.control, self.guard, self.error_weight, first_step, n_steps,
-                                c.step, c.end_time, c.total_steps, c.every, c.rtol, c.atol, *frames.arrays())
+        return adaptive_advance(
+            c.scene,
+            m.a,
+            m.b,
+            m.error_weights,
+            m.c,
+            self.state,
+            self.committed,
+            self.work,
+            self.stages,
+            self.control,
+            self.guard,
+            self.error_weight,
+            first_step,
+            n_steps,
+            c.step,
+            c.end_time,
+            c.total_steps,
+            c.every,
+            c.rtol,
+            c.atol,
+            *frames.arrays(),
+        )
 
     def drain_events(self, writer) -> None:
         """Move the events the kernels recorded to the file (the buffer is emptied)."""
@@ -153,9 +183,14 @@ class _Integrator:
         count = int(sc.hist_counts[2])
         if count == 0:
             return
-        events = sc.events[:min(count, sc.events.shape[0])]
-        writer.append_events(events[:, 0], events[:, 1].astype(np.int8), events[:, 2].astype(np.int8),
-                             events[:, 3].astype(np.int32), dropped=count - len(events))
+        events = sc.events[: min(count, sc.events.shape[0])]
+        writer.append_events(
+            events[:, 0],
+            events[:, 1].astype(np.int8),
+            events[:, 2].astype(np.int8),
+            events[:, 3].astype(np.int32),
+            dropped=count - len(events),
+        )
         sc.hist_counts[2] = 0
 
     def settle(self, step: int) -> None:
@@ -206,13 +241,19 @@ class _Integrator:
         live = self._mutable()
         if set(arrays) != set(live):
             missing, extra = sorted(set(live) - set(arrays)), sorted(set(arrays) - set(live))
-            raise ValueError("it holds " + "; ".join(
-                ([f"no {', '.join(missing)}"] if missing else []) + ([f"unknown {', '.join(extra)}"] if extra else [])))
+            raise ValueError(
+                "it holds "
+                + "; ".join(
+                    ([f"no {', '.join(missing)}"] if missing else [])
+                    + ([f"unknown {', '.join(extra)}"] if extra else [])
+                )
+            )
         for name, target in live.items():
             values = np.asarray(arrays[name])
             if values.shape != target.shape or values.dtype != target.dtype:
-                raise ValueError(f"its {name} is {values.dtype}{list(values.shape)}, this run's "
-                                 f"{target.dtype}{list(target.shape)}")
+                raise ValueError(
+                    f"its {name} is {values.dtype}{list(values.shape)}, this run's {target.dtype}{list(target.shape)}"
+                )
         for name, target in live.items():
             target[...] = arrays[name]
 
@@ -228,10 +269,15 @@ class _Integrator:
         return n_steps
 
 
-def run(loaded: LoadedScenario, output: str | Path | None = None,
-        progress: Callable[[float, int], None] | None = None,
-        notice: Callable[[str], None] | None = None, checkpoint=None, resume: bool = False,
-        force: bool = False) -> RunResult:
+def run(
+    loaded: LoadedScenario,
+    output: str | Path | None = None,
+    progress: Callable[[float, int], None] | None = None,
+    notice: Callable[[str], None] | None = None,
+    checkpoint=None,
+    resume: bool = False,
+    force: bool = False,
+) -> RunResult:
     """Run a validated scenario and write its netCDF time history; returns where and how long.
 
     `notice` receives warnings before the run starts (a step above the stable estimate).
@@ -244,7 +290,8 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
     for one the run must not use) and the run claims its output, partial file and
     checkpoint for as long as it lives (runfiles.claim: Busy, naming the process, if
     another run has one of them)."""
-    from .checkpoint import remove_temporaries, settings as checkpoint_settings
+    from .checkpoint import remove_temporaries
+    from .checkpoint import settings as checkpoint_settings
     from .output import output_path, partial_path, rebuild_path
     from .runfiles import check, claim
 
@@ -265,9 +312,9 @@ def run(loaded: LoadedScenario, output: str | Path | None = None,
 def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resume: bool, force: bool) -> RunResult:
     """`run`, once its files are checked and claimed."""
     from .checkpoint import Checkpointer, write_failure
+    from .cost import long_run_warning
     from .digest import Digest
     from .engine.rhs import measure
-    from .cost import long_run_warning
     from .output import NetcdfWriter, provenance
     from .resume import checkpoint_to_resume, continue_from, discard_stale
     from .stability import estimate, step_warning
@@ -282,9 +329,11 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
             notice(warning)
     threads = compiled.scene.buffer_x.shape[0]
     if threads > 1 and notice is not None and compiled.n_points < PARALLEL_FROM_POINTS:
-        notice(f"solver.threads = {threads} on {compiled.n_points} points: the parallel engine pays off from "
-               f"about {PARALLEL_FROM_POINTS:,} points (each parallel region costs tens of microseconds); "
-               "one thread is likely faster here")
+        notice(
+            f"solver.threads = {threads} on {compiled.n_points} points: the parallel engine pays off from "
+            f"about {PARALLEL_FROM_POINTS:,} points (each parallel region costs tens of microseconds); "
+            "one thread is likely faster here"
+        )
     integrator = _Integrator(compiled)
     sc = compiled.scene
     state, committed = integrator.state, integrator.committed
@@ -306,8 +355,11 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
     started = wallclock.perf_counter()
     step = 0 if saved is None else saved.step
     last_frame = 0.0 if saved is None else saved.last_frame_time
-    checkpoints = (Checkpointer(checkpoint, loaded, compiled, path, step, started)
-                   if checkpoint is not None and checkpoint.enabled else None)
+    checkpoints = (
+        Checkpointer(checkpoint, loaded, compiled, path, step, started)
+        if checkpoint is not None and checkpoint.enabled
+        else None
+    )
     if checkpoints is None:
         writer.digest = None  # nothing will vouch for the file: no checksums to keep
     elif saved is None:
@@ -319,7 +371,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
         if saved is None:
             # frame 0: the initial state with its prescriptions imposed
             frames.time[0] = 0.0  # as engine.stepper.record, through `measure` (compiled already)
-            frames.state[0] = state[:frames.state.shape[1]]
+            frames.state[0] = state[: frames.state.shape[1]]
             measure(sc, state, committed, integrator.work[0], *(a[0] for a in frames.arrays()[2:]))
             writer.append(*frames.head(1))
             writer.sync()
@@ -344,8 +396,11 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
             if recorded:
                 last_frame = float(frames.time[recorded - 1])
             consistent = True  # all of this block is on disk: a checkpoint now is complete
-            if checkpoints is not None and step < compiled.total_steps and \
-                    checkpoints.due(step, wallclock.perf_counter()):
+            if (
+                checkpoints is not None
+                and step < compiled.total_steps
+                and checkpoints.due(step, wallclock.perf_counter())
+            ):
                 checkpoints.save(integrator, writer, step, last_frame)
             if progress is not None:
                 progress(integrator.time(step), step)
@@ -369,10 +424,16 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
                 note = str(failure)
         elif checkpoints is not None:
             note = "stopped inside a block: no checkpoint at the interruption"
-        partial = _abandon(writer, f"interrupted at t = {t:g} s (step {step} of {compiled.total_steps})") \
-            or writer.partial
-        raise Interrupted(partial, t, saved_now or (checkpoints and checkpoints.saved),
-                          interrupts.signum or getattr(exc, "signum", None), note) from None
+        partial = (
+            _abandon(writer, f"interrupted at t = {t:g} s (step {step} of {compiled.total_steps})") or writer.partial
+        )
+        raise Interrupted(
+            partial,
+            t,
+            saved_now or (checkpoints and checkpoints.saved),
+            interrupts.signum or getattr(exc, "signum", None),
+            note,
+        ) from None
     except RunError as exc:  # a checkpoint that could not be saved can still be resumed from the last one
         _count_steps(writer, integrator)
         saved_last = checkpoints.saved if checkpoints is not None and isinstance(exc, CheckpointError) else None
@@ -382,8 +443,11 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
             _abandon(writer, "failed: internal error")
             raise
         message = write_failure(exc, writer.partial)
-        raise RunError(message, partial=_abandon(writer, f"failed: {message}"),
-                       checkpoint=checkpoints.saved if checkpoints is not None else None) from None
+        raise RunError(
+            message,
+            partial=_abandon(writer, f"failed: {message}"),
+            checkpoint=checkpoints.saved if checkpoints is not None else None,
+        ) from None
     except BaseException:
         _abandon(writer, "failed: internal error")
         raise
@@ -394,17 +458,28 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
         metrics = _store_metrics(writer, loaded.scenario.metrics)
         final = writer.finish()
     except (OSError, RuntimeError) as exc:
-        raise RunError(write_failure(exc, writer.partial), partial=writer.partial if writer.partial.exists() else None,
-                       checkpoint=checkpoints.saved if checkpoints is not None else None) from None
+        raise RunError(
+            write_failure(exc, writer.partial),
+            partial=writer.partial if writer.partial.exists() else None,
+            checkpoint=checkpoints.saved if checkpoints is not None else None,
+        ) from None
     if checkpoints is not None:
         checkpoints.discard()
     elif saved is not None:  # resumed with checkpoints off: the one it came from is done with
         checkpoint.path.unlink(missing_ok=True)
     accepted, rejected = integrator.counts()
-    return RunResult(final, writer.frames, step, wallclock.perf_counter() - started, compiled, accepted, rejected,
-                     resumed_from=None if saved is None else (saved.time, saved.step),
-                     checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else (),
-                     metrics=metrics)
+    return RunResult(
+        final,
+        writer.frames,
+        step,
+        wallclock.perf_counter() - started,
+        compiled,
+        accepted,
+        rejected,
+        resumed_from=None if saved is None else (saved.time, saved.step),
+        checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else (),
+        metrics=metrics,
+    )
 
 
 def _store_metrics(writer, metrics) -> dict[str, float | None]:
@@ -499,8 +574,14 @@ def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: s
     if notice is None:
         return
     n, ns, nr = compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids)
-    width = {"position": 2 * n, "velocity": 2 * n, "spring_force": ns, "spring_elongation": ns, "moment": nr,
-             "rotation": nr}
+    width = {
+        "position": 2 * n,
+        "velocity": 2 * n,
+        "spring_force": ns,
+        "spring_elongation": ns,
+        "moment": nr,
+        "rotation": nr,
+    }
     size = 4 if precision == "float32" else 8
     needed = compiled.n_frames * (sum(width.get(v, 0) for v in variables) * size + 8 * (1 + 5))
     wanted = {path.parent.resolve(): needed}
@@ -515,9 +596,11 @@ def _storage_notice(path: Path, compiled: CompiledScene, variables, precision: s
         except OSError:
             continue
         if bytes_needed > free:
-            notice(f"the output and checkpoints need up to {bytes_needed / 1e6:,.1f} MB in {folder}, which has "
-                   f"{free / 1e6:,.1f} MB free: the run will stop when the disk is full (resume it with --resume "
-                   f"once there is space)")
+            notice(
+                f"the output and checkpoints need up to {bytes_needed / 1e6:,.1f} MB in {folder}, which has "
+                f"{free / 1e6:,.1f} MB free: the run will stop when the disk is full (resume it with --resume "
+                f"once there is space)"
+            )
 
 
 def _failure(integrator: _Integrator, predicted, status: int, step: int, element: int) -> RunError:
@@ -561,8 +644,9 @@ class FailureFacts:
         force = np.zeros(sc.spring_i.size)
         empty = np.zeros(0)
         with np.errstate(all="ignore"):
-            measure(sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty,
-                    empty)
+            measure(
+                sc, integrator.state, integrator.committed, integrator.work[0], force, empty, empty, empty, empty, empty
+            )
             magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
         s = int(np.argmax(magnitude))
         if magnitude[s] < 0:

@@ -1,4 +1,5 @@
 """The JSON Schema of the scenario format, generated from the pydantic models."""
+
 from __future__ import annotations
 
 import json

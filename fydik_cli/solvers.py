@@ -11,16 +11,17 @@ pair checks its error weights the same way.
   "adaptive"  embedded pair with error control (engine/adaptive.py)
   "verlet"    velocity Verlet (engine/verlet.py)
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
 
-@lru_cache(maxsize=None)
+@cache
 def rooted_trees(order: int) -> tuple:
     """All rooted trees with `order` nodes; a tree is the sorted tuple of its subtrees."""
     if order == 1:
@@ -30,15 +31,17 @@ def rooted_trees(order: int) -> tuple:
         yield tuple(sorted(tree + ((),)))
         for index, child in enumerate(tree):
             for grown in graft(child):
-                yield tuple(sorted(tree[:index] + (grown,) + tree[index + 1:]))
+                yield tuple(sorted(tree[:index] + (grown,) + tree[index + 1 :]))
 
     return tuple(sorted({grown for tree in rooted_trees(order - 1) for grown in graft(tree)}))
 
 
 def _density(tree) -> int:
     """gamma(t) = |t| * product of the children's densities."""
+
     def size(t):
         return 1 + sum(size(c) for c in t)
+
     value = size(tree)
     for child in tree:
         value *= _density(child)
@@ -55,8 +58,11 @@ def _stage_weights(a: np.ndarray, tree) -> np.ndarray:
 
 def order_defects(a: np.ndarray, b: np.ndarray, order: int) -> list[tuple[int, float]]:
     """(tree order, b . Phi(t) - 1/gamma(t)) for every rooted tree up to `order`."""
-    return [(p, float(b @ _stage_weights(a, tree) - 1.0 / _density(tree)))
-            for p in range(1, order + 1) for tree in rooted_trees(p)]
+    return [
+        (p, float(b @ _stage_weights(a, tree) - 1.0 / _density(tree)))
+        for p in range(1, order + 1)
+        for tree in rooted_trees(p)
+    ]
 
 
 @dataclass(frozen=True)
@@ -94,8 +100,10 @@ class Tableau:
                 raise ValueError(f"{self.name}: {what} has the wrong length")
             bad = [(p, d) for p, d in order_defects(a, weights, order) if abs(d) > 1e-12]
             if bad:
-                raise ValueError(f"{self.name}: {what} misses an order condition of order {bad[0][0]} "
-                                 f"(defect {bad[0][1]:.3g}): not of order {order}")
+                raise ValueError(
+                    f"{self.name}: {what} misses an order condition of order {bad[0][0]} "
+                    f"(defect {bad[0][1]:.3g}): not of order {order}"
+                )
         if self.fsal and not (np.allclose(a[-1], b) and np.isclose(c[-1], 1.0)):
             raise ValueError(f"{self.name}: FSAL needs a[-1] == b and c[-1] == 1")
 
@@ -169,18 +177,33 @@ def _dormand_prince() -> Tableau:
     a[6] = list(b)
     b_error = [F(5179, 57600), 0, F(7571, 16695), F(393, 640), F(-92097, 339200), F(187, 2100), F(1, 40)]
     as_float = np.vectorize(float)
-    return _tableau("dopri5", 5, as_float(np.array(a, dtype=object)), as_float(np.array(b, dtype=object)),
-                    "Dormand–Prince 5(4), adaptive step with error control", b_error=b_error, error_order=4,
-                    fsal=True)
+    return _tableau(
+        "dopri5",
+        5,
+        as_float(np.array(a, dtype=object)),
+        as_float(np.array(b, dtype=object)),
+        "Dormand–Prince 5(4), adaptive step with error control",
+        b_error=b_error,
+        error_order=4,
+        fsal=True,
+    )
 
 
-METHODS: dict[str, object] = {t.name: t for t in (
-    _tableau("euler", 1, [[0.0]], [1.0], "explicit Euler (order 1): never stable for an undamped oscillator"),
-    _tableau("modified_euler", 2, [[0, 0], [0.5, 0]], [0, 1], "explicit midpoint rule (order 2)"),
-    _tableau("heun", 2, [[0, 0], [1, 0]], [0.5, 0.5], "Heun's explicit trapezoidal rule (order 2)"),
-    _tableau("rk4", 4, [[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1, 0]],
-             [1 / 6, 1 / 3, 1 / 3, 1 / 6], "classical Runge–Kutta (order 4)"),
-    Verlet(),
-    _dormand_prince(),
-)}
+METHODS: dict[str, object] = {
+    t.name: t
+    for t in (
+        _tableau("euler", 1, [[0.0]], [1.0], "explicit Euler (order 1): never stable for an undamped oscillator"),
+        _tableau("modified_euler", 2, [[0, 0], [0.5, 0]], [0, 1], "explicit midpoint rule (order 2)"),
+        _tableau("heun", 2, [[0, 0], [1, 0]], [0.5, 0.5], "Heun's explicit trapezoidal rule (order 2)"),
+        _tableau(
+            "rk4",
+            4,
+            [[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1, 0]],
+            [1 / 6, 1 / 3, 1 / 3, 1 / 6],
+            "classical Runge–Kutta (order 4)",
+        ),
+        Verlet(),
+        _dormand_prince(),
+    )
+}
 """Every method by name: a Tableau (explicit or adaptive) or the Verlet stepper."""

@@ -38,12 +38,13 @@ floats at the initial state gives "no step is stable".
 Everything here is at the initial state: stiffening laws, large rotations or growing
 tension raise the frequencies later, so keep a margin.
 """
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -54,8 +55,10 @@ TOLERANCE = 1e-12  # |amplification| may exceed 1 by round-off
 NEGLIGIBLE_RATE = 1e-250
 """A damping rate below this fraction of the highest frequency is taken as no damping (its
 stable steps, ~1e-250 of the period for euler, would underflow the search)."""
-BEYOND_FLOATS = ("the stiffness or the damping at the initial state overflows the floats (beyond ~1e308: "
-                 "a huge stiffness, force or velocity, or a spring or arm of (nearly) zero length)")
+BEYOND_FLOATS = (
+    "the stiffness or the damping at the initial state overflows the floats (beyond ~1e308: "
+    "a huge stiffness, force or velocity, or a spring or arm of (nearly) zero length)"
+)
 
 
 def rounded(value: float, toward: str, digits: int = 3) -> float:
@@ -123,16 +126,24 @@ class StableStep:
 
     def describe(self) -> str:
         """One line for `fydik validate`."""
-        bound = self.frequency() if self.omega_max == 0.0 else \
-            f"highest frequency <= {bound_text(self.omega_max, 'up', 4)} rad/s (Gershgorin, initial state)"
+        bound = (
+            self.frequency()
+            if self.omega_max == 0.0
+            else f"highest frequency <= {bound_text(self.omega_max, 'up', 4)} rad/s (Gershgorin, initial state)"
+        )
         c_min, c_max = self.damping
-        damping = "undamped" if c_max == 0 else (f"damping c = {c_min:.3g} 1/s" if c_min == c_max
-                                                  else f"damping c = {c_min:.3g} … {c_max:.3g} 1/s")
+        damping = (
+            "undamped"
+            if c_max == 0
+            else (f"damping c = {c_min:.3g} 1/s" if c_min == c_max else f"damping c = {c_min:.3g} … {c_max:.3g} 1/s")
+        )
         if self.beyond_floats:
             return f"no step is stable: {BEYOND_FLOATS}"
         if self.never:
-            return (f"{self.method} is never stable for an undamped oscillation (|R(i omega h)| > 1 at every "
-                    f"step; some free point is undamped); {bound}; use rk4 or verlet, or damp every point")
+            return (
+                f"{self.method} is never stable for an undamped oscillation (|R(i omega h)| > 1 at every "
+                f"step; some free point is undamped); {bound}; use rk4 or verlet, or damp every point"
+            )
         if not math.isfinite(self.step):
             return f"no stability limit ({bound}, {damping})"
         what = "stability will cap the adaptive step near" if self.adaptive else "stable step h <="
@@ -142,7 +153,7 @@ class StableStep:
 # --- the methods --------------------------------------------------------------------
 
 
-@lru_cache(maxsize=None)
+@cache
 def imaginary_limit(method: str) -> float:
     """y_max: the method is stable for lambda h on [-i y_max, i y_max] (0: nowhere but 0)."""
     m = METHODS[method]
@@ -154,8 +165,9 @@ def imaginary_limit(method: str) -> float:
     imag = np.zeros(gamma.size)
     for k, g in enumerate(gamma):  # (i y)^k = i^k y^k
         (real if k % 2 == 0 else imag)[k] = g * (-1) ** (k // 2)
-    excess = np.polynomial.polynomial.polyadd(np.polynomial.polynomial.polymul(real, real),
-                                              np.polynomial.polynomial.polymul(imag, imag))
+    excess = np.polynomial.polynomial.polyadd(
+        np.polynomial.polynomial.polymul(real, real), np.polynomial.polynomial.polymul(imag, imag)
+    )
     excess[0] -= 1.0
     excess[np.abs(excess) < 1e-12] = 0.0
     nonzero = np.flatnonzero(excess)
@@ -272,8 +284,16 @@ def imposed_initial_state(compiled: CompiledScene) -> np.ndarray:
     state = compiled.initial_state.copy()
     n = compiled.n_points
     with np.errstate(all="ignore"):  # only the imposed state is wanted, not the derivatives
-        evaluate(compiled.scene, 0.0, state, np.zeros(state.size), compiled.initial_angles.copy(),
-                 np.zeros(compiled.initial_angles.size), np.zeros(n), np.zeros(n))
+        evaluate(
+            compiled.scene,
+            0.0,
+            state,
+            np.zeros(state.size),
+            compiled.initial_angles.copy(),
+            np.zeros(compiled.initial_angles.size),
+            np.zeros(n),
+            np.zeros(n),
+        )
     return state
 
 
@@ -322,7 +342,7 @@ class _GershgorinRows:
                 self.rows = np.ldexp(self.rows, self.exponent - exponent)
             self.exponent = exponent
         matrices = np.ldexp(matrices, -self.exponent)
-        dof_point = np.repeat(points, 2, axis=1)              # (E, 2P)
+        dof_point = np.repeat(points, 2, axis=1)  # (E, 2P)
         dof_axis = np.tile([0, 1], points.shape[1])[None, :].repeat(points.shape[0], axis=0)
         inv_root = self.inv_root[dof_point]
         scaled = matrices * inv_root[:, :, None] * inv_root[:, None, :]
@@ -365,27 +385,28 @@ def highest_frequency(compiled: CompiledScene) -> float:
     sc = compiled.scene
     n = compiled.n_points
     state = imposed_initial_state(compiled)
-    x, y = state[:n], state[n:2 * n]
+    x, y = state[:n], state[n : 2 * n]
     force = np.zeros(sc.spring_i.size)
     elongation = np.zeros(sc.spring_i.size)
     moment = np.zeros(sc.rot_i.size)
     rotation = np.zeros(sc.rot_i.size)
     angles = np.zeros(compiled.initial_angles.size)
-    measure(sc, state, compiled.initial_angles.copy(), angles, force, elongation, moment, rotation, np.zeros(0),
-            np.zeros(0))
+    measure(
+        sc, state, compiled.initial_angles.copy(), angles, force, elongation, moment, rotation, np.zeros(0), np.zeros(0)
+    )
     rows = _GershgorinRows(sc.mass, free_dofs(compiled))
 
     # springs: B = k_t n n^T + (F / l) (I - n n^T); element matrix [[B, -B], [-B, B]]
     kt_all = law_slopes(sc.spring_law, sc.spring_start, sc.law_pool, elongation)
     for lo in range(0, sc.spring_i.size, CHUNK):
-        i, j = sc.spring_i[lo:lo + CHUNK], sc.spring_j[lo:lo + CHUNK]
+        i, j = sc.spring_i[lo : lo + CHUNK], sc.spring_j[lo : lo + CHUNK]
         dx, dy = x[j] - x[i], y[j] - y[i]
         length = np.hypot(dx, dy)
         length = np.where(length > 0, length, 1.0)
         nn = np.stack([dx / length, dy / length], axis=1)
-        g = force[lo:lo + CHUNK] / length
+        g = force[lo : lo + CHUNK] / length
         outer = nn[:, :, None] * nn[:, None, :]
-        b = kt_all[lo:lo + CHUNK, None, None] * outer + g[:, None, None] * (np.eye(2) - outer)
+        b = kt_all[lo : lo + CHUNK, None, None] * outer + g[:, None, None] * (np.eye(2) - outer)
         k = np.block([[b, -b], [-b, b]])
         rows.add(np.stack([i, j], axis=1), k)
 
@@ -393,18 +414,20 @@ def highest_frequency(compiled: CompiledScene) -> float:
     # phi = angle(w) - angle(u) over (i, j, k), u = j - i, w = k - j
     kr_all = law_slopes(sc.rot_law, sc.rot_start, sc.law_pool, rotation)
     for lo in range(0, sc.rot_i.size, CHUNK):
-        ri, rj, rk = sc.rot_i[lo:lo + CHUNK], sc.rot_j[lo:lo + CHUNK], sc.rot_k[lo:lo + CHUNK]
+        ri, rj, rk = sc.rot_i[lo : lo + CHUNK], sc.rot_j[lo : lo + CHUNK], sc.rot_k[lo : lo + CHUNK]
         ux, uy, wx, wy = x[rj] - x[ri], y[rj] - y[ri], x[rk] - x[rj], y[rk] - y[rj]
         lu2 = np.maximum(ux * ux + uy * uy, 1e-300)
         lw2 = np.maximum(wx * wx + wy * wy, 1e-300)
-        du = np.stack([-uy / lu2, ux / lu2], axis=1)   # gradient of angle(u) with respect to u
+        du = np.stack([-uy / lu2, ux / lu2], axis=1)  # gradient of angle(u) with respect to u
         dw = np.stack([-wy / lw2, wx / lw2], axis=1)
         grad = np.concatenate([du, dw - du, -dw], axis=1)  # d phi / d(p_i, p_j, p_k)
         hu, hw = _angle_hessian(ux, uy), _angle_hessian(wx, wy)
         zero = np.zeros_like(hu)
         hessian = np.block([[-hu, hu, zero], [hu, -hu + hw, -hw], [zero, -hw, hw]])
-        k = kr_all[lo:lo + CHUNK, None, None] * grad[:, :, None] * grad[:, None, :] \
-            + moment[lo:lo + CHUNK, None, None] * hessian
+        k = (
+            kr_all[lo : lo + CHUNK, None, None] * grad[:, :, None] * grad[:, None, :]
+            + moment[lo : lo + CHUNK, None, None] * hessian
+        )
         rows.add(np.stack([ri, rj, rk], axis=1), k)
 
     return rows.omega()
@@ -446,11 +469,15 @@ def step_warning(compiled: CompiledScene, predicted: StableStep) -> str | None:
     if predicted.beyond_floats:
         return f"{BEYOND_FLOATS}: no step is stable, the run will probably fail at once"
     if predicted.never:
-        return (f"solver.method {compiled.method} is never stable for an undamped oscillation: its energy grows "
-                f"at every step; use rk4 or verlet, or damp every point")
-    return (f"solver.step = {compiled.step:g} s exceeds the estimated stable step {predicted.step_text()} s of "
-            f"{compiled.method} ({predicted.frequency()}): the run will probably blow up; "
-            f"try solver.step={predicted.suggestion():g}")
+        return (
+            f"solver.method {compiled.method} is never stable for an undamped oscillation: its energy grows "
+            f"at every step; use rk4 or verlet, or damp every point"
+        )
+    return (
+        f"solver.step = {compiled.step:g} s exceeds the estimated stable step {predicted.step_text()} s of "
+        f"{compiled.method} ({predicted.frequency()}): the run will probably blow up; "
+        f"try solver.step={predicted.suggestion():g}"
+    )
 
 
 def elastic_scale(compiled: CompiledScene) -> float:

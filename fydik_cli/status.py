@@ -22,6 +22,7 @@ each only when a template asks for it):
 tests/test_status.py checks that every code the kernels return has its entry and that
 every fact a template names is one the runner provides.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -51,31 +52,41 @@ class Status:
 STATUSES: dict[int, Status] = {
     codes.OK: Status("OK", failure=False),
     codes.NON_FINITE: Status(
-        "NON_FINITE", failure=True,
+        "NON_FINITE",
+        failure=True,
         message="the state became non-finite at {where}{largest_force}",
-        advice="{step_advice}"),
+        advice="{step_advice}",
+    ),
     codes.DEGENERATE_SPRING: Status(
-        "DEGENERATE_SPRING", failure=True,
+        "DEGENERATE_SPRING",
+        failure=True,
         message="spring '{spring}' collapsed at {where}: in an evaluation of this step it was shorter than "
-                "{limit:.3g} m, {fraction:g} of the shortest rest length in the scene (its own is {rest_length:.3g} "
-                "m; at the start of the step it was {length:.3g} m long): its two points nearly coincide and its "
-                "direction is lost in round-off",
+        "{limit:.3g} m, {fraction:g} of the shortest rest length in the scene (its own is {rest_length:.3g} "
+        "m; at the start of the step it was {length:.3g} m long): its two points nearly coincide and its "
+        "direction is lost in round-off",
         advice="the structure has collapsed there (a load beyond what it carries, a step far too large, or a point "
-               "driven onto another)"),
+        "driven onto another)",
+    ),
     codes.ENERGY_GROWTH: Status(
-        "ENERGY_GROWTH", failure=True,
+        "ENERGY_GROWTH",
+        failure=True,
         message="the run blew up at {where}: its kinetic energy, {kinetic:.3g} J, is more than {factor:g} times all "
-                "the energy the initial state, the loads and the supports put in (limit {energy_limit:.3g} J)"
-                "{largest_force}",
-        advice="{step_advice}"),
+        "the energy the initial state, the loads and the supports put in (limit {energy_limit:.3g} J)"
+        "{largest_force}",
+        advice="{step_advice}",
+    ),
     codes.STEP_TOO_SMALL: Status(
-        "STEP_TOO_SMALL", failure=True,
+        "STEP_TOO_SMALL",
+        failure=True,
         message="dopri5 could not meet rtol = {rtol:g}, atol = {atol:g} at {where}: the step fell below "
-                "{step_floor:.3g} s",
-        advice="loosen solver.rtol/atol, or look for a singular event (points meeting, a law with a jump)"),
+        "{step_floor:.3g} s",
+        advice="loosen solver.rtol/atol, or look for a singular event (points meeting, a law with a jump)",
+    ),
     codes.EVENTS_FULL: Status(
-        "EVENTS_FULL", failure=False,
-        message="the event buffer is full: the block stopped early for the runner to move the events to the file"),
+        "EVENTS_FULL",
+        failure=False,
+        message="the event buffer is full: the block stopped early for the runner to move the events to the file",
+    ),
 }
 """Every kernel status code, by its value."""
 
@@ -93,16 +104,24 @@ def step_advice(method: str, step: float, predicted, rtol: float, atol: float) -
     """What to change when a run blew up or went non-finite, from the stable-step estimate
     `predicted` (stability.StableStep) of `method` with the step `step`."""
     if predicted.adaptive:
-        return (f"dopri5 keeps its error within rtol/atol only for accepted steps: tighten solver.rtol "
-                f"(now {rtol:g}) and solver.atol (now {atol:g}), or lower solver.step")
+        return (
+            f"dopri5 keeps its error within rtol/atol only for accepted steps: tighten solver.rtol "
+            f"(now {rtol:g}) and solver.atol (now {atol:g}), or lower solver.step"
+        )
     if predicted.beyond_floats:
         return f"no step is stable: {BEYOND_FLOATS}; check the masses, stiffnesses and damping"
     if predicted.never:
-        return (f"{method} is never stable for an undamped oscillation (its energy grows at every step): "
-                "use solver.method=rk4 or verlet, or damp every point")
+        return (
+            f"{method} is never stable for an undamped oscillation (its energy grows at every step): "
+            "use solver.method=rk4 or verlet, or damp every point"
+        )
     if step > predicted.step:
-        return (f"the step h = {step:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
-                f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}")
-    return (f"the step h = {step:g} is within the stable step of {method} estimated at the initial state "
-            f"({predicted.step_text(at_least=step)} s), so the structure has probably stiffened since (large "
-            f"deformation, a stiffening law, growing tension): try a smaller solver.step, e.g. {step / 4:g}")
+        return (
+            f"the step h = {step:g} is above the stable step of {method} estimated at {predicted.step_text()} s "
+            f"({predicted.frequency()}): try solver.step={predicted.suggestion():g}"
+        )
+    return (
+        f"the step h = {step:g} is within the stable step of {method} estimated at the initial state "
+        f"({predicted.step_text(at_least=step)} s), so the structure has probably stiffened since (large "
+        f"deformation, a stiffening law, growing tension): try a smaller solver.step, e.g. {step / 4:g}"
+    )

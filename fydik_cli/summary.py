@@ -1,12 +1,13 @@
 """The summary that `fydik validate` prints: counts, features, and the size of a run."""
+
 from __future__ import annotations
 
 import math
 
 from .compile import CompiledScene
 from .cost import long_run_warning
-from .scenario import LoadedScenario
 from .runner import Frames
+from .scenario import LoadedScenario
 from .solvers import METHODS
 from .stability import estimate
 
@@ -20,9 +21,11 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     size = frames * Frames.bytes_per_frame(compiled) * (0.5 if sc.output.precision == "float32" else 1.0)
     predicted = estimate(compiled)
     if method.kind == "adaptive":
-        cost = (f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
-                f"{method.evaluations_per_step} force evaluations per accepted step; frames every "
-                f"{compiled.every * compiled.step:g} s")
+        cost = (
+            f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
+            f"{method.evaluations_per_step} force evaluations per accepted step; frames every "
+            f"{compiled.every * compiled.step:g} s"
+        )
     else:
         evaluations = compiled.total_steps * method.evaluations_per_step
         cost = f"{compiled.total_steps:,} steps, {evaluations:,} force evaluations"
@@ -55,4 +58,3 @@ def _size(nbytes: float) -> str:
 def warnings(compiled: CompiledScene) -> list[str]:
     """What `fydik validate` warns about besides the summary (as `fydik run` does before it starts)."""
     return [text for text in (long_run_warning(compiled),) if text is not None]
-

@@ -4,6 +4,7 @@ energy dissipated at the end. Prints a markdown table.
 
     python scripts/mesh_objectivity.py [--cells 0.01 0.005 0.0025]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,8 +26,10 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cells", type=float, nargs="+", default=[0.01, 0.005, 0.0025])
     args = parser.parse_args()
-    print("| cell a (mm) | points | springs | steps | peak load (kN) | deflection at peak (µm) | "
-          "load at 294 µm (kN) | dissipated (J) | energy residual (J) | wall (s) |")
+    print(
+        "| cell a (mm) | points | springs | steps | peak load (kN) | deflection at peak (µm) | "
+        "load at 294 µm (kN) | dissipated (J) | energy residual (J) | wall (s) |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for a in args.cells:
         step = 1.25e-6 * a / 0.005
@@ -39,12 +42,20 @@ def main():
             ds = fydik.open_result(result.path)
             deflection, load, _ = load_deflection(ds)
             peak = int(np.argmax(load))
-            residual = (ds.kinetic_energy + ds.elastic_energy + ds.damping_dissipation + ds.material_dissipation
-                        - ds.load_work - ds.support_work).values
-            print(f"| {a * 1e3:g} | {ds.point.size:,} | {ds.spring.size:,} | {result.steps:,} | "
-                  f"{load[peak] / 1e3:.3f} | {deflection[peak] * 1e6:.1f} | {load[-1] / 1e3:.3f} | "
-                  f"{float(ds.material_dissipation.values[-1]):.4f} | {residual[-1] - residual[0]:.1e} | {wall:.0f} |",
-                  flush=True)
+            residual = (
+                ds.kinetic_energy
+                + ds.elastic_energy
+                + ds.damping_dissipation
+                + ds.material_dissipation
+                - ds.load_work
+                - ds.support_work
+            ).values
+            print(
+                f"| {a * 1e3:g} | {ds.point.size:,} | {ds.spring.size:,} | {result.steps:,} | "
+                f"{load[peak] / 1e3:.3f} | {deflection[peak] * 1e6:.1f} | {load[-1] / 1e3:.3f} | "
+                f"{float(ds.material_dissipation.values[-1]):.4f} | {residual[-1] - residual[0]:.1e} | {wall:.0f} |",
+                flush=True,
+            )
             ds.close()
 
 

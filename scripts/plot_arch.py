@@ -7,6 +7,7 @@ The load on the crown is P = dW/du: the derivative of the drive's work (support_
 with respect to the crown's displacement (the run is slow and lightly damped, so inertia
 and damping take a negligible part of it).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,8 +46,9 @@ def main():
     left.axhline(0, color="0.6", lw=0.8)
     limit = int(np.argmax(np.where(u < rise, load, -np.inf)))
     left.plot(u[limit] / rise, load[limit], "o", color="C3")
-    left.annotate(f"limit load {load[limit]:.2f} N", (u[limit] / rise, load[limit]), textcoords="offset points",
-                  xytext=(8, 4))
+    left.annotate(
+        f"limit load {load[limit]:.2f} N", (u[limit] / rise, load[limit]), textcoords="offset points", xytext=(8, 4)
+    )
     left.set_xlabel("crown displacement u / h")
     left.set_ylabel("crown load P = dW/du (N)")
     left.set_title("displacement control through the snap")

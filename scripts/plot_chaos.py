@@ -3,6 +3,7 @@ delta = 0 and 1e-9 rad and draws the separation of the lower bobs (docs/pictures
 
     python scripts/plot_chaos.py [-o docs/pictures/chaos.png]
 """
+
 from __future__ import annotations
 
 import argparse

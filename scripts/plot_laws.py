@@ -6,6 +6,7 @@ time loop commits it at every accepted step.
 
     python scripts/plot_laws.py [-o docs/pictures/laws.png]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -21,12 +22,21 @@ from fydik_cli.scenario import load_text
 
 LAWS = [
     ("brittle", "{type: brittle, k: 1000, tension_limit: 0.01, compression_limit: 0.02}", [0, 0.008, -0.015, 0.03]),
-    ("softening (linear)", "{type: softening, k: 1000, limit: 0.01, fracture_energy: 0.2}",
-     [0, 0.02, -0.005, 0.03, 0.0, 0.05]),
-    ("softening (exponential)", "{type: softening, k: 1000, limit: 0.01, fracture_energy: 0.2, "
-     "softening: exponential}", [0, 0.02, 0.0, 0.04, 0.0, 0.08]),
-    ("plastic (hardening H = 200)", "{type: plastic, k: 1000, yield_force: 5, hardening: 200}",
-     [0, 0.02, -0.02, 0.025]),
+    (
+        "softening (linear)",
+        "{type: softening, k: 1000, limit: 0.01, fracture_energy: 0.2}",
+        [0, 0.02, -0.005, 0.03, 0.0, 0.05],
+    ),
+    (
+        "softening (exponential)",
+        "{type: softening, k: 1000, limit: 0.01, fracture_energy: 0.2, softening: exponential}",
+        [0, 0.02, 0.0, 0.04, 0.0, 0.08],
+    ),
+    (
+        "plastic (hardening H = 200)",
+        "{type: plastic, k: 1000, yield_force: 5, hardening: 200}",
+        [0, 0.02, -0.02, 0.025],
+    ),
     ("tension_only (gap 0.005)", "{type: tension_only, k: 1000, gap: 0.005}", [-0.01, 0.02]),
     ("compression_only (gap 0.005)", "{type: compression_only, k: 1000, gap: 0.005}", [-0.02, 0.01]),
 ]
@@ -63,8 +73,9 @@ def curve(text: str, legs: list[float]):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("-o", "--output", default=str(Path(__file__).resolve().parents[1] / "docs" / "pictures"
-                                                      / "laws.png"))
+    parser.add_argument(
+        "-o", "--output", default=str(Path(__file__).resolve().parents[1] / "docs" / "pictures" / "laws.png")
+    )
     args = parser.parse_args()
     import matplotlib
 

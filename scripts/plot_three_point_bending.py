@@ -6,6 +6,7 @@
 The load P is the reaction of the prescribed (loaded) points: the sum of the spring forces
 acting on them from the rest of the structure (the lattice has no rotational springs).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -55,13 +56,18 @@ def main():
 
     ds = fydik.open_result(args.result)
     deflection, load, loaded = load_deflection(ds)
-    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 4.2), gridspec_kw={"width_ratios": [1, 1.6]},
-                                      constrained_layout=True)
+    fig, (left, right) = plt.subplots(
+        1, 2, figsize=(13, 4.2), gridspec_kw={"width_ratios": [1, 1.6]}, constrained_layout=True
+    )
     left.plot(deflection * 1e6, load / 1e3, lw=1.5)
     peak = int(np.argmax(load))
     left.plot(deflection[peak] * 1e6, load[peak] / 1e3, "o", color="C3")
-    left.annotate(f"peak {load[peak] / 1e3:.2f} kN", (deflection[peak] * 1e6, load[peak] / 1e3),
-                  textcoords="offset points", xytext=(8, 4))
+    left.annotate(
+        f"peak {load[peak] / 1e3:.2f} kN",
+        (deflection[peak] * 1e6, load[peak] / 1e3),
+        textcoords="offset points",
+        xytext=(8, 4),
+    )
     left.set_xlabel("deflection at midspan (µm)")
     left.set_ylabel("load P (kN)")
     left.set_title("load–deflection: peak and softening")
@@ -86,8 +92,10 @@ def main():
     dissipated = float(ds.material_dissipation.values[last])
     right.set_xlabel(f"x (m); dissipated by damage {dissipated:.3f} J")
     fig.savefig(args.output, dpi=110)
-    print(f"wrote {args.output}: peak {load[peak]:.0f} N at {deflection[peak] * 1e6:.1f} µm, "
-          f"final {load[last]:.0f} N at {deflection[last] * 1e6:.1f} µm, dissipated {dissipated:.4f} J")
+    print(
+        f"wrote {args.output}: peak {load[peak]:.0f} N at {deflection[peak] * 1e6:.1f} µm, "
+        f"final {load[last]:.0f} N at {deflection[last] * 1e6:.1f} µm, dissipated {dissipated:.4f} J"
+    )
 
 
 if __name__ == "__main__":

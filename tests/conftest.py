@@ -1,4 +1,5 @@
 """Shared fixtures; and a guard that turns 'no tests collected' into a loud failure."""
+
 from __future__ import annotations
 
 from pathlib import Path

@@ -10,6 +10,7 @@ can be compared with the numba engine element by element.
 Also here: a generator of random networks (scenario dicts) shared by the oracle and the
 law tests.
 """
+
 from __future__ import annotations
 
 import math
@@ -23,6 +24,7 @@ TWO_PI = 2.0 * np.pi
 
 # --- laws --------------------------------------------------------------------------------
 
+
 def _unpack_law(kind, pool, start):
     """The parameters of one law, decoded from the flat pool (codes.py docstring)."""
     start = int(start)
@@ -32,11 +34,14 @@ def _unpack_law(kind, pool, start):
         return {"k_tension": pool[start], "k_compression": pool[start + 1]}
     if kind == codes.POLYNOMIAL:
         n = int(pool[start])
-        return {"coefficients": list(pool[start + 1:start + 1 + n])}
+        return {"coefficients": list(pool[start + 1 : start + 1 + n])}
     if kind == codes.TABLE:
         n = int(pool[start])
-        return {"x": np.array(pool[start + 2:start + 2 + n]), "y": np.array(pool[start + 2 + n:start + 2 + 2 * n]),
-                "constant": pool[start + 1] != 0.0}
+        return {
+            "x": np.array(pool[start + 2 : start + 2 + n]),
+            "y": np.array(pool[start + 2 + n : start + 2 + 2 * n]),
+            "constant": pool[start + 1] != 0.0,
+        }
     if kind in (codes.TENSION_ONLY, codes.COMPRESSION_ONLY):
         return {"k": pool[start], "gap": pool[start + 1]}
     if kind in (codes.BRITTLE, codes.SOFTENING, codes.PLASTIC):
@@ -61,7 +66,7 @@ def law(kind, pool, start, x):
     if kind == codes.ASYMMETRIC_LINEAR:
         return (p["k_tension"] if x > 0 else p["k_compression"]) * x
     if kind == codes.POLYNOMIAL:
-        return sum(c * x ** m for m, c in enumerate(p["coefficients"]))
+        return sum(c * x**m for m, c in enumerate(p["coefficients"]))
     return _table(p, x)
 
 
@@ -79,8 +84,7 @@ def law_slope(kind, pool, start, x):
         slopes = list(np.diff(ys) / np.diff(xs))
         outside = [0.0, 0.0] if p["constant"] else [slopes[0], slopes[-1]]
         pieces = [outside[0], *slopes, outside[1]]  # piece m lies between knots m - 1 and m
-        touching = [m for m in range(len(pieces))
-                    if (m == 0 or xs[m - 1] <= x) and (m == len(xs) or x <= xs[m])]
+        touching = [m for m in range(len(pieces)) if (m == 0 or xs[m - 1] <= x) and (m == len(xs) or x <= xs[m])]
         return max(pieces[m] for m in touching)
     return p["k"]  # linear, tension_only, compression_only, brittle, softening, plastic
 
@@ -112,6 +116,7 @@ def law_energy(kind, pool, start, x):
 
 # --- time functions ------------------------------------------------------------------------
 
+
 def time_function(kind, pool, start, t):
     """(f, f', f'') of a time function at t, from its defining formula."""
     if kind == codes.NO_TIME_FUNCTION:
@@ -120,20 +125,19 @@ def time_function(kind, pool, start, t):
     if kind == codes.T_CONSTANT:
         return pool[start], 0.0, 0.0
     if kind == codes.T_RAMP:
-        begin, duration, amplitude = pool[start:start + 3]
+        begin, duration, amplitude = pool[start : start + 3]
         if t < begin:
             return 0.0, 0.0, 0.0
         if t > begin + duration:
             return amplitude, 0.0, 0.0
         return amplitude * (t - begin) / duration, amplitude / duration, 0.0
     if kind == codes.T_HARMONIC:
-        omega, amplitude, phase, offset = pool[start:start + 4]
+        omega, amplitude, phase, offset = pool[start : start + 4]
         arg = omega * t + phase
-        return (offset + amplitude * np.sin(arg), amplitude * omega * np.cos(arg),
-                -amplitude * omega ** 2 * np.sin(arg))
+        return (offset + amplitude * np.sin(arg), amplitude * omega * np.cos(arg), -amplitude * omega**2 * np.sin(arg))
     if kind == codes.T_TABLE:
         n = int(pool[start])
-        ts, vs = np.array(pool[start + 1:start + 1 + n]), np.array(pool[start + 1 + n:start + 1 + 2 * n])
+        ts, vs = np.array(pool[start + 1 : start + 1 + n]), np.array(pool[start + 1 + n : start + 1 + 2 * n])
         value = float(np.interp(t, ts, vs))
         if t < ts[0] or t > ts[-1]:
             return value, 0.0, 0.0
@@ -149,6 +153,7 @@ def _tf(sc, index, t):
 
 
 # --- angles --------------------------------------------------------------------------------
+
 
 def limited_angle(dx, dy):
     """Direction angle of (dx, dy) in [0, 2π)."""
@@ -189,6 +194,7 @@ def _bend(sc, r, x, y, committed):
 
 # --- the right-hand side ---------------------------------------------------------------------
 
+
 def impose(sc, t, state):
     """A copy of state with the prescribed values at t (MODEL.md step 4)."""
     s = np.array(state, dtype=float)
@@ -198,10 +204,10 @@ def impose(sc, t, state):
         i, axis = int(sc.presc_point[p]), int(sc.presc_axis[p])
         pos, vel = axis * n + i, (2 + axis) * n + i
         if sc.presc_velocity[p]:
-            s[vel] = sc.presc_base[p] + f      # prescribed velocity itself
+            s[vel] = sc.presc_base[p] + f  # prescribed velocity itself
         else:
-            s[pos] = sc.presc_base[p] + f      # x = x0 + u(t)
-            s[vel] = f1                        # vx = u'(t)
+            s[pos] = sc.presc_base[p] + f  # x = x0 + u(t)
+            s[vel] = f1  # vx = u'(t)
     return s
 
 
@@ -215,7 +221,7 @@ def rhs(sc, t, state, committed):
     """
     n = len(sc.mass)
     s = impose(sc, t, state)
-    x, y, vx, vy = s[0:n], s[n:2 * n], s[2 * n:3 * n], s[3 * n:4 * n]
+    x, y, vx, vy = s[0:n], s[n : 2 * n], s[2 * n : 3 * n], s[3 * n : 4 * n]
     force = np.zeros((n, 2))
     scale = np.zeros(n)
 
@@ -242,16 +248,18 @@ def rhs(sc, t, state, committed):
     # compiler lists linear damping (c2 = c3 = 0) apart, with c·m
     dissipation = dissipation_scale = 0.0
     damped = [(int(i), sc.linear_damp_cm[i] / sc.mass[i], 0.0, 0.0, False) for i in np.flatnonzero(sc.linear_damp_cm)]
-    damped += [(int(i), c, c2, c3, bool(pc)) for i, c, c2, c3, pc in
-               zip(sc.damp_point, sc.damp_c, sc.damp_c2, sc.damp_c3, sc.damp_per_component)]
+    damped += [
+        (int(i), c, c2, c3, bool(pc))
+        for i, c, c2, c3, pc in zip(sc.damp_point, sc.damp_c, sc.damp_c2, sc.damp_c3, sc.damp_per_component)
+    ]
     for i, c, c2, c3, per_component in damped:
         m = sc.mass[i]
         v = np.array([vx[i], vy[i]])
         if per_component:
-            f = np.array([-c * m * u * (1 + c2 * abs(u) + c3 * u ** 2) for u in v])
+            f = np.array([-c * m * u * (1 + c2 * abs(u) + c3 * u**2) for u in v])
         else:
             speed = np.linalg.norm(v)
-            f = -c * m * v * (1 + c2 * speed + c3 * speed ** 2)
+            f = -c * m * v * (1 + c2 * speed + c3 * speed**2)
         add(i, f)
         dissipation -= f @ v
         dissipation_scale += abs(f @ v)
@@ -282,9 +290,9 @@ def rhs(sc, t, state, committed):
 
     # 4. accelerations; prescribed variables follow their prescription
     deriv = np.zeros_like(s)
-    deriv[0:n], deriv[n:2 * n] = vx, vy
-    deriv[2 * n:3 * n] = force[:, 0] / sc.mass
-    deriv[3 * n:4 * n] = force[:, 1] / sc.mass
+    deriv[0:n], deriv[n : 2 * n] = vx, vy
+    deriv[2 * n : 3 * n] = force[:, 0] / sc.mass
+    deriv[3 * n : 4 * n] = force[:, 1] / sc.mass
     support_power = support_scale = 0.0
     for p in range(len(sc.presc_point)):
         f, f1, f2 = _tf(sc, int(sc.presc_tf[p]), t)
@@ -310,7 +318,7 @@ def energies(sc, state, committed):
     """(kinetic, elastic, sum of |element energies|) of a state: ½mv² and the integrals
     of every law (the last is a yardstick for round-off)."""
     n = len(sc.mass)
-    x, y, vx, vy = state[0:n], state[n:2 * n], state[2 * n:3 * n], state[3 * n:4 * n]
+    x, y, vx, vy = state[0:n], state[n : 2 * n], state[2 * n : 3 * n], state[3 * n : 4 * n]
     kinetic = sum(0.5 * sc.mass[i] * (vx[i] ** 2 + vy[i] ** 2) for i in range(n))
     terms = []
     for s_ in range(len(sc.spring_i)):
@@ -377,12 +385,21 @@ LAW_EXAMPLES = [
     ({"type": "linear", "k": 3.0}, [(-2.0, 2.0)], 0.0),
     ({"type": "asymmetric_linear", "k_tension": 2.5, "k_compression": 0.7}, [(0.0, 2.0)], 0.0),
     ({"type": "asymmetric_linear", "k_tension": 0.0, "k_compression": 1.5}, [(-2.0, 0.0)], 0.0),
-    ({"type": "polynomial", "coefficients": [0.3, -1.2, 0.8, 2.0, -0.5, 0.25]}, [(-2.0, 2.0)],
-     6 * 2.0 + 24 * 0.5 * 2.0 + 60 * 0.25 * 4.0),  # the sum of m(m-1)(m-2)|c_m| 2^(m-3)
-    ({"type": "table", "x": [-1.5, -0.4, 0.3, 1.1], "y": [-2.0, -0.5, 0.2, 1.9]},
-     [(-2.0, -1.5), (-1.5, -0.4), (-0.4, 0.3), (0.3, 1.1), (1.1, 2.0)], 0.0),
-    ({"type": "table", "x": [-1.0, 0.5, 1.2], "y": [1.0, -0.5, 2.0], "extrapolate": "constant"},
-     [(-2.0, -1.0), (-1.0, 0.5), (0.5, 1.2), (1.2, 2.0)], 0.0),
+    (
+        {"type": "polynomial", "coefficients": [0.3, -1.2, 0.8, 2.0, -0.5, 0.25]},
+        [(-2.0, 2.0)],
+        6 * 2.0 + 24 * 0.5 * 2.0 + 60 * 0.25 * 4.0,
+    ),  # the sum of m(m-1)(m-2)|c_m| 2^(m-3)
+    (
+        {"type": "table", "x": [-1.5, -0.4, 0.3, 1.1], "y": [-2.0, -0.5, 0.2, 1.9]},
+        [(-2.0, -1.5), (-1.5, -0.4), (-0.4, 0.3), (0.3, 1.1), (1.1, 2.0)],
+        0.0,
+    ),
+    (
+        {"type": "table", "x": [-1.0, 0.5, 1.2], "y": [1.0, -0.5, 2.0], "extrapolate": "constant"},
+        [(-2.0, -1.0), (-1.0, 0.5), (0.5, 1.2), (1.2, 2.0)],
+        0.0,
+    ),
     ({"type": "tension_only", "k": 4.0, "gap": 0.3}, [(0.3, 2.0)], 0.0),
     ({"type": "compression_only", "k": 5.0, "gap": 0.2}, [(-2.0, -0.2)], 0.0),
     ({"type": "brittle", "k": 3.0, "tension_limit": 1.0, "compression_limit": 0.8}, [(-0.8, 1.0)], 0.0),
@@ -395,24 +412,34 @@ intervals of a law with history are its elastic range from a fresh history."""
 
 # --- random networks -------------------------------------------------------------------
 
+
 def random_law(rng, scale, x_range):
     """A random law dict of every type; `scale` ~ force per unit x, x_range ~ the x's seen."""
     kind = rng.choice(["linear", "asymmetric_linear", "polynomial", "table", "table"])
     if kind == "linear":
         return {"type": "linear", "k": float(scale * rng.uniform(0.2, 2.0))}
     if kind == "asymmetric_linear":
-        return {"type": "asymmetric_linear", "k_tension": float(scale * rng.uniform(0.0, 2.0)),
-                "k_compression": float(scale * rng.uniform(0.0, 2.0))}
+        return {
+            "type": "asymmetric_linear",
+            "k_tension": float(scale * rng.uniform(0.0, 2.0)),
+            "k_compression": float(scale * rng.uniform(0.0, 2.0)),
+        }
     if kind == "polynomial":
         m = int(rng.integers(1, 6))
-        return {"type": "polynomial",
-                "coefficients": [float(scale * x_range * rng.normal() / x_range ** q) for q in range(m)]}
+        return {
+            "type": "polynomial",
+            "coefficients": [float(scale * x_range * rng.normal() / x_range**q) for q in range(m)],
+        }
     m = int(rng.integers(2, 6))
     xs = np.sort(rng.uniform(-x_range, x_range, m))
     xs += np.arange(m) * 1e-3 * x_range  # strictly increasing
     ys = scale * xs * rng.uniform(0.2, 2.0, m) + scale * x_range * 0.1 * rng.normal(size=m)
-    return {"type": "table", "x": [float(v) for v in xs], "y": [float(v) for v in ys],
-            "extrapolate": str(rng.choice(["linear", "constant"]))}
+    return {
+        "type": "table",
+        "x": [float(v) for v in xs],
+        "y": [float(v) for v in ys],
+        "extrapolate": str(rng.choice(["linear", "constant"])),
+    }
 
 
 def random_time_function(rng):
@@ -420,11 +447,20 @@ def random_time_function(rng):
     if kind == "constant":
         return {"type": "constant", "value": float(rng.normal())}
     if kind == "ramp":
-        return {"type": "ramp", "duration": float(rng.uniform(0.1, 0.8)), "start": float(rng.uniform(0, 0.5)),
-                "amplitude": float(rng.normal())}
+        return {
+            "type": "ramp",
+            "duration": float(rng.uniform(0.1, 0.8)),
+            "start": float(rng.uniform(0, 0.5)),
+            "amplitude": float(rng.normal()),
+        }
     if kind == "harmonic":
-        return {"type": "harmonic", "frequency": float(rng.uniform(0.2, 3.0)), "amplitude": float(rng.normal()),
-                "phase": float(rng.uniform(-3, 3)), "offset": float(rng.normal() * 0.1)}
+        return {
+            "type": "harmonic",
+            "frequency": float(rng.uniform(0.2, 3.0)),
+            "amplitude": float(rng.normal()),
+            "phase": float(rng.uniform(-3, 3)),
+            "offset": float(rng.normal() * 0.1),
+        }
     m = int(rng.integers(2, 6))
     times = np.cumsum(rng.uniform(0.05, 0.5, m)) - 0.1
     return {"type": "table", "times": [float(v) for v in times], "values": [float(v) for v in rng.normal(size=m)]}
@@ -442,8 +478,16 @@ def random_network(seed, n_points=10, extra_springs=8, n_rot=10, loads=True, dam
         if all(np.hypot(*(cand - q)) > 0.15 for q in pts):
             pts.append(cand)
     ids = [f"p{m}" for m in range(n_points)]
-    points = [{"id": ids[m], "x": float(p[0]), "y": float(p[1]), "mass": float(rng.uniform(0.2, 3.0)),
-               "velocity": [float(v) for v in rng.normal(size=2)]} for m, p in enumerate(pts)]
+    points = [
+        {
+            "id": ids[m],
+            "x": float(p[0]),
+            "y": float(p[1]),
+            "mass": float(rng.uniform(0.2, 3.0)),
+            "velocity": [float(v) for v in rng.normal(size=2)],
+        }
+        for m, p in enumerate(pts)
+    ]
     pairs = set()
     for m in range(1, n_points):  # a random spanning tree, then extra edges
         pairs.add(frozenset((m, int(rng.integers(0, m)))))
@@ -459,14 +503,23 @@ def random_network(seed, n_points=10, extra_springs=8, n_rot=10, loads=True, dam
             a, b = b, a
         spring = {"id": f"s{m}", "points": [ids[a], ids[b]]}
         choice = rng.random()
-        spring["function"] = ("axial" if choice < 0.15 else "soft" if choice < 0.3
-                              else random_law(rng, float(rng.uniform(1e2, 1e4)), 0.02))
+        spring["function"] = (
+            "axial"
+            if choice < 0.15
+            else "soft"
+            if choice < 0.3
+            else random_law(rng, float(rng.uniform(1e2, 1e4)), 0.02)
+        )
         if rng.random() < 0.3:
             spring["rest_length"] = float(np.hypot(*(pts[a] - pts[b])) * rng.uniform(0.95, 1.05))
         springs.append(spring)
     # rotational springs over pairs of springs with exactly one shared point
-    candidates = [(p, q) for p in range(len(springs)) for q in range(p + 1, len(springs))
-                  if len(set(springs[p]["points"]) & set(springs[q]["points"])) == 1]
+    candidates = [
+        (p, q)
+        for p in range(len(springs))
+        for q in range(p + 1, len(springs))
+        if len(set(springs[p]["points"]) & set(springs[q]["points"])) == 1
+    ]
     chosen = rng.choice(len(candidates), min(n_rot, len(candidates)), replace=False) if candidates else []
     rotational = []
     for c in chosen:
@@ -488,9 +541,15 @@ def random_network(seed, n_points=10, extra_springs=8, n_rot=10, loads=True, dam
         elif choice < 0.5:
             rot["rest_angle"] = float(rng.uniform(-1.0, 1.0))
         rotational.append(rot)
-    data = {"name": f"random-{seed}", "parameters": parameters, "functions": functions, "points": points,
-            "springs": springs, "rotational_springs": rotational,
-            "solver": {"method": "rk4", "step": 1.0e-4, "end_time": 0.01}}
+    data = {
+        "name": f"random-{seed}",
+        "parameters": parameters,
+        "functions": functions,
+        "points": points,
+        "springs": springs,
+        "rotational_springs": rotational,
+        "solver": {"method": "rk4", "step": 1.0e-4, "end_time": 0.01},
+    }
     if loads:
         data["gravity"] = [float(v) for v in rng.normal(size=2) * 5]
         data["loads"] = []
@@ -512,9 +571,17 @@ def random_network(seed, n_points=10, extra_springs=8, n_rot=10, loads=True, dam
             elif kind == 2:
                 point["damping"] = {"c": 0.0}
     if supports:
-        options = [{"fixed": ["x", "y"]}, {"fixed": ["x"]}, {"fixed": ["vy"]}, {"fixed": ["vx", "vy"]},
-                   {"prescribed": {"x": None}}, {"prescribed": {"y": None}}, {"prescribed": {"vx": None}},
-                   {"prescribed": {"x": None, "vy": None}}, {"prescribed": {"vy": None}, "fixed": ["x"]}]
+        options = [
+            {"fixed": ["x", "y"]},
+            {"fixed": ["x"]},
+            {"fixed": ["vy"]},
+            {"fixed": ["vx", "vy"]},
+            {"prescribed": {"x": None}},
+            {"prescribed": {"y": None}},
+            {"prescribed": {"vx": None}},
+            {"prescribed": {"x": None, "vy": None}},
+            {"prescribed": {"vy": None}, "fixed": ["x"]},
+        ]
         for m in rng.choice(n_points, 5, replace=False):
             option = options[int(rng.integers(len(options)))]
             point = points[int(m)]

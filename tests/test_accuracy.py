@@ -1,4 +1,5 @@
 """`fydik accuracy`: the work-precision ladder on the pendulum (a short window, 4 halvings of h)."""
+
 from __future__ import annotations
 
 import csv
@@ -26,9 +27,23 @@ runner = CliRunner()
 def command(tmp_path_factory):
     folder = tmp_path_factory.mktemp("accuracy")
     csv_path, png_path = folder / "table.csv", folder / "wp.png"
-    result = runner.invoke(app, ["accuracy", str(PENDULUM), "--methods", ",".join(METHODS_UNDER_TEST),
-                                 "--levels", "4", "--target", str(TARGET), "--csv", str(csv_path),
-                                 "--plot", str(png_path)])
+    result = runner.invoke(
+        app,
+        [
+            "accuracy",
+            str(PENDULUM),
+            "--methods",
+            ",".join(METHODS_UNDER_TEST),
+            "--levels",
+            "4",
+            "--target",
+            str(TARGET),
+            "--csv",
+            str(csv_path),
+            "--plot",
+            str(png_path),
+        ],
+    )
     rows = list(csv.DictReader(csv_path.open())) if csv_path.exists() else []
     return result, rows, csv_path, png_path
 
@@ -102,22 +117,41 @@ def test_bad_input_exits_2(tmp_path):
 
 
 def synthetic_study(runs):
-    return accuracy.Study("synthetic", window=0.1, full_end_time=1.0, scenario_step=1e-3, levels=3,
-                          frame_interval=0.01, frames=10, reference_method="rk4", reference_step=1e-5,
-                          reference_steps=10_000, reference_evaluations=40_000, reference_wall_time=0.04, scale=1.0,
-                          runs=runs)
+    return accuracy.Study(
+        "synthetic",
+        window=0.1,
+        full_end_time=1.0,
+        scenario_step=1e-3,
+        levels=3,
+        frame_interval=0.01,
+        frames=10,
+        reference_method="rk4",
+        reference_step=1e-5,
+        reference_steps=10_000,
+        reference_evaluations=40_000,
+        reference_wall_time=0.04,
+        scale=1.0,
+        runs=runs,
+    )
 
 
 def test_the_choice_is_the_fewest_evaluations_whatever_the_timings():
     """Runs that all reach the target: the cheapest by count wins however noisy the clock
     (wall times of ~0.1 s drawn at random, the larger runs often timed faster)."""
     rng = np.random.default_rng(12)
-    ladder = [("rk4", 0, 1e-3, 100, 400, 6e-13), ("rk4", 1, 5e-4, 200, 800, 4e-14),
-              ("heun", 2, 2.5e-4, 400, 800, 9e-7), ("modified_euler", 2, 2.5e-4, 400, 800, 8e-7),
-              ("verlet", 2, 2.5e-4, 400, 400, 5e-7), ("dopri5", 0, 1e-2, 10, 61, 9e-4)]
+    ladder = [
+        ("rk4", 0, 1e-3, 100, 400, 6e-13),
+        ("rk4", 1, 5e-4, 200, 800, 4e-14),
+        ("heun", 2, 2.5e-4, 400, 800, 9e-7),
+        ("modified_euler", 2, 2.5e-4, 400, 800, 8e-7),
+        ("verlet", 2, 2.5e-4, 400, 400, 5e-7),
+        ("dopri5", 0, 1e-2, 10, 61, 9e-4),
+    ]
     for _ in range(200):
-        runs = [accuracy.Run(method, level, h, None, steps, evaluations, float(rng.uniform(0.05, 0.15)), error,
-                             error) for method, level, h, steps, evaluations, error in ladder]
+        runs = [
+            accuracy.Run(method, level, h, None, steps, evaluations, float(rng.uniform(0.05, 0.15)), error, error)
+            for method, level, h, steps, evaluations, error in ladder
+        ]
         study = synthetic_study(runs)
         loose = accuracy.choose(study, 1e-6)  # rk4 at h0 and verlet both take 400: the smaller error wins
         assert (loose.run.method, loose.run.step) == ("rk4", 1e-3)

@@ -1,5 +1,6 @@
 """The Python API as a notebook uses it: scenarios built as data, tab completion of the lazy
 API, and progress shown when asked."""
+
 from __future__ import annotations
 
 import copy
@@ -13,8 +14,10 @@ import fydik_cli as fydik
 OSCILLATOR = {
     "name": "osc",
     "parameters": {"k": 100.0, "m": 1.0},
-    "points": [{"id": "wall", "x": 0, "y": 0, "mass": 1, "fixed": ["x", "y"]},
-               {"id": "mass", "x": 1, "y": 0, "mass": "m", "velocity": [1.0, 0]}],
+    "points": [
+        {"id": "wall", "x": 0, "y": 0, "mass": 1, "fixed": ["x", "y"]},
+        {"id": "mass", "x": 1, "y": 0, "mass": "m", "velocity": [1.0, 0]},
+    ],
     "springs": [{"points": ["wall", "mass"], "function": {"type": "linear", "k": "k"}}],
     "solver": {"method": "rk4", "step": 1.0e-3, "end_time": 0.2},
     "output": {"every": 10},
@@ -52,12 +55,15 @@ def test_load_data_reports_the_same_problems_with_paths_and_no_lines():
         fydik.load_data(bad)
     with pytest.raises(fydik.ScenarioError) as from_text:
         fydik.load_text(yaml.safe_dump(bad))
-    assert [(p.path, p.message) for p in from_data.value.problems] == \
-        [(p.path, p.message) for p in from_text.value.problems]
+    assert [(p.path, p.message) for p in from_data.value.problems] == [
+        (p.path, p.message) for p in from_text.value.problems
+    ]
     assert all(p.line is None for p in from_data.value.problems)
     assert all(p.line is not None for p in from_text.value.problems)
     assert [str(p) for p in from_data.value.problems] == [
-        "points[1].mass: must be > 0, got 0.0", "solver.metod: unknown key 'metod' (did you mean 'method'?)"]
+        "points[1].mass: must be > 0, got 0.0",
+        "solver.metod: unknown key 'metod' (did you mean 'method'?)",
+    ]
 
 
 def test_load_data_refuses_what_yaml_cannot_hold():
@@ -68,7 +74,8 @@ def test_load_data_refuses_what_yaml_cannot_hold():
         fydik.load_data(bad)
     assert [str(p) for p in info.value.problems] == [
         "points[0].x: must be a number, text, true/false, null, a list or a mapping, got complex (1+2j)",
-        "description: must be a number, text, true/false, null, a list or a mapping, got type <class 'object'>"]
+        "description: must be a number, text, true/false, null, a list or a mapping, got type <class 'object'>",
+    ]
     with pytest.raises(TypeError):
         fydik.load_text(b"name: t")
 

@@ -2,6 +2,7 @@
 the modules import each other without a cycle, function-level imports included (a cycle
 hidden in a function is still a cycle). Read from the source with `ast`, so nothing is
 imported; the checkers are tested on small packages of their own."""
+
 from __future__ import annotations
 
 import ast
@@ -38,7 +39,7 @@ def _base(module: Module, node: ast.ImportFrom) -> str:
     if not node.level:
         return node.module or ""
     package = module.name.split(".") if module.is_package else module.name.split(".")[:-1]
-    base = package[:len(package) - node.level + 1]
+    base = package[: len(package) - node.level + 1]
     return ".".join(base + ([node.module] if node.module else []))
 
 
@@ -153,8 +154,11 @@ def private_uses(package: Path, allowed=()) -> list[str]:
                 if base.split(".")[0] != root:
                     continue
                 for alias in node.names:
-                    if _private(alias.name) and f"{base}.{alias.name}" not in found \
-                            and f"{base}.{alias.name}" not in allowed:
+                    if (
+                        _private(alias.name)
+                        and f"{base}.{alias.name}" not in found
+                        and f"{base}.{alias.name}" not in allowed
+                    ):
                         uses.append(f"{where}:{node.lineno}: from {base} import {alias.name}")
                     imported[alias.asname or alias.name] = f"{base}.{alias.name}"
             elif isinstance(node, ast.Import):
@@ -190,13 +194,15 @@ def layer_violations(graph: dict[str, Module], package: str, layers: list[list[s
     check keeps that one way). `layers`: lowest first, names relative to the package ('' is
     its __init__); each module of the package must be in one."""
     level = {".".join(filter(None, (package, name))): n for n, names in enumerate(layers) for name in names}
-    problems = [f"{name}: in no layer" for name in graph
-                if (name == package or name.startswith(package + ".")) and name not in level]
+    problems = [
+        f"{name}: in no layer"
+        for name in graph
+        if (name == package or name.startswith(package + ".")) and name not in level
+    ]
     for name, module in graph.items():
         for target, line in module.imports.items():
             if name in level and target in level and level[target] > level[name]:
-                problems.append(f"{name} (layer {level[name]}) imports {target} (layer {level[target]}) "
-                                f"at line {line}")
+                problems.append(f"{name} (layer {level[name]}) imports {target} (layer {level[target]}) at line {line}")
     return problems
 
 
@@ -215,8 +221,19 @@ SCENARIO_LAYERS = [
     # what is done with a validated model: table files, the builders and the expansion,
     # cross-references, --set overrides (a list the file leaves at its default is the
     # models' default), `fydik expand`'s YAML
-    ["tables", "builders", "builders.built", "builders.chains", "builders.frames", "builders.lattices",
-     "builders.random_lattice", "expand", "topology", "overrides", "expanded"],
+    [
+        "tables",
+        "builders",
+        "builders.built",
+        "builders.chains",
+        "builders.frames",
+        "builders.lattices",
+        "builders.random_lattice",
+        "expand",
+        "topology",
+        "overrides",
+        "expanded",
+    ],
     # the way in: the loader, the package, the key tables of the docs, and the old generators
     # module's names
     ["loader", "reference", "generators", ""],
@@ -235,7 +252,8 @@ def test_no_module_uses_a_private_name_of_another():
 def test_the_modules_import_each_other_without_a_cycle():
     found = cycles(import_graph(PACKAGE))
     assert found == [], "import cycles:\n" + "\n".join(
-        f"{' -> '.join(cycle)} (tangled: {', '.join(members)})" for cycle, members in found)
+        f"{' -> '.join(cycle)} (tangled: {', '.join(members)})" for cycle, members in found
+    )
 
 
 def test_the_scenario_package_is_layered():
@@ -268,6 +286,7 @@ def test_the_old_generators_module_still_offers_its_names():
 
 # --- the checkers ----------------------------------------------------------------------------
 
+
 def _package(tmp_path: Path, files: dict[str, str]) -> Path:
     root = tmp_path / "toy"
     for name, text in {"__init__.py": "", **files}.items():
@@ -278,62 +297,83 @@ def _package(tmp_path: Path, files: dict[str, str]) -> Path:
 
 
 def test_the_cycle_checker_finds_a_cycle_hidden_in_a_function(tmp_path):
-    root = _package(tmp_path, {
-        "a.py": "from .b import thing\n",
-        "b.py": "def thing():\n    from . import c\n    return c\n",
-        "c.py": "import toy.a\n",
-        "d.py": "from .a import thing\n",
-        "sub/__init__.py": "from .inner import x\n",
-        "sub/inner.py": "from .. import d\nx = 1\n",
-        "e.py": "from .sub.inner import x\n",
-    })
+    root = _package(
+        tmp_path,
+        {
+            "a.py": "from .b import thing\n",
+            "b.py": "def thing():\n    from . import c\n    return c\n",
+            "c.py": "import toy.a\n",
+            "d.py": "from .a import thing\n",
+            "sub/__init__.py": "from .inner import x\n",
+            "sub/inner.py": "from .. import d\nx = 1\n",
+            "e.py": "from .sub.inner import x\n",
+        },
+    )
     found = cycles(import_graph(root))
     assert found == [(["toy.a", "toy.b", "toy.c", "toy.a"], ["toy.a", "toy.b", "toy.c"])]
     assert "toy.sub" in import_graph(root)["toy.e"].imports  # importing toy.sub.inner runs toy/sub/__init__
 
 
 def test_the_cycle_checker_counts_a_package_init_from_outside(tmp_path):
-    root = _package(tmp_path, {
-        "low/__init__.py": "from .top import run\n",
-        "low/base.py": "X = 1\n",
-        "low/top.py": "from ..user import use\nrun = use\n",
-        "user.py": "def use():\n    from .low.base import X\n    return X\n",
-    })
+    root = _package(
+        tmp_path,
+        {
+            "low/__init__.py": "from .top import run\n",
+            "low/base.py": "X = 1\n",
+            "low/top.py": "from ..user import use\nrun = use\n",
+            "user.py": "def use():\n    from .low.base import X\n    return X\n",
+        },
+    )
     assert [cycle for cycle, _ in cycles(import_graph(root))] == [["toy.low", "toy.low.top", "toy.user", "toy.low"]]
 
 
 def test_the_private_checker_finds_each_kind_of_use(tmp_path):
-    root = _package(tmp_path, {
-        "a.py": "_hidden = 1\nshown = 2\n\n\ndef _helper():\n    return _hidden\n",
-        "b.py": "from .a import _hidden, shown\nfrom . import a\nimport toy.a as other\n\n\n"
-                "def f():\n    from .a import _helper\n    return a._helper(), other._hidden, a.__name__, shown\n",
-        "c.py": "from . import _private_module\nfrom .a import shown as _alias\n",
-        "_private_module.py": "",
-    })
+    root = _package(
+        tmp_path,
+        {
+            "a.py": "_hidden = 1\nshown = 2\n\n\ndef _helper():\n    return _hidden\n",
+            "b.py": "from .a import _hidden, shown\nfrom . import a\nimport toy.a as other\n\n\n"
+            "def f():\n    from .a import _helper\n    return a._helper(), other._hidden, a.__name__, shown\n",
+            "c.py": "from . import _private_module\nfrom .a import shown as _alias\n",
+            "_private_module.py": "",
+        },
+    )
     found = "\n".join(private_uses(root))
-    for use in ("toy/b.py:1: from toy.a import _hidden", "toy/b.py:7: from toy.a import _helper",
-                "toy/b.py:8: a._helper (a is toy.a)", "toy/b.py:8: other._hidden (other is toy.a)"):
+    for use in (
+        "toy/b.py:1: from toy.a import _hidden",
+        "toy/b.py:7: from toy.a import _helper",
+        "toy/b.py:8: a._helper (a is toy.a)",
+        "toy/b.py:8: other._hidden (other is toy.a)",
+    ):
         assert use in found, found
     assert "__name__" not in found and "c.py" not in found and len(private_uses(root)) == 4
 
 
 def test_the_private_checker_leaves_the_allowed_names(tmp_path):
-    root = _package(tmp_path, {
-        "a.py": "_hidden = 1\n_other = 2\n",
-        "b.py": "from .a import _hidden\nfrom . import a\nx = a._hidden, a._other\n",
-    })
+    root = _package(
+        tmp_path,
+        {
+            "a.py": "_hidden = 1\n_other = 2\n",
+            "b.py": "from .a import _hidden\nfrom . import a\nx = a._hidden, a._other\n",
+        },
+    )
     found = private_uses(root, {"toy.a._hidden"})
     assert found == ["toy/b.py:3: a._other (a is toy.a)"], found
 
 
 def test_the_layer_checker_finds_an_import_that_goes_up(tmp_path):
-    root = _package(tmp_path, {
-        "low.py": "def f():\n    from .high import g\n    return g\n",
-        "mid.py": "from .low import f\nfrom .peer import p\n",
-        "peer.py": "p = 1\n",
-        "high.py": "from .mid import f\ng = f\n",
-        "stray.py": "",
-    })
+    root = _package(
+        tmp_path,
+        {
+            "low.py": "def f():\n    from .high import g\n    return g\n",
+            "mid.py": "from .low import f\nfrom .peer import p\n",
+            "peer.py": "p = 1\n",
+            "high.py": "from .mid import f\ng = f\n",
+            "stray.py": "",
+        },
+    )
     layers = [["low"], ["mid", "peer"], ["high", ""]]
     assert layer_violations(import_graph(root), "toy", layers) == [
-        "toy.stray: in no layer", "toy.low (layer 0) imports toy.high (layer 2) at line 2"]
+        "toy.stray: in no layer",
+        "toy.low (layer 0) imports toy.high (layer 2) at line 2",
+    ]

@@ -1,6 +1,7 @@
 """The branch-free atan2 of the linear rotational springs (engine/atan2.py) agrees with
 libm's: within 2 ulp over the whole plane (Cephes' atan is accurate to about 1 ulp, and
 the range reduction adds at most one rounding), exact on the axes and diagonals."""
+
 from __future__ import annotations
 
 import math
@@ -36,8 +37,13 @@ def test_within_two_ulp_over_the_plane():
 
 def test_near_the_branch_points_of_the_reduction():
     """Ratios next to tan(3π/8) and 0.66, where the reduction switches, and small bends."""
-    ratio = np.concatenate([2.41421356237309504880 * (1 + np.linspace(-1e-9, 1e-9, 2001)),
-                            0.66 * (1 + np.linspace(-1e-9, 1e-9, 2001)), np.geomspace(1e-300, 1e-1, 2000)])
+    ratio = np.concatenate(
+        [
+            2.41421356237309504880 * (1 + np.linspace(-1e-9, 1e-9, 2001)),
+            0.66 * (1 + np.linspace(-1e-9, 1e-9, 2001)),
+            np.geomspace(1e-300, 1e-1, 2000),
+        ]
+    )
     for sx, sy in ((1, 1), (-1, 1), (1, -1), (-1, -1)):
         ulps, _, _ = _ulps(sy * ratio, sx * np.ones_like(ratio))
         assert ulps.max() <= 2.0

@@ -8,6 +8,7 @@ The lines printed must be exactly these: one per problem, nothing else.
 Cases whose current message is wrong or poor are listed in XFAIL with what is wrong;
 they are strict, so fixing the message turns them into failures until the entry is removed.
 """
+
 from __future__ import annotations
 
 import os
@@ -51,8 +52,10 @@ def _fixture_names() -> list[str]:
 
 
 def _params():
-    return [pytest.param(name, id=name, marks=[pytest.mark.xfail(strict=True, reason=XFAIL[name])]
-                         if name in XFAIL else []) for name in _fixture_names()]
+    return [
+        pytest.param(name, id=name, marks=[pytest.mark.xfail(strict=True, reason=XFAIL[name])] if name in XFAIL else [])
+        for name in _fixture_names()
+    ]
 
 
 def expected_lines(path: Path) -> list[str]:
@@ -71,7 +74,7 @@ def problem_lines(stderr: str) -> list[str]:
     lines = stderr.splitlines()
     starts = [n for n, line in enumerate(lines) if line.startswith("error: ") and line.endswith(HEADER)]
     assert len(starts) == 1, f"expected one 'error: … {HEADER}' header in stderr:\n{stderr}"
-    return [line.removeprefix("  ") for line in lines[starts[0] + 1:]]
+    return [line.removeprefix("  ") for line in lines[starts[0] + 1 :]]
 
 
 MEMORY_LIMIT = 3 * 2**30
@@ -101,8 +104,9 @@ def cpu_of_child(command: list, **kwargs) -> tuple[subprocess.CompletedProcess, 
 def run_cli(args: list, cwd: Path, timeout: float = SUBPROCESS_TIMEOUT) -> tuple[int, str, str, float]:
     """`fydik ARGS` in a process: exit code, stdout, stderr and the CPU seconds it used."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
-    done, cpu = cpu_of_child([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, text=True,
-                             errors="replace", timeout=timeout)
+    done, cpu = cpu_of_child(
+        [sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, text=True, errors="replace", timeout=timeout
+    )
     return done.returncode, done.stdout, done.stderr, cpu
 
 
@@ -133,6 +137,7 @@ def assert_no_output(folder: Path):
 
 # --- the fixtures ----------------------------------------------------------------------
 
+
 def test_every_fixture_has_expectations():
     names = _fixture_names()
     assert len(names) >= 40
@@ -152,13 +157,17 @@ def test_every_expected_line_names_a_place_and_a_line():
 def test_python_tags_are_never_constructed(tmp_path, monkeypatch):
     marker = tmp_path / "pwned"
     monkeypatch.chdir(tmp_path)
-    for tagged in (f"!!python/object/apply:os.system ['touch {marker}']",
-                   f"!!python/object/new:os.system ['touch {marker}']",
-                   "!!python/name:os.system ''",
-                   f"!!python/object/apply:subprocess.call [[touch, '{marker}']]"):
+    for tagged in (
+        f"!!python/object/apply:os.system ['touch {marker}']",
+        f"!!python/object/new:os.system ['touch {marker}']",
+        "!!python/name:os.system ''",
+        f"!!python/object/apply:subprocess.call [[touch, '{marker}']]",
+    ):
         path = tmp_path / "tagged.yaml"
-        path.write_text(f"name: t\ndescription: {tagged}\npoints:\n  - {{id: a, x: 0, y: 0, mass: 1}}\n"
-                        "solver: {step: 0.01, end_time: 0.1}\n")
+        path.write_text(
+            f"name: t\ndescription: {tagged}\npoints:\n  - {{id: a, x: 0, y: 0, mass: 1}}\n"
+            "solver: {step: 0.01, end_time: 0.1}\n"
+        )
         code, stdout, stderr = validate_in_process(["validate", str(path)])
         assert code == 2 and "Traceback" not in stderr, stderr
         assert problem_lines(stderr)[0].startswith("description (line 2): "), stderr
@@ -189,17 +198,25 @@ def test_validate_rejects(name, tmp_path, monkeypatch):
 
 # --- files that cannot carry a header ---------------------------------------------------
 
-@pytest.mark.parametrize("content, expected", [
-    pytest.param(b"", "<scenario>: the file is empty", id="zero-bytes"),
-    pytest.param(b"  \n\n", "<scenario>: the file is empty", id="blank-lines"),
-    pytest.param(b"- name: t\n- points: []\n",
-                 "<scenario> (line 1): the scenario must be a mapping of keys (name, points, solver, \u2026)",
-                 id="top-level-list"),
-    pytest.param(b"just a string\n",
-                 "<scenario> (line 1): the scenario must be a mapping of keys (name, points, solver, \u2026)",
-                 id="top-level-scalar"),
-    pytest.param(b"\xff\xfename: t\n", "<scenario> (line 1): the file is not UTF-8 text (byte 0)", id="utf16-bom"),
-])
+
+@pytest.mark.parametrize(
+    "content, expected",
+    [
+        pytest.param(b"", "<scenario>: the file is empty", id="zero-bytes"),
+        pytest.param(b"  \n\n", "<scenario>: the file is empty", id="blank-lines"),
+        pytest.param(
+            b"- name: t\n- points: []\n",
+            "<scenario> (line 1): the scenario must be a mapping of keys (name, points, solver, \u2026)",
+            id="top-level-list",
+        ),
+        pytest.param(
+            b"just a string\n",
+            "<scenario> (line 1): the scenario must be a mapping of keys (name, points, solver, \u2026)",
+            id="top-level-scalar",
+        ),
+        pytest.param(b"\xff\xfename: t\n", "<scenario> (line 1): the file is not UTF-8 text (byte 0)", id="utf16-bom"),
+    ],
+)
 def test_headerless_files(content, expected, tmp_path, monkeypatch):
     path = tmp_path / "bad.yaml"
     path.write_bytes(content)
@@ -221,6 +238,7 @@ def test_missing_file_and_folder(tmp_path, monkeypatch):
 
 # --- files that are not files ------------------------------------------------------------
 
+
 def special_files(folder: Path) -> dict[str, tuple[Path, str]]:
     """Paths that are no scenario file (each behind a symlink too), and the reason fydik gives."""
     (folder / "a_folder").mkdir()
@@ -229,14 +247,18 @@ def special_files(folder: Path) -> dict[str, tuple[Path, str]]:
         handle.truncate(200 * 2**20)
     (folder / "loop1.yaml").symlink_to(folder / "loop2.yaml")
     (folder / "loop2.yaml").symlink_to(folder / "loop1.yaml")
-    too_large = ("the file has more than 8 MB, the most a scenario file may have: put large lists of points and "
-                 "springs in tables (- {table: FILE}, docs/tables.md)")
-    cases = {"folder": (folder / "a_folder", "it is a folder, not a regular file"),
-             "fifo": (folder / "fifo.yaml", "it is a FIFO, not a regular file"),
-             "dev-zero": (Path("/dev/zero"), "it is a device, not a regular file"),
-             "huge": (folder / "huge.yaml", too_large),
-             "dangling": (folder / "gone.yaml", "No such file or directory"),
-             "loop": (folder / "loop1.yaml", "Too many levels of symbolic links")}
+    too_large = (
+        "the file has more than 8 MB, the most a scenario file may have: put large lists of points and "
+        "springs in tables (- {table: FILE}, docs/tables.md)"
+    )
+    cases = {
+        "folder": (folder / "a_folder", "it is a folder, not a regular file"),
+        "fifo": (folder / "fifo.yaml", "it is a FIFO, not a regular file"),
+        "dev-zero": (Path("/dev/zero"), "it is a device, not a regular file"),
+        "huge": (folder / "huge.yaml", too_large),
+        "dangling": (folder / "gone.yaml", "No such file or directory"),
+        "loop": (folder / "loop1.yaml", "Too many levels of symbolic links"),
+    }
     for name, (target, why) in list(cases.items()):
         if name not in ("dangling", "loop"):
             link = folder / f"link_to_{name}.yaml"
@@ -254,6 +276,7 @@ class hang_guard:
     def __enter__(self):
         def fail(signum, frame):
             raise TimeoutError(f"blocked for {self.seconds} s")
+
         self.previous = signal.signal(signal.SIGALRM, fail)
         signal.alarm(self.seconds)
 
@@ -262,8 +285,18 @@ class hang_guard:
         signal.signal(signal.SIGALRM, self.previous)
 
 
-SPECIAL = ["folder", "fifo", "dev-zero", "huge", "dangling", "loop", "link-to-folder", "link-to-fifo",
-           "link-to-dev-zero", "link-to-huge"]
+SPECIAL = [
+    "folder",
+    "fifo",
+    "dev-zero",
+    "huge",
+    "dangling",
+    "loop",
+    "link-to-folder",
+    "link-to-fifo",
+    "link-to-dev-zero",
+    "link-to-huge",
+]
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo") or not Path("/dev/zero").exists(), reason="POSIX special files")
@@ -303,15 +336,21 @@ def test_the_largest_file_is_read(tmp_path, monkeypatch):
     assert code == 0, stderr
     with open(path, "ab") as handle:
         handle.write(b"#")
-    assert_rejected(*validate_in_process(["validate", str(path)]),
-                    [f"<scenario>: cannot read {path}: the file has more than 8 MB, the most a scenario file may "
-                     "have: put large lists of points and springs in tables (- {table: FILE}, docs/tables.md)"])
+    assert_rejected(
+        *validate_in_process(["validate", str(path)]),
+        [
+            f"<scenario>: cannot read {path}: the file has more than 8 MB, the most a scenario file may "
+            "have: put large lists of points and springs in tables (- {table: FILE}, docs/tables.md)"
+        ],
+    )
 
 
 # --- the default output file is made from the name --------------------------------------
 
-@pytest.mark.parametrize("name, why", [("a/b", "it contains '/'"), ("' '", "it is empty"),
-                                       ("x" * 250, "it is too long")])
+
+@pytest.mark.parametrize(
+    "name, why", [("a/b", "it contains '/'"), ("' '", "it is empty"), ("x" * 250, "it is too long")]
+)
 def test_a_name_that_cannot_be_a_file_name(name, why, tmp_path):
     """Without -o, `run` writes '<name>.nc': a name with '/' wrote into a subfolder (or failed
     in the OS), one of 250 characters failed at the file system."""
@@ -320,8 +359,12 @@ def test_a_name_that_cannot_be_a_file_name(name, why, tmp_path):
     path.write_text(VALID.replace("name: t", f"name: {name}"))
     code, stdout, stderr, _ = run_cli(["run", str(path), "-q"], tmp_path)
     shown = repr(name.strip("'") if len(name) <= 40 else name[:40] + "\u2026")
-    assert_rejected(code, stdout, stderr, [f"name: {shown} cannot be the name of the output file ({why}): give the "
-                                           "file with -o FILE or output.path"])
+    assert_rejected(
+        code,
+        stdout,
+        stderr,
+        [f"name: {shown} cannot be the name of the output file ({why}): give the file with -o FILE or output.path"],
+    )
     assert_no_output(tmp_path)
     code, _, stderr, _ = run_cli(["run", str(path), "-q", "-o", str(tmp_path / "out.nc")], tmp_path)
     assert code == 0 and (tmp_path / "out.nc").exists(), stderr
@@ -333,8 +376,12 @@ def test_a_nul_in_the_name_without_output(tmp_path):
     path = tmp_path / "nul.yaml"
     path.write_text(VALID.replace("name: t", 'name: "t\\0"'))
     code, stdout, stderr, _ = run_cli(["run", str(path), "-q"], tmp_path)
-    assert_rejected(code, stdout, stderr, ["name (line 1): the text contains U+0000 (NUL), which YAML text may not "
-                                           "contain, not even as an escape"])
+    assert_rejected(
+        code,
+        stdout,
+        stderr,
+        ["name (line 1): the text contains U+0000 (NUL), which YAML text may not contain, not even as an escape"],
+    )
     assert_no_output(tmp_path)
 
 
@@ -354,69 +401,159 @@ solver: {step: 0.01, end_time: 0.1}
 SET_CASES = [
     (["points[zz].x=1"], ["--set: 'points[zz].x': no item of points has the id or name 'zz' (ids: a, b)"]),
     (["points[5].x=1"], ["--set: 'points[5].x': index 5 is out of range: points has 2 items (indices 0 … 1)"]),
-    (["points[b].velocity[2]=1"], ["--set: 'points[b].velocity[2]': index 2 is out of range: points[b].velocity "
-                                   "has 2 items (indices 0 … 1)"]),
+    (
+        ["points[b].velocity[2]=1"],
+        ["--set: 'points[b].velocity[2]': index 2 is out of range: points[b].velocity has 2 items (indices 0 … 1)"],
+    ),
     (["solver.step"], ["--set: 'solver.step' is not of the form path=value"]),
     (["solver..step=1"], ["--set: bad override 'solver..step=1': cannot read 'solver..step' at character 7"]),
     (["points[b.x=1"], ["--set: bad override 'points[b.x=1': cannot read 'points[b.x' at character 7"]),
     (["=1"], ["--set: bad override '=1': '' must start with a key name"]),
     (["[0].x=1"], ["--set: bad override '[0].x=1': '[0].x' must start with a key name"]),
     (["solver.step.x=1"], ["--set: 'solver.step.x': solver.step is a number (0.01), not a mapping: it has no key 'x'"]),
-    (["points[zz].x=1", "points[7].y=2"], ["--set: 'points[zz].x': no item of points has the id or name 'zz' "
-                                           "(ids: a, b)",
-                                           "--set: 'points[7].y': index 7 is out of range: points has 2 items "
-                                           "(indices 0 … 1)"]),
+    (
+        ["points[zz].x=1", "points[7].y=2"],
+        [
+            "--set: 'points[zz].x': no item of points has the id or name 'zz' (ids: a, b)",
+            "--set: 'points[7].y': index 7 is out of range: points has 2 items (indices 0 … 1)",
+        ],
+    ),
     (["points[b].mass=0"], ["points[1].mass (line 5): must be > 0, got 0.0"]),
     (["points[b].masss=1"], ["points[1].masss (line 5): unknown key 'masss' (did you mean 'mass'?)"]),
     (["springs[s].points[1]=zz"], ["springs[0].points[1] (line 7): unknown point 'zz'"]),
-    (["solver.method=rk5"], ["solver.method (line 8): input should be 'euler', 'modified_euler', 'heun', "
-                             "'rk4', 'verlet' or 'dopri5', got 'rk5'"]),
+    (
+        ["solver.method=rk5"],
+        [
+            "solver.method (line 8): input should be 'euler', 'modified_euler', 'heun', "
+            "'rk4', 'verlet' or 'dopri5', got 'rk5'"
+        ],
+    ),
     (["parameters.k=k"], ["parameters.k (line 2): circular definition among: k"]),
-    (["parameters.k=__import__('os')"], ["parameters.k (line 2): unknown function '__import__' (allowed: sqrt, "
-                                         "sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)"]),
+    (
+        ["parameters.k=__import__('os')"],
+        [
+            "parameters.k (line 2): unknown function '__import__' (allowed: sqrt, "
+            "sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)"
+        ],
+    ),
     # a name the file does not declare is an error (it would change nothing), with a did-you-mean
-    (["parameters.K=1"], ["--set: 'parameters.K': the scenario declares no parameter 'K' (did you mean 'k'?); "
-                          "--set changes the parameters it declares (k) and adds none"]),
-    (["functions.soft.k=1"], ["--set: 'functions.soft.k': the scenario declares no functions; --set changes those a "
-                              "scenario declares and adds none"]),
+    (
+        ["parameters.K=1"],
+        [
+            "--set: 'parameters.K': the scenario declares no parameter 'K' (did you mean 'k'?); "
+            "--set changes the parameters it declares (k) and adds none"
+        ],
+    ),
+    (
+        ["functions.soft.k=1"],
+        [
+            "--set: 'functions.soft.k': the scenario declares no functions; --set changes those a "
+            "scenario declares and adds none"
+        ],
+    ),
     # list items are addressed by id or index, and the message says so
-    (["points.velocity[1]=0.2"], ["--set: 'points.velocity[1]': points is a list: address its items by id or "
-                                  "index, e.g. points[a].velocity"]),
-    (["points[A].x=1"], ["--set: 'points[A].x': no item of points has the id or name 'A' (did you mean 'a'?) "
-                         "(ids: a, b)"]),
-    (["solver[0]=1"], ["--set: 'solver[0]': [0] addresses a list item, but solver is a mapping "
-                       "(keys: step, end_time)"]),
-    (["solver[rk4].step=1"], ["--set: 'solver[rk4].step': [rk4] selects a list item by id, but solver is a "
-                              "mapping (keys: step, end_time)"]),
-    (["points[b].velocity.x=1"], ["--set: 'points[b].velocity.x': points[b].velocity is a list (default [0.0, 0.0]), "
-                                  "not a mapping: it has no key 'x' (address its items by index, "
-                                  "points[b].velocity[0])"]),
-    (["points[a].fixed.x=1"], ["--set: 'points[a].fixed.x': points[a].fixed is a list of 2 items, not a "
-                               "mapping: it has no key 'x' (address its items by index, points[a].fixed[0])"]),
+    (
+        ["points.velocity[1]=0.2"],
+        ["--set: 'points.velocity[1]': points is a list: address its items by id or index, e.g. points[a].velocity"],
+    ),
+    (
+        ["points[A].x=1"],
+        ["--set: 'points[A].x': no item of points has the id or name 'A' (did you mean 'a'?) (ids: a, b)"],
+    ),
+    (
+        ["solver[0]=1"],
+        ["--set: 'solver[0]': [0] addresses a list item, but solver is a mapping (keys: step, end_time)"],
+    ),
+    (
+        ["solver[rk4].step=1"],
+        ["--set: 'solver[rk4].step': [rk4] selects a list item by id, but solver is a mapping (keys: step, end_time)"],
+    ),
+    (
+        ["points[b].velocity.x=1"],
+        [
+            "--set: 'points[b].velocity.x': points[b].velocity is a list (default [0.0, 0.0]), "
+            "not a mapping: it has no key 'x' (address its items by index, "
+            "points[b].velocity[0])"
+        ],
+    ),
+    (
+        ["points[a].fixed.x=1"],
+        [
+            "--set: 'points[a].fixed.x': points[a].fixed is a list of 2 items, not a "
+            "mapping: it has no key 'x' (address its items by index, points[a].fixed[0])"
+        ],
+    ),
     # values are read as the file is, under its limits (issue 13: a traceback, a RecursionError, a hang before)
-    (["solver.step=" + "1" * 5000], ["--set: bad override 'solver.step=" + "1" * 68 + "\u2026' (5,012 characters): "
-                                     "an integer of 5,000 digits is too long (at most 1,000 digits)"]),
-    (["solver.step=" + "[" * 5000], ["--set: bad override 'solver.step=" + "[" * 68 + "\u2026' (5,012 characters): "
-                                     "nested deeper than 200 levels"]),
-    (["solver.step=" + "[" * 300 + "]" * 300], ["--set: bad override 'solver.step=" + "[" * 68 + "\u2026' (612 "
-                                                "characters): solver.step[0][0][0][0]: nested deeper than 200 levels"]),
-    (["points[b].mass=2001-12-14"], ["--set: bad override 'points[b].mass=2001-12-14': '2001-12-14' is a date (a YAML "
-                                     "timestamp), not a number: fydik reads no dates; quote it if it is text"]),
-    (["points[b].x=1:30"], ["--set: bad override 'points[b].x=1:30': '1:30' is a base-60 number in YAML 1.1 (90): "
-                            "write the number itself, or quote it if it is text"]),
-    (["name=off"], ["--set: bad override 'name=off': 'off' is false in YAML 1.1 but text in YAML 1.2: write false, or "
-                    "quote it if it is text"]),
-    (['name="t\\0"'], ["--set: bad override 'name=\"t\\0\"': the text contains U+0000 (NUL), which YAML text may "
-                       "not contain, not even as an escape"]),
-    (["name=t\udcff"], ["--set: bad override 'name=t\\udcff': the value contains the byte 0xff, which is not "
-                        "UTF-8"]),  # printed as Python prints what it cannot encode
-    (["solver={step: 1, step: 2}"], ["--set: bad override 'solver={step: 1, step: 2}': solver.step: duplicate key "
-                                     "'step'"]),
-    (["solver=" + "[" + ", ".join(["&a0 [" + ", ".join(["lol"] * 10) + "]"]
-                                  + [f"&a{n} [" + ", ".join([f"*a{n - 1}"] * 10) + "]" for n in range(1, 9)]) + "]"],
-     ["--set: bad override 'solver=[&a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol], &a1 [*a0, *a0, *\u2026' "
-      "(511 characters): solver[5][7]: aliases add more than 1,000,000 values to those written in the file "
-      "(exponential aliases?)"]),
+    (
+        ["solver.step=" + "1" * 5000],
+        [
+            "--set: bad override 'solver.step=" + "1" * 68 + "\u2026' (5,012 characters): "
+            "an integer of 5,000 digits is too long (at most 1,000 digits)"
+        ],
+    ),
+    (
+        ["solver.step=" + "[" * 5000],
+        ["--set: bad override 'solver.step=" + "[" * 68 + "\u2026' (5,012 characters): nested deeper than 200 levels"],
+    ),
+    (
+        ["solver.step=" + "[" * 300 + "]" * 300],
+        [
+            "--set: bad override 'solver.step=" + "[" * 68 + "\u2026' (612 "
+            "characters): solver.step[0][0][0][0]: nested deeper than 200 levels"
+        ],
+    ),
+    (
+        ["points[b].mass=2001-12-14"],
+        [
+            "--set: bad override 'points[b].mass=2001-12-14': '2001-12-14' is a date (a YAML "
+            "timestamp), not a number: fydik reads no dates; quote it if it is text"
+        ],
+    ),
+    (
+        ["points[b].x=1:30"],
+        [
+            "--set: bad override 'points[b].x=1:30': '1:30' is a base-60 number in YAML 1.1 (90): "
+            "write the number itself, or quote it if it is text"
+        ],
+    ),
+    (
+        ["name=off"],
+        [
+            "--set: bad override 'name=off': 'off' is false in YAML 1.1 but text in YAML 1.2: write false, or "
+            "quote it if it is text"
+        ],
+    ),
+    (
+        ['name="t\\0"'],
+        [
+            "--set: bad override 'name=\"t\\0\"': the text contains U+0000 (NUL), which YAML text may "
+            "not contain, not even as an escape"
+        ],
+    ),
+    (
+        ["name=t\udcff"],
+        ["--set: bad override 'name=t\\udcff': the value contains the byte 0xff, which is not UTF-8"],
+    ),  # printed as Python prints what it cannot encode
+    (
+        ["solver={step: 1, step: 2}"],
+        ["--set: bad override 'solver={step: 1, step: 2}': solver.step: duplicate key 'step'"],
+    ),
+    (
+        [
+            "solver="
+            + "["
+            + ", ".join(
+                ["&a0 [" + ", ".join(["lol"] * 10) + "]"]
+                + [f"&a{n} [" + ", ".join([f"*a{n - 1}"] * 10) + "]" for n in range(1, 9)]
+            )
+            + "]"
+        ],
+        [
+            "--set: bad override 'solver=[&a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol], &a1 [*a0, *a0, *\u2026' "  # noqa: E501
+            "(511 characters): solver[5][7]: aliases add more than 1,000,000 values to those written in the file "
+            "(exponential aliases?)"
+        ],
+    ),
 ]
 
 
@@ -424,6 +561,7 @@ def _set_params():
     def shown(overrides):
         text = " ".join(overrides)
         return text if len(text) <= 40 else f"{text[:40]}...({len(text)} characters)"
+
     return [pytest.param(o, e, id=shown(o)) for o, e in SET_CASES]
 
 
@@ -442,8 +580,18 @@ def test_the_override_base_is_valid(valid_file, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, stdout, stderr = validate_in_process(["validate", str(valid_file)])
     assert code == 0, stderr
-    code, stdout, stderr = validate_in_process(["validate", str(valid_file), "--set", "solver.step=0.005",
-                                                "--set", "points[b].x=2", "--set", "points[1].velocity=[0, 1]"])
+    code, stdout, stderr = validate_in_process(
+        [
+            "validate",
+            str(valid_file),
+            "--set",
+            "solver.step=0.005",
+            "--set",
+            "points[b].x=2",
+            "--set",
+            "points[1].velocity=[0, 1]",
+        ]
+    )
     assert code == 0, stderr
 
 
@@ -460,11 +608,15 @@ def test_bad_set(overrides, expected, valid_file, tmp_path, monkeypatch):
     assert_no_output(tmp_path)
 
 
-@pytest.mark.parametrize("overrides, expected", [SET_CASES[0], SET_CASES[4], SET_CASES[10], SET_CASES[16]],
-                         ids=["unknown-id", "bad-path", "bad-value", "undeclared-parameter"])
+@pytest.mark.parametrize(
+    "overrides, expected",
+    [SET_CASES[0], SET_CASES[4], SET_CASES[10], SET_CASES[16]],
+    ids=["unknown-id", "bad-path", "bad-value", "undeclared-parameter"],
+)
 def test_bad_set_run(overrides, expected, valid_file, tmp_path):
-    code, stdout, stderr, _ = run_cli(["run", str(valid_file), "-o", str(tmp_path / "out.nc"),
-                                       *_set_args(overrides)], tmp_path)
+    code, stdout, stderr, _ = run_cli(
+        ["run", str(valid_file), "-o", str(tmp_path / "out.nc"), *_set_args(overrides)], tmp_path
+    )
     assert_rejected(code, stdout, stderr, expected)
     assert_no_output(tmp_path)
 
@@ -473,8 +625,14 @@ def test_set_limits_through_the_command(valid_file, tmp_path):
     """A --set alias bomb ran for more than 90 s and thousands of brackets were a
     RecursionError traceback; bytes that are not UTF-8 on a command line reach Python as lone
     surrogates. As a user runs them: exit code 2, a bounded CPU time."""
-    bomb = "solver=[" + ", ".join(["&a0 [" + ", ".join(["lol"] * 9) + "]"] + [
-        f"&a{n} [" + ", ".join([f"*a{n - 1}"] * 9) + "]" for n in range(1, 10)]) + "]"
+    bomb = (
+        "solver=["
+        + ", ".join(
+            ["&a0 [" + ", ".join(["lol"] * 9) + "]"]
+            + [f"&a{n} [" + ", ".join([f"*a{n - 1}"] * 9) + "]" for n in range(1, 10)]
+        )
+        + "]"
+    )
     for item in (bomb, "solver.step=" + "[" * 100_000, os.fsencode("name=t\udcff")):
         code, stdout, stderr, cpu = run_cli(["validate", str(valid_file), "--set", item], tmp_path)
         shown = os.fsdecode(item)[:40]
@@ -498,10 +656,21 @@ def test_set_adds_keys_the_format_knows_and_addresses_items_by_id_name_or_index(
     are found by id, by name (generators, metrics) or by index; a declared parameter changes."""
     from fydik_cli import load_text
 
-    text = VALID + ("generators:\n  - {type: beam, name: b1, start: [0, 1], end: [1, 1], segments: 2, EA: 10, "
-                    "EI: 1, mass_per_length: 1}\n")
-    loaded = load_text(text, ["solver.method=verlet", "damping.c=0.5", "points[b].velocity[1]=0.2",
-                              "generators[b1].segments=4", "generators[0].EI=2", "parameters.k=20"])
+    text = VALID + (
+        "generators:\n  - {type: beam, name: b1, start: [0, 1], end: [1, 1], segments: 2, EA: 10, "
+        "EI: 1, mass_per_length: 1}\n"
+    )
+    loaded = load_text(
+        text,
+        [
+            "solver.method=verlet",
+            "damping.c=0.5",
+            "points[b].velocity[1]=0.2",
+            "generators[b1].segments=4",
+            "generators[0].EI=2",
+            "parameters.k=20",
+        ],
+    )
     sc = loaded.scenario
     assert sc.solver.method == "verlet" and sc.damping.c == 0.5 and sc.points[1].velocity == [0.0, 0.2]
     assert loaded.parameters == {"k": 20.0} and sc.springs[0].function.k == 20.0
@@ -518,6 +687,7 @@ def test_set_unknown_new_key_names_no_file_line(valid_file, tmp_path, monkeypatc
 
 
 # --- a union's errors are those of the member the input was meant for ------------------------
+
 
 def test_union_errors_name_the_member_meant():
     """pydantic reports every member of a union (issue 13.21: `checkpoint: {every_steps: 0}`
@@ -554,15 +724,18 @@ def test_union_errors_name_the_member_meant():
 
 # --- YAML merge keys are not duplicates -------------------------------------------------
 
+
 def test_merge_key_override_is_not_a_duplicate(tmp_path, monkeypatch):
     path = tmp_path / "merge.yaml"
-    path.write_text(textwrap.dedent("""\
+    path.write_text(
+        textwrap.dedent("""\
         name: t
         points:
           - &base {id: a, x: 0, y: 0, mass: 1}
           - {<<: *base, id: b, x: 1}
         solver: {step: 0.01, end_time: 0.1}
-        """))
+        """)
+    )
     monkeypatch.chdir(tmp_path)
     code, stdout, stderr = validate_in_process(["validate", str(path)])
     assert code == 0, stderr
@@ -570,26 +743,30 @@ def test_merge_key_override_is_not_a_duplicate(tmp_path, monkeypatch):
 
 # --- fydik_cli.expressions --------------------------------------------------------------
 
-@pytest.mark.parametrize("text, parameters, value", [
-    ("1", {}, 1.0),
-    ("2 * k + 1", {"k": 3.0}, 7.0),
-    ("(1 + 2) * 3", {}, 9.0),
-    ("-k", {"k": 2.0}, -2.0),
-    ("+k", {"k": 2.0}, 2.0),
-    ("2 ** 3", {}, 8.0),
-    ("2 ** -1", {}, 0.5),
-    ("EA / l", {"EA": 10.0, "l": 4.0}, 2.5),
-    ("1e-3", {}, 1e-3),
-    ("sqrt(16)", {}, 4.0),
-    ("abs(-2)", {}, 2.0),
-    ("min(3, 1, 2) + max(3, 1, 2)", {}, 4.0),
-    ("atan2(1, 1) * 4", {}, 3.141592653589793),
-    ("2 * pi", {}, 6.283185307179586),
-    ("log(e)", {}, 1.0),
-    ("exp(0) + sin(0) + cos(0) + tan(0) + asin(0) + acos(1) + atan(0)", {}, 2.0),
-    ("  k  ", {"k": 5.0}, 5.0),
-    ("10 ** 400 / 10 ** 399", {}, None),  # either 10 or 'too large', never a traceback
-])
+
+@pytest.mark.parametrize(
+    "text, parameters, value",
+    [
+        ("1", {}, 1.0),
+        ("2 * k + 1", {"k": 3.0}, 7.0),
+        ("(1 + 2) * 3", {}, 9.0),
+        ("-k", {"k": 2.0}, -2.0),
+        ("+k", {"k": 2.0}, 2.0),
+        ("2 ** 3", {}, 8.0),
+        ("2 ** -1", {}, 0.5),
+        ("EA / l", {"EA": 10.0, "l": 4.0}, 2.5),
+        ("1e-3", {}, 1e-3),
+        ("sqrt(16)", {}, 4.0),
+        ("abs(-2)", {}, 2.0),
+        ("min(3, 1, 2) + max(3, 1, 2)", {}, 4.0),
+        ("atan2(1, 1) * 4", {}, 3.141592653589793),
+        ("2 * pi", {}, 6.283185307179586),
+        ("log(e)", {}, 1.0),
+        ("exp(0) + sin(0) + cos(0) + tan(0) + asin(0) + acos(1) + atan(0)", {}, 2.0),
+        ("  k  ", {"k": 5.0}, 5.0),
+        ("10 ** 400 / 10 ** 399", {}, None),  # either 10 or 'too large', never a traceback
+    ],
+)
 def test_expression_values(text, parameters, value):
     if value is None:
         try:
@@ -602,41 +779,78 @@ def test_expression_values(text, parameters, value):
     assert result == pytest.approx(value, rel=1e-15)
 
 
-ALLOWED = ("(allowed: numbers, names, + - * / **, parentheses and the functions "
-           "sqrt, sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)")
+ALLOWED = (
+    "(allowed: numbers, names, + - * / **, parentheses and the functions "
+    "sqrt, sin, cos, tan, asin, acos, atan, atan2, exp, log, abs, min, max)"
+)
 
 
-@pytest.mark.parametrize("text", [
-    "__import__('os').system('true')", "math.pi", "k.real", "(1).__class__", "().__class__.__bases__",
-    "lambda: 1", "(lambda: 1)()", "[i for i in (1, 2)]", "{i for i in (1, 2)}", "{i: i for i in (1, 2)}",
-    "(i for i in (1, 2))", "max(i for i in (1, 2))", "k[0]", "[1, 2]", "(1, 2)", "{1: 2}", "k > 1",
-    "k == 1", "k and 1", "not k", "k if k else 1", "sqrt(x=4)", "max(*k)", "k // 2", "k % 2", "k @ k",
-    "k << 1", "k | 1", "~k", "f'{k}'", "sqrt(4)(1)",
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "__import__('os').system('true')",
+        "math.pi",
+        "k.real",
+        "(1).__class__",
+        "().__class__.__bases__",
+        "lambda: 1",
+        "(lambda: 1)()",
+        "[i for i in (1, 2)]",
+        "{i for i in (1, 2)}",
+        "{i: i for i in (1, 2)}",
+        "(i for i in (1, 2))",
+        "max(i for i in (1, 2))",
+        "k[0]",
+        "[1, 2]",
+        "(1, 2)",
+        "{1: 2}",
+        "k > 1",
+        "k == 1",
+        "k and 1",
+        "not k",
+        "k if k else 1",
+        "sqrt(x=4)",
+        "max(*k)",
+        "k // 2",
+        "k % 2",
+        "k @ k",
+        "k << 1",
+        "k | 1",
+        "~k",
+        "f'{k}'",
+        "sqrt(4)(1)",
+    ],
+)
 def test_forbidden_syntax(text):
     with pytest.raises(ExpressionError, match=r"^forbidden syntax '.*' \(allowed: ") as info:
         evaluate(text, {"k": 2.0})
     assert str(info.value).endswith(ALLOWED)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("__import__('os')", "unknown function '__import__' (allowed: sqrt, sin, cos, tan, asin, acos, atan, atan2, "
-                         "exp, log, abs, min, max)"),
-    ("eval('1')", "unknown function 'eval' (allowed: "),
-    ("open('x')", "unknown function 'open' (allowed: "),
-    ("sum((1, 2))", "unknown function 'sum' (allowed: "),
-    ("'abc'", "only numbers are allowed, not 'abc'"),
-    ("True", "only numbers are allowed, not True"),
-    ("None", "only numbers are allowed, not None"),
-    ("1j", "only numbers are allowed, not 1j"),
-    ("b'x'", "only numbers are allowed, not b'x'"),
-    ("1 +", "'1 +' is not a valid expression"),
-    ("", "'' is not a valid expression"),
-    ("k; 1", "'k; 1' is not a valid expression"),
-    ("import os", "'import os' is not a valid expression"),
-    ("a := 1", "'a := 1' is not a valid expression"),
-    ("+".join(["1"] * 501), "expression longer than 1000 characters"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (
+            "__import__('os')",
+            "unknown function '__import__' (allowed: sqrt, sin, cos, tan, asin, acos, atan, atan2, "
+            "exp, log, abs, min, max)",
+        ),
+        ("eval('1')", "unknown function 'eval' (allowed: "),
+        ("open('x')", "unknown function 'open' (allowed: "),
+        ("sum((1, 2))", "unknown function 'sum' (allowed: "),
+        ("'abc'", "only numbers are allowed, not 'abc'"),
+        ("True", "only numbers are allowed, not True"),
+        ("None", "only numbers are allowed, not None"),
+        ("1j", "only numbers are allowed, not 1j"),
+        ("b'x'", "only numbers are allowed, not b'x'"),
+        ("1 +", "'1 +' is not a valid expression"),
+        ("", "'' is not a valid expression"),
+        ("k; 1", "'k; 1' is not a valid expression"),
+        ("import os", "'import os' is not a valid expression"),
+        ("a := 1", "'a := 1' is not a valid expression"),
+        ("+".join(["1"] * 501), "expression longer than 1000 characters"),
+    ],
+)
 def test_rejected_expressions(text, message):
     with pytest.raises(ExpressionError) as info:
         evaluate(text, {"k": 2.0})
@@ -645,8 +859,11 @@ def test_rejected_expressions(text, message):
 
 def test_import_is_never_executed(tmp_path):
     marker = tmp_path / "pwned"
-    for text in (f"__import__('os').system('touch {marker}')", f"__import__('pathlib').Path('{marker}').touch()",
-                 f"open('{marker}', 'w')"):
+    for text in (
+        f"__import__('os').system('touch {marker}')",
+        f"__import__('pathlib').Path('{marker}').touch()",
+        f"open('{marker}', 'w')",
+    ):
         for parameters in ({}, {"os": 1.0, "pathlib": 1.0}):
             with pytest.raises(ExpressionError):
                 evaluate(text, parameters)
@@ -669,18 +886,21 @@ def test_names_in():
         names_in("1 +")
 
 
-@pytest.mark.parametrize("text, message", [
-    ("1 / 0", "division by zero in '1 / 0'"),
-    ("1 / (k - k)", "division by zero in '1 / (k - k)'"),
-    ("0 ** -1", "division by zero in '0 ** -1'"),
-    ("sqrt(-1)", "cannot evaluate 'sqrt(-1)': math domain error"),
-    ("log(0)", "cannot evaluate 'log(0)': math domain error"),
-    ("max()", "cannot evaluate 'max()': "),
-    ("sqrt(1, 2)", "cannot evaluate 'sqrt(1, 2)': "),
-    ("(-8) ** 0.5", "'(-8) ** 0.5' is not a real number"),
-    ("1e308 * 10", "'1e308 * 10' evaluates to inf, not a finite number"),
-    ("1e308 * 10 - 1e308 * 10", "'1e308 * 10 - 1e308 * 10' evaluates to nan, not a finite number"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("1 / 0", "division by zero in '1 / 0'"),
+        ("1 / (k - k)", "division by zero in '1 / (k - k)'"),
+        ("0 ** -1", "division by zero in '0 ** -1'"),
+        ("sqrt(-1)", "cannot evaluate 'sqrt(-1)': math domain error"),
+        ("log(0)", "cannot evaluate 'log(0)': math domain error"),
+        ("max()", "cannot evaluate 'max()': "),
+        ("sqrt(1, 2)", "cannot evaluate 'sqrt(1, 2)': "),
+        ("(-8) ** 0.5", "'(-8) ** 0.5' is not a real number"),
+        ("1e308 * 10", "'1e308 * 10' evaluates to inf, not a finite number"),
+        ("1e308 * 10 - 1e308 * 10", "'1e308 * 10 - 1e308 * 10' evaluates to nan, not a finite number"),
+    ],
+)
 def test_math_errors(text, message):
     with pytest.raises(ExpressionError) as info:
         evaluate(text, {"k": 2.0})
@@ -712,9 +932,11 @@ def test_integer_overflow_is_an_expression_error(text):
 
 
 def test_power_tower_fails_fast(tmp_path):
-    code = ("from fydik_cli.expressions import evaluate, ExpressionError\n"
-            "try:\n    evaluate('((2 ** 10000) ** 10000) ** 10000', {})\n"
-            "except ExpressionError as exc:\n    print(exc)\n")
+    code = (
+        "from fydik_cli.expressions import evaluate, ExpressionError\n"
+        "try:\n    evaluate('((2 ** 10000) ** 10000) ** 10000', {})\n"
+        "except ExpressionError as exc:\n    print(exc)\n"
+    )
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     done, cpu = cpu_of_child([sys.executable, "-c", code], env=env, text=True, timeout=SUBPROCESS_TIMEOUT)
     assert done.returncode == 0 and "result too large" in done.stdout, done.stderr
@@ -733,35 +955,42 @@ def test_parentheses_nesting_is_an_expression_error():
 
 # --- fydik_cli.scenario.parse_path ------------------------------------------------------
 
-@pytest.mark.parametrize("text, parts", [
-    ("solver.step", ["solver", "step"]),
-    ("parameters.EI", ["parameters", "EI"]),
-    ("points[0].x", ["points", 0, "x"]),
-    ("points[-1].x", ["points", -1, "x"]),
-    ("points[c].velocity[1]", ["points", ("id", "c"), "velocity", 1]),
-    ("springs[s1-s2].points[0]", ["springs", ("id", "s1-s2"), "points", 0]),
-    ("points['a b'].x", ["points", ("id", "a b"), "x"]),
-    ('points["c"]', ["points", ("id", "c")]),
-    ("points[ 3 ]", ["points", 3]),
-    ("points[3.5]", ["points", ("id", "3.5")]),
-    ("output", ["output"]),
-])
+
+@pytest.mark.parametrize(
+    "text, parts",
+    [
+        ("solver.step", ["solver", "step"]),
+        ("parameters.EI", ["parameters", "EI"]),
+        ("points[0].x", ["points", 0, "x"]),
+        ("points[-1].x", ["points", -1, "x"]),
+        ("points[c].velocity[1]", ["points", ("id", "c"), "velocity", 1]),
+        ("springs[s1-s2].points[0]", ["springs", ("id", "s1-s2"), "points", 0]),
+        ("points['a b'].x", ["points", ("id", "a b"), "x"]),
+        ('points["c"]', ["points", ("id", "c")]),
+        ("points[ 3 ]", ["points", 3]),
+        ("points[3.5]", ["points", ("id", "3.5")]),
+        ("output", ["output"]),
+    ],
+)
 def test_parse_path(text, parts):
     assert parse_path(text) == parts
 
 
-@pytest.mark.parametrize("text, message", [
-    ("", "'' must start with a key name"),
-    ("[0].x", "'[0].x' must start with a key name"),
-    ("solver..step", "cannot read 'solver..step' at character 7"),
-    ("solver.", "cannot read 'solver.' at character 7"),
-    ("points[", "cannot read 'points[' at character 7"),
-    ("points[]", "cannot read 'points[]' at character 7"),
-    ("points[b.x", "cannot read 'points[b.x' at character 7"),
-    ("1abc", "cannot read '1abc' at character 1"),
-    ("sol-ver", "cannot read 'sol-ver' at character 4"),
-    ("x]", "cannot read 'x]' at character 2"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("", "'' must start with a key name"),
+        ("[0].x", "'[0].x' must start with a key name"),
+        ("solver..step", "cannot read 'solver..step' at character 7"),
+        ("solver.", "cannot read 'solver.' at character 7"),
+        ("points[", "cannot read 'points[' at character 7"),
+        ("points[]", "cannot read 'points[]' at character 7"),
+        ("points[b.x", "cannot read 'points[b.x' at character 7"),
+        ("1abc", "cannot read '1abc' at character 1"),
+        ("sol-ver", "cannot read 'sol-ver' at character 4"),
+        ("x]", "cannot read 'x]' at character 2"),
+    ],
+)
 def test_parse_path_errors(text, message):
     with pytest.raises(ValueError) as info:
         parse_path(text)
@@ -795,37 +1024,63 @@ def limits_rejected(folder: Path, text: str, expected: list[str], overrides=(), 
 
 @pytest.mark.parametrize("value", ["1e-320", "5e-324", "2.2e-308"])
 def test_a_subnormal_mass_is_refused(value, tmp_path):
-    limits_rejected(tmp_path, LIMITS_BASE.replace("mass: 1, velocity", f"mass: {value}, velocity"),
-                    [f"points[1].mass (line 4): must be at least 2.2e-308 kg, the least normal float (below it "
-                     f"1/mass overflows: choose units in which the masses are ordinary numbers), got {float(value)!r}"])
+    limits_rejected(
+        tmp_path,
+        LIMITS_BASE.replace("mass: 1, velocity", f"mass: {value}, velocity"),
+        [
+            f"points[1].mass (line 4): must be at least 2.2e-308 kg, the least normal float (below it "
+            f"1/mass overflows: choose units in which the masses are ordinary numbers), got {float(value)!r}"
+        ],
+    )
 
 
 def test_a_subnormal_mass_in_a_table_or_from_a_generator_is_refused(tmp_path):
-    limits_rejected(tmp_path, LIMITS_BASE.replace("  - {id: mass, x: 1, y: 0, mass: 1, velocity: [0.1, 0]}",
-                                                  "  - {table: p.csv}"),
-                    ["points[1] (line 4): p.csv row 2 (line 3), column mass: must be at least 2.2e-308 kg, the least "
-                     "normal float (below it 1/mass overflows: choose units in which the masses are ordinary "
-                     "numbers), got 9.99989e-321"],  # 1e-320 as a (subnormal) float
-                    files={"p.csv": "id,x,y,mass\nmass,1,0,1\nlight,2,0,1e-320\n"})
-    beam = ("name: b\ngenerators:\n  - {type: beam, name: b, start: [0, 0], end: [1, 0], segments: 4, EA: 1, "
-            "EI: 1, mass_per_length: 1e-310, supports: {start: clamped}}\nsolver: {step: 0.01, end_time: 1}\n")
-    limits_rejected(tmp_path, beam, ["generators[0] (line 3): the mass of point 'b.0' must be at least 2.2e-308 kg, "
-                                     "the least normal float (below it 1/mass overflows: choose units in which the "
-                                     "masses are ordinary numbers), got 1.2500000000003e-311"])
+    limits_rejected(
+        tmp_path,
+        LIMITS_BASE.replace("  - {id: mass, x: 1, y: 0, mass: 1, velocity: [0.1, 0]}", "  - {table: p.csv}"),
+        [
+            "points[1] (line 4): p.csv row 2 (line 3), column mass: must be at least 2.2e-308 kg, the least "
+            "normal float (below it 1/mass overflows: choose units in which the masses are ordinary "
+            "numbers), got 9.99989e-321"
+        ],  # 1e-320 as a (subnormal) float
+        files={"p.csv": "id,x,y,mass\nmass,1,0,1\nlight,2,0,1e-320\n"},
+    )
+    beam = (
+        "name: b\ngenerators:\n  - {type: beam, name: b, start: [0, 0], end: [1, 0], segments: 4, EA: 1, "
+        "EI: 1, mass_per_length: 1e-310, supports: {start: clamped}}\nsolver: {step: 0.01, end_time: 1}\n"
+    )
+    limits_rejected(
+        tmp_path,
+        beam,
+        [
+            "generators[0] (line 3): the mass of point 'b.0' must be at least 2.2e-308 kg, "
+            "the least normal float (below it 1/mass overflows: choose units in which the "
+            "masses are ordinary numbers), got 1.2500000000003e-311"
+        ],
+    )
 
 
 def test_masses_whose_ratio_is_beyond_the_floats_are_refused(tmp_path):
-    limits_rejected(tmp_path, LIMITS_BASE.replace("mass: 1, fixed", "mass: 1e10, fixed")
-                    .replace("mass: 1, velocity", "mass: 1e-300, velocity"),
-                    ["points[1].mass (line 4): point 'mass' has mass 1e-300 kg and point 'wall' (points[0]) 1e+10 kg: "
-                     "their ratio is beyond the floats (> 1.8e308); choose units in which the masses are ordinary "
-                     "numbers"])
+    limits_rejected(
+        tmp_path,
+        LIMITS_BASE.replace("mass: 1, fixed", "mass: 1e10, fixed").replace(
+            "mass: 1, velocity", "mass: 1e-300, velocity"
+        ),
+        [
+            "points[1].mass (line 4): point 'mass' has mass 1e-300 kg and point 'wall' (points[0]) 1e+10 kg: "
+            "their ratio is beyond the floats (> 1.8e308); choose units in which the masses are ordinary "
+            "numbers"
+        ],
+    )
 
 
 def test_extreme_but_normal_masses_and_stiffnesses_validate(tmp_path):
     """1e-300 kg on 1e300 N/m: omega = 1e300 rad/s, stable step ~2.8e-300 s, told as such."""
-    (tmp_path / "s.yaml").write_text(LIMITS_BASE.replace("mass: 1, velocity", "mass: 1e-300, velocity")
-                                     .replace("mass: 1, fixed", "mass: 1e-300, fixed").replace("k: 100", "k: 1e300"))
+    (tmp_path / "s.yaml").write_text(
+        LIMITS_BASE.replace("mass: 1, velocity", "mass: 1e-300, velocity")
+        .replace("mass: 1, fixed", "mass: 1e-300, fixed")
+        .replace("k: 100", "k: 1e300")
+    )
     code, stdout, stderr, _ = run_cli(["validate", "s.yaml"], tmp_path)
     assert code == 0 and "Traceback" not in stderr and "warning" not in stderr.lower(), stderr
     found = re.search(r"stable step h <= (\S+) s for rk4 \(highest frequency <= (\S+) rad/s", stdout)
@@ -834,22 +1089,30 @@ def test_extreme_but_normal_masses_and_stiffnesses_validate(tmp_path):
     assert 2.81e-300 < step <= 2 * 2**0.5 / 1e300 and 1e300 <= omega <= 1.001e300  # printed toward safety
 
 
-TOO_MANY_STEPS = ("solver.step (line 7): end_time / step = {ratio} steps, more than 2^53 = 9e+15: beyond it the "
-                  "steps' times cannot be told apart in float64 (and no run could take them: 10^15 steps take years); "
-                  "raise solver.step or lower solver.end_time")
+TOO_MANY_STEPS = (
+    "solver.step (line 7): end_time / step = {ratio} steps, more than 2^53 = 9e+15: beyond it the "
+    "steps' times cannot be told apart in float64 (and no run could take them: 10^15 steps take years); "
+    "raise solver.step or lower solver.end_time"
+)
 
 
-@pytest.mark.parametrize("solver, ratio", [
-    ("{method: rk4, step: 0.01, end_time: 1.0e+300}", "1e+302"),
-    ("{method: rk4, step: 1.0e-300, end_time: 1}", "1e+300"),
-    ("{method: dopri5, step: 1.0e-300, end_time: 1}", "1e+300"),
-    ("{method: verlet, step: 5.0e-324, end_time: 1.0e+300}", "inf"),
-    ("{method: rk4, step: 1, end_time: 36028797018963968}", "3.6e+16"),  # 2^55
-])
+@pytest.mark.parametrize(
+    "solver, ratio",
+    [
+        ("{method: rk4, step: 0.01, end_time: 1.0e+300}", "1e+302"),
+        ("{method: rk4, step: 1.0e-300, end_time: 1}", "1e+300"),
+        ("{method: dopri5, step: 1.0e-300, end_time: 1}", "1e+300"),
+        ("{method: verlet, step: 5.0e-324, end_time: 1.0e+300}", "inf"),
+        ("{method: rk4, step: 1, end_time: 36028797018963968}", "3.6e+16"),  # 2^55
+    ],
+)
 def test_more_steps_than_the_engine_counts_are_refused(solver, ratio, tmp_path):
     """Was valid for `validate` and a numba TypingError at run time."""
-    limits_rejected(tmp_path, LIMITS_BASE.replace("{method: rk4, step: 0.01, end_time: 1}", solver),
-                    [TOO_MANY_STEPS.format(ratio=ratio)])
+    limits_rejected(
+        tmp_path,
+        LIMITS_BASE.replace("{method: rk4, step: 0.01, end_time: 1}", solver),
+        [TOO_MANY_STEPS.format(ratio=ratio)],
+    )
 
 
 @pytest.mark.parametrize("output", ["{every: 100000000000000000000000000}", "{dt: 1.0e+300}", "{dt: 1.0e+308}"])
@@ -871,14 +1134,22 @@ def test_a_run_of_years_is_warned_about_by_validate_and_before_run(tmp_path):
     code, stdout, stderr, _ = run_cli(["validate", "s.yaml"], tmp_path)
     assert code == 0, stderr
     warning = [line for line in stderr.splitlines() if line.startswith("warning: ")]
-    assert len(warning) == 1 and warning[0].startswith("warning: end_time / step = 1e+14 steps (4e+14 force "
-                                                       "evaluations of about "), stderr
-    assert re.search(r"the run would take about [\d.]+ years on one thread; check solver.step \(1e-14 s\) and "
-                     r"solver.end_time \(1 s\)$", warning[0]), warning[0]
+    assert len(warning) == 1 and warning[0].startswith(
+        "warning: end_time / step = 1e+14 steps (4e+14 force evaluations of about "
+    ), stderr
+    assert re.search(
+        r"the run would take about [\d.]+ years on one thread; check solver.step \(1e-14 s\) and "
+        r"solver.end_time \(1 s\)$",
+        warning[0],
+    ), warning[0]
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
-    process = subprocess.Popen([sys.executable, "-m", "fydik_cli", "run", "s.yaml", "-o", "out.nc", "-q",
-                                "--checkpoint-every", "off"], cwd=tmp_path, env=env, stderr=subprocess.PIPE,
-                               text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "fydik_cli", "run", "s.yaml", "-o", "out.nc", "-q", "--checkpoint-every", "off"],
+        cwd=tmp_path,
+        env=env,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     import threading
 
     deadline = threading.Timer(SUBPROCESS_TIMEOUT, process.kill)  # a real hang only

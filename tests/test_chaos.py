@@ -1,5 +1,6 @@
 """Sensitive dependence on initial conditions (scenarios/double_pendulum.yaml): two runs
 1e-9 rad apart stay together at first and then diverge exponentially."""
+
 from __future__ import annotations
 
 import sys

@@ -2,6 +2,7 @@
 (SIGTERM) at a random point resumes to the same file, bit for bit, as an uninterrupted
 run; what cannot resume says why; failures to write keep the partial file and the
 checkpoint."""
+
 from __future__ import annotations
 
 import errno
@@ -45,8 +46,11 @@ solver: {method: rk4, step: 1.0e-3, end_time: 20}
 output: {every: 20}
 """
 EVERY = "200"
-TRIALS = {"SIGKILL": ["rk4", "verlet", "dopri5"], "SIGINT": ["rk4", "dopri5", "verlet"],
-          "SIGTERM": ["rk4", "verlet", "dopri5"]}
+TRIALS = {
+    "SIGKILL": ["rk4", "verlet", "dopri5"],
+    "SIGINT": ["rk4", "dopri5", "verlet"],
+    "SIGTERM": ["rk4", "verlet", "dopri5"],
+}
 SEED = int(os.environ.get("FYDIK_KILL_SEED", random.SystemRandom().randrange(1 << 20)))
 OUTCOMES: dict[str, list[str]] = {}
 
@@ -63,6 +67,7 @@ def references(tmp_path_factory):
         if method not in made:
             made[method] = run(fydik.load_text(_text(method)), folder / f"{method}.nc").path
         return made[method]
+
     return get
 
 
@@ -107,8 +112,9 @@ def _equal(resumed: Path, reference: Path, was_resumed: bool = True) -> bool:
 
 
 def _resume(scenario: Path, target: Path, *extra: str):
-    return cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", EVERY, "--resume",
-                            *extra])
+    return cli.invoke(
+        app, ["run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", EVERY, "--resume", *extra]
+    )
 
 
 @pytest.mark.parametrize("signame", list(TRIALS))
@@ -124,10 +130,24 @@ def test_stop_at_a_random_point_and_resume_bit_for_bit(tmp_path, references, sig
         reference = references(method)
         partial, saved = partial_path(target), ck.default_path(target)
         window = 1.0
-        for attempt in range(4):  # a run that finished before the signal is no trial: again, sooner
-            process = subprocess.Popen([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(target),
-                                        "-q", "--checkpoint-every", EVERY], stdout=subprocess.PIPE,
-                                       stderr=subprocess.PIPE, text=True)
+        for _attempt in range(4):  # a run that finished before the signal is no trial: again, sooner
+            process = subprocess.Popen(
+                [
+                    sys.executable,
+                    "-m",
+                    "fydik_cli",
+                    "run",
+                    str(scenario),
+                    "-o",
+                    str(target),
+                    "-q",
+                    "--checkpoint-every",
+                    EVERY,
+                ],
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                text=True,
+            )
             deadline = time.monotonic() + 120
             while not saved.exists() and process.poll() is None and time.monotonic() < deadline:
                 time.sleep(0.005)
@@ -181,6 +201,7 @@ def test_partial_with_more_frames_than_the_checkpoint(tmp_path, references):
         def progress(t, step):
             if step >= step_limit:
                 raise KeyboardInterrupt
+
         return progress
 
     with pytest.raises(Interrupted) as first:
@@ -225,8 +246,12 @@ def test_snapshot_and_restore(tmp_path):
 def test_changed_scenario_is_refused_unless_forced(tmp_path):
     scenario, target = _scenario(tmp_path), tmp_path / "chain.nc"
     with pytest.raises(Interrupted):
-        run(fydik.load_file(scenario), target, progress=_stop_after(3000),
-            checkpoint=ck.settings(fydik.load_file(scenario).scenario.output, target, EVERY))
+        run(
+            fydik.load_file(scenario),
+            target,
+            progress=_stop_after(3000),
+            checkpoint=ck.settings(fydik.load_file(scenario).scenario.output, target, EVERY),
+        )
     refused = _resume(scenario, target, "--set", "solver.end_time=21", "--set", "gravity=[0, -2]")
     assert refused.exit_code == 1
     assert "the scenario changed since the checkpoint" in refused.output
@@ -247,6 +272,7 @@ def _stop_after(steps):
     def progress(t, step):
         if step >= steps:
             raise KeyboardInterrupt
+
     return progress
 
 
@@ -315,8 +341,18 @@ def test_unwritable_folder(tmp_path, oscillator_text):
     try:
         result = cli.invoke(app, ["run", str(scenario), "-o", str(locked / "osc.nc"), "-q"])
         assert result.exit_code == 1 and "permission denied" in result.output and "Traceback" not in result.output
-        result = cli.invoke(app, ["run", str(scenario), "-o", str(tmp_path / "osc.nc"), "-q",
-                                  "--set", f"output.checkpoint={{path: {locked / 'osc.ck.nc'}}}"])
+        result = cli.invoke(
+            app,
+            [
+                "run",
+                str(scenario),
+                "-o",
+                str(tmp_path / "osc.nc"),
+                "-q",
+                "--set",
+                f"output.checkpoint={{path: {locked / 'osc.ck.nc'}}}",
+            ],
+        )
         assert result.exit_code == 1 and "cannot write the checkpoint" in result.output
         assert not (tmp_path / "osc.partial.nc").exists()  # refused before anything ran
     finally:
@@ -359,8 +395,10 @@ def test_sigterm_handler_is_restored(tmp_path, oscillator_text):
 
 def test_fresh_run_discards_an_old_checkpoint(tmp_path):
     scenario, target, saved = _interrupted_run(tmp_path)
-    result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", "off",
-                              "--set", "solver.end_time=0.5"])
+    result = cli.invoke(
+        app,
+        ["run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", "off", "--set", "solver.end_time=0.5"],
+    )
     assert result.exit_code == 0, result.output
     assert "discarding the checkpoint" in result.output and "--resume would have continued it" in result.output
     assert not saved.exists()
@@ -413,18 +451,31 @@ def _notched(method: str, nx: int = 8, ny: int = 4, every: int = 50) -> str:
             extra = ", fixed: [x, y]" if i == 0 else ""
             if i == nx - 1:
                 extra = ", fixed: [y], prescribed: {x: {type: ramp, start: 0, duration: 0.5, amplitude: 0.05}}"
-            points.append(f"  - {{id: p{i}_{j}, x: {0.1 * i}, y: {0.1 * j + 0.0003 * ((i * 7 + j * 3) % 5)}, "
-                          f"mass: 0.01{extra}}}")
+            points.append(
+                f"  - {{id: p{i}_{j}, x: {0.1 * i}, y: {0.1 * j + 0.0003 * ((i * 7 + j * 3) % 5)}, mass: 0.01{extra}}}"
+            )
             if i + 1 < nx:
                 springs.append(f"  - {{points: [p{i}_{j}, p{i + 1}_{j}], function: weak}}")
             if j + 1 < ny:
                 springs.append(f"  - {{points: [p{i}_{j}, p{i}_{j + 1}], function: stiff}}")
             if i + 1 < nx and j + 1 < ny:
                 springs.append(f"  - {{points: [p{i}_{j}, p{i + 1}_{j + 1}], function: weak}}")
-    return "\n".join([
-        "name: notched", "functions:", "  weak: {type: softening, k: 2000, limit: 0.002, fracture_energy: 0.01}",
-        "  stiff: {type: linear, k: 2000}", "points:", *points, "springs:", *springs, "damping: {c: 20}",
-        f"solver: {{method: {method}, step: 2.0e-4, end_time: 0.6}}", f"output: {{every: {every}}}", ""])
+    return "\n".join(
+        [
+            "name: notched",
+            "functions:",
+            "  weak: {type: softening, k: 2000, limit: 0.002, fracture_energy: 0.01}",
+            "  stiff: {type: linear, k: 2000}",
+            "points:",
+            *points,
+            "springs:",
+            *springs,
+            "damping: {c: 20}",
+            f"solver: {{method: {method}, step: 2.0e-4, end_time: 0.6}}",
+            f"output: {{every: {every}}}",
+            "",
+        ]
+    )
 
 
 @pytest.mark.parametrize("method", ["rk4", "dopri5"])
@@ -451,11 +502,16 @@ def test_element_history_and_events_resume_bit_for_bit(tmp_path, method):
 
 # --- a run owns its files ------------------------------------------------------------------
 
+
 def _start(scenario: Path, target: Path, *extra: str, program: str | None = None) -> subprocess.Popen:
     """`fydik run` in a process of its own (`program`: python code that runs the CLI)."""
     head = [sys.executable, "-c", program] if program else [sys.executable, "-m", "fydik_cli"]
-    return subprocess.Popen([*head, "run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", EVERY,
-                             *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [*head, "run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", EVERY, *extra],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def _wait_for(path: Path, process: subprocess.Popen, timeout: float = 120.0):
@@ -477,8 +533,11 @@ def test_a_second_run_to_the_same_files_is_refused(tmp_path, references):
         first.send_signal(signal.SIGSTOP)
         assert first.poll() is None and saved.exists(), "the first run ended before its first checkpoint"
         held = {path: path.read_bytes() for path in (partial, saved)}
-        for extra, output in (([], target), (["--resume"], target),
-                              (["--set", f"output.checkpoint={{path: {saved}}}"], tmp_path / "other.nc")):
+        for extra, output in (
+            ([], target),
+            (["--resume"], target),
+            (["--set", f"output.checkpoint={{path: {saved}}}"], tmp_path / "other.nc"),
+        ):
             second = _start(scenario, output, *extra)
             out, err = second.communicate(timeout=300)
             assert second.returncode == 1, err
@@ -502,7 +561,7 @@ def test_two_runs_started_together_leave_one_complete_result(tmp_path, reference
     runs = [_start(scenario, target), _start(scenario, target, "--set", "gravity=[0, -2]")]
     ended = [process.communicate(timeout=300) for process in runs]
     codes = [process.returncode for process in runs]
-    for code, (out, err) in zip(codes, ended):
+    for code, (_out, err) in zip(codes, ended):
         assert code == 0 or (code == 1 and "is in use by another fydik run" in err), err
         assert "Traceback" not in err
     assert 0 in codes
@@ -536,24 +595,35 @@ def test_checkpoint_path_must_be_the_runs_own(tmp_path, monkeypatch):
     notes = tmp_path / "notes.txt"
     notes.write_text("my notes")
     other = run(fydik.load_text(CHAIN, ["solver.end_time=0.1"]), tmp_path / "other.nc").path  # netCDF, not a checkpoint
-    cases = {notes: "holds a file that is not a fydik checkpoint", other: "holds a file that is not a fydik checkpoint",
-             scenario: "is the scenario file", target: "is the output of the run",
-             partial_path(target): "is the partial output of the run", tmp_path: "is a folder"}
+    cases = {
+        notes: "holds a file that is not a fydik checkpoint",
+        other: "holds a file that is not a fydik checkpoint",
+        scenario: "is the scenario file",
+        target: "is the output of the run",
+        partial_path(target): "is the partial output of the run",
+        tmp_path: "is a folder",
+    }
     before = {path: path.read_bytes() for path in tmp_path.iterdir() if path.is_file()}
     for path, says in cases.items():
-        result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q", "--set",
-                                  f"output.checkpoint={{path: '{path}'}}"])
+        result = cli.invoke(
+            app, ["run", str(scenario), "-o", str(target), "-q", "--set", f"output.checkpoint={{path: '{path}'}}"]
+        )
         assert result.exit_code == 2, result.output
         assert "output.checkpoint.path: " in result.output and says in result.output, result.output
         assert "(set by --set)" in result.output and "Traceback" not in result.output
         assert {p: p.read_bytes() for p in tmp_path.iterdir() if p.is_file()} == before
     # in the file: the key and its line
-    scenario.write_text(CHAIN.replace("output: {every: 20}", "output:\n  every: 20\n  checkpoint:\n"
-                                                             "    path: notes.txt"))
+    scenario.write_text(
+        CHAIN.replace("output: {every: 20}", "output:\n  every: 20\n  checkpoint:\n    path: notes.txt")
+    )
     line = scenario.read_text().splitlines().index("    path: notes.txt") + 1
     result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q"])
-    assert result.exit_code == 2 and f"output.checkpoint.path (line {line}): the checkpoint path notes.txt holds a " \
-                                      "file that is not a fydik checkpoint" in result.output, result.output
+    assert (
+        result.exit_code == 2
+        and f"output.checkpoint.path (line {line}): the checkpoint path notes.txt holds a "
+        "file that is not a fydik checkpoint"
+        in result.output
+    ), result.output
     assert notes.read_text() == "my notes"
 
 
@@ -568,8 +638,11 @@ def test_output_path_must_not_destroy_a_checkpoint(tmp_path):
     notes = tmp_path / "notes.checkpoint.nc"
     notes.write_text("not mine")
     result = cli.invoke(app, ["run", str(scenario), "-o", str(tmp_path / "notes.nc"), "-q"])
-    assert result.exit_code == 2 and f"-o '{tmp_path / 'notes.nc'}': its checkpoint path {notes} holds a file " \
-                                      "that is not a fydik checkpoint" in result.output, result.output
+    assert (
+        result.exit_code == 2
+        and f"-o '{tmp_path / 'notes.nc'}': its checkpoint path {notes} holds a file that is not a fydik checkpoint"
+        in result.output
+    ), result.output
     assert "set output.checkpoint.path" in result.output and notes.read_text() == "not mine"
 
 
@@ -669,6 +742,7 @@ def notched_references(tmp_path_factory):
         if method not in made:
             made[method] = run(fydik.load_text(_notched(method)), folder / f"{method}.nc").path
         return made[method]
+
     return get
 
 
@@ -691,7 +765,7 @@ def test_frames_changed_since_the_checkpoint_are_refused(tmp_path):
     data = bytearray(partial.read_bytes())
     at = data.find(pattern)
     assert at > 0 and data.count(pattern) == 1
-    data[at:at + 64] = np.full(8, 0.5).tobytes()
+    data[at : at + 64] = np.full(8, 0.5).tobytes()
     partial.write_bytes(bytes(data))
     result = _resume(scenario, target)
     assert result.exit_code == 1, result.output
@@ -715,8 +789,10 @@ def test_partial_that_cannot_be_appended_to_is_written_again(tmp_path, monkeypat
     monkeypatch.setattr(NetcdfWriter, "reopen", classmethod(damaged_once))
     result = _resume(scenario, target)
     assert result.exit_code == 0, result.output
-    assert "was damaged after the checkpoint (AttributeError: NetCDF: Can't open HDF5 attribute): written again " \
-           "from its 151 frames up to the checkpoint" in result.output
+    assert (
+        "was damaged after the checkpoint (AttributeError: NetCDF: Can't open HDF5 attribute): written again "
+        "from its 151 frames up to the checkpoint" in result.output
+    )
     _same(target, references("rk4"))
     assert not list(tmp_path.glob(".*.rebuild"))
 
@@ -749,7 +825,7 @@ def _damage(data: bytes, rng: random.Random) -> tuple[bytes, str]:
         for _ in range(8):
             data[rng.randrange(len(data))] ^= rng.randrange(1, 256)
     elif how == "overwrite":
-        data[at:at + 64] = bytes(rng.randrange(256) for _ in range(64))
+        data[at : at + 64] = bytes(rng.randrange(256) for _ in range(64))
     else:
         del data[at:]
     return bytes(data), f"{how} at {at}"
@@ -842,11 +918,13 @@ def small_disk(tmp_path):
 
     def mount(megabytes: int) -> Path:
         subprocess.run(["umount", str(folder)], capture_output=True)
-        done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={megabytes}m", "tmpfs", str(folder)],
-                              capture_output=True, text=True)
+        done = subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", f"size={megabytes}m", "tmpfs", str(folder)], capture_output=True, text=True
+        )
         if done.returncode:
             pytest.skip(f"cannot mount a tmpfs: {done.stderr.strip()}")
         return folder
+
     try:
         yield mount
     finally:
@@ -867,11 +945,15 @@ def test_resume_after_the_disk_filled(small_disk, tmp_path, monkeypatch, fill):
     scenario.write_text(text)
     env = dict(os.environ, FYDIK_TEST_FILL=fill or "none:0")
     program = FILL_DISK if fill else "from fydik_cli.cli import app; app()"
-    for megabytes in ([64] if fill else [18, 20, 24, 28]):  # on its own: the first disk that fills after a checkpoint
+    for megabytes in [64] if fill else [18, 20, 24, 28]:  # on its own: the first disk that fills after a checkpoint
         target = small_disk(megabytes).relative_to(tmp_path) / "notched.nc"
-        process = subprocess.Popen([sys.executable, "-c", program, "run", str(scenario), "-o", str(target), "-q",
-                                    "--checkpoint-every", "100"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                   text=True, env=env)
+        process = subprocess.Popen(
+            [sys.executable, "-c", program, "run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", "100"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+        )
         out, err = process.communicate(timeout=300)
         if ck.default_path(target).exists() or process.returncode == 0:
             break
@@ -925,8 +1007,10 @@ def test_what_a_killed_run_left_does_not_block_a_fresh_run(tmp_path, oscillator_
     assert target.exists() and not partial.exists() and not saved.exists()
     partial.write_text("my own notes")
     result = cli.invoke(app, ["run", str(scenario), "-o", str(target), "-q"])
-    assert result.exit_code == 2 and f"the partial output {partial} exists and is not a netCDF file fydik wrote" \
-        in result.output, result.output
+    assert (
+        result.exit_code == 2
+        and f"the partial output {partial} exists and is not a netCDF file fydik wrote" in result.output
+    ), result.output
     assert partial.read_text() == "my own notes"
 
 
@@ -936,8 +1020,10 @@ def test_partial_held_by_another_program_is_refused(tmp_path, references):
     scenario, target, saved = _interrupted_run(tmp_path)
     with netCDF4.Dataset(partial_path(target), "a"):
         result = _resume(scenario, target)
-    assert result.exit_code == 1 and f"the partial output {partial_path(target)} is in use by another process" \
-        in result.output, result.output
+    assert (
+        result.exit_code == 1
+        and f"the partial output {partial_path(target)} is in use by another process" in result.output
+    ), result.output
     result = _resume(scenario, target)
     assert result.exit_code == 0, result.output
     _same(target, references("rk4"))
@@ -963,8 +1049,13 @@ def test_an_output_name_that_is_not_utf8_is_refused(tmp_path):
     scenario = tmp_path / "osc.yaml"
     scenario.write_text((Path(__file__).resolve().parent.parent / "scenarios" / "oscillator.yaml").read_text())
     name = os.fsdecode(b"a\xffb.nc")
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-q", "-o", name],
-                          capture_output=True, text=True, errors="replace", cwd=tmp_path)
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "run", str(scenario), "-q", "-o", name],
+        capture_output=True,
+        text=True,
+        errors="replace",
+        cwd=tmp_path,
+    )
     assert done.returncode == 2, done.stderr
     assert "holds the byte 0xff, which is not UTF-8" in done.stderr and "Traceback" not in done.stderr
     assert not list(tmp_path.glob("a*"))

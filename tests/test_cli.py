@@ -1,13 +1,14 @@
 """The command line as a user meets it: help, version, validate, run, --set, -o, schema and docs."""
+
 from __future__ import annotations
 
 import json
 import os
 import re
-from pathlib import Path
 import subprocess
 import sys
 import typing
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -63,8 +64,20 @@ def test_run_with_output_override_and_set(tmp_path, oscillator_text, monkeypatch
     path = tmp_path / "osc.yaml"
     path.write_text(oscillator_text)
     out = tmp_path / "custom.nc"
-    result = runner.invoke(app, ["run", str(path), "-o", str(out), "--set", "points[mass].velocity[0]=2.0",
-                                 "--set", "solver.end_time=0.5", "--quiet"])
+    result = runner.invoke(
+        app,
+        [
+            "run",
+            str(path),
+            "-o",
+            str(out),
+            "--set",
+            "points[mass].velocity[0]=2.0",
+            "--set",
+            "solver.end_time=0.5",
+            "--quiet",
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert not (tmp_path / "osc.nc").exists()
     with xr.open_dataset(out, decode_times=False) as ds:
@@ -113,6 +126,7 @@ def test_reference_documents_every_key():
 
 # --- help as printed by the real process ---------------------------------------------
 
+
 def _commands():
     import typer.main
 
@@ -126,14 +140,19 @@ def _squeezed(text: str) -> str:
 
 @pytest.mark.parametrize("name", sorted(_commands()))
 def test_help_of_every_command_shows_its_texts_literally(name):
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", name, "--help"], capture_output=True, text=True,
-                          env={**os.environ, "COLUMNS": "100"})
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", name, "--help"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "100"},
+    )
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith(f"Usage: fydik {name} ")
     shown = _squeezed(done.stdout)
     command = _commands()[name]
-    texts = [command.help] + [param.help for param in command.params
-                              if getattr(param, "help", None) and not getattr(param, "hidden", False)]
+    texts = [command.help] + [
+        param.help for param in command.params if getattr(param, "help", None) and not getattr(param, "hidden", False)
+    ]
     for text in texts:  # brackets ([c], [x, y]) and every other character, as written
         assert _squeezed(text) in shown, (name, text)
 
@@ -145,6 +164,7 @@ def test_set_example_keeps_its_brackets(name):
 
 
 # --- one meaning per flag ------------------------------------------------------------
+
 
 def _options(command):
     return [p for p in command.params if p.param_type_name == "option" and not p.hidden]
@@ -175,8 +195,13 @@ def test_every_command_that_reports_progress_has_quiet():
 def test_hidden_options_are_only_the_deprecated_short_flags():
     from fydik_cli.cli import DEPRECATED_SHORT_FLAGS
 
-    hidden = {(name, flag) for name, command in _commands().items() for p in command.params
-              if p.param_type_name == "option" and p.hidden for flag in p.opts}
+    hidden = {
+        (name, flag)
+        for name, command in _commands().items()
+        for p in command.params
+        if p.param_type_name == "option" and p.hidden
+        for flag in p.opts
+    }
     assert hidden == {(name, flag) for name, flags in DEPRECATED_SHORT_FLAGS.items() for flag in flags}
 
 
@@ -184,8 +209,24 @@ def test_run_short_t_still_sets_threads_with_a_warning(tmp_path, oscillator_text
     path = tmp_path / "osc.yaml"
     path.write_text(oscillator_text)
     out = tmp_path / "osc.nc"
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(path), "-o", str(out), "-q", "-t", "1",
-                           "--set", "solver.end_time=0.05"], capture_output=True, text=True)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "fydik_cli",
+            "run",
+            str(path),
+            "-o",
+            str(out),
+            "-q",
+            "-t",
+            "1",
+            "--set",
+            "solver.end_time=0.05",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 0, done.stderr
     assert "-t for --threads is deprecated" in done.stderr and "use --threads" in done.stderr
     with xr.open_dataset(out, decode_times=False) as ds:
@@ -202,8 +243,9 @@ def made(tmp_path_factory):
     result = folder / "osc.nc"
     assert runner.invoke(app, ["run", str(scenario), "-o", str(result), "-q", *short]).exit_code == 0
     sweep = folder / "osc-sweep"
-    done = runner.invoke(app, ["sweep", str(scenario), "-o", str(sweep), "--grid", "parameters.A=0.1,0.2", "-w", "1",
-                               "-q", *short])
+    done = runner.invoke(
+        app, ["sweep", str(scenario), "-o", str(sweep), "--grid", "parameters.A=0.1,0.2", "-w", "1", "-q", *short]
+    )
     assert done.exit_code == 0, done.output
     return {"scenario": scenario, "result": result, "sweep": sweep, "folder": folder}
 
@@ -213,8 +255,23 @@ QUIET_CASES = {
     "collect": lambda m: (["collect", m["sweep"], "-o", m["folder"] / "all.nc"], "all.nc"),
     "expand": lambda m: (["expand", m["scenario"], "-o", m["folder"] / "expanded.yaml"], "expanded.yaml"),
     "schema": lambda m: (["schema", "-o", m["folder"] / "schema.json"], "schema.json"),
-    "accuracy": lambda m: (["accuracy", m["scenario"], "--methods", "heun", "--levels", "1", "--end-time", "0.01",
-                            "--csv", m["folder"] / "acc.csv", "--plot", m["folder"] / "acc.png"], "acc.csv"),
+    "accuracy": lambda m: (
+        [
+            "accuracy",
+            m["scenario"],
+            "--methods",
+            "heun",
+            "--levels",
+            "1",
+            "--end-time",
+            "0.01",
+            "--csv",
+            m["folder"] / "acc.csv",
+            "--plot",
+            m["folder"] / "acc.png",
+        ],
+        "acc.csv",
+    ),
 }
 
 
@@ -233,15 +290,22 @@ def test_quiet_leaves_standard_error_empty(made, name):
 
 # --- options with a fixed set of values ------------------------------------------------
 
+
 def _choices():
     """(command, option, its values) for every option declared with a fixed set of values."""
     from fydik_cli.plot import BROKEN, COLORS
     from fydik_cli.scenario.sweeps import RandomSamples
 
     sampling = typing.get_args(RandomSamples.model_fields["method"].annotation)
-    return [("schema", "--format", ("json", "markdown")), ("sweep", "--sampling", sampling),
-            ("sweep", "--dask", ("local",)), ("plot", "--color", COLORS), ("animate", "--color", COLORS),
-            ("plot", "--broken", BROKEN), ("animate", "--broken", BROKEN)]
+    return [
+        ("schema", "--format", ("json", "markdown")),
+        ("sweep", "--sampling", sampling),
+        ("sweep", "--dask", ("local",)),
+        ("plot", "--color", COLORS),
+        ("animate", "--color", COLORS),
+        ("plot", "--broken", BROKEN),
+        ("animate", "--broken", BROKEN),
+    ]
 
 
 @pytest.mark.parametrize("name, flag, values", _choices())
@@ -258,13 +322,16 @@ def test_help_and_completion_list_the_choices(name, flag, values):
     assert done.stdout.split() == list(values)
 
 
-@pytest.mark.parametrize("args, named", [
-    (["schema", "--format", "xml"], "'xml' is not one of 'json', 'markdown'"),
-    (["plot", "missing.nc", "--color", "stress"], "'stress' is not one of 'force', 'elongation', 'damage'"),
-    (["animate", "missing.nc", "--broken", "grey"], "'grey' is not one of 'hide', 'mark'"),
-    (["sweep", "missing.yaml", "--sampling", "sobol"], "'sobol' is not one of 'independent', 'latin_hypercube'"),
-    (["sweep", "missing.yaml", "--dask", "remote"], "'remote' is not one of 'local'"),
-])
+@pytest.mark.parametrize(
+    "args, named",
+    [
+        (["schema", "--format", "xml"], "'xml' is not one of 'json', 'markdown'"),
+        (["plot", "missing.nc", "--color", "stress"], "'stress' is not one of 'force', 'elongation', 'damage'"),
+        (["animate", "missing.nc", "--broken", "grey"], "'grey' is not one of 'hide', 'mark'"),
+        (["sweep", "missing.yaml", "--sampling", "sobol"], "'sobol' is not one of 'independent', 'latin_hypercube'"),
+        (["sweep", "missing.yaml", "--dask", "remote"], "'remote' is not one of 'local'"),
+    ],
+)
 def test_a_value_outside_the_choices_exits_2_naming_them(tmp_path, args, named):
     done = subprocess.run([sys.executable, "-m", "fydik_cli", *args], capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 2 and "Traceback" not in done.stderr
@@ -285,8 +352,12 @@ def test_accuracy_methods_are_listed_and_completed_one_after_another():
     assert _squeezed("Comma-separated methods of " + ", ".join(METHODS)) in help_text
 
     def complete(word):
-        env = {**os.environ, "_FYDIK_COMPLETE": "complete_bash", "COMP_WORDS": f"fydik accuracy --methods {word}",
-               "COMP_CWORD": "3"}
+        env = {
+            **os.environ,
+            "_FYDIK_COMPLETE": "complete_bash",
+            "COMP_WORDS": f"fydik accuracy --methods {word}",
+            "COMP_CWORD": "3",
+        }
         return subprocess.run(fydik, capture_output=True, text=True, env=env, check=True).stdout.split()
 
     assert complete("") == list(METHODS)
@@ -296,13 +367,27 @@ def test_accuracy_methods_are_listed_and_completed_one_after_another():
 
 def test_collect_writes_by_default_the_file_that_sweep_suggests(made, tmp_path):
     folder = tmp_path / "results"  # the folder's name says nothing: the name comes from its sweep.json
-    suggested = runner.invoke(app, ["sweep", str(made["scenario"]), "-o", str(folder), "-w", "1", "--grid",
-                                    "parameters.A=0.1,0.2", "--set", "solver.end_time=0.05"])
+    suggested = runner.invoke(
+        app,
+        [
+            "sweep",
+            str(made["scenario"]),
+            "-o",
+            str(folder),
+            "-w",
+            "1",
+            "--grid",
+            "parameters.A=0.1,0.2",
+            "--set",
+            "solver.end_time=0.05",
+        ],
+    )
     assert suggested.exit_code == 0, suggested.output
     hint = suggested.output.split("collect: ", 1)[1].split()
     assert hint[:4] == ["fydik", "collect", str(folder), "-o"] and hint[4] == "oscillator-sweep.nc"
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", "collect", str(folder)], capture_output=True,
-                          text=True, cwd=tmp_path)
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "collect", str(folder)], capture_output=True, text=True, cwd=tmp_path
+    )
     assert done.returncode == 0, done.stderr
     assert f"wrote {hint[4]}:" in done.stderr
     with xr.open_dataset(tmp_path / hint[4], decode_times=False) as ds:

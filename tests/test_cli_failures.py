@@ -1,6 +1,7 @@
 """cli.py's one failure handler: every command runs inside it, it is the one place that turns
 a FydikError into its message and exit code, and an output that cannot be written is an
 error message, not a traceback."""
+
 from __future__ import annotations
 
 import ast
@@ -45,8 +46,13 @@ def test_only_the_handler_turns_errors_into_exit_codes():
 
 
 def _fydik(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, capture_output=True, text=True,
-                          env={**os.environ, "PYTHONPATH": str(ROOT)})
+    return subprocess.run(
+        [sys.executable, "-m", "fydik_cli", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
 
 
 def test_schema_to_a_path_that_cannot_be_written_is_an_error_not_a_traceback(tmp_path):

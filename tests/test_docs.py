@@ -1,6 +1,7 @@
 """The documentation's links: every relative link in README.md and docs/*.md points at a file
 that exists in the repository (and at a heading that exists, where it names one), and no link
 or quoted path leads outside the repository (a reader of a clone has only the clone)."""
+
 from __future__ import annotations
 
 import re
@@ -85,8 +86,7 @@ def problems(path: Path, root: Path = ROOT) -> list[str]:
         elif not linked.exists():
             found.append(f"{where}:{number}: link {target!r}: no such file {linked.relative_to(root)}")
         elif fragment and linked.suffix == ".md" and fragment not in anchors(linked):
-            found.append(f"{where}:{number}: link {target!r}: {linked.relative_to(root)} has no heading "
-                         f"#{fragment}")
+            found.append(f"{where}:{number}: link {target!r}: {linked.relative_to(root)} has no heading #{fragment}")
     for number, line in prose_lines(text):  # a path quoted as `../x` in the prose must stay inside too
         for quoted in CODE_SPAN.findall(line):
             if quoted.startswith("../") and not (path.parent / quoted.split()[0]).resolve().is_relative_to(root):
@@ -115,10 +115,19 @@ def test_the_checker_finds_each_kind_of_bad_link(tmp_path):
         "[absolute](/etc/passwd) [no heading](other.md#nothing) [web](https://example.org/x)\n"
         "The semantics are in `../../shared/design/MODEL.md`. [ref][r] `[not](a-link.md)`\n"
         "```\n[in code](also-missing.md)\n```\n"
-        "[r]: ref-missing.md\n", encoding="utf-8")
+        "[r]: ref-missing.md\n",
+        encoding="utf-8",
+    )
     found = "\n".join(problems(page, root=tmp_path))
-    for bad in ("missing.png", "nowhere.md", "'../../elsewhere/MODEL.md' leads outside", "is an absolute path",
-                "has no heading #nothing", "'../../shared/design/MODEL.md' is a path outside", "ref-missing.md"):
+    for bad in (
+        "missing.png",
+        "nowhere.md",
+        "'../../elsewhere/MODEL.md' leads outside",
+        "is an absolute path",
+        "has no heading #nothing",
+        "'../../shared/design/MODEL.md' is a path outside",
+        "ref-missing.md",
+    ):
         assert bad in found, bad
     for fine in ("'other.md'", "#the-angle", "#energy-1", "#page", "example.org", "a-link.md", "also-missing.md"):
         assert fine not in found, fine

@@ -5,6 +5,7 @@ the textbook stability polynomial of a method, an energy that must be conserved,
 much finer run of the same model (for observed orders). Tolerances follow from the
 error order of the method and are justified where they are set.
 """
+
 from __future__ import annotations
 
 import math
@@ -29,8 +30,11 @@ STABILITY = {
 
 
 def simulate(source: str | Path, overrides=()):
-    loaded = fydik.load_file(source, list(overrides)) if isinstance(source, Path) \
+    loaded = (
+        fydik.load_file(source, list(overrides))
+        if isinstance(source, Path)
         else fydik.load_text(source, list(overrides))
+    )
     return fydik.simulate(loaded)
 
 
@@ -50,7 +54,7 @@ def test_oscillator_rk4_against_the_exact_solution():
     omega h - arg R(i omega h) = (omega h)^5 / 120 + O((omega h)^7), so after time t the
     lag is delta(t) = omega t (omega h)^4 / 120; its amplitude error, (omega h)^6 / 144 per
     step, is smaller by a factor omega h. The position error is then at most A delta(t)."""
-    h = PERIOD / 100                                   # omega h = 0.063
+    h = PERIOD / 100  # omega h = 0.063
     ds = simulate(OSCILLATOR, [f"solver.step={h!r}", "output.every=1"])
     t = ds.time.values
     u, v = ds.x.values[:, 1] - L0, ds.vx.values[:, 1]
@@ -123,8 +127,15 @@ solver: {method: rk4, step: 1.0e-3, end_time: 1.0}
 """
 FRAMES = "output.dt=0.05"  # the same frame times for every step tried below
 # Undamped and unforced: only a fixed support, so kinetic + elastic is conserved.
-CONSERVATIVE = ["damping=null", "gravity=[0, 0]", "loads=[]", "points[a].prescribed={}",
-                "points[a].fixed=[x, y]", "points[d].prescribed={}", "points[d].velocity=[-0.3, 0.2]"]
+CONSERVATIVE = [
+    "damping=null",
+    "gravity=[0, 0]",
+    "loads=[]",
+    "points[a].prescribed={}",
+    "points[a].fixed=[x, y]",
+    "points[d].prescribed={}",
+    "points[d].velocity=[-0.3, 0.2]",
+]
 # Base steps: the coarsest step of each method's refinement h, h/2, h/4, chosen in its
 # asymptotic range (successive error ratios within ~10 % of 2^p).
 BASE_STEP = {"euler": 2e-4, "modified_euler": 1e-3, "heun": 1e-3, "rk4": 5e-3}
@@ -207,8 +218,10 @@ def test_undamped_energy_is_conserved_to_the_method_order(method):
     """Kinetic + elastic of the conservative chain (nonlinear laws, large rotations) stays
     constant up to O(h^p): halving h divides the drift by at least ~2^p (RK4: >= 2^4)."""
     steps = [ENERGY_STEP[method] / 2**i for i in range(3)]
-    runs = [simulate(CHAIN, CONSERVATIVE + [f"solver.method={method}", f"solver.step={h!r}", "output.every=5"])
-            for h in steps]
+    runs = [
+        simulate(CHAIN, CONSERVATIVE + [f"solver.method={method}", f"solver.step={h!r}", "output.every=5"])
+        for h in steps
+    ]
     energy = float(runs[0].kinetic_energy[0] + runs[0].elastic_energy[0])
     assert energy > 0.01  # the chain really moves (initial kinetic energy 0.02 J)
     assert np.all(runs[0].load_work.values == 0) and np.all(runs[0].support_work.values == 0)
@@ -259,8 +272,9 @@ def test_gravity_with_a_constant_time_function_is_plain_gravity_bit_for_bit():
     """A time-dependent gravity is a load m·g·f(t) on every point; with f = 1 it adds the
     same numbers in the same order as constant gravity (which the chain has)."""
     plain = simulate(CHAIN, ["output.every=10"])
-    timed = simulate(CHAIN, ["output.every=10", "gravity={acceleration: [0, -9.81], "
-                                                "time: {type: constant, value: 1.0}}"])
+    timed = simulate(
+        CHAIN, ["output.every=10", "gravity={acceleration: [0, -9.81], time: {type: constant, value: 1.0}}"]
+    )
     for name in ("x", "y", "vx", "vy", "load_work", "support_work", "damping_dissipation"):
         np.testing.assert_array_equal(timed[name].values, plain[name].values, err_msg=name)
 
@@ -271,8 +285,10 @@ def test_energy_balance_closes_with_gravity_changing_in_time(method):
     motion (there is no potential −m g·x to balance: with g changing, m g'(t)·x is work too),
     so the balance of the chain (every other term active as well) closes to O(h^p)."""
     steps = [ENERGY_STEP[method] / 2**i for i in range(3)]
-    runs = [simulate(CHAIN, [f"solver.method={method}", f"solver.step={h!r}", "output.every=5", GRAVITY_IN_TIME])
-            for h in steps]
+    runs = [
+        simulate(CHAIN, [f"solver.method={method}", f"solver.step={h!r}", "output.every=5", GRAVITY_IN_TIME])
+        for h in steps
+    ]
     constant = simulate(CHAIN, [f"solver.method={method}", f"solver.step={steps[0]!r}", "output.every=5"])
     scale = float(np.abs(runs[0].kinetic_energy).max())
     # the time function matters: the work differs from constant gravity's by a sizeable amount
@@ -292,8 +308,9 @@ def test_ramped_gravity_settles_without_the_overshoot_of_sudden_gravity():
     base = ["parameters.P=0", "parameters.c=0", "solver.end_time=2.5", "output.every=20"]
     static = 1.0 * 9.81 / (8 * 100.0)
     sudden = simulate(SCENARIOS / "cantilever.yaml", base + ["gravity=[0, -9.81]"])
-    ramped = simulate(SCENARIOS / "cantilever.yaml", base + [
-        "gravity={acceleration: [0, -9.81], time: {type: ramp, duration: 2.0}}"])
+    ramped = simulate(
+        SCENARIOS / "cantilever.yaml", base + ["gravity={acceleration: [0, -9.81], time: {type: ramp, duration: 2.0}}"]
+    )
     tip = list(sudden.point_id.values).index("p10")
     drop = lambda ds: -(ds.y.values[:, tip] - ds.y.values[0, tip])  # noqa: E731
     assert drop(sudden).max() == pytest.approx(2 * static, rel=0.05)
@@ -320,8 +337,7 @@ def test_ring_without_correct_angle_deforms():
     """The joint at p9, where the spring directions cross 0 / 2 pi, measures -330 deg
     against its rest angle of +30 deg: it carries a moment 2 pi EI / l and twists the
     ring out of shape (into a figure eight)."""
-    ds = simulate(RING, ["rotational_springs[8].correct_angle=false", "parameters.c=0",
-                         "solver.end_time=2"])
+    ds = simulate(RING, ["rotational_springs[8].correct_angle=false", "parameters.c=0", "solver.end_time=2"])
     x, y = ds.x.values, ds.y.values
     rest_angle_error = ds.rotation.values[0]
     assert rest_angle_error[8] == pytest.approx(-2 * math.pi, abs=1e-12)
@@ -343,12 +359,19 @@ def ring_text(n: int, variant: str, omega: float = 0.0, correct_angle: bool = Tr
     k = EA / chord
     tension = m * omega**2 * R / (2 * math.sin(math.pi / n))
     rest = chord - tension / k
-    lines = [f"name: ring_{variant}", "functions:", f"  axial: {{type: linear, k: {k!r}}}",
-             f"  bending: {{type: linear, k: {EI / chord!r}}}", "points:"]
+    lines = [
+        f"name: ring_{variant}",
+        "functions:",
+        f"  axial: {{type: linear, k: {k!r}}}",
+        f"  bending: {{type: linear, k: {EI / chord!r}}}",
+        "points:",
+    ]
     for i in range(n):
         a = 2 * math.pi * i / n
-        lines.append(f"  - {{id: p{i}, x: {R * math.cos(a)!r}, y: {R * math.sin(a)!r}, mass: {m},"
-                     f" velocity: [{-omega * R * math.sin(a)!r}, {omega * R * math.cos(a)!r}]}}")
+        lines.append(
+            f"  - {{id: p{i}, x: {R * math.cos(a)!r}, y: {R * math.sin(a)!r}, mass: {m},"
+            f" velocity: [{-omega * R * math.sin(a)!r}, {omega * R * math.cos(a)!r}]}}"
+        )
     lines.append("springs:")
     for i in range(n):
         a, b = i, (i + 1) % n

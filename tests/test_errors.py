@@ -1,6 +1,7 @@
 """One error hierarchy: every error fydik reports to a user is a FydikError defined in
 fydik_cli/errors.py, with its exit code as a class attribute, listed in that module's table,
 its fields set by its constructor (no module patches an attribute onto a caught exception)."""
+
 from __future__ import annotations
 
 import ast
@@ -18,17 +19,17 @@ PACKAGE = Path(__file__).resolve().parents[1] / "fydik_cli"
 INTERNAL = {
     "fydik_cli.scenario.tables._Unreadable": "raised and caught inside tables.py, reported as a Problem",
     "fydik_cli.scenario.builders.built.BuildError": "raised by the generator builders, caught by scenario/expand.py "
-                                                    "and reported as a Problem with its place in the generator",
+    "and reported as a Problem with its place in the generator",
     "fydik_cli.scenario.overrides._PathError": "raised and caught inside overrides.py, reported as a Problem",
     "fydik_cli.scenario.yamlsource._Bad": "raised and caught inside yamlsource.py, reported as a Problem",
     "fydik_cli.expressions.ExpressionError": "a ValueError of the expression evaluator; the scenario loader "
-                                             "turns it into a Problem with its place in the YAML",
+    "turns it into a Problem with its place in the YAML",
     "fydik_cli.output.PartialMismatch": "a ValueError of output.verify_partial; resume.py turns it into a "
-                                        "CheckpointError",
+    "CheckpointError",
     "fydik_cli.view.source.SourceError": "the viewer's reader: caught by view/source.py and view/server.py (the "
-                                         "page asks again); it reaches no user as an exit",
+    "page asks again); it reaches no user as an exit",
     "fydik_cli.runner.SignalInterrupt": "a KeyboardInterrupt raised by the SIGTERM handler: the mechanism of a "
-                                        "stop, which the runner and the CLI turn into Interrupted / Stopped",
+    "stop, which the runner and the CLI turn into Interrupted / Stopped",
 }
 """Exception classes defined outside errors.py: none reaches a user."""
 
@@ -74,8 +75,7 @@ def _table() -> dict[str, str]:
 
 
 def test_every_error_class_is_in_the_table_with_its_exit_code():
-    classes = {name: cls for name, cls in vars(errors).items()
-               if isinstance(cls, type) and issubclass(cls, FydikError)}
+    classes = {name: cls for name, cls in vars(errors).items() if isinstance(cls, type) and issubclass(cls, FydikError)}
     table = _table()
     assert set(table) == set(classes)
     for name, cls in classes.items():
@@ -84,13 +84,20 @@ def test_every_error_class_is_in_the_table_with_its_exit_code():
         assert re.match(r"\d+", table[name])[0] == str(cls.exit_code), (name, table[name], cls.exit_code)
 
 
-@pytest.mark.parametrize("module, name", [
-    ("fydik_cli.plot", "PlotError"), ("fydik_cli.accuracy", "AccuracyError"),
-    ("fydik_cli.runner", "Interrupted"), ("fydik_cli.runner", "RunError"),
-    ("fydik_cli.runfiles", "PathError"), ("fydik_cli.runfiles", "Busy"),
-    ("fydik_cli.sweep.lock", "FolderBusy"), ("fydik_cli.sweep.snapshot", "PlanChanged"),
-    ("fydik_cli.sweep.collect", "UnreadableCase"),
-])
+@pytest.mark.parametrize(
+    "module, name",
+    [
+        ("fydik_cli.plot", "PlotError"),
+        ("fydik_cli.accuracy", "AccuracyError"),
+        ("fydik_cli.runner", "Interrupted"),
+        ("fydik_cli.runner", "RunError"),
+        ("fydik_cli.runfiles", "PathError"),
+        ("fydik_cli.runfiles", "Busy"),
+        ("fydik_cli.sweep.lock", "FolderBusy"),
+        ("fydik_cli.sweep.snapshot", "PlanChanged"),
+        ("fydik_cli.sweep.collect", "UnreadableCase"),
+    ],
+)
 def test_the_old_import_places_still_give_the_classes(module, name):
     assert getattr(importlib.import_module(module), name) is getattr(errors, name)
 
@@ -107,14 +114,27 @@ def test_no_module_patches_fields_onto_a_caught_exception():
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ExceptHandler) and node.name:
                 for inner in ast.walk(node):
-                    targets = inner.targets if isinstance(inner, ast.Assign) else \
-                        [inner.target] if isinstance(inner, (ast.AugAssign, ast.AnnAssign)) else []
+                    targets = (
+                        inner.targets
+                        if isinstance(inner, ast.Assign)
+                        else [inner.target]
+                        if isinstance(inner, (ast.AugAssign, ast.AnnAssign))
+                        else []
+                    )
                     for target in targets:
                         for leaf in ast.walk(target):
-                            if isinstance(leaf, ast.Attribute) and isinstance(leaf.value, ast.Name) \
-                                    and leaf.value.id == node.name:
+                            if (
+                                isinstance(leaf, ast.Attribute)
+                                and isinstance(leaf.value, ast.Name)
+                                and leaf.value.id == node.name
+                            ):
                                 patched.append(f"{name}:{leaf.lineno}: {ast.unparse(target)}")
-                    if isinstance(inner, ast.Call) and ast.unparse(inner.func) == "setattr" and inner.args \
-                            and isinstance(inner.args[0], ast.Name) and inner.args[0].id == node.name:
+                    if (
+                        isinstance(inner, ast.Call)
+                        and ast.unparse(inner.func) == "setattr"
+                        and inner.args
+                        and isinstance(inner.args[0], ast.Name)
+                        and inner.args[0].id == node.name
+                    ):
                         patched.append(f"{name}:{inner.lineno}: setattr")
     assert patched == []

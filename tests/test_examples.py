@@ -4,6 +4,7 @@ Each file is run once (module fixture, into pytest's tmp_path) exactly as shippe
 physics checks compare it with the analytic result its comments quote. A few checks run
 a variant through the same override mechanism as `fydik run --set`.
 """
+
 from __future__ import annotations
 
 import math
@@ -17,8 +18,18 @@ import fydik_cli as fydik
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 FILES = sorted(SCENARIOS.glob("*.yaml"))
-EXPECTED = {"oscillator", "pendulum", "cantilever", "column", "ring", "lattice", "frame", "shallow_arch",
-            "double_pendulum", "simply_supported"}
+EXPECTED = {
+    "oscillator",
+    "pendulum",
+    "cantilever",
+    "column",
+    "ring",
+    "lattice",
+    "frame",
+    "shallow_arch",
+    "double_pendulum",
+    "simply_supported",
+}
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
 # element-steps take a fraction of a second on one core, so 5e6 keeps every example
@@ -91,8 +102,17 @@ def test_example_runs_and_writes_finite_output(path, results):
     assert result.frames == ds.time.size == result.compiled.n_frames
     assert ds.time.values[0] == 0 and ds.time.values[-1] == pytest.approx(ds.attrs["solver_end_time"])
     assert ds.time.size < 5000  # small files
-    for name in ("x", "y", "vx", "vy", "kinetic_energy", "elastic_energy", "damping_dissipation",
-                 "load_work", "support_work"):
+    for name in (
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "kinetic_energy",
+        "elastic_energy",
+        "damping_dissipation",
+        "load_work",
+        "support_work",
+    ):
         assert np.all(np.isfinite(ds[name].values)), name
     for name in ("spring_force", "spring_elongation", "moment", "rotation"):
         if name in ds:
@@ -102,6 +122,7 @@ def test_example_runs_and_writes_finite_output(path, results):
 
 
 # --- the physics of each example -----------------------------------------------------
+
 
 def test_oscillator_follows_the_cosine(results):
     _, ds = results["oscillator"]
@@ -180,8 +201,7 @@ def test_simply_supported_beam_settles_at_its_line_load_and_self_weight_deflecti
     assert drop.max() < 1.01 * chain  # ramped: no dynamic overshoot (sudden loads would nearly double it)
     # the mid-span metric ({near: [L/2, 0]}) is at beam.5, and follows the mesh: beam.10 at N = 20
     assert fydik.load_file(SCENARIOS / "simply_supported.yaml").scenario.metrics[0].at == "beam.5"
-    assert fydik.load_file(SCENARIOS / "simply_supported.yaml", ["parameters.N=20"]).scenario.metrics[0].at == \
-        "beam.10"
+    assert fydik.load_file(SCENARIOS / "simply_supported.yaml", ["parameters.N=20"]).scenario.metrics[0].at == "beam.10"
 
 
 def test_cantilever_large_load_deflects_less_than_linear():
@@ -321,12 +341,16 @@ def portal_frame_sway(h, b, EI, EA, F):
         dx, dy = np.subtract(nodes[c], nodes[a])
         L = math.hypot(dx, dy)
         cs, sn = dx / L, dy / L
-        k = np.array([[EA / L, 0, 0, -EA / L, 0, 0],
-                      [0, 12 * EI / L**3, 6 * EI / L**2, 0, -12 * EI / L**3, 6 * EI / L**2],
-                      [0, 6 * EI / L**2, 4 * EI / L, 0, -6 * EI / L**2, 2 * EI / L],
-                      [-EA / L, 0, 0, EA / L, 0, 0],
-                      [0, -12 * EI / L**3, -6 * EI / L**2, 0, 12 * EI / L**3, -6 * EI / L**2],
-                      [0, 6 * EI / L**2, 2 * EI / L, 0, -6 * EI / L**2, 4 * EI / L]])
+        k = np.array(
+            [
+                [EA / L, 0, 0, -EA / L, 0, 0],
+                [0, 12 * EI / L**3, 6 * EI / L**2, 0, -12 * EI / L**3, 6 * EI / L**2],
+                [0, 6 * EI / L**2, 4 * EI / L, 0, -6 * EI / L**2, 2 * EI / L],
+                [-EA / L, 0, 0, EA / L, 0, 0],
+                [0, -12 * EI / L**3, -6 * EI / L**2, 0, 12 * EI / L**3, -6 * EI / L**2],
+                [0, 6 * EI / L**2, 2 * EI / L, 0, -6 * EI / L**2, 4 * EI / L],
+            ]
+        )
         T = np.zeros((6, 6))
         T[:3, :3] = T[3:, 3:] = [[cs, sn, 0], [-sn, cs, 0], [0, 0, 1]]
         dofs = [3 * a, 3 * a + 1, 3 * a + 2, 3 * c, 3 * c + 1, 3 * c + 2]

@@ -7,6 +7,7 @@ fracture energy, a plastic spring its plastic work. Quadratures of the work are 
 order where the force jumps or kinks, so their tolerances are a few steps' worth of
 F·du, stated at each assertion.
 """
+
 from __future__ import annotations
 
 import math
@@ -32,8 +33,7 @@ def law_pool(text: str):
     return int(sc.spring_law[0]), sc.law_pool, int(sc.spring_start[0])
 
 
-def two_points(law: str, motion: str, step: float = 1e-3, end: float = 1.0, method: str = "rk4",
-               every: int = 1) -> str:
+def two_points(law: str, motion: str, step: float = 1e-3, end: float = 1.0, method: str = "rk4", every: int = 1) -> str:
     """A spring a–b of length 1 along x with point b driven by x(t) = 1 + u(t); both points
     prescribed, so the support does all the work: ∫F du."""
     return f"""
@@ -62,8 +62,12 @@ def walk(kind, pool, start, path):
         forces.append(f)
     forces = np.array(forces)
     work = float(np.sum(0.5 * (forces[1:] + forces[:-1]) * np.diff(path)))
-    return forces, work, stored_energy(kind, pool, start, path[-1], s0, s1, broken), \
-        dissipated_energy(kind, pool, start, s0, s1, broken)
+    return (
+        forces,
+        work,
+        stored_energy(kind, pool, start, path[-1], s0, s1, broken),
+        dissipated_energy(kind, pool, start, s0, s1, broken),
+    )
 
 
 LAWS = {
@@ -124,12 +128,12 @@ def test_tension_and_compression_only_with_gap():
     assert law_value(kind, pool, start, 0.005) == 0.0
     assert law_value(kind, pool, start, 0.03) == pytest.approx(2.0)
     assert law_value(kind, pool, start, -0.5) == 0.0
-    assert law_energy(kind, pool, start, 0.03) == pytest.approx(0.5 * 100 * 0.02 ** 2)
+    assert law_energy(kind, pool, start, 0.03) == pytest.approx(0.5 * 100 * 0.02**2)
     kind, pool, start = law_pool("{type: compression_only, k: 100, gap: 0.01}")
     assert law_value(kind, pool, start, -0.005) == 0.0
     assert law_value(kind, pool, start, -0.03) == pytest.approx(-2.0)
     assert law_value(kind, pool, start, 0.5) == 0.0
-    assert law_energy(kind, pool, start, -0.03) == pytest.approx(0.5 * 100 * 0.02 ** 2)
+    assert law_energy(kind, pool, start, -0.03) == pytest.approx(0.5 * 100 * 0.02**2)
 
 
 # --- through the engine -------------------------------------------------------------
@@ -283,8 +287,9 @@ def lattice_text(nx=8, ny=4, law="{type: softening, k: 2000, limit: 0.002, fract
                 extra = ", fixed: [x, y]"
             elif i == nx - 1:
                 extra = f", fixed: [y], prescribed: {{x: {{type: ramp, start: 0, duration: 0.5, amplitude: {pull}}}}}"
-            points.append(f"  - {{id: p{i}_{j}, x: {0.1 * i}, y: {0.1 * j + 0.0003 * ((i * 7 + j * 3) % 5)}, "
-                          f"mass: 0.01{extra}}}")
+            points.append(
+                f"  - {{id: p{i}_{j}, x: {0.1 * i}, y: {0.1 * j + 0.0003 * ((i * 7 + j * 3) % 5)}, mass: 0.01{extra}}}"
+            )
     for j in range(ny):
         for i in range(nx):
             if i + 1 < nx:
@@ -320,8 +325,14 @@ def test_broken_springs_leave_the_force_loops_and_the_balance_closes(tmp_path):
     assert breaks > 0
     assert sc.hist_counts[0] == sc.spring_history.shape[0] - breaks
     assert int((ds.spring_damage.values[-1] == 1.0).sum()) == breaks
-    residual = (ds.kinetic_energy + ds.elastic_energy + ds.damping_dissipation + ds.material_dissipation
-                - ds.load_work - ds.support_work).values
+    residual = (
+        ds.kinetic_energy
+        + ds.elastic_energy
+        + ds.damping_dissipation
+        + ds.material_dissipation
+        - ds.load_work
+        - ds.support_work
+    ).values
     scale = float(ds.support_work.values.max())
     assert abs(residual[-1] - residual[0]) <= 0.02 * scale  # first-order error at each break, ~1 %
 
@@ -339,8 +350,23 @@ def test_parallel_engine_with_history_matches_serial():
         n = compiled.total_steps
         done = 0
         while done < n:  # the event buffer may stop a block early
-            status, taken, _, _ = fn(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work,
-                                     stages, done, n - done, h, compiled.end_time, n, n, *frames)
+            status, taken, _, _ = fn(
+                compiled.scene,
+                tableau.a,
+                tableau.b,
+                tableau.c,
+                state,
+                committed,
+                work,
+                stages,
+                done,
+                n - done,
+                h,
+                compiled.end_time,
+                n,
+                n,
+                *frames,
+            )
             assert status in (codes.OK, codes.EVENTS_FULL)
             compiled.scene.hist_counts[2] = 0
             done += taken

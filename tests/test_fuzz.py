@@ -19,6 +19,7 @@ FYDIK_FUZZ_SLOW=1; `.ci/run` runs them weekly), so the default run stays short. 
 bounds wall time: CPU time is bounded per input (MAX_CPU_PER_INPUT), and hypothesis
 deadlines are off.
 """
+
 from __future__ import annotations
 
 import copy
@@ -111,12 +112,21 @@ MAX_CPU_PER_INPUT = 10.0
 """CPU seconds one input may take in process (the largest here take ~0.5 s): a bound on the
 work that a busy machine does not change, unlike hypothesis' wall-clock deadline."""
 
-FUZZ = settings(deadline=None, database=None, print_blob=True,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
-                                       HealthCheck.filter_too_much, HealthCheck.large_base_example])
+FUZZ = settings(
+    deadline=None,
+    database=None,
+    print_blob=True,
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.data_too_large,
+        HealthCheck.filter_too_much,
+        HealthCheck.large_base_example,
+    ],
+)
 
 
 # --- the property ----------------------------------------------------------------------
+
 
 def _is_yaml(text: str) -> bool:
     """Valid, non-empty YAML (an empty document has nothing to point at)."""
@@ -181,11 +191,58 @@ def check_bytes(raw: bytes, tmp: Path, counter: str) -> None:
 
 # --- strategies ------------------------------------------------------------------------
 
-EXTREME = [1e308, -1e308, 1.7976931348623157e308, 5e-324, -0.0, 0.0, float("nan"), float("inf"),
-           float("-inf"), 10**400, -(10**400), 2**63, -(2**63) - 1, 10**19, 0, -1, 1, True, False, None,
-           "", " ", "nan", ".nan", ".inf", "-.inf", "1e309", "1e308 * 10", "10**10**10", "0/0", "1/0",
-           "sqrt(-1)", "log(0)", "x", "k k", "((((", "__import__('os')", "()", "[]", "{}", "~",
-           "2024-01-01", "0x1F", "0o17", "1_000", "+12", "é", "\u0000", "\ud7ff", "a" * 300]
+EXTREME = [
+    1e308,
+    -1e308,
+    1.7976931348623157e308,
+    5e-324,
+    -0.0,
+    0.0,
+    float("nan"),
+    float("inf"),
+    float("-inf"),
+    10**400,
+    -(10**400),
+    2**63,
+    -(2**63) - 1,
+    10**19,
+    0,
+    -1,
+    1,
+    True,
+    False,
+    None,
+    "",
+    " ",
+    "nan",
+    ".nan",
+    ".inf",
+    "-.inf",
+    "1e309",
+    "1e308 * 10",
+    "10**10**10",
+    "0/0",
+    "1/0",
+    "sqrt(-1)",
+    "log(0)",
+    "x",
+    "k k",
+    "((((",
+    "__import__('os')",
+    "()",
+    "[]",
+    "{}",
+    "~",
+    "2024-01-01",
+    "0x1F",
+    "0o17",
+    "1_000",
+    "+12",
+    "é",
+    "\u0000",
+    "\ud7ff",
+    "a" * 300,
+]
 
 
 def scalars() -> st.SearchStrategy:
@@ -200,10 +257,16 @@ def scalars() -> st.SearchStrategy:
 
 
 def values() -> st.SearchStrategy:
-    return st.recursive(scalars(), lambda inner: st.one_of(
-        st.lists(inner, max_size=4),
-        st.dictionaries(st.one_of(st.text(max_size=8), st.sampled_from(["id", "type", "k", "x", "points"])),
-                        inner, max_size=4)), max_leaves=8)
+    return st.recursive(
+        scalars(),
+        lambda inner: st.one_of(
+            st.lists(inner, max_size=4),
+            st.dictionaries(
+                st.one_of(st.text(max_size=8), st.sampled_from(["id", "type", "k", "x", "points"])), inner, max_size=4
+            ),
+        ),
+        max_leaves=8,
+    )
 
 
 def _paths(node, path=()):
@@ -224,8 +287,12 @@ def _get(node, path):
     return node
 
 
-ID_TEXT = st.one_of(st.text(max_size=20), st.sampled_from(["a", "b", "mass", "anchor", "p10", "s0", "ab", "nope",
-                                                             "", " a", "a b", "-", "[x]", "null", "1", "é"]))
+ID_TEXT = st.one_of(
+    st.text(max_size=20),
+    st.sampled_from(
+        ["a", "b", "mass", "anchor", "p10", "s0", "ab", "nope", "", " a", "a b", "-", "[x]", "null", "1", "é"]
+    ),
+)
 
 
 @st.composite
@@ -240,8 +307,11 @@ def mutated(draw, base_names=tuple(BASES)):
         path = draw(st.sampled_from(paths))
         parent = _get(data, path[:-1])
         key = path[-1]
-        kind = draw(st.sampled_from(["drop", "retype", "extreme", "id", "duplicate", "reference",
-                                     "cycle", "add_key", "huge_list"]))
+        kind = draw(
+            st.sampled_from(
+                ["drop", "retype", "extreme", "id", "duplicate", "reference", "cycle", "add_key", "huge_list"]
+            )
+        )
         if kind == "drop":
             del parent[key]
         elif kind == "retype":
@@ -258,9 +328,14 @@ def mutated(draw, base_names=tuple(BASES)):
                 where = _get(data, draw(st.sampled_from(lists)))
                 where.append(copy.deepcopy(draw(st.sampled_from(where))))
         elif kind == "reference":
-            refs = [p for p in paths if len(p) >= 2 and p[-2] in ("points", "springs") and isinstance(p[-1], int)
-                    and isinstance(_get(data, p), str)] + \
-                   [p for p in paths if p[-1] in ("point", "function") and isinstance(_get(data, p), str)]
+            refs = [
+                p
+                for p in paths
+                if len(p) >= 2
+                and p[-2] in ("points", "springs")
+                and isinstance(p[-1], int)
+                and isinstance(_get(data, p), str)
+            ] + [p for p in paths if p[-1] in ("point", "function") and isinstance(_get(data, p), str)]
             if refs:
                 where = draw(st.sampled_from(refs))
                 _get(data, where[:-1])[where[-1]] = draw(ID_TEXT)
@@ -274,8 +349,9 @@ def mutated(draw, base_names=tuple(BASES)):
                 params[b] = draw(st.sampled_from([f"{a} * 2", f"{a}", f"{a} + {b}", "1"]))
         elif kind == "add_key":
             if isinstance(parent, dict):
-                parent[draw(st.one_of(st.text(max_size=10), st.sampled_from(["id", "type", "extra", "points"])))] = \
+                parent[draw(st.one_of(st.text(max_size=10), st.sampled_from(["id", "type", "extra", "points"])))] = (
                     draw(values())
+                )
         elif kind == "huge_list":
             parent[key] = [draw(scalars())] * draw(st.integers(0, 2000))
     return name, data
@@ -306,9 +382,38 @@ def text_mutated(draw):
             lines[i] = lines[i].lstrip()
         elif kind == "splice":
             j = draw(st.integers(0, len(lines[i])))
-            junk = draw(st.one_of(st.text(max_size=6), st.sampled_from(
-                ["&a ", "*a", "*nope", "!!python/name:os.system ", "!tag ", "<<: ", "{", "]", ": ", "- ", "\t",
-                 "? ", "%YAML 1.1\n", "---\n", "...\n", "|", ">", "'", '"', "#", "\ufeff", "\x00", "\x85"])))
+            junk = draw(
+                st.one_of(
+                    st.text(max_size=6),
+                    st.sampled_from(
+                        [
+                            "&a ",
+                            "*a",
+                            "*nope",
+                            "!!python/name:os.system ",
+                            "!tag ",
+                            "<<: ",
+                            "{",
+                            "]",
+                            ": ",
+                            "- ",
+                            "\t",
+                            "? ",
+                            "%YAML 1.1\n",
+                            "---\n",
+                            "...\n",
+                            "|",
+                            ">",
+                            "'",
+                            '"',
+                            "#",
+                            "\ufeff",
+                            "\x00",
+                            "\x85",
+                        ]
+                    ),
+                )
+            )
             lines[i] = lines[i][:j] + junk + lines[i][j:]
         elif kind == "truncate":
             lines = lines[:i]
@@ -322,30 +427,47 @@ def alias_documents(draw):
     kind = draw(st.sampled_from(["bomb", "merge", "alias_values", "self", "undefined", "bomb_in_field"]))
     if kind in ("bomb", "bomb_in_field"):
         width, depth = draw(st.integers(2, 12)), draw(st.integers(2, 12))
-        rows = [f'a0: &a0 [{", ".join(["lol"] * width)}]']
+        rows = [f"a0: &a0 [{', '.join(['lol'] * width)}]"]
         rows += [f"a{n}: &a{n} [{', '.join([f'*a{n - 1}'] * width)}]" for n in range(1, depth)]
         if kind == "bomb":
             return "name: t\n" + "\n".join(rows) + "\n"
         field = draw(st.sampled_from(["description", "parameters", "points", "solver"]))
-        return "name: t\n" + "\n".join(rows) + f"\n{field}: *a{depth - 1}\n" + \
-            "solver: {step: 0.01, end_time: 0.1}\n" * (field != "solver")
+        return (
+            "name: t\n"
+            + "\n".join(rows)
+            + f"\n{field}: *a{depth - 1}\n"
+            + "solver: {step: 0.01, end_time: 0.1}\n" * (field != "solver")
+        )
     if kind == "merge":
         extra = draw(st.sampled_from(["", "x: 1", "id: a", "mass: -1", "<<: *p", "fixed: [x, x]"]))
-        return ("name: t\nbase: &p {x: 0, y: 0, mass: 1}\n" if draw(st.booleans()) else "name: t\n") + \
-            "points:\n  - &first {id: a, <<: *p, fixed: [x, y]}\n" \
-            f"  - {{id: b, <<: *p{', ' + extra if extra else ''}}}\n" \
-            "  - *first\n" * draw(st.integers(0, 1)) + \
-            "springs:\n  - {points: [a, b], function: {type: linear, k: 1}}\n" \
+        return (
+            ("name: t\nbase: &p {x: 0, y: 0, mass: 1}\n" if draw(st.booleans()) else "name: t\n")
+            + "points:\n  - &first {id: a, <<: *p, fixed: [x, y]}\n"
+            f"  - {{id: b, <<: *p{', ' + extra if extra else ''}}}\n"
+            "  - *first\n"
+            * draw(st.integers(0, 1))
+            + "springs:\n  - {points: [a, b], function: {type: linear, k: 1}}\n"
             "solver: {step: 0.01, end_time: 0.1}\n"
+        )
     if kind == "alias_values":
-        return "name: t\nparameters: {k: &k 10, m: *k}\n" \
-               "points:\n  - &pt {id: a, x: 0, y: 0, mass: *k, fixed: &fx [x, y]}\n  - *pt\n" \
-               "  - {id: b, x: 1, y: 0, mass: 1, fixed: *fx}\n" \
-               "springs:\n  - &s {points: [a, b], function: {type: linear, k: *k}}\n  - *s\n" \
-               "solver: &sv {step: 0.01, end_time: 0.1}\noutput: *sv\n"
+        return (
+            "name: t\nparameters: {k: &k 10, m: *k}\n"
+            "points:\n  - &pt {id: a, x: 0, y: 0, mass: *k, fixed: &fx [x, y]}\n  - *pt\n"
+            "  - {id: b, x: 1, y: 0, mass: 1, fixed: *fx}\n"
+            "springs:\n  - &s {points: [a, b], function: {type: linear, k: *k}}\n  - *s\n"
+            "solver: &sv {step: 0.01, end_time: 0.1}\noutput: *sv\n"
+        )
     if kind == "self":
-        return draw(st.sampled_from(["name: t\npoints: &a [*a]\n", "name: t\nx: &a {y: *a}\n",
-                                     "&a [*a, *a]\n", "name: t\np: &a\n  q: &b [*a, *b]\n"]))
+        return draw(
+            st.sampled_from(
+                [
+                    "name: t\npoints: &a [*a]\n",
+                    "name: t\nx: &a {y: *a}\n",
+                    "&a [*a, *a]\n",
+                    "name: t\np: &a\n  q: &b [*a, *b]\n",
+                ]
+            )
+        )
     return "name: t\npoints: [*missing]\n"
 
 
@@ -373,44 +495,160 @@ def raw_bytes(draw):
     raw = BASES[draw(st.sampled_from(list(BASES)))].encode()
     for _ in range(draw(st.integers(1, 3))):
         i = draw(st.integers(0, len(raw)))
-        junk = draw(st.one_of(st.binary(min_size=1, max_size=6), st.sampled_from(
-            [b"\xff", b"\xfe\xff", b"\xef\xbb\xbf", b"\xc3", b"\xed\xa0\x80", b"\x00", b"\x80\x80",
-             b"\xf4\x90\x80\x80", b"\xe9t\xe9", "é".encode("utf-16")])))
+        junk = draw(
+            st.one_of(
+                st.binary(min_size=1, max_size=6),
+                st.sampled_from(
+                    [
+                        b"\xff",
+                        b"\xfe\xff",
+                        b"\xef\xbb\xbf",
+                        b"\xc3",
+                        b"\xed\xa0\x80",
+                        b"\x00",
+                        b"\x80\x80",
+                        b"\xf4\x90\x80\x80",
+                        b"\xe9t\xe9",
+                        "é".encode("utf-16"),
+                    ]
+                ),
+            )
+        )
         raw = raw[:i] + junk + raw[i:]
     if draw(st.booleans()):
-        raw = draw(st.sampled_from(["utf-16", "utf-32", "latin-1", "utf-8"])) and \
-              BASES["small"].replace("name: small", "name: sm\u00e9all").encode(
-                  draw(st.sampled_from(["utf-16", "utf-32", "latin-1", "utf-8-sig"])))
+        raw = draw(st.sampled_from(["utf-16", "utf-32", "latin-1", "utf-8"])) and BASES["small"].replace(
+            "name: small", "name: sm\u00e9all"
+        ).encode(draw(st.sampled_from(["utf-16", "utf-32", "latin-1", "utf-8-sig"])))
     return raw
 
 
 # --- numbers as text, keys, --set values, special files (issue 13) ------------------------
 
-SPELLINGS = ["0", "-0", "+12", "1_000", "1__0", "_1", "1_", "0x1F", "-0x1f", "0x_", "0b101", "0b_", "0o17", "0o_",
-             "010", "-007", "08", "0_", "00", "1.5", "1.", ".5", "-.5", "1.0e-4", "1.5e+3", "1e5", "1.0e5", "1E5",
-             "1.e5", "1.0e+999", ".inf", "-.inf", "+.inf", ".Inf", "-.INF", ".nan", ".NaN", ".NAN", "inf", "nan",
-             "NaN", "Infinity", "1:30", "-1:30", "1:30:15", "190:20:30.15", "0:30", "1:70", "2001-12-14",
-             "2001-1-4 1:02:03", "2001-12-14t21:59:43.10-05:00", "2001-12-14 21:59:43.10 -5", "2001-12-14 21:59:43",
-             "20011214", "2001-13-45", "yes", "Yes", "YES", "no", "No", "NO", "on", "On", "ON", "off", "Off", "OFF",
-             "y", "n", "Y", "N", "true", "True", "TRUE", "false", "False", "tRUE", "~", "null", "Null", "NULL", "",
-             "=", "<<", "--1", "+-1", "1e", "0x1F.5", "1,5", "١٢", "１２", "0.0000001", "-0.0", "4" * 309,
-             "9" * 400, "1" * 1000, "1" * 1001, "7" * 5000, "0x" + "f" * 1200, "-" + "3" * 4300, "1" * 4301]
+SPELLINGS = [
+    "0",
+    "-0",
+    "+12",
+    "1_000",
+    "1__0",
+    "_1",
+    "1_",
+    "0x1F",
+    "-0x1f",
+    "0x_",
+    "0b101",
+    "0b_",
+    "0o17",
+    "0o_",
+    "010",
+    "-007",
+    "08",
+    "0_",
+    "00",
+    "1.5",
+    "1.",
+    ".5",
+    "-.5",
+    "1.0e-4",
+    "1.5e+3",
+    "1e5",
+    "1.0e5",
+    "1E5",
+    "1.e5",
+    "1.0e+999",
+    ".inf",
+    "-.inf",
+    "+.inf",
+    ".Inf",
+    "-.INF",
+    ".nan",
+    ".NaN",
+    ".NAN",
+    "inf",
+    "nan",
+    "NaN",
+    "Infinity",
+    "1:30",
+    "-1:30",
+    "1:30:15",
+    "190:20:30.15",
+    "0:30",
+    "1:70",
+    "2001-12-14",
+    "2001-1-4 1:02:03",
+    "2001-12-14t21:59:43.10-05:00",
+    "2001-12-14 21:59:43.10 -5",
+    "2001-12-14 21:59:43",
+    "20011214",
+    "2001-13-45",
+    "yes",
+    "Yes",
+    "YES",
+    "no",
+    "No",
+    "NO",
+    "on",
+    "On",
+    "ON",
+    "off",
+    "Off",
+    "OFF",
+    "y",
+    "n",
+    "Y",
+    "N",
+    "true",
+    "True",
+    "TRUE",
+    "false",
+    "False",
+    "tRUE",
+    "~",
+    "null",
+    "Null",
+    "NULL",
+    "",
+    "=",
+    "<<",
+    "--1",
+    "+-1",
+    "1e",
+    "0x1F.5",
+    "1,5",
+    "١٢",
+    "１２",
+    "0.0000001",
+    "-0.0",
+    "4" * 309,
+    "9" * 400,
+    "1" * 1000,
+    "1" * 1001,
+    "7" * 5000,
+    "0x" + "f" * 1200,
+    "-" + "3" * 4300,
+    "1" * 4301,
+]
 """Scalars as written (unquoted): every kind the YAML 1.1 and 1.2 readers disagree on, and
 the edges of the limits (docs/input.md, "How values are read")."""
 
-_DATE = re.compile(r"[0-9]{4}-[0-9]{2}-[0-9]{2}|[0-9]{4}-[0-9]{1,2}-[0-9]{1,2}(?:[Tt]|[ \t]+)[0-9]{1,2}:[0-9]{2}"
-                   r":[0-9]{2}(?:\.[0-9]*)?(?:[ \t]*(?:Z|[-+][0-9]{1,2}(?::[0-9]{2})?))?")
+_DATE = re.compile(
+    r"[0-9]{4}-[0-9]{2}-[0-9]{2}|[0-9]{4}-[0-9]{1,2}-[0-9]{1,2}(?:[Tt]|[ \t]+)[0-9]{1,2}:[0-9]{2}"
+    r":[0-9]{2}(?:\.[0-9]*)?(?:[ \t]*(?:Z|[-+][0-9]{1,2}(?::[0-9]{2})?))?"
+)
 
 
 def meaning(text: str) -> tuple:
     """What docs/input.md says a plain scalar is, written independently of the loader:
     ('refused',), ('number', value) or ('other',) (text, an expression, a boolean, null)."""
     plain = text.replace("_", "")
-    if _DATE.fullmatch(text) or text.lower() in ("yes", "no", "on", "off") and text in (
-            text.lower(), text.upper(), text.capitalize()):
+    if (
+        _DATE.fullmatch(text)
+        or text.lower() in ("yes", "no", "on", "off")
+        and text in (text.lower(), text.upper(), text.capitalize())
+    ):
         return ("refused",)
-    if re.fullmatch(r"[-+]?[1-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?", text) or \
-            re.fullmatch(r"[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+\.[0-9_]*", text):
+    if re.fullmatch(r"[-+]?[1-9][0-9_]*(:[0-5]?[0-9])+(\.[0-9_]*)?", text) or re.fullmatch(
+        r"[-+]?[0-9][0-9_]*(:[0-5]?[0-9])+\.[0-9_]*", text
+    ):
         return ("refused",)  # base 60
     if re.fullmatch(r"[-+]?0[0-9_]+", text):
         return ("refused",)  # a leading zero
@@ -429,8 +667,12 @@ def meaning(text: str) -> tuple:
 
 
 NUMBER_SLOT = "force: [{value}, -1]"  # loads[0].force[0]: any finite number is valid there
-TEXT_SLOTS = {"name": "name: {value}", "description": "description: {value}", "id": "- {{id: {value}, x: 2, y: 0, "
-              "mass: 1}}", "method": "solver: {{method: {value}, step: 0.001, end_time: 0.01}}"}
+TEXT_SLOTS = {
+    "name": "name: {value}",
+    "description": "description: {value}",
+    "id": "- {{id: {value}, x: 2, y: 0, mass: 1}}",
+    "method": "solver: {{method: {value}, step: 0.001, end_time: 0.01}}",
+}
 NUMBERED = SMALL.replace("force: [0, -1]", NUMBER_SLOT)
 
 
@@ -438,10 +680,16 @@ NUMBERED = SMALL.replace("force: [0, -1]", NUMBER_SLOT)
 def numbers_as_text(draw):
     """A base scenario with one scalar spelt as in SPELLINGS, in a number or a text place:
     (text, place, spelling, line)."""
-    value = draw(st.one_of(st.sampled_from(SPELLINGS), st.builds(lambda d: "1" * d, st.integers(300, 1200)),
-                           st.builds(lambda a, b: f"{a}:{b:02d}", st.integers(1, 999), st.integers(0, 59)),
-                           st.builds(lambda y, m, d: f"{y:04d}-{m:02d}-{d:02d}", st.integers(0, 9999),
-                                     st.integers(0, 99), st.integers(0, 99))))
+    value = draw(
+        st.one_of(
+            st.sampled_from(SPELLINGS),
+            st.builds(lambda d: "1" * d, st.integers(300, 1200)),
+            st.builds(lambda a, b: f"{a}:{b:02d}", st.integers(1, 999), st.integers(0, 59)),
+            st.builds(
+                lambda y, m, d: f"{y:04d}-{m:02d}-{d:02d}", st.integers(0, 9999), st.integers(0, 99), st.integers(0, 99)
+            ),
+        )
+    )
     place = draw(st.sampled_from(["number", *TEXT_SLOTS]))
     if place == "number":
         text = NUMBERED.replace("{value}", value)
@@ -466,9 +714,45 @@ def numbers_as_text(draw):
     return text, place, value, line
 
 
-KEYS = ["true", "false", "yes", "no", "on", "1", "-1", "1.5", "0x1F", "010", ".inf", ".nan", "2001-12-14", "1:30",
-        "~", "null", "''", '""', "'true'", '"1"', "[a]", "{a: 1}", "[]", "!!int 3", "!!str x", "!!bool true",
-        "!!python/name:os.system x", "!foo x", "<<", "=", "name", "points", "x", "\"\\0\"", '"\\x07"', "'a b'", "é"]
+KEYS = [
+    "true",
+    "false",
+    "yes",
+    "no",
+    "on",
+    "1",
+    "-1",
+    "1.5",
+    "0x1F",
+    "010",
+    ".inf",
+    ".nan",
+    "2001-12-14",
+    "1:30",
+    "~",
+    "null",
+    "''",
+    '""',
+    "'true'",
+    '"1"',
+    "[a]",
+    "{a: 1}",
+    "[]",
+    "!!int 3",
+    "!!str x",
+    "!!bool true",
+    "!!python/name:os.system x",
+    "!foo x",
+    "<<",
+    "=",
+    "name",
+    "points",
+    "x",
+    '"\\0"',
+    '"\\x07"',
+    "'a b'",
+    "é",
+]
 
 
 @st.composite
@@ -494,14 +778,37 @@ def keys_not_text(draw):
     return "\n".join(lines) + "\n", at + 1
 
 
-SET_PATHS = ["loads[0].force[0]", "points[b].mass", "points[1].x", "name", "description", "solver.step",
-             "solver", "parameters.k", "parameters.new", "points[c].velocity[1]", "springs[ab].function", "output",
-             "functions.lin.k", "points[zz].x", "points[9].x", "nosuch.key", "points", "springs[0].points[1]"]
+SET_PATHS = [
+    "loads[0].force[0]",
+    "points[b].mass",
+    "points[1].x",
+    "name",
+    "description",
+    "solver.step",
+    "solver",
+    "parameters.k",
+    "parameters.new",
+    "points[c].velocity[1]",
+    "springs[ab].function",
+    "output",
+    "functions.lin.k",
+    "points[zz].x",
+    "points[9].x",
+    "nosuch.key",
+    "points",
+    "springs[0].points[1]",
+]
 
 
 def _bomb(width: int, depth: int) -> str:
-    return "[" + ", ".join([f"&a0 [{', '.join(['lol'] * width)}]"] + [
-        f"&a{n} [{', '.join([f'*a{n - 1}'] * width)}]" for n in range(1, depth)]) + "]"
+    return (
+        "["
+        + ", ".join(
+            [f"&a0 [{', '.join(['lol'] * width)}]"]
+            + [f"&a{n} [{', '.join([f'*a{n - 1}'] * width)}]" for n in range(1, depth)]
+        )
+        + "]"
+    )
 
 
 @st.composite
@@ -511,16 +818,40 @@ def set_values(draw):
     items = []
     for _ in range(draw(st.integers(1, 3))):
         path = draw(st.one_of(st.sampled_from(SET_PATHS), st.text(max_size=12)))
-        value = draw(st.one_of(
-            st.sampled_from(SPELLINGS),
-            st.builds(lambda n, m: "[" * n + "]" * m, st.integers(150, 20_000), st.integers(0, 20_000)),
-            st.builds(lambda n: "{a: " * n + "1" + "}" * n, st.integers(150, 3000)),
-            st.builds(_bomb, st.integers(2, 12), st.integers(2, 12)),
-            st.builds(lambda b: "t" + os.fsdecode(b), st.binary(min_size=1, max_size=4)),  # argv bytes
-            st.sampled_from(['"\\0"', '"a\\x07"', '"\\ud800"', '"\\U0010FFFF"', "'é'", '"\\e[1m"', "&a x", "*a",
-                             "[*a]", "!!python/name:os.system x", "!!binary aGk=", "[1", "{", "- a", "a: b: c",
-                             "|\n  block", "---\n1\n---\n2", "# just a comment", " ", "1 # comment"]),
-            values().map(dump)))
+        value = draw(
+            st.one_of(
+                st.sampled_from(SPELLINGS),
+                st.builds(lambda n, m: "[" * n + "]" * m, st.integers(150, 20_000), st.integers(0, 20_000)),
+                st.builds(lambda n: "{a: " * n + "1" + "}" * n, st.integers(150, 3000)),
+                st.builds(_bomb, st.integers(2, 12), st.integers(2, 12)),
+                st.builds(lambda b: "t" + os.fsdecode(b), st.binary(min_size=1, max_size=4)),  # argv bytes
+                st.sampled_from(
+                    [
+                        '"\\0"',
+                        '"a\\x07"',
+                        '"\\ud800"',
+                        '"\\U0010FFFF"',
+                        "'é'",
+                        '"\\e[1m"',
+                        "&a x",
+                        "*a",
+                        "[*a]",
+                        "!!python/name:os.system x",
+                        "!!binary aGk=",
+                        "[1",
+                        "{",
+                        "- a",
+                        "a: b: c",
+                        "|\n  block",
+                        "---\n1\n---\n2",
+                        "# just a comment",
+                        " ",
+                        "1 # comment",
+                    ]
+                ),
+                values().map(dump),
+            )
+        )
         items.append(f"{path}={value}")
     return items
 
@@ -543,6 +874,7 @@ def _mutated_test(n):
     def test(case):
         name, data = case
         check_text(dump(data), "mutated")
+
     return test
 
 
@@ -551,6 +883,7 @@ def _text_test(n):
     @given(text_mutated())
     def test(text):
         check_text(text, "text")
+
     return test
 
 
@@ -559,6 +892,7 @@ def _alias_test(n):
     @given(alias_documents())
     def test(text):
         check_text(text, "alias")
+
     return test
 
 
@@ -567,6 +901,7 @@ def _deep_test(n):
     @given(deep_documents())
     def test(text):
         check_text(text, "deep")
+
     return test
 
 
@@ -578,18 +913,30 @@ def _bytes_test(n):
 
         with tempfile.TemporaryDirectory() as folder:
             check_bytes(raw, Path(folder), "bytes")
+
     return test
 
 
 def _random_test(n):
     @settings(FUZZ, max_examples=n)
-    @given(st.one_of(st.text(max_size=200),
-                     st.builds(lambda d: dump(d), values()),
-                     st.builds(lambda d: dump({"name": "t", "points": d, "solver": {"step": 0.1, "end_time": 1}}),
-                               st.lists(st.dictionaries(st.sampled_from(["id", "x", "y", "mass", "fixed", "velocity"]),
-                                                        scalars(), max_size=6), max_size=5))))
+    @given(
+        st.one_of(
+            st.text(max_size=200),
+            st.builds(lambda d: dump(d), values()),
+            st.builds(
+                lambda d: dump({"name": "t", "points": d, "solver": {"step": 0.1, "end_time": 1}}),
+                st.lists(
+                    st.dictionaries(
+                        st.sampled_from(["id", "x", "y", "mass", "fixed", "velocity"]), scalars(), max_size=6
+                    ),
+                    max_size=5,
+                ),
+            ),
+        )
+    )
     def test(text):
         check_text(text, "random")
+
     return test
 
 
@@ -615,8 +962,10 @@ def _numbers_test(n):
                 assert result.scenario.loads[0].force[0] == expected, spelling
             else:
                 assert isinstance(result, ScenarioError), spelling
-                assert any(p.path == ("loads", 0, "force", 0) and p.line == line for p in result.problems), \
+                assert any(p.path == ("loads", 0, "force", 0) and p.line == line for p in result.problems), (
                     result.problems
+                )
+
     return test
 
 
@@ -629,8 +978,12 @@ def _keys_test(n):
         text, line = case
         result = check_text(text, "keys")
         if isinstance(result, ScenarioError):  # (a key written twice is reported at its second place)
-            assert any(p.line == line or p.message.startswith("duplicate key") for p in result.problems), \
-                (line, result.problems, text)
+            assert any(p.line == line or p.message.startswith("duplicate key") for p in result.problems), (
+                line,
+                result.problems,
+                text,
+            )
+
     return test
 
 
@@ -640,6 +993,7 @@ def _set_test(n):
     def test(overrides):
         """--set values read as the file is and under its limits: the property, in process."""
         check_text(SMALL, "set", overrides)
+
     return test
 
 
@@ -661,6 +1015,7 @@ def _set_number_test(n):
                 assert isinstance(result, LoadedScenario) and result.scenario.loads[0].force[0] == expected, spelling
             else:
                 assert isinstance(result, ScenarioError), spelling
+
     return test
 
 
@@ -682,7 +1037,7 @@ def test_alias_bomb_memory_is_bounded():
     """The largest expansion allowed, and one just beyond it: bounded memory and CPU time, in
     the file and in a --set value."""
     for width, depth in [(10, 6), (12, 6), (10, 9)]:
-        rows = [f'a0: &a0 [{", ".join(["lol"] * width)}]']
+        rows = [f"a0: &a0 [{', '.join(['lol'] * width)}]"]
         rows += [f"a{n}: &a{n} [{', '.join([f'*a{n - 1}'] * width)}]" for n in range(1, depth)]
         for text, overrides in [("name: t\n" + "\n".join(rows) + "\n", ()), (SMALL, [f"solver={_bomb(width, depth)}"])]:
             tracemalloc.start()
@@ -702,17 +1057,27 @@ def test_bases_are_valid():
 
 # --- slow variants: SLOW times the examples, only when selected ----------------------------
 
+
 def _slow_selected(config) -> bool:
-    return "slow" in (config.getoption("-m") or "") and "not slow" not in (config.getoption("-m") or "") \
+    return (
+        "slow" in (config.getoption("-m") or "")
+        and "not slow" not in (config.getoption("-m") or "")
         or bool(os.environ.get("FYDIK_FUZZ_SLOW"))
+    )
 
 
 SLOW_VARIANTS = [
-    pytest.param(_mutated_test, N_MUTATED, id="mutated"), pytest.param(_text_test, N_TEXT, id="text"),
-    pytest.param(_alias_test, N_ALIAS, id="alias"), pytest.param(_deep_test, N_DEEP, id="deep"),
-    pytest.param(_bytes_test, N_BYTES, id="bytes"), pytest.param(_random_test, N_RANDOM, id="random"),
-    pytest.param(_numbers_test, N_NUMBERS, id="numbers"), pytest.param(_keys_test, N_KEYS, id="keys"),
-    pytest.param(_set_test, N_SET, id="set"), pytest.param(_set_number_test, N_SET_NUMBERS, id="set-numbers")]
+    pytest.param(_mutated_test, N_MUTATED, id="mutated"),
+    pytest.param(_text_test, N_TEXT, id="text"),
+    pytest.param(_alias_test, N_ALIAS, id="alias"),
+    pytest.param(_deep_test, N_DEEP, id="deep"),
+    pytest.param(_bytes_test, N_BYTES, id="bytes"),
+    pytest.param(_random_test, N_RANDOM, id="random"),
+    pytest.param(_numbers_test, N_NUMBERS, id="numbers"),
+    pytest.param(_keys_test, N_KEYS, id="keys"),
+    pytest.param(_set_test, N_SET, id="set"),
+    pytest.param(_set_number_test, N_SET_NUMBERS, id="set-numbers"),
+]
 
 
 @pytest.mark.slow
@@ -730,12 +1095,14 @@ MIN_SLOW_INPUTS = 10_000
 
 # --- special files ---------------------------------------------------------------------------
 
+
 class _HangGuard:
     """A blocked open() or read() (a FIFO without a writer) becomes a failure, not a hang."""
 
     def __enter__(self):
         def fail(signum, frame):
             raise TimeoutError("blocked for 60 s")
+
         self.previous = signal.signal(signal.SIGALRM, fail)
         signal.alarm(60)
 
@@ -803,15 +1170,20 @@ def test_special_files(kind, links, tmp_path):
             socket_path.unlink(missing_ok=True)
     assert time.process_time() - started < 1.0
     (problem,) = info.value.problems
-    assert problem.path == () and problem.message.startswith(f"cannot read {path}: ") or \
-        problem.message == "the file is empty", problem
+    assert (
+        problem.path == ()
+        and problem.message.startswith(f"cannot read {path}: ")
+        or problem.message == "the file is empty"
+    ), problem
 
 
 # --- through the command line: exit code 2, no traceback ---------------------------------
 
+
 def _cli_validate(path: Path, folder, overrides=()) -> subprocess.CompletedProcess:
     """`fydik validate` in a process, its CPU time and memory limited (a runaway fails the test,
     a hang meets the generous wall timeout); asserts the CPU time it used."""
+
     def limits():
         resource.setrlimit(resource.RLIMIT_CPU, (60, 60))
         resource.setrlimit(resource.RLIMIT_AS, (3 * 2**30, 3 * 2**30))
@@ -819,8 +1191,16 @@ def _cli_validate(path: Path, folder, overrides=()) -> subprocess.CompletedProce
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
     args = [arg for item in overrides for arg in ("--set", os.fsencode(item))]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", "validate", str(path), *args], cwd=folder, env=env,
-                          capture_output=True, text=True, errors="replace", timeout=300, preexec_fn=limits)
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "validate", str(path), *args],
+        cwd=folder,
+        env=env,
+        capture_output=True,
+        text=True,
+        errors="replace",
+        timeout=300,
+        preexec_fn=limits,
+    )
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
     assert done.returncode != -signal.SIGXCPU and cpu < 30, f"{cpu:.1f} s of CPU time"
@@ -828,8 +1208,11 @@ def _cli_validate(path: Path, folder, overrides=()) -> subprocess.CompletedProce
 
 
 @settings(FUZZ, max_examples=8)
-@given(st.one_of(mutated(), text_mutated(), alias_documents(), raw_bytes(), numbers_as_text(), keys_not_text(),
-                 set_values()))
+@given(
+    st.one_of(
+        mutated(), text_mutated(), alias_documents(), raw_bytes(), numbers_as_text(), keys_not_text(), set_values()
+    )
+)
 def test_cli_validate_subprocess(case):
     import tempfile
 
@@ -853,15 +1236,23 @@ def test_cli_validate_subprocess(case):
 
 def test_cli_validate_rejects_bomb_and_bytes(tmp_path):
     """Always at least one rejected input of each hard kind through the real CLI."""
-    bomb = "name: t\n" + "a0: &a0 [" + ", ".join(["lol"] * 10) + "]\n" + \
-        "".join(f"a{n}: &a{n} [{', '.join([f'*a{n - 1}'] * 10)}]\n" for n in range(1, 10))
+    bomb = (
+        "name: t\n"
+        + "a0: &a0 ["
+        + ", ".join(["lol"] * 10)
+        + "]\n"
+        + "".join(f"a{n}: &a{n} [{', '.join([f'*a{n - 1}'] * 10)}]\n" for n in range(1, 10))
+    )
     os.mkfifo(tmp_path / "fifo.yaml")
-    for name, raw, overrides in [("bomb", bomb.encode(), ()), ("bytes", b"name: t\xff\n", ()),
-                                 ("deep", ("name: t\npoints: " + "[" * 5000 + "]" * 5000 + "\n").encode(), ()),
-                                 ("set-bomb", SMALL.encode(), [f"solver={_bomb(9, 10)}"]),
-                                 ("set-deep", SMALL.encode(), ["solver=" + "[" * 50_000]),
-                                 ("fifo", None, ()),
-                                 ("date", SMALL.replace("mass: 1", "mass: 2001-12-14").encode(), ())]:
+    for name, raw, overrides in [
+        ("bomb", bomb.encode(), ()),
+        ("bytes", b"name: t\xff\n", ()),
+        ("deep", ("name: t\npoints: " + "[" * 5000 + "]" * 5000 + "\n").encode(), ()),
+        ("set-bomb", SMALL.encode(), [f"solver={_bomb(9, 10)}"]),
+        ("set-deep", SMALL.encode(), ["solver=" + "[" * 50_000]),
+        ("fifo", None, ()),
+        ("date", SMALL.replace("mass: 1", "mass: 2001-12-14").encode(), ()),
+    ]:
         COUNTS["cli"] += 1
         path = tmp_path / f"{name}.yaml"
         if raw is not None:

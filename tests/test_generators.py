@@ -7,6 +7,7 @@ selections, supports and loads on selections, reproducible random lattices, and 
 Reference values are derived in the docstrings and in docs/generators.md, never copied from
 fydik's output.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,8 +46,10 @@ def k_of(law) -> float:
     return law.k
 
 
-BEAM = ("generators:\n  - {type: beam, name: b, start: [0, 0], end: [2, 0], segments: 8, EA: 1.0e4, EI: 50, "
-        "mass_per_length: 3, point_mass: 0.5, supports: {start: SUPPORT_START, end: SUPPORT_END}}\n")
+BEAM = (
+    "generators:\n  - {type: beam, name: b, start: [0, 0], end: [2, 0], segments: 8, EA: 1.0e4, EI: 50, "
+    "mass_per_length: 3, point_mass: 0.5, supports: {start: SUPPORT_START, end: SUPPORT_END}}\n"
+)
 
 
 def beam(start="free", end="free"):
@@ -54,6 +57,7 @@ def beam(start="free", end="free"):
 
 
 # --- linear statics of a loaded scenario (a plain numpy reference) --------------------------
+
 
 def stiffness_matrix(loaded):
     """The tangent stiffness at the initial state of a scenario whose laws are all linear:
@@ -68,14 +72,14 @@ def stiffness_matrix(loaded):
         d = xy[j] - xy[i]
         e = d / np.hypot(*d)
         g = np.zeros(2 * n)
-        g[2 * i:2 * i + 2], g[2 * j:2 * j + 2] = -e, e
+        g[2 * i : 2 * i + 2], g[2 * j : 2 * j + 2] = -e, e
         K += law(spring.function).k * np.outer(g, g)
 
     def turn(a, b):
         d = xy[b] - xy[a]
         g = np.zeros(2 * n)
-        g[2 * b:2 * b + 2] = [-d[1] / (d @ d), d[0] / (d @ d)]
-        g[2 * a:2 * a + 2] = [d[1] / (d @ d), -d[0] / (d @ d)]
+        g[2 * b : 2 * b + 2] = [-d[1] / (d @ d), d[0] / (d @ d)]
+        g[2 * a : 2 * a + 2] = [d[1] / (d @ d), -d[0] / (d @ d)]
         return g
 
     for joint, rot in zip(topo.joints, sc.rotational_springs):
@@ -111,29 +115,34 @@ def exact_frame(nodes: dict, members: list, clamped: list, loads: dict) -> dict:
         d = np.subtract(nodes[b], nodes[a])
         L = float(np.hypot(*d))
         c, s = d / L
-        k = np.array([[EA / L, 0, 0, -EA / L, 0, 0],
-                      [0, 12 * EI / L**3, 6 * EI / L**2, 0, -12 * EI / L**3, 6 * EI / L**2],
-                      [0, 6 * EI / L**2, 4 * EI / L, 0, -6 * EI / L**2, 2 * EI / L],
-                      [-EA / L, 0, 0, EA / L, 0, 0],
-                      [0, -12 * EI / L**3, -6 * EI / L**2, 0, 12 * EI / L**3, -6 * EI / L**2],
-                      [0, 6 * EI / L**2, 2 * EI / L, 0, -6 * EI / L**2, 4 * EI / L]])
+        k = np.array(
+            [
+                [EA / L, 0, 0, -EA / L, 0, 0],
+                [0, 12 * EI / L**3, 6 * EI / L**2, 0, -12 * EI / L**3, 6 * EI / L**2],
+                [0, 6 * EI / L**2, 4 * EI / L, 0, -6 * EI / L**2, 2 * EI / L],
+                [-EA / L, 0, 0, EA / L, 0, 0],
+                [0, -12 * EI / L**3, -6 * EI / L**2, 0, 12 * EI / L**3, -6 * EI / L**2],
+                [0, 6 * EI / L**2, 2 * EI / L, 0, -6 * EI / L**2, 4 * EI / L],
+            ]
+        )
         T = np.zeros((6, 6))
         T[:3, :3] = T[3:, 3:] = [[c, s, 0], [-s, c, 0], [0, 0, 1]]
         dofs = [3 * ix[a] + q for q in range(3)] + [3 * ix[b] + q for q in range(3)]
         K[np.ix_(dofs, dofs)] += T.T @ k @ T
     free = np.ones(len(K), dtype=bool)
     for name in clamped:
-        free[3 * ix[name]:3 * ix[name] + 3] = False
+        free[3 * ix[name] : 3 * ix[name] + 3] = False
     F = np.zeros(len(K))
     for name, (fx, fy) in loads.items():
         F[3 * ix[name]] += fx
         F[3 * ix[name] + 1] += fy
     u = np.zeros(len(K))
     u[free] = np.linalg.solve(K[np.ix_(free, free)], F[free])
-    return {name: u[3 * i:3 * i + 3] for name, i in ix.items()}
+    return {name: u[3 * i : 3 * i + 3] for name, i in ix.items()}
 
 
 # --- beams, polylines, arcs, rings --------------------------------------------------------
+
 
 def test_beam_counts_stiffnesses_and_masses():
     loaded = beam()
@@ -153,8 +162,9 @@ def test_beam_counts_stiffnesses_and_masses():
     assert not any(p.fixed for p in sc.points)
 
 
-@pytest.mark.parametrize("kind, fixed", [("pinned", ["x", "y"]), ("roller_x", ["y"]), ("roller_y", ["x"]),
-                                         ("free", [])])
+@pytest.mark.parametrize(
+    "kind, fixed", [("pinned", ["x", "y"]), ("roller_x", ["y"]), ("roller_y", ["x"]), ("free", [])]
+)
 def test_beam_end_supports(kind, fixed):
     sc = beam(kind, "free").scenario
     assert sc.points[0].fixed == fixed and sc.points[0].id == "b.0"
@@ -176,8 +186,10 @@ def test_beam_clamped_at_both_ends():
     assert rots["b.end.clamp.r0"].springs == ["b.s7", "b.end.clamp.s"]
     assert k_of(rots["b.start.clamp.r0"].function) == pytest.approx(2 * 50 / 0.25)
     # the ghosts are in no selection, not even a region around them
-    loads = load(BEAM.replace("SUPPORT_START", "clamped").replace("SUPPORT_END", "clamped")
-                 + "loads: [{points: {region: {x: [-1, 3]}}, force: [0, 1]}]\n").scenario.loads
+    loads = load(
+        BEAM.replace("SUPPORT_START", "clamped").replace("SUPPORT_END", "clamped")
+        + "loads: [{points: {region: {x: [-1, 3]}}, force: [0, 1]}]\n"
+    ).scenario.loads
     assert [ld.point for ld in loads] == [f"b.{k}" for k in range(9)]
 
 
@@ -211,11 +223,13 @@ def test_generated_cantilever_is_scenarios_cantilever():
             assert p.mass == q.mass
     assert ours.topology.spring_points == theirs.topology.spring_points
     assert [law(a, s.function) for s in a.springs] == [law(b, s.function) for s in b.springs]
-    assert [(j.spring1, j.spring2, j.i, j.j, j.k) for j in ours.topology.joints] == \
-           [(j.spring1, j.spring2, j.i, j.j, j.k) for j in theirs.topology.joints]
+    assert [(j.spring1, j.spring2, j.i, j.j, j.k) for j in ours.topology.joints] == [
+        (j.spring1, j.spring2, j.i, j.j, j.k) for j in theirs.topology.joints
+    ]
     assert [law(a, r.function) for r in a.rotational_springs] == [law(b, r.function) for r in b.rotational_springs]
-    assert [(r.rest_angle, r.correct_angle) for r in a.rotational_springs] == \
-           [(r.rest_angle, r.correct_angle) for r in b.rotational_springs]
+    assert [(r.rest_angle, r.correct_angle) for r in a.rotational_springs] == [
+        (r.rest_angle, r.correct_angle) for r in b.rotational_springs
+    ]
     assert [(ld.point, ld.force) for ld in a.loads] == [("beam.10", [0.0, -1.0])]
 
 
@@ -231,8 +245,10 @@ def test_generated_cantilever_behaves_like_scenarios_cantilever():
 def test_polyline_joints_and_masses():
     """Parts of 1 m in 2 segments and of 2 m in 2 segments: the joint at the vertex joins
     l1 = 0.5 and l2 = 1, kr = 2 EI / (l1 + l2), and the vertex carries μ (l1 + l2) / 2."""
-    sc = load("generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], segments: [2, 2], "
-              "EA: 1.0e4, EI: 30, mass_per_length: 2}\n").scenario
+    sc = load(
+        "generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], segments: [2, 2], "
+        "EA: 1.0e4, EI: 30, mass_per_length: 2}\n"
+    ).scenario
     assert len(sc.points) == 5 and len(sc.springs) == 4 and len(sc.rotational_springs) == 3
     rots = by_id(sc.rotational_springs)
     assert k_of(rots["p.r1"].function) == pytest.approx(30 / 0.5)
@@ -241,17 +257,22 @@ def test_polyline_joints_and_masses():
     assert [s.function.k for s in sc.springs] == pytest.approx([2e4, 2e4, 1e4, 1e4])
     assert sc.points[2].mass == pytest.approx(2 * 0.75)
     assert sum(p.mass for p in sc.points) == pytest.approx(2 * 3.0)
-    loaded = load("generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], segments: 3, "
-                  "EA: 1, EI: 1, mass_per_length: 1}\nloads: [{point: p.v1, force: [1, 0]}]\n")
+    loaded = load(
+        "generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], segments: 3, "
+        "EA: 1, EI: 1, mass_per_length: 1}\nloads: [{point: p.v1, force: [1, 0]}]\n"
+    )
     assert loaded.scenario.loads[0].point == "p.3"
-    assert problems("generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], "
-                    "segments: [1, 2, 3], EA: 1, EI: 1, mass_per_length: 1}\n") == \
-        ["generators[0].segments (line 3): 3 counts for 2 straight parts: give one count, or one per part"]
+    assert problems(
+        "generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], "
+        "segments: [1, 2, 3], EA: 1, EI: 1, mass_per_length: 1}\n"
+    ) == ["generators[0].segments (line 3): 3 counts for 2 straight parts: give one count, or one per part"]
 
 
 def test_arc_points_and_chords():
-    sc = load("generators:\n  - {type: arc, name: a, centre: [1, 2], radius: 3, start_angle: 0, end_angle: pi / 2, "
-              "segments: 6, EA: 100, EI: 2, mass_per_length: 1}\n").scenario
+    sc = load(
+        "generators:\n  - {type: arc, name: a, centre: [1, 2], radius: 3, start_angle: 0, end_angle: pi / 2, "
+        "segments: 6, EA: 100, EI: 2, mass_per_length: 1}\n"
+    ).scenario
     xy = np.array([[p.x, p.y] for p in sc.points])
     assert np.hypot(xy[:, 0] - 1, xy[:, 1] - 2) == pytest.approx(3, rel=1e-15)
     chord = 2 * 3 * math.sin(math.pi / 24)
@@ -264,19 +285,23 @@ def test_arc_points_and_chords():
 def test_ring_is_scenarios_ring():
     """ring.yaml: N = 12, R = 1, EA = 1e3, EI = 1, m = 0.1 per point, every rest angle 2π/N
     with correct_angle; the same ring from a generator with mass_per_length m / l."""
-    ours = load("parameters: {N: 12, R: 1.0, l: 2 * R * sin(pi / N)}\ngenerators:\n  - {type: ring, name: ring, "
-                "centre: [0, 0], radius: R, segments: N, EA: 1.0e3, EI: 1.0, mass_per_length: 0.1 / l}\n")
+    ours = load(
+        "parameters: {N: 12, R: 1.0, l: 2 * R * sin(pi / N)}\ngenerators:\n  - {type: ring, name: ring, "
+        "centre: [0, 0], radius: R, segments: N, EA: 1.0e3, EI: 1.0, mass_per_length: 0.1 / l}\n"
+    )
     theirs = fydik.load_file(SCENARIOS / "ring.yaml")
     a, b = ours.scenario, theirs.scenario
-    assert np.array([(p.x, p.y) for p in a.points]) == pytest.approx(np.array([(p.x, p.y) for p in b.points]),
-                                                                      abs=1e-15)
+    assert np.array([(p.x, p.y) for p in a.points]) == pytest.approx(
+        np.array([(p.x, p.y) for p in b.points]), abs=1e-15
+    )
     assert [p.mass for p in a.points] == pytest.approx([0.1] * 12, rel=1e-14)
     assert ours.topology.spring_points == theirs.topology.spring_points
     assert [s.function.k for s in a.springs] == pytest.approx([b.functions["axial"].k] * 12, rel=1e-14)
     assert [(j.i, j.j, j.k) for j in ours.topology.joints] == [(j.i, j.j, j.k) for j in theirs.topology.joints]
     assert [r.correct_angle for r in a.rotational_springs] == [r.correct_angle for r in b.rotational_springs]
-    assert [r.rest_angle for r in a.rotational_springs] == pytest.approx([r.rest_angle for r in b.rotational_springs],
-                                                                         rel=1e-15)
+    assert [r.rest_angle for r in a.rotational_springs] == pytest.approx(
+        [r.rest_angle for r in b.rotational_springs], rel=1e-15
+    )
     assert [r.function.k for r in a.rotational_springs] == pytest.approx([b.functions["bending"].k] * 12)
 
 
@@ -311,34 +336,42 @@ def test_frame_node_joints_are_the_star_mesh_of_the_half_segments():
     """Three members at a rigid node: each pair (i, j) gets k_i k_j / Σ k, k_i = 2 EI_i / l_i.
     Turning member 1 alone by θ then costs the moment (k_1 − k_1² / Σ k) θ: the same as
     member 1's half segment in series with the other two in parallel (the node free to turn)."""
-    sc = load("generators:\n  - type: frame\n    name: t\n    nodes: {O: [0, 0], A: [-1, 0], B: [1, 0], C: [0, -2]}\n"
-              "    members: [{from: A, to: O, EI: 10}, {from: O, to: B, EI: 20}, {from: C, to: O, EI: 40}]\n"
-              "    segments: 2\n    EA: 1.0e4\n    mass_per_length: 1\n").scenario
+    sc = load(
+        "generators:\n  - type: frame\n    name: t\n    nodes: {O: [0, 0], A: [-1, 0], B: [1, 0], C: [0, -2]}\n"
+        "    members: [{from: A, to: O, EI: 10}, {from: O, to: B, EI: 20}, {from: C, to: O, EI: 40}]\n"
+        "    segments: 2\n    EA: 1.0e4\n    mass_per_length: 1\n"
+    ).scenario
     node = [r for r in sc.rotational_springs if r.id.startswith("t.O.")]
     k = [2 * 10 / 0.5, 2 * 20 / 0.5, 2 * 40 / 1.0]
     total = sum(k)
-    assert sorted(r.function.k for r in node) == pytest.approx(sorted([k[0] * k[1] / total, k[0] * k[2] / total,
-                                                                       k[1] * k[2] / total]))
+    assert sorted(r.function.k for r in node) == pytest.approx(
+        sorted([k[0] * k[1] / total, k[0] * k[2] / total, k[1] * k[2] / total])
+    )
     moment = sum(r.function.k for r in node if "t.m0.s1" in r.springs)
     assert moment == pytest.approx(1 / (1 / k[0] + 1 / (k[1] + k[2])))
 
 
 def test_frame_hinges_and_collinear_members():
-    base = ("generators:\n  - {type: frame, name: f, nodes: {A: [0, 0], B: [1, 0], C: [2, 0]}, "
-            "members: [{from: A, to: B}, {from: B, to: C}], segments: 4, EA: 1.0e4, EI: 7, mass_per_length: 2"
-            "JOINTS}\n")
+    base = (
+        "generators:\n  - {type: frame, name: f, nodes: {A: [0, 0], B: [1, 0], C: [2, 0]}, "
+        "members: [{from: A, to: B}, {from: B, to: C}], segments: 4, EA: 1.0e4, EI: 7, mass_per_length: 2"
+        "JOINTS}\n"
+    )
     rigid = load(base.replace("JOINTS", "")).scenario
     hinged = load(base.replace("JOINTS", ", joints: hinged")).scenario
     one = load(base.replace("JOINTS", ", hinges: [B]")).scenario
     assert len(rigid.rotational_springs) - len(hinged.rotational_springs) == 1
     assert len(one.rotational_springs) == len(hinged.rotational_springs)
     # two collinear members joined rigidly are one beam of 8 segments
-    beam_ = load("generators:\n  - {type: beam, name: b, start: [0, 0], end: [2, 0], segments: 8, EA: 1.0e4, EI: 7, "
-                 "mass_per_length: 2}\n").scenario
+    beam_ = load(
+        "generators:\n  - {type: beam, name: b, start: [0, 0], end: [2, 0], segments: 8, EA: 1.0e4, EI: 7, "
+        "mass_per_length: 2}\n"
+    ).scenario
     assert sorted(p.x for p in rigid.points) == pytest.approx([p.x for p in beam_.points], abs=1e-15)
     assert sorted(p.mass for p in rigid.points) == pytest.approx(sorted(p.mass for p in beam_.points))
-    assert sorted(r.function.k for r in rigid.rotational_springs) == \
-        pytest.approx(sorted(r.function.k for r in beam_.rotational_springs))
+    assert sorted(r.function.k for r in rigid.rotational_springs) == pytest.approx(
+        sorted(r.function.k for r in beam_.rotational_springs)
+    )
 
 
 def test_frame_sway_engine_against_the_discrete_statics():
@@ -353,7 +386,9 @@ def test_frame_sway_engine_against_the_discrete_statics():
     ids = list(ds.point_id.values)
     u = static_displacement(loaded)
     index = loaded.topology.point_index
-    moved = {node: ds.x.values[-1, ids.index(node)] - ds.x.values[0, ids.index(node)] for node in ("frame.B", "frame.C")}
+    moved = {
+        node: ds.x.values[-1, ids.index(node)] - ds.x.values[0, ids.index(node)] for node in ("frame.B", "frame.C")
+    }
     for node, x in moved.items():
         assert x == pytest.approx(u[index[node], 0], rel=1e-4)
     assert sum(moved.values()) == pytest.approx(u[index["frame.B"], 0] + u[index["frame.C"], 0], rel=1e-5)
@@ -364,9 +399,12 @@ def test_frame_chain_converges_to_the_continuum_frame_at_second_order():
     error falls by 4 for each halving of the segments (clamps 2EI/l and corner joints of
     the half segments in series are both second-order models)."""
     h, b, EI, EA, F = 1.0, 1.5, 100.0, 1.0e5, 1.0
-    exact = exact_frame({"A": (0, 0), "B": (0, h), "C": (b, h), "D": (b, 0)},
-                        [("A", "B", EA, EI), ("B", "C", EA, EI), ("D", "C", EA, EI)], ["A", "D"],
-                        {"B": (F / 2, 0), "C": (F / 2, 0)})
+    exact = exact_frame(
+        {"A": (0, 0), "B": (0, h), "C": (b, h), "D": (b, 0)},
+        [("A", "B", EA, EI), ("B", "C", EA, EI), ("D", "C", EA, EI)],
+        ["A", "D"],
+        {"B": (F / 2, 0), "C": (F / 2, 0)},
+    )
     sway = (exact["B"][0] + exact["C"][0]) / 2
     rho = (EI / b) / (EI / h)
     assert sway * 24 * EI / h**3 * (1 + 6 * rho) / (4 + 6 * rho) / F == pytest.approx(1.0021, abs=1e-4)
@@ -383,9 +421,12 @@ def test_frame_chain_converges_to_the_continuum_frame_at_second_order():
 
 # --- lattices -------------------------------------------------------------------------------
 
+
 def lattice(pattern="square", extra="", size="[1.0, 0.5]", spacing=0.25):
-    return load(f"generators:\n  - {{type: lattice, name: L, pattern: {pattern}, size: {size}, spacing: {spacing}, "
-                f"young_modulus: 8.0, density: 3.0, thickness: 0.5{extra}}}\n")
+    return load(
+        f"generators:\n  - {{type: lattice, name: L, pattern: {pattern}, size: {size}, spacing: {spacing}, "
+        f"young_modulus: 8.0, density: 3.0, thickness: 0.5{extra}}}\n"
+    )
 
 
 def test_square_lattice_counts_stiffnesses_and_masses():
@@ -430,10 +471,13 @@ def test_lattice_selections():
     loaded = lattice(extra=", origin: [1, 2]")
     sc = loaded.scenario
     ids = {p.id for p in sc.points}
-    sel = lambda spec: fydik.load_text(  # noqa: E731
-        "name: t\ngenerators:\n  - {type: lattice, name: L, origin: [1, 2], size: [1.0, 0.5], spacing: 0.25, "
-        "young_modulus: 8, density: 3}\n" f"loads: [{{points: {spec}, force: [0, 1]}}]\n" + SOLVER
-    ).scenario.loads
+    sel = lambda spec: (  # noqa: E731
+        fydik.load_text(
+            "name: t\ngenerators:\n  - {type: lattice, name: L, origin: [1, 2], size: [1.0, 0.5], spacing: 0.25, "
+            "young_modulus: 8, density: 3}\n"
+            f"loads: [{{points: {spec}, force: [0, 1]}}]\n" + SOLVER
+        ).scenario.loads
+    )
     assert [ld.point for ld in sel("L.bottom")] == [f"L.{i}.0" for i in range(5)]
     assert [ld.point for ld in sel("L.top")] == [f"L.{i}.2" for i in range(5)]
     assert [ld.point for ld in sel("L.left")] == ["L.0.0", "L.0.1", "L.0.2"]
@@ -462,25 +506,32 @@ def test_notch_and_hole_remove_cells_and_points():
     inside = sum(math.hypot(x - 0.7, y - 0.5) < 0.17 for x, y in centroids)
     assert inside == 12
     assert sum(p.mass for p in holed.points) == pytest.approx(3.0 * 0.5 * (1.0 - inside * 0.01))
-    assert {p.id for p in full.points} - {p.id for p in holed.points} == {"L.7.5", "L.6.5", "L.8.5", "L.7.4",
-                                                                          "L.7.6"}
+    assert {p.id for p in full.points} - {p.id for p in holed.points} == {"L.7.5", "L.6.5", "L.8.5", "L.7.4", "L.7.6"}
     # a notch narrower than a cell still cuts: a slit of zero width through the cells of column 3
     slit = lattice(size="[1.0, 1.0]", spacing=0.1, extra=", notches: [{x: [0.35, 0.35], y: [0.0, 0.2]}]").scenario
     assert sum(p.mass for p in slit.points) == pytest.approx(3.0 * 0.5 * (1.0 - 2 * 0.01))
 
 
 def test_lattice_rejects_what_it_cannot_be():
-    assert problems("generators:\n  - {type: lattice, name: L, size: [1.0, 0.55], spacing: 0.1, young_modulus: 1, "
-                    "density: 1}\n") == ["generators[0].spacing (line 3): size 0.55 along y is 5.5 cells of 0.1, not a "
-                                         "whole number: adjust size or spacing, or give cells: [nx, ny]"]
-    assert problems("generators:\n  - {type: lattice, name: L, size: [1.0, 0.5], cells: [10, 4], young_modulus: 1, "
-                    "density: 1}\n") == ["generators[0].cells (line 3): cells of 0.1 x 0.125: a square lattice needs "
-                                         "square cells (size[0] / cells[0] = size[1] / cells[1]); rectangular cells "
-                                         "are anisotropic"]
+    assert problems(
+        "generators:\n  - {type: lattice, name: L, size: [1.0, 0.55], spacing: 0.1, young_modulus: 1, density: 1}\n"
+    ) == [
+        "generators[0].spacing (line 3): size 0.55 along y is 5.5 cells of 0.1, not a "
+        "whole number: adjust size or spacing, or give cells: [nx, ny]"
+    ]
+    assert problems(
+        "generators:\n  - {type: lattice, name: L, size: [1.0, 0.5], cells: [10, 4], young_modulus: 1, density: 1}\n"
+    ) == [
+        "generators[0].cells (line 3): cells of 0.1 x 0.125: a square lattice needs "
+        "square cells (size[0] / cells[0] = size[1] / cells[1]); rectangular cells "
+        "are anisotropic"
+    ]
     for nu in ("1/3", 0.333, 0.33):
         lattice(extra=f", poisson_ratio: {nu}")
-    (line,) = problems("generators:\n  - {type: lattice, name: L, size: [1, 1], spacing: 0.5, young_modulus: 1, "
-                       "density: 1, poisson_ratio: 0.25}\n")
+    (line,) = problems(
+        "generators:\n  - {type: lattice, name: L, size: [1, 1], spacing: 0.5, young_modulus: 1, "
+        "density: 1, poisson_ratio: 0.25}\n"
+    )
     assert "0.25 is not possible" in line and "poisson_ratio = 1/3" in line
 
 
@@ -540,8 +591,10 @@ def test_lattice_block_under_uniaxial_tension_has_E_and_nu(pattern):
 
 # --- random lattices ------------------------------------------------------------------------
 
-RANDOM = ("generators:\n  - {type: random_lattice, name: R, size: [1.0, 0.6], spacing: 0.1, method: METHOD, "
-          "seed: SEED, young_modulus: 2.0, density: 3.0, thickness: 0.5EXTRA}\n")
+RANDOM = (
+    "generators:\n  - {type: random_lattice, name: R, size: [1.0, 0.6], spacing: 0.1, method: METHOD, "
+    "seed: SEED, young_modulus: 2.0, density: 3.0, thickness: 0.5EXTRA}\n"
+)
 
 
 def random_lattice(seed=1, method="poisson_disk", extra=""):
@@ -578,8 +631,9 @@ def test_random_lattice_stiffness_rule_and_holes():
     k = math.sqrt(3) * 2.0 * 0.5 / 2
     ks = np.array([s.function.k for s in sc.springs])
     assert np.median(ks) == pytest.approx(k, rel=0.05)
-    holed = random_lattice(1, extra=", holes: [{centre: [0.5, 0.3], radius: 0.15}], "
-                                    "notches: [{x: [0.0, 0.3], y: [0.28, 0.32]}]")
+    holed = random_lattice(
+        1, extra=", holes: [{centre: [0.5, 0.3], radius: 0.15}], notches: [{x: [0.0, 0.3], y: [0.28, 0.32]}]"
+    )
     xy = np.array([[p.x, p.y] for p in holed.points])
     assert np.hypot(xy[:, 0] - 0.5, xy[:, 1] - 0.3).min() >= 0.15 * (1 - 1e-9)
     assert not np.any((xy[:, 0] < 0.3) & (np.abs(xy[:, 1] - 0.3) < 0.02))
@@ -590,9 +644,15 @@ def test_random_lattice_stiffness_rule_and_holes():
 def test_strength_scatter_multiplies_the_limits():
     """A brittle law on every spring: k set per spring from E, tension_limit times a factor of
     mean 1 (weibull: W / Γ(1 + 1/m)); the same seed gives the same factors, another seed others."""
+
     def springs(seed, distribution="weibull, modulus: 6"):
-        return lattice(size="[2.0, 2.0]", spacing=0.1, extra=", function: {type: brittle, tension_limit: 1.0e-3}, "
-                       f"strength_scatter: {{distribution: {distribution}, seed: {seed}}}").scenario.springs
+        return lattice(
+            size="[2.0, 2.0]",
+            spacing=0.1,
+            extra=", function: {type: brittle, tension_limit: 1.0e-3}, "
+            f"strength_scatter: {{distribution: {distribution}, seed: {seed}}}",
+        ).scenario.springs
+
     a, b, c = springs(1), springs(1), springs(2)
     limits = np.array([s.function.tension_limit for s in a]) / 1.0e-3
     assert [s.function for s in a] == [s.function for s in b]
@@ -608,19 +668,26 @@ def test_strength_scatter_multiplies_the_limits():
     uniform = np.array([s.function.tension_limit for s in springs(3, "uniform, cov: 0.1")]) / 1.0e-3
     assert uniform.min() >= 1 - math.sqrt(3) * 0.1 and uniform.max() <= 1 + math.sqrt(3) * 0.1
     # a softening law scales its whole curve: fracture energy by the factor squared
-    soft = lattice(extra=", function: {type: softening, strength: 1.0e-3, fracture_energy: 1.0e-6}, "
-                   "strength_scatter: {distribution: uniform, cov: 0.2, seed: 4}").scenario.springs
+    soft = lattice(
+        extra=", function: {type: softening, strength: 1.0e-3, fracture_energy: 1.0e-6}, "
+        "strength_scatter: {distribution: uniform, cov: 0.2, seed: 4}"
+    ).scenario.springs
     f = np.array([s.function.strength for s in soft]) / 1.0e-3
     assert [s.function.fracture_energy for s in soft] == pytest.approx(list(1.0e-6 * f**2))
-    (line,) = problems("generators:\n  - {type: lattice, name: L, size: [1, 1], spacing: 0.5, young_modulus: 1, "
-                       "density: 1, strength_scatter: {distribution: weibull, modulus: 4}}\n")
+    (line,) = problems(
+        "generators:\n  - {type: lattice, name: L, size: [1, 1], spacing: 0.5, young_modulus: 1, "
+        "density: 1, strength_scatter: {distribution: weibull, modulus: 4}}\n"
+    )
     assert line.startswith("generators[0].strength_scatter (line 3): the springs' law ('linear') has no limit field")
 
 
 # --- selections, supports, loads -----------------------------------------------------------
 
+
 def test_supports_and_loads_on_selections():
-    loaded = load(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free") + """\
+    loaded = load(
+        BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
+        + """\
 points:
   - {id: hub, x: 1.0, y: 1.0, mass: 2.0}
 springs:
@@ -635,7 +702,8 @@ loads:
   - {point: b.end, force: [0, 1]}
 metrics:
   - {name: tip, variable: y, at: b.end, reduce: final}
-""")
+"""
+    )
     sc = loaded.scenario
     points = by_id(sc.points)
     assert sc.points[0].id == "hub" and "x" in points["hub"].prescribed
@@ -646,15 +714,18 @@ metrics:
     loads = [(ld.point, tuple(ld.force), ld.time is not None) for ld in sc.loads]
     assert loads[0] == ("b.0", (0.0, -1.0), False) and loads[1] == ("b.3", (1.0, 0.0), True)
     assert loads[2] == ("b.8", (0.0, 1.0), False)
-    assert sorted(loads[3:]) == sorted([(f"b.{k}", (0.0, -1.0), False) for k in range(1, 9)] + [("b.4", (1.0, 0.0), True)])
+    assert sorted(loads[3:]) == sorted(
+        [(f"b.{k}", (0.0, -1.0), False) for k in range(1, 9)] + [("b.4", (1.0, 0.0), True)]
+    )
     assert sum(ld.force[1] for ld in sc.loads if ld.time is None) == pytest.approx(-9.0 + 1.0)
     assert sc.metrics[0].at == "b.8"
 
 
 def test_selection_errors_name_their_place():
-    assert problems(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
-                    + "springs:\n  - {points: [b, b.start], function: {type: linear, k: 1}}\n") == \
-        ["springs[0].points[0] (line 5): 'b' selects 9 points (b.0, b.1, b.2, b.3, b.4, …); one point belongs here"]
+    assert problems(
+        BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
+        + "springs:\n  - {points: [b, b.start], function: {type: linear, k: 1}}\n"
+    ) == ["springs[0].points[0] (line 5): 'b' selects 9 points (b.0, b.1, b.2, b.3, b.4, …); one point belongs here"]
     (line,) = problems("points: [{id: a, x: 0, y: 0, mass: 1}]\nsupports: [{at: {near: [0, 0], of: zz}, fixed: [x]}]\n")
     assert line == "supports[0].at (line 3): of: unknown generator 'zz' (generators: none)"
     (line,) = problems("points: [{id: a, x: 0, y: 0, mass: 1}]\nsupports: [{at: {region: {x: [0]}}, fixed: [x]}]\n")
@@ -663,56 +734,69 @@ def test_selection_errors_name_their_place():
 
 def test_supports_without_generators_use_region_selections():
     """`supports:` and loads on `points:` work on the user's own points too (no generator)."""
-    sc = load("parameters: {L: 2.0}\npoints:\n  - {id: a, x: 0, y: 0, mass: 1}\n  - {id: b, x: L, y: 0, mass: 1}\n"
-              "  - {id: c, x: 1, y: 1, mass: 1}\nsupports: [{at: {region: {y: [0, 0]}}, fixed: [x, y]}]\n"
-              "loads: [{points: {near: [0.9, 0.8]}, force: [0, -1]}]\n").scenario
+    sc = load(
+        "parameters: {L: 2.0}\npoints:\n  - {id: a, x: 0, y: 0, mass: 1}\n  - {id: b, x: L, y: 0, mass: 1}\n"
+        "  - {id: c, x: 1, y: 1, mass: 1}\nsupports: [{at: {region: {y: [0, 0]}}, fixed: [x, y]}]\n"
+        "loads: [{points: {near: [0.9, 0.8]}, force: [0, -1]}]\n"
+    ).scenario
     assert [p.fixed for p in sc.points] == [["x", "y"], ["x", "y"], []]
     assert sc.loads[0].point == "c"
 
 
 # --- one-point selections: loads[].point and metrics[].at --------------------------------------
 
-MIDSPAN = ("parameters: {N: 8, L: 2.0}\n"
-           "generators:\n  - {type: beam, name: b, start: [0, 0], end: [L, 0], segments: N, EA: 1.0e4, EI: 50, "
-           "mass_per_length: 3, supports: {start: pinned, end: roller_x}}\n")
+MIDSPAN = (
+    "parameters: {N: 8, L: 2.0}\n"
+    "generators:\n  - {type: beam, name: b, start: [0, 0], end: [L, 0], segments: N, EA: 1.0e4, EI: 50, "
+    "mass_per_length: 3, supports: {start: pinned, end: roller_x}}\n"
+)
 
 
 @pytest.mark.parametrize("segments", [8, 12])
 def test_one_point_selections_follow_the_mesh_after_overrides(segments):
     """{near: [L/2, 0]} is resolved after --set, so a metric and a load at mid-span stay at
     mid-span when N changes (an id such as b.4 would be mid-span only for N = 8)."""
-    sc = load(MIDSPAN + "loads: [{point: {near: [L / 2, 0]}, force: [0, -1]}]\n"
-              "metrics:\n  - {name: mid, variable: y, at: {near: [L / 2, 0], of: b}, reduce: min}\n"
-              "  - {name: end, variable: x, at: {region: {x: [1.9, 2.1]}}, reduce: final}\n",
-              [f"parameters.N={segments}"]).scenario
+    sc = load(
+        MIDSPAN + "loads: [{point: {near: [L / 2, 0]}, force: [0, -1]}]\n"
+        "metrics:\n  - {name: mid, variable: y, at: {near: [L / 2, 0], of: b}, reduce: min}\n"
+        "  - {name: end, variable: x, at: {region: {x: [1.9, 2.1]}}, reduce: final}\n",
+        [f"parameters.N={segments}"],
+    ).scenario
     assert sc.loads[0].point == f"b.{segments // 2}"
     assert [m.at for m in sc.metrics] == [f"b.{segments // 2}", f"b.{segments}"]
 
 
 def test_one_point_selections_on_points_without_generators():
-    sc = load("points:\n  - {id: a, x: 0, y: 0, mass: 1}\n  - {id: c, x: 1, y: 1, mass: 1}\n"
-              "loads: [{point: {near: [0.9, 0.8]}, force: [0, -1]}]\n"
-              "metrics: [{name: top, variable: y, at: [c], reduce: max}]\n").scenario
+    sc = load(
+        "points:\n  - {id: a, x: 0, y: 0, mass: 1}\n  - {id: c, x: 1, y: 1, mass: 1}\n"
+        "loads: [{point: {near: [0.9, 0.8]}, force: [0, -1]}]\n"
+        "metrics: [{name: top, variable: y, at: [c], reduce: max}]\n"
+    ).scenario
     assert sc.loads[0].point == "c" and sc.metrics[0].at == "c"
 
 
 def test_a_one_point_selection_of_several_points_is_an_error_naming_them():
     """A tie (N odd: two points equally near mid-span) is an error, not an arbitrary choice."""
     odd = MIDSPAN.replace("N: 8", "N: 5")
-    assert problems(odd + "loads: [{point: {near: [L / 2, 0]}, force: [0, -1]}]\n"
-                          "metrics: [{name: m, variable: y, at: {region: {x: [0.4, 1.1]}}, reduce: min}]\n") == [
+    assert problems(
+        odd + "loads: [{point: {near: [L / 2, 0]}, force: [0, -1]}]\n"
+        "metrics: [{name: m, variable: y, at: {region: {x: [0.4, 1.1]}}, reduce: min}]\n"
+    ) == [
         "loads[0].point (line 5): 2 points are equally near [1, 0] (b.2, b.3); one point belongs here "
         "(a load takes a selection as `points:`)",
-        "metrics[0].at (line 6): the region selects 2 points (b.1, b.2); one point belongs here"]
+        "metrics[0].at (line 6): the region selects 2 points (b.1, b.2); one point belongs here",
+    ]
     # where a selection of several points belongs, near still takes the first of a tie
-    assert by_id(load(odd + "supports: [{at: {near: [L / 2, 0]}, fixed: [x]}]\n")
-                 .scenario.points)["b.2"].fixed == ["x"]
+    assert by_id(load(odd + "supports: [{at: {near: [L / 2, 0]}, fixed: [x]}]\n").scenario.points)["b.2"].fixed == ["x"]
     (line,) = problems(MIDSPAN + "metrics: [{name: s, variable: spring_force, at: {near: [0, 0]}, reduce: max}]\n")
-    assert line == "metrics[0] (line 5): 'spring_force' is measured at a spring: 'at' takes its id (a selection " \
-                   "chooses points)"
+    assert (
+        line == "metrics[0] (line 5): 'spring_force' is measured at a spring: 'at' takes its id (a selection "
+        "chooses points)"
+    )
 
 
 # --- line loads ----------------------------------------------------------------------------------
+
 
 def line_loads(body: str, overrides=()) -> dict[str, tuple]:
     """Point id -> (Fx, Fy) summed over the scenario's loads."""
@@ -727,49 +811,60 @@ def line_loads(body: str, overrides=()) -> dict[str, tuple]:
 def test_line_load_on_a_beam_is_lumped_by_tributary_length():
     """q = [1, -4] N/m on 8 segments of 0.25 m: q l / 2 at the ends (the supports too), q l
     inside, q L = [2, -8] N in all (binary fractions: the values are exact)."""
-    forces = line_loads(BEAM.replace("SUPPORT_START", "pinned").replace("SUPPORT_END", "clamped")
-                        + "loads: [{beam: b, line_load: [1, -4], time: {type: ramp, duration: 0.1}}]\n")
+    forces = line_loads(
+        BEAM.replace("SUPPORT_START", "pinned").replace("SUPPORT_END", "clamped")
+        + "loads: [{beam: b, line_load: [1, -4], time: {type: ramp, duration: 0.1}}]\n"
+    )
     assert forces == {f"b.{k}": ((0.125, -0.5) if k in (0, 8) else (0.25, -1.0)) for k in range(9)}
-    sc = load(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
-              + "loads: [{beam: b, line_load: [0, -4], time: {type: ramp, duration: 0.1}}]\n").scenario
+    sc = load(
+        BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
+        + "loads: [{beam: b, line_load: [0, -4], time: {type: ramp, duration: 0.1}}]\n"
+    ).scenario
     assert all(ld.time is not None for ld in sc.loads) and len(sc.loads) == 9
 
 
 def test_line_load_on_polylines_arcs_rings_and_frames():
     """Each point gets q times half of each segment next to it (the segments' initial lengths)."""
-    forces = line_loads("generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], "
-                        "segments: [2, 2], EA: 10, EI: 1, mass_per_length: 1}\n"
-                        "loads: [{beam: p, line_load: [0, -2]}]\n")
+    forces = line_loads(
+        "generators:\n  - {type: polyline, name: p, vertices: [[0, 0], [1, 0], [1, 2]], "
+        "segments: [2, 2], EA: 10, EI: 1, mass_per_length: 1}\n"
+        "loads: [{beam: p, line_load: [0, -2]}]\n"
+    )
     assert forces == {"p.0": (0, -0.5), "p.1": (0, -1.0), "p.2": (0, -1.5), "p.3": (0, -2.0), "p.4": (0, -1.0)}
     chord = 2 * math.sin(math.pi / 16)  # a quarter circle in 4 chords
-    forces = line_loads("generators:\n  - {type: arc, name: a, centre: [0, 0], radius: 1, start_angle: 0, "
-                        "end_angle: pi / 2, segments: 4, EA: 10, EI: 1, mass_per_length: 1}\n"
-                        "  - {type: ring, name: r, centre: [5, 0], radius: 1, segments: 6, EA: 10, EI: 1, "
-                        "mass_per_length: 1}\n"
-                        "loads: [{beam: a, line_load: [0, -1]}, {beam: r, line_load: [3, 0]}]\n")
+    forces = line_loads(
+        "generators:\n  - {type: arc, name: a, centre: [0, 0], radius: 1, start_angle: 0, "
+        "end_angle: pi / 2, segments: 4, EA: 10, EI: 1, mass_per_length: 1}\n"
+        "  - {type: ring, name: r, centre: [5, 0], radius: 1, segments: 6, EA: 10, EI: 1, "
+        "mass_per_length: 1}\n"
+        "loads: [{beam: a, line_load: [0, -1]}, {beam: r, line_load: [3, 0]}]\n"
+    )
     assert [forces[f"a.{k}"][1] for k in range(5)] == pytest.approx([-chord / 2, -chord, -chord, -chord, -chord / 2])
     assert np.allclose([forces[f"r.{k}"] for k in range(6)], [(3.0, 0.0)] * 6, rtol=1e-15)  # chords of 1 m
-    frame = ("generators:\n  - {type: frame, name: f, nodes: {A: [0, 0], B: [0, 2], C: [1, 2]}, "
-             "members: [{from: A, to: B, segments: 2}, {from: B, to: C, segments: 2, name: beam}], "
-             "EA: 10, EI: 1, mass_per_length: 1}\nloads: [{beam: BEAM, line_load: [0, -4]}]\n")
+    frame = (
+        "generators:\n  - {type: frame, name: f, nodes: {A: [0, 0], B: [0, 2], C: [1, 2]}, "
+        "members: [{from: A, to: B, segments: 2}, {from: B, to: C, segments: 2, name: beam}], "
+        "EA: 10, EI: 1, mass_per_length: 1}\nloads: [{beam: BEAM, line_load: [0, -4]}]\n"
+    )
     assert line_loads(frame.replace("BEAM", "f.beam")) == {"f.B": (0, -1.0), "f.beam.1": (0, -2.0), "f.C": (0, -1.0)}
     whole = line_loads(frame.replace("BEAM", "f"))
     assert whole["f.B"] == (0, -3.0) and sum(f[1] for f in whole.values()) == -12.0
 
 
 def test_line_load_errors_name_their_place():
-    lattice_ = ("generators:\n  - {type: lattice, name: blk, size: [1, 1], spacing: 0.5, young_modulus: 1, "
-                "density: 1}\n")
+    lattice_ = "generators:\n  - {type: lattice, name: blk, size: [1, 1], spacing: 0.5, young_modulus: 1, density: 1}\n"
     beam_ = BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")
     assert problems(lattice_ + "loads: [{beam: blk, line_load: [0, -1]}]\n") == [
         "loads[0].beam (line 4): 'blk' is a lattice: a line_load acts along a beam, polyline, arc, ring or frame "
-        "(or a frame member)"]
+        "(or a frame member)"
+    ]
     assert problems(beam_ + "loads: [{beam: B, line_load: [0, -1]}]\n") == [
-        "loads[0].beam (line 4): unknown beam 'B' (did you mean 'b'?) (lines that take a line_load: b)"]
+        "loads[0].beam (line 4): unknown beam 'B' (did you mean 'b'?) (lines that take a line_load: b)"
+    ]
     assert problems(beam_ + "loads: [{beam: b, force: [0, -1]}, {point: b.0, line_load: [0, 1]}]\n") == [
         "loads[0] (line 4): a 'beam' carries a line_load [qx, qy] (N/m): give line_load, not force",
-        "loads[1] (line 4): a line_load (N/m) acts along a 'beam': give 'beam' (a beam, polyline, arc, ring or "
-        "frame)"]
+        "loads[1] (line 4): a line_load (N/m) acts along a 'beam': give 'beam' (a beam, polyline, arc, ring or frame)",
+    ]
 
 
 def test_simply_supported_beam_under_a_line_load_settles_at_5qL4_over_384EI():
@@ -789,15 +884,16 @@ def test_simply_supported_beam_under_a_line_load_settles_at_5qL4_over_384EI():
     measured 6e-8 (7e-10 at q/10). Tolerances: 1e-6 for the run, round-off for the two
     discrete formulas."""
     N, L, EI, mu, q = 8, 1.0, 1.0, 1.0, -0.01
-    c = 2 * math.pi ** 2 * math.sqrt(EI / (mu * L ** 4))
+    c = 2 * math.pi**2 * math.sqrt(EI / (mu * L**4))
     loaded = fydik.load_text(
         f"name: ss\ngenerators:\n  - {{type: beam, name: b, start: [0, 0], end: [{L}, 0], segments: {N}, EA: 100, "
         f"EI: {EI}, mass_per_length: {mu}, supports: {{start: pinned, end: roller_x}}}}\n"
         f"loads: [{{beam: b, line_load: [0, {q}]}}]\ndamping: {{c: {c!r}}}\n"
-        "solver: {method: rk4, step: 1.0e-3, end_time: 3.0}\noutput: {every: 100, variables: [position]}\n")
+        "solver: {method: rk4, step: 1.0e-3, end_time: 3.0}\noutput: {every: 100, variables: [position]}\n"
+    )
     static = static_displacement(loaded)[loaded.topology.point_index[f"b.{N // 2}"], 1]
-    continuum = 5 * q * L ** 4 / (384 * EI)
-    assert static == pytest.approx(continuum * (1 + 0.8 / N ** 2), rel=1e-12)
+    continuum = 5 * q * L**4 / (384 * EI)
+    assert static == pytest.approx(continuum * (1 + 0.8 / N**2), rel=1e-12)
     ds = fydik.simulate(loaded)
     mid = list(ds.point_id.values).index(f"b.{N // 2}")
     settled = ds.y.values[-1, mid] - ds.y.values[0, mid]
@@ -813,13 +909,23 @@ def test_files_without_generators_are_left_as_they_are():
 
 # --- fydik expand ------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("text, overrides", [
-    ((SCENARIOS / "frame.yaml").read_text(encoding="utf-8"), ["parameters.N=3"]),
-    (CANTILEVER, []),
-    (LATTICE_TEST.replace("PATTERN", "triangular").replace("HEIGHT", "1.0"), ["generators[0].spacing=0.25"]),
-    ("name: r\n" + RANDOM.replace("SEED", "5").replace("METHOD", "poisson_disk").replace("EXTRA", "")
-     + "supports: [{at: R.bottom, fixed: [x, y]}]\nloads: [{points: R.top, total_force: [0, 1]}]\n" + SOLVER, []),
-], ids=["frame", "cantilever", "lattice", "random_lattice"])
+
+@pytest.mark.parametrize(
+    "text, overrides",
+    [
+        ((SCENARIOS / "frame.yaml").read_text(encoding="utf-8"), ["parameters.N=3"]),
+        (CANTILEVER, []),
+        (LATTICE_TEST.replace("PATTERN", "triangular").replace("HEIGHT", "1.0"), ["generators[0].spacing=0.25"]),
+        (
+            "name: r\n"
+            + RANDOM.replace("SEED", "5").replace("METHOD", "poisson_disk").replace("EXTRA", "")
+            + "supports: [{at: R.bottom, fixed: [x, y]}]\nloads: [{points: R.top, total_force: [0, 1]}]\n"
+            + SOLVER,
+            [],
+        ),
+    ],
+    ids=["frame", "cantilever", "lattice", "random_lattice"],
+)
 def test_expanded_yaml_loads_to_the_same_scenario(text, overrides):
     original = fydik.load_text(text, overrides)
     expanded = to_yaml(expanded_data(text, overrides))
@@ -848,6 +954,7 @@ def test_fydik_expand_command(tmp_path):
 
 # --- documentation -------------------------------------------------------------------------------
 
+
 def test_docs_reference_tables_are_current():
     text = (ROOT / "docs" / "generators.md").read_text(encoding="utf-8")
     begin, end = "<!-- reference: begin -->\n", "<!-- reference: end -->"
@@ -855,7 +962,8 @@ def test_docs_reference_tables_are_current():
     committed = text.split(begin, 1)[1].split(end, 1)[0]
     assert committed == generators.reference_markdown(), (
         "regenerate the tables of docs/generators.md with "
-        "`python -c 'from fydik_cli.scenario.generators import reference_markdown as r; print(r(), end=\"\")'`")
+        "`python -c 'from fydik_cli.scenario.generators import reference_markdown as r; print(r(), end=\"\")'`"
+    )
 
 
 def test_schema_documents_the_new_keys():
@@ -877,5 +985,6 @@ def test_reference_does_not_mark_points_required_when_generators_make_them():
 
     (row,) = [line for line in markdown().splitlines() if line.startswith("| `points` | list of Point")]
     assert row.split(" | ")[2] == "**required** unless `generators`"
-    assert [p.id for p in load(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free"))
-            .scenario.points][:2] == ["b.0", "b.1"]
+    assert [p.id for p in load(BEAM.replace("SUPPORT_START", "free").replace("SUPPORT_END", "free")).scenario.points][
+        :2
+    ] == ["b.0", "b.1"]

@@ -5,6 +5,7 @@ The difference (F(x + h) − F(x − h)) / 2h differs from F'(x) by at most h²/
 (Taylor, where F is smooth over the stencil) plus the rounding of the two F values, a few
 ulps of the law's scale S each, divided by 2h: the tolerance is exactly those two terms.
 """
+
 from __future__ import annotations
 
 import sys
@@ -52,8 +53,9 @@ def test_every_law_has_an_example():
     assert {law["type"] for law, _, _ in naive.LAW_EXAMPLES} == law_tags()
 
 
-@pytest.mark.parametrize("law, intervals, third", naive.LAW_EXAMPLES,
-                         ids=[law["type"] for law, _, _ in naive.LAW_EXAMPLES])
+@pytest.mark.parametrize(
+    "law, intervals, third", naive.LAW_EXAMPLES, ids=[law["type"] for law, _, _ in naive.LAW_EXAMPLES]
+)
 def test_law_slope_matches_the_oracle_and_a_finite_difference(law, intervals, third):
     kind, pool = encoded(law)
     xs = states(intervals)
@@ -92,5 +94,7 @@ def test_stability_law_slopes_is_the_engine_law_slope_per_element():
         np.testing.assert_array_equal(slopes, expected)
     linear = np.flatnonzero(np.array(kinds) == codes.LINEAR)  # linear laws only: read without the kernel
     x = rng.uniform(-2.0, 2.0, linear.size)
-    np.testing.assert_array_equal(law_slopes(np.array(kinds)[linear], np.array(starts)[linear], pool, x),
-                                  [law_slope(kinds[e], pool, starts[e], 0.0) for e in linear])
+    np.testing.assert_array_equal(
+        law_slopes(np.array(kinds)[linear], np.array(starts)[linear], pool, x),
+        [law_slope(kinds[e], pool, starts[e], 0.0) for e in linear],
+    )

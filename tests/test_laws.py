@@ -10,6 +10,7 @@
   correct_angle), and the correct-angle rule rounds to the nearest whole turn;
 - F = −grad E for a whole random structure.
 """
+
 from __future__ import annotations
 
 import itertools
@@ -36,6 +37,7 @@ SOLVER = {"method": "rk4", "step": 1.0e-4, "end_time": 0.01}
 
 # --- helpers ----------------------------------------------------------------------------------
 
+
 def compile_data(data):
     data = {"name": "unit", "solver": SOLVER, **data}
     return compile_scene(load_text(yaml.safe_dump(data, sort_keys=False)))
@@ -50,7 +52,7 @@ def pooled(kind, params, junk=3):
 
 LINEAR = pooled(codes.LINEAR, [3.0])
 ASYMMETRIC = pooled(codes.ASYMMETRIC_LINEAR, [2.0, 5.0])
-POLYNOMIAL = pooled(codes.POLYNOMIAL, [4, 1.0, 2.0, 0.0, 4.0])              # 1 + 2x + 4x³
+POLYNOMIAL = pooled(codes.POLYNOMIAL, [4, 1.0, 2.0, 0.0, 4.0])  # 1 + 2x + 4x³
 TABLE_X, TABLE_Y = [-1.0, 0.0, 2.0], [-2.0, 0.0, 3.0]
 TABLE_LINEAR = pooled(codes.TABLE, [3, 0.0, *TABLE_X, *TABLE_Y])
 TABLE_CONSTANT = pooled(codes.TABLE, [3, 1.0, *TABLE_X, *TABLE_Y])
@@ -60,8 +62,11 @@ TABLE_OFFSET_CONSTANT = pooled(codes.TABLE, [3, 1.0, 1.0, 2.0, 4.0, 1.0, 3.0, 2.
 TABLE_TWO = pooled(codes.TABLE, [2, 1.0, -0.5, 0.5, -1.0, 2.0])
 
 ALL_LAWS = {
-    "linear": (LINEAR, [0.0]), "asymmetric": (ASYMMETRIC, [0.0]), "polynomial": (POLYNOMIAL, []),
-    "table_linear": (TABLE_LINEAR, TABLE_X), "table_constant": (TABLE_CONSTANT, TABLE_X),
+    "linear": (LINEAR, [0.0]),
+    "asymmetric": (ASYMMETRIC, [0.0]),
+    "polynomial": (POLYNOMIAL, []),
+    "table_linear": (TABLE_LINEAR, TABLE_X),
+    "table_constant": (TABLE_CONSTANT, TABLE_X),
     "table_offset_linear": (TABLE_OFFSET_LINEAR, [1.0, 2.0, 4.0]),
     "table_offset_constant": (TABLE_OFFSET_CONSTANT, [1.0, 2.0, 4.0]),
     "table_two_points": (TABLE_TWO, [-0.5, 0.5]),
@@ -77,7 +82,7 @@ def forces(compiled, state=None, t=0.0, committed=None):
     deriv = np.zeros_like(state)
     status = evaluate(sc, t, state, deriv, committed, np.zeros(sc.rot_i.size), np.zeros(n), np.zeros(n))
     assert status == codes.OK
-    return np.c_[deriv[2 * n:3 * n], deriv[3 * n:4 * n]] * sc.mass[:, None]
+    return np.c_[deriv[2 * n : 3 * n], deriv[3 * n : 4 * n]] * sc.mass[:, None]
 
 
 def measured(compiled, state, committed=None):
@@ -94,7 +99,7 @@ def measured(compiled, state, committed=None):
 def state_with(compiled, xy):
     n = compiled.n_points
     state = compiled.initial_state.copy()
-    state[0:n], state[n:2 * n] = xy[:, 0], xy[:, 1]
+    state[0:n], state[n : 2 * n] = xy[:, 0], xy[:, 1]
     return state
 
 
@@ -114,33 +119,38 @@ def wrap(a):
 
 # --- laws: hand values --------------------------------------------------------------------------
 
-@pytest.mark.parametrize("law, x, force, energy", [
-    (LINEAR, 0.5, 1.5, 0.375),
-    (LINEAR, -2.0, -6.0, 6.0),
-    (ASYMMETRIC, 0.3, 0.6, 0.09),
-    (ASYMMETRIC, -0.3, -1.5, 0.225),
-    (ASYMMETRIC, 0.0, 0.0, 0.0),
-    (POLYNOMIAL, 0.5, 2.5, 0.8125),            # F = 1 + 1 + 0.5; E = x + x² + x⁴
-    (POLYNOMIAL, -1.0, -5.0, 1.0),
-    (POLYNOMIAL, 0.0, 1.0, 0.0),               # prestress: a force at zero elongation
-    (TABLE_LINEAR, 1.0, 1.5, 0.75),
-    (TABLE_LINEAR, -0.5, -1.0, 0.25),
-    (TABLE_LINEAR, 2.0, 3.0, 3.0),
-    (TABLE_LINEAR, 3.0, 4.5, 6.75),            # continues the last segment (slope 1.5)
-    (TABLE_LINEAR, -2.0, -4.0, 4.0),           # continues the first segment (slope 2)
-    (TABLE_CONSTANT, 3.0, 3.0, 6.0),           # holds 3 beyond x = 2: 3 + 3·1
-    (TABLE_CONSTANT, -2.0, -2.0, 3.0),         # holds −2 below x = −1: 1 + 2·1
-    (TABLE_CONSTANT, 0.5, 0.75, 0.1875),
-    # x = [1, 2, 4], y = [1, 3, 2]: linear extrapolation gives F(0) = −1, F(x) = 2x − 1 below 2
-    (TABLE_OFFSET_LINEAR, 0.0, -1.0, 0.0),
-    (TABLE_OFFSET_LINEAR, 1.5, 2.0, 0.75),     # ∫0^1.5 (2u − 1) du = 2.25 − 1.5
-    (TABLE_OFFSET_LINEAR, 5.0, 1.5, 2.0 + 5.0 + 1.75),  # [0,2]: 2; [2,4]: 5; [4,5]: 2 − 0.25
-    (TABLE_OFFSET_CONSTANT, 0.0, 1.0, 0.0),
-    (TABLE_OFFSET_CONSTANT, -1.0, 1.0, -1.0),
-    (TABLE_OFFSET_CONSTANT, 3.0, 2.5, 1.0 + 2.0 + 2.75),  # [0,1]: 1; [1,2]: 2; [2,3]: 2.75
-    (TABLE_TWO, 0.25, 1.25, 0.21875),       # F = 0.5 + 3u: 0.5·0.25 + 1.5·0.25²
-    (TABLE_TWO, 1.0, 2.0, 0.625 + 1.0),        # [0, 0.5]: 0.625; then held at 2
-], ids=lambda v: None)
+
+@pytest.mark.parametrize(
+    "law, x, force, energy",
+    [
+        (LINEAR, 0.5, 1.5, 0.375),
+        (LINEAR, -2.0, -6.0, 6.0),
+        (ASYMMETRIC, 0.3, 0.6, 0.09),
+        (ASYMMETRIC, -0.3, -1.5, 0.225),
+        (ASYMMETRIC, 0.0, 0.0, 0.0),
+        (POLYNOMIAL, 0.5, 2.5, 0.8125),  # F = 1 + 1 + 0.5; E = x + x² + x⁴
+        (POLYNOMIAL, -1.0, -5.0, 1.0),
+        (POLYNOMIAL, 0.0, 1.0, 0.0),  # prestress: a force at zero elongation
+        (TABLE_LINEAR, 1.0, 1.5, 0.75),
+        (TABLE_LINEAR, -0.5, -1.0, 0.25),
+        (TABLE_LINEAR, 2.0, 3.0, 3.0),
+        (TABLE_LINEAR, 3.0, 4.5, 6.75),  # continues the last segment (slope 1.5)
+        (TABLE_LINEAR, -2.0, -4.0, 4.0),  # continues the first segment (slope 2)
+        (TABLE_CONSTANT, 3.0, 3.0, 6.0),  # holds 3 beyond x = 2: 3 + 3·1
+        (TABLE_CONSTANT, -2.0, -2.0, 3.0),  # holds −2 below x = −1: 1 + 2·1
+        (TABLE_CONSTANT, 0.5, 0.75, 0.1875),
+        # x = [1, 2, 4], y = [1, 3, 2]: linear extrapolation gives F(0) = −1, F(x) = 2x − 1 below 2
+        (TABLE_OFFSET_LINEAR, 0.0, -1.0, 0.0),
+        (TABLE_OFFSET_LINEAR, 1.5, 2.0, 0.75),  # ∫0^1.5 (2u − 1) du = 2.25 − 1.5
+        (TABLE_OFFSET_LINEAR, 5.0, 1.5, 2.0 + 5.0 + 1.75),  # [0,2]: 2; [2,4]: 5; [4,5]: 2 − 0.25
+        (TABLE_OFFSET_CONSTANT, 0.0, 1.0, 0.0),
+        (TABLE_OFFSET_CONSTANT, -1.0, 1.0, -1.0),
+        (TABLE_OFFSET_CONSTANT, 3.0, 2.5, 1.0 + 2.0 + 2.75),  # [0,1]: 1; [1,2]: 2; [2,3]: 2.75
+        (TABLE_TWO, 0.25, 1.25, 0.21875),  # F = 0.5 + 3u: 0.5·0.25 + 1.5·0.25²
+        (TABLE_TWO, 1.0, 2.0, 0.625 + 1.0),  # [0, 0.5]: 0.625; then held at 2
+    ],
+    ids=lambda v: None,
+)
 def test_law_hand_values(law, x, force, energy):
     kind, pool, start = law
     assert law_value(kind, pool, start, x) == pytest.approx(force, rel=1e-14, abs=1e-15)
@@ -151,7 +161,7 @@ def test_table_two_points_hand_energy():
     """The compact hand value above, spelled out: F = 0.5 + 3u on [−0.5, 0.5]."""
     kind, pool, start = TABLE_TWO
     assert law_value(kind, pool, start, 0.0) == pytest.approx(0.5)
-    assert law_energy(kind, pool, start, 0.25) == pytest.approx(0.5 * 0.25 + 1.5 * 0.25 ** 2)
+    assert law_energy(kind, pool, start, 0.25) == pytest.approx(0.5 * 0.25 + 1.5 * 0.25**2)
     assert law_energy(kind, pool, start, 1.0) == pytest.approx(0.5 * 0.5 + 1.5 * 0.25 + 2.0 * 0.5)
 
 
@@ -181,6 +191,7 @@ def test_laws_through_compile_scene():
 
 # --- laws: energy is the integral of the force ---------------------------------------------------
 
+
 @pytest.mark.parametrize("name", list(ALL_LAWS))
 def test_energy_is_integral_of_force(name):
     """E(0) = 0 and dE/dx = F at many x inside and beyond the tables (central differences).
@@ -198,8 +209,9 @@ def test_energy_is_integral_of_force(name):
         slope = (law_energy(kind, pool, start, x + h) - law_energy(kind, pool, start, x - h)) / (2 * h)
         assert slope == pytest.approx(law_value(kind, pool, start, x), rel=1e-7, abs=1e-7), x
         # and the engine's closed form agrees with the reference's quadrature
-        assert law_energy(kind, pool, start, x) == pytest.approx(naive.law_energy(kind, pool, start, x),
-                                                                 rel=1e-12, abs=1e-12)
+        assert law_energy(kind, pool, start, x) == pytest.approx(
+            naive.law_energy(kind, pool, start, x), rel=1e-12, abs=1e-12
+        )
         checked += 1
     assert checked > 150
 
@@ -209,40 +221,49 @@ def test_energy_of_random_laws(seed):
     """The same for random laws of every type (the generator of the oracle networks)."""
     rng = np.random.default_rng(seed)
     for _ in range(10):
-        data = compile_data({"points": [{"id": "a", "x": 0, "y": 0, "mass": 1}, {"id": "b", "x": 1, "y": 0, "mass": 1}],
-                             "springs": [{"points": ["a", "b"], "function": naive.random_law(rng, 100.0, 0.02)}]})
+        data = compile_data(
+            {
+                "points": [{"id": "a", "x": 0, "y": 0, "mass": 1}, {"id": "b", "x": 1, "y": 0, "mass": 1}],
+                "springs": [{"points": ["a", "b"], "function": naive.random_law(rng, 100.0, 0.02)}],
+            }
+        )
         sc = data.scene
         kind, pool, start = sc.spring_law[0], sc.law_pool, sc.spring_start[0]
-        kinks = [0.0] + (list(pool[start + 2:start + 2 + int(pool[start])]) if kind == codes.TABLE else [])
+        kinks = [0.0] + (list(pool[start + 2 : start + 2 + int(pool[start])]) if kind == codes.TABLE else [])
         h = 1e-9  # x ~ 0.02, F ~ 2, E ~ 0.04: round-off eps·E/h ~ 1e-8
         for x in rng.uniform(-0.05, 0.05, 20):
             if min(abs(x - k) for k in kinks) < 10 * h:
                 continue
             slope = (law_energy(kind, pool, start, x + h) - law_energy(kind, pool, start, x - h)) / (2 * h)
             assert slope == pytest.approx(law_value(kind, pool, start, x), rel=1e-5, abs=1e-5)
-            assert law_value(kind, pool, start, x) == pytest.approx(naive.law(kind, pool, start, x),
-                                                                    rel=1e-12, abs=1e-12)
+            assert law_value(kind, pool, start, x) == pytest.approx(
+                naive.law(kind, pool, start, x), rel=1e-12, abs=1e-12
+            )
 
 
 # --- time functions ---------------------------------------------------------------------------
 
 CONSTANT = pooled(codes.T_CONSTANT, [2.5])
-RAMP = pooled(codes.T_RAMP, [0.5, 2.0, 3.0])                   # start 0.5, duration 2, amplitude 3
-HARMONIC = pooled(codes.T_HARMONIC, [4.0, 0.5, 0.3, 1.0])      # omega, amplitude, phase, offset
+RAMP = pooled(codes.T_RAMP, [0.5, 2.0, 3.0])  # start 0.5, duration 2, amplitude 3
+HARMONIC = pooled(codes.T_HARMONIC, [4.0, 0.5, 0.3, 1.0])  # omega, amplitude, phase, offset
 TIME_TABLE = pooled(codes.T_TABLE, [3, 0.0, 1.0, 3.0, 1.0, -1.0, 3.0])
 
 
-@pytest.mark.parametrize("tf, t, value, rate", [
-    (CONSTANT, 1.7, 2.5, 0.0),
-    (RAMP, 0.2, 0.0, 0.0),
-    (RAMP, 1.5, 1.5, 1.5),
-    (RAMP, 3.0, 3.0, 0.0),
-    (HARMONIC, 0.7, 1.0 + 0.5 * math.sin(3.1), 2.0 * math.cos(3.1)),
-    (TIME_TABLE, -1.0, 1.0, 0.0),
-    (TIME_TABLE, 0.5, 0.0, -2.0),
-    (TIME_TABLE, 2.0, 1.0, 2.0),
-    (TIME_TABLE, 5.0, 3.0, 0.0),
-], ids=lambda v: None)
+@pytest.mark.parametrize(
+    "tf, t, value, rate",
+    [
+        (CONSTANT, 1.7, 2.5, 0.0),
+        (RAMP, 0.2, 0.0, 0.0),
+        (RAMP, 1.5, 1.5, 1.5),
+        (RAMP, 3.0, 3.0, 0.0),
+        (HARMONIC, 0.7, 1.0 + 0.5 * math.sin(3.1), 2.0 * math.cos(3.1)),
+        (TIME_TABLE, -1.0, 1.0, 0.0),
+        (TIME_TABLE, 0.5, 0.0, -2.0),
+        (TIME_TABLE, 2.0, 1.0, 2.0),
+        (TIME_TABLE, 5.0, 3.0, 0.0),
+    ],
+    ids=lambda v: None,
+)
 def test_time_function_hand_values(tf, t, value, rate):
     f, f1, _ = time_value(*tf, t)
     assert f == pytest.approx(value, rel=1e-14, abs=1e-15)
@@ -253,8 +274,11 @@ def test_no_time_function_is_zero():
     assert time_value(codes.NO_TIME_FUNCTION, np.zeros(1), 0, 1.3) == (0.0, 0.0, 0.0)
 
 
-@pytest.mark.parametrize("tf, kinks", [(CONSTANT, []), (RAMP, [0.5, 2.5]), (HARMONIC, []),
-                                       (TIME_TABLE, [0.0, 1.0, 3.0])], ids=["constant", "ramp", "harmonic", "table"])
+@pytest.mark.parametrize(
+    "tf, kinks",
+    [(CONSTANT, []), (RAMP, [0.5, 2.5]), (HARMONIC, []), (TIME_TABLE, [0.0, 1.0, 3.0])],
+    ids=["constant", "ramp", "harmonic", "table"],
+)
 def test_time_derivatives_by_finite_differences(tf, kinks):
     """f' and f'' against central differences of f and f' (h = 1e-5: truncation
     h²·|f'''|/6 ≤ 1e-9 for the harmonic, round-off eps·|f|/h ~ 1e-10)."""
@@ -271,12 +295,19 @@ def test_time_derivatives_by_finite_differences(tf, kinks):
 
 def test_time_functions_through_compile_scene():
     """Frequency in Hz becomes ω = 2πf; ramp, table and constant keep their numbers."""
-    data = {"points": [{"id": "a", "x": 0, "y": 0, "mass": 1.0}],
-            "loads": [{"point": "a", "force": [1, 0], "time": {"type": "harmonic", "frequency": 2.0, "amplitude": 3.0,
-                                                               "phase": 0.4, "offset": -1.0}},
-                      {"point": "a", "force": [0, 1], "time": {"type": "ramp", "duration": 0.5, "start": 0.1}},
-                      {"point": "a", "force": [1, 1], "time": {"type": "table", "times": [0, 1], "values": [2, 4]}},
-                      {"point": "a", "force": [1, 1], "time": {"type": "constant", "value": -0.5}}]}
+    data = {
+        "points": [{"id": "a", "x": 0, "y": 0, "mass": 1.0}],
+        "loads": [
+            {
+                "point": "a",
+                "force": [1, 0],
+                "time": {"type": "harmonic", "frequency": 2.0, "amplitude": 3.0, "phase": 0.4, "offset": -1.0},
+            },
+            {"point": "a", "force": [0, 1], "time": {"type": "ramp", "duration": 0.5, "start": 0.1}},
+            {"point": "a", "force": [1, 1], "time": {"type": "table", "times": [0, 1], "values": [2, 4]}},
+            {"point": "a", "force": [1, 1], "time": {"type": "constant", "value": -0.5}},
+        ],
+    }
     sc = compile_data(data).scene
     t = 0.3
     got = [time_value(sc.tf_kind[q], sc.tf_pool, sc.tf_start[q], t)[0] for q in range(4)]
@@ -288,15 +319,20 @@ def test_time_functions_through_compile_scene():
 
 # --- translational spring --------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("dl", [0.03, -0.02])
 def test_spring_forces(dl):
     """Equal and opposite forces along the spring, magnitude F(dl); tension (dl > 0) pulls
     point 1 toward point 2, compression pushes it away."""
     k = 250.0
     p1, p2 = np.array([0.2, -0.1]), np.array([0.5, 0.3])
-    data = {"points": [{"id": "a", "x": float(p1[0]), "y": float(p1[1]), "mass": 0.7},
-                       {"id": "b", "x": float(p2[0]), "y": float(p2[1]), "mass": 2.3}],
-            "springs": [{"points": ["a", "b"], "function": {"type": "linear", "k": k}}]}
+    data = {
+        "points": [
+            {"id": "a", "x": float(p1[0]), "y": float(p1[1]), "mass": 0.7},
+            {"id": "b", "x": float(p2[0]), "y": float(p2[1]), "mass": 2.3},
+        ],
+        "springs": [{"points": ["a", "b"], "function": {"type": "linear", "k": k}}],
+    }
     compiled = compile_data(data)
     unit = (p2 - p1) / np.linalg.norm(p2 - p1)
     moved = np.array([p1, p2 + dl * unit])
@@ -309,8 +345,10 @@ def test_spring_forces(dl):
 
 def test_spring_rest_length():
     """An explicit rest length: force = k·(l − rest_length) already in the initial state."""
-    data = {"points": [{"id": "a", "x": 0, "y": 0, "mass": 1.0}, {"id": "b", "x": 0.3, "y": 0.4, "mass": 1.0}],
-            "springs": [{"points": ["a", "b"], "function": {"type": "linear", "k": 10.0}, "rest_length": 0.4}]}
+    data = {
+        "points": [{"id": "a", "x": 0, "y": 0, "mass": 1.0}, {"id": "b", "x": 0.3, "y": 0.4, "mass": 1.0}],
+        "springs": [{"points": ["a", "b"], "function": {"type": "linear", "k": 10.0}, "rest_length": 0.4}],
+    }
     f = forces(compile_data(data))
     assert f[0] == pytest.approx(10.0 * 0.1 * np.array([0.6, 0.8]), rel=1e-12)
 
@@ -329,11 +367,14 @@ def bend_data(xy, springs, rot_springs, rot_law, rest_angle=None, correct_angle=
         rot["rest_angle"] = float(rest_angle)
     if correct_angle is not None:
         rot["correct_angle"] = correct_angle
-    return {"points": [{"id": f"p{m}", "x": float(x), "y": float(y), "mass": 1.0 + 0.5 * m}
-                       for m, (x, y) in enumerate(xy)],
-            "springs": [{"id": f"s{m}", "points": [f"p{a}", f"p{b}"],
-                         "function": {"type": "linear", "k": k_axial}} for m, (a, b) in enumerate(springs)],
-            "rotational_springs": [rot]}
+    return {
+        "points": [{"id": f"p{m}", "x": float(x), "y": float(y), "mass": 1.0 + 0.5 * m} for m, (x, y) in enumerate(xy)],
+        "springs": [
+            {"id": f"s{m}", "points": [f"p{a}", f"p{b}"], "function": {"type": "linear", "k": k_axial}}
+            for m, (a, b) in enumerate(springs)
+        ],
+        "rotational_springs": [rot],
+    }
 
 
 def orientations():
@@ -401,9 +442,15 @@ def test_positive_moment_turns_back_toward_rest(sign):
         assert abs(relative_turn(*step) - relative_turn(*BEND)) < abs(dphi)
 
 
-@pytest.mark.parametrize("law", [{"type": "linear", "k": 5.0}, {"type": "polynomial", "coefficients": [0, 5, 0, 40]},
-                                 {"type": "table", "x": [-0.2, 0, 0.2], "y": [-2, 0, 2], "extrapolate": "constant"}],
-                         ids=["linear", "odd_polynomial", "odd_table"])
+@pytest.mark.parametrize(
+    "law",
+    [
+        {"type": "linear", "k": 5.0},
+        {"type": "polynomial", "coefficients": [0, 5, 0, 40]},
+        {"type": "table", "x": [-0.2, 0, 0.2], "y": [-2, 0, 2], "extrapolate": "constant"},
+    ],
+    ids=["linear", "odd_polynomial", "odd_table"],
+)
 @pytest.mark.parametrize("geometry", [BEND, HAIRPIN], ids=["bend", "hairpin"])
 def test_eight_orientations_default_rest(law, geometry):
     """All 8 declarations of the same bend give the same forces when rest_angle is left at
@@ -426,8 +473,10 @@ def test_eight_orientations_default_rest(law, geometry):
     # against the hand formula (axial forces included: k_axial·dl along each spring)
     kind, pool, start = compiled.scene.rot_law[0], compiled.scene.law_pool, compiled.scene.rot_start[0]
     for xy, got in zip(states, reference):
-        assert np.abs(got - hand_bend_forces(geometry, xy, lambda x: naive.law(kind, pool, start, x), 30.0)).max() \
+        assert (
+            np.abs(got - hand_bend_forces(geometry, xy, lambda x: naive.law(kind, pool, start, x), 30.0)).max()
             <= 1e-12 * scale
+        )
     if geometry is HAIRPIN:  # the deformations did cross ±π
         assert len({np.sign(relative_turn(*xy)) for xy in states}) == 2
 
@@ -458,12 +507,15 @@ def test_swapping_springs_mirrors_the_law():
     asymmetric law with k_tension, k_compression exchanged gives the same forces."""
     rng = np.random.default_rng(3)
     states = list(deformations(BEND, rng, 6, 0.05))
-    a = compile_data(bend_data(BEND, [(0, 1), (1, 2)], [0, 1],
-                               {"type": "asymmetric_linear", "k_tension": 2.0, "k_compression": 9.0}))
-    b = compile_data(bend_data(BEND, [(0, 1), (1, 2)], [1, 0],
-                               {"type": "asymmetric_linear", "k_tension": 9.0, "k_compression": 2.0}))
-    c = compile_data(bend_data(BEND, [(0, 1), (1, 2)], [1, 0],
-                               {"type": "asymmetric_linear", "k_tension": 2.0, "k_compression": 9.0}))
+    a = compile_data(
+        bend_data(BEND, [(0, 1), (1, 2)], [0, 1], {"type": "asymmetric_linear", "k_tension": 2.0, "k_compression": 9.0})
+    )
+    b = compile_data(
+        bend_data(BEND, [(0, 1), (1, 2)], [1, 0], {"type": "asymmetric_linear", "k_tension": 9.0, "k_compression": 2.0})
+    )
+    c = compile_data(
+        bend_data(BEND, [(0, 1), (1, 2)], [1, 0], {"type": "asymmetric_linear", "k_tension": 2.0, "k_compression": 9.0})
+    )
     differ = 0
     for xy in states:
         fa, fb, fc = (forces(m, state_with(m, xy)) for m in (a, b, c))
@@ -486,7 +538,7 @@ def test_eight_orientations_explicit_rest_corrected(geometry):
     want = [hand_bend_forces(geometry, xy, lambda x: k * x, 0.0, rest_turn=theta_r) for xy in states]
     scale = max(np.abs(f).max() for f in want)
     off_by_turns = 0
-    for (flip1, flip2, swap), springs, order in orientations():
+    for (_flip1, _flip2, swap), springs, order in orientations():
         given = -theta_r if swap else theta_r
         for turns in (-2, 0, 1):
             compiled = compile_data(bend_data(geometry, springs, order, law, given + TWO_PI * turns, True))
@@ -503,20 +555,31 @@ def test_eight_orientations_explicit_rest_corrected(geometry):
     assert off_by_turns > 0  # the correction is needed for some declarations
 
 
-@pytest.mark.parametrize("difference, expected", [
-    (TWO_PI - 0.1, -0.1),        # just short of a whole turn: round, do not truncate
-    (0.9 * math.pi, 0.9 * math.pi),  # within π: left alone
-    (-0.9 * math.pi, -0.9 * math.pi),
-    (1.1 * math.pi, 1.1 * math.pi - TWO_PI),
-    (-(2 * TWO_PI + 0.5), -0.5),
-    (3 * TWO_PI + 0.2, 0.2),
-])
+@pytest.mark.parametrize(
+    "difference, expected",
+    [
+        (TWO_PI - 0.1, -0.1),  # just short of a whole turn: round, do not truncate
+        (0.9 * math.pi, 0.9 * math.pi),  # within π: left alone
+        (-0.9 * math.pi, -0.9 * math.pi),
+        (1.1 * math.pi, 1.1 * math.pi - TWO_PI),
+        (-(2 * TWO_PI + 0.5), -0.5),
+        (3 * TWO_PI + 0.2, 0.2),
+    ],
+)
 def test_correct_angle_rounds_to_nearest_turn(difference, expected):
     """MODEL.md: with correct_angle, a rest angle further than π from the initial phi_ijk
     moves by the whole turns that bring it closest (rounded, not truncated as in Java)."""
     initial = relative_turn(*BEND)  # declared i→j, j→k: phi_ijk = the turn itself
-    compiled = compile_data(bend_data(BEND, [(0, 1), (1, 2)], [0, 1], {"type": "linear", "k": 1.0},
-                                      rest_angle=initial - difference, correct_angle=True))
+    compiled = compile_data(
+        bend_data(
+            BEND,
+            [(0, 1), (1, 2)],
+            [0, 1],
+            {"type": "linear", "k": 1.0},
+            rest_angle=initial - difference,
+            correct_angle=True,
+        )
+    )
     rotation = measured(compiled, compiled.initial_state)[0][0]
     assert rotation == pytest.approx(expected, abs=1e-12)
 
@@ -536,6 +599,7 @@ def test_rotation_accumulates_over_turns():
 
 # --- the whole structure: F = −grad E ---------------------------------------------------------
 
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 @pytest.mark.parametrize("part", ["all", "rotational_only"])
 def test_forces_are_minus_energy_gradient(seed, part):
@@ -554,8 +618,8 @@ def test_forces_are_minus_energy_gradient(seed, part):
     n = compiled.n_points
     rng = np.random.default_rng(seed)
     state = compiled.initial_state.copy()
-    state[:2 * n] += rng.normal(scale=0.01, size=2 * n)
-    state[2 * n:] = 0.0
+    state[: 2 * n] += rng.normal(scale=0.01, size=2 * n)
+    state[2 * n :] = 0.0
     committed = compiled.initial_angles.copy()
     f = forces(compiled, state, committed=committed)
     h = 1e-7
@@ -572,6 +636,7 @@ def test_forces_are_minus_energy_gradient(seed, part):
 
 # --- degenerate geometry: the kernel reports, it does not raise ---------------------------------
 
+
 def _collapse_last_spring(with_rotational):
     data = bend_data(BEND, [(0, 1), (1, 2)], [0, 1], {"type": "linear", "k": 1.0}, k_axial=1.0)
     if not with_rotational:
@@ -582,8 +647,9 @@ def _collapse_last_spring(with_rotational):
     sc, n = compiled.scene, compiled.n_points
     state = state_with(compiled, xy)
     deriv = np.zeros_like(state)
-    return evaluate(sc, 0.0, state, deriv, compiled.initial_angles.copy(), np.zeros(sc.rot_i.size),
-                    np.zeros(n), np.zeros(n))
+    return evaluate(
+        sc, 0.0, state, deriv, compiled.initial_angles.copy(), np.zeros(sc.rot_i.size), np.zeros(n), np.zeros(n)
+    )
 
 
 def test_zero_length_spring_is_reported():

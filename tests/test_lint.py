@@ -1,6 +1,7 @@
 """The habits that keep the layers (issue 19): the import contracts in pyproject.toml
 ([tool.importlinter], checked by import-linter) and ruff ([tool.ruff]), run as the suite runs,
 each by the tool users run, in its own process, failing with the tool's report."""
+
 from __future__ import annotations
 
 import shutil
@@ -47,3 +48,13 @@ def test_every_module_of_the_package_is_placed_in_the_contracts():
     assert set(engine["forbidden_modules"]) == {f"fydik_cli.{n}" for n in names - {"engine"}}
     typer = _contracts()["Only the command line uses typer, and nothing imports the command line"]
     assert set(typer["source_modules"]) == {f"fydik_cli.{n}" for n in names - {"cli"}}
+
+
+def test_ruff_finds_nothing():
+    done = _run(_tool("ruff"), "check", "--no-cache", ".")
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_ruff_format_is_applied():
+    done = _run(_tool("ruff"), "format", "--check", "--no-cache", ".")
+    assert done.returncode == 0, "run: ruff format .\n" + done.stdout + done.stderr

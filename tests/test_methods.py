@@ -6,6 +6,7 @@ a much finer RK4 run of the nonlinear chain for observed orders (the same chain 
 reference as tests/test_dynamics.py), and invariants (energy, rest angles of a spinning
 ring). Tolerances are justified where they are set.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,8 +23,22 @@ from fydik_cli.solvers import METHODS, Tableau, order_defects, rooted_trees
 from fydik_cli.stability import verlet_matrix
 
 sys.path.insert(0, str(Path(__file__).parent))
-from test_dynamics import (CHAIN, CONSERVATIVE, FRAMES, OMEGA, OSCILLATOR, PERIOD, AMPLITUDE, L0,  # noqa: E402
-                           balance_residual, energy_drift, log2_slope, ring_text, simulate, trajectory)
+from test_dynamics import (  # noqa: E402
+    AMPLITUDE,
+    CHAIN,
+    CONSERVATIVE,
+    FRAMES,
+    L0,
+    OMEGA,
+    OSCILLATOR,
+    PERIOD,
+    balance_residual,
+    energy_drift,
+    log2_slope,
+    ring_text,
+    simulate,
+    trajectory,
+)
 
 LOOSE = ["solver.rtol=1e6", "solver.atol=1e6"]  # dopri5 never rejects: a fixed-step 5th-order method
 
@@ -34,8 +49,11 @@ def run(text_or_path, overrides=()):
 
     import xarray as xr
 
-    loaded = fydik.load_file(text_or_path, list(overrides)) if isinstance(text_or_path, Path) \
+    loaded = (
+        fydik.load_file(text_or_path, list(overrides))
+        if isinstance(text_or_path, Path)
         else fydik.load_text(text_or_path, list(overrides))
+    )
     with tempfile.TemporaryDirectory() as folder:
         result = fydik.run(loaded, Path(folder) / "out.nc")
         return result, xr.load_dataset(result.path, decode_times=False)
@@ -90,7 +108,7 @@ def test_verlet_on_the_oscillator_is_its_exact_linear_map():
     h = PERIOD / 100
     y = OMEGA * h
     ds = simulate(OSCILLATOR, ["solver.method=verlet", f"solver.step={h!r}", "output.every=1"])
-    step = np.array([[1 - y * y / 2, h], [-OMEGA**2 * h * (1 - y * y / 4), 1 - y * y / 2]])
+    step = np.array([[1 - y * y / 2, h], [-(OMEGA**2) * h * (1 - y * y / 4), 1 - y * y / 2]])
     expected = [np.array([AMPLITUDE, 0.0])]
     for _ in range(ds.time.size - 1):
         expected.append(step @ expected[-1])
@@ -105,10 +123,11 @@ def test_damped_verlet_is_the_documented_scheme():
     (u, v, a) that stability.verlet_matrix writes down from engine/verlet.py's docstring.
     (This pins the damping treatment, and with it the stability estimate built on it.)"""
     h, c = PERIOD / 50, 0.8
-    ds = simulate(OSCILLATOR, ["solver.method=verlet", f"solver.step={h!r}", "output.every=1",
-                               f"points[mass].damping={{c: {c}}}"])
+    ds = simulate(
+        OSCILLATOR, ["solver.method=verlet", f"solver.step={h!r}", "output.every=1", f"points[mass].damping={{c: {c}}}"]
+    )
     step = verlet_matrix(h, OMEGA, c)
-    expected = [np.array([AMPLITUDE, 0.0, -OMEGA**2 * AMPLITUDE])]
+    expected = [np.array([AMPLITUDE, 0.0, -(OMEGA**2) * AMPLITUDE])]
     for _ in range(ds.time.size - 1):
         expected.append(step @ expected[-1])
     expected = np.array(expected)
@@ -123,8 +142,7 @@ def test_verlet_energy_error_stays_bounded_over_many_periods():
     tenth of 200 periods is no larger than that of the first tenth."""
     h = PERIOD / 30
     y = OMEGA * h
-    ds = simulate(OSCILLATOR, ["solver.method=verlet", f"solver.step={h!r}", "solver.end_time=200",
-                               "output.every=1"])
+    ds = simulate(OSCILLATOR, ["solver.method=verlet", f"solver.step={h!r}", "solver.end_time=200", "output.every=1"])
     energy = ds.kinetic_energy.values + ds.elastic_energy.values
     error = np.abs(energy / energy[0] - 1)
     assert error.max() <= y * y / 4 * 1.001
@@ -145,8 +163,10 @@ def chain_references():
     error measured here (>= 1e-9)."""
     full = simulate(CHAIN, ["solver.step=2.5e-5", FRAMES])
     conservative = simulate(CHAIN, CONSERVATIVE + ["solver.step=2.5e-5", FRAMES])
-    return {"damped": (full.time.values, trajectory(full)), "undamped": (conservative.time.values,
-                                                                        trajectory(conservative))}
+    return {
+        "damped": (full.time.values, trajectory(full)),
+        "undamped": (conservative.time.values, trajectory(conservative)),
+    }
 
 
 def observed_order(method, base, reference, overrides):
@@ -177,8 +197,14 @@ def test_verlet_energy_balance_closes_to_order_2():
     powers of the two evaluations) close the balance to O(h^2) like the motion. Measured
     slope ~2 (invariants may converge faster, as in test_dynamics: allow up to 3.5)."""
     steps = [1e-3 / 2**i for i in range(3)]
-    residual = [float(np.abs(balance_residual(simulate(CHAIN, ["solver.method=verlet", f"solver.step={h!r}",
-                                                               "output.every=5"]))).max()) for h in steps]
+    residual = [
+        float(
+            np.abs(
+                balance_residual(simulate(CHAIN, ["solver.method=verlet", f"solver.step={h!r}", "output.every=5"]))
+            ).max()
+        )
+        for h in steps
+    ]
     order = log2_slope(steps, residual)
     assert 1.7 < order < 3.5, (residual, order)
 
@@ -186,8 +212,9 @@ def test_verlet_energy_balance_closes_to_order_2():
 def test_verlet_undamped_chain_energy_is_bounded():
     """No secular drift on the nonlinear conservative chain either: the drift over the
     second half of the run is no larger than over the first (up to 10 %)."""
-    ds = simulate(CHAIN, CONSERVATIVE + ["solver.method=verlet", "solver.step=1e-3", "solver.end_time=4",
-                                         "output.every=5"])
+    ds = simulate(
+        CHAIN, CONSERVATIVE + ["solver.method=verlet", "solver.step=1e-3", "solver.end_time=4", "output.every=5"]
+    )
     total = ds.kinetic_energy.values + ds.elastic_energy.values
     half = total.size // 2
     first, second = np.abs(total[:half] - total[0]).max(), np.abs(total[half:] - total[0]).max()
@@ -230,8 +257,9 @@ def test_dopri5_error_is_proportional_to_the_tolerance(chain_references):
     tolerances = [1e-6, 1e-7, 1e-8, 1e-9]
     errors, accepted = [], []
     for tol in tolerances:
-        result, ds = run(CHAIN, ["solver.method=dopri5", "solver.step=1e-2", FRAMES, f"solver.rtol={tol}",
-                                 f"solver.atol={tol}"])
+        result, ds = run(
+            CHAIN, ["solver.method=dopri5", "solver.step=1e-2", FRAMES, f"solver.rtol={tol}", f"solver.atol={tol}"]
+        )
         assert np.allclose(ds.time.values, ref_time, atol=1e-12)
         errors.append(np.abs(trajectory(ds) - ref).max())
         accepted.append(result.accepted)
@@ -245,8 +273,7 @@ def test_dopri5_error_is_proportional_to_the_tolerance(chain_references):
 def test_dopri5_frames_are_at_the_output_times_and_counts_are_recorded():
     """Frames at t = k * every * step exactly (the integrator steps onto them), the last at
     end_time; accepted and rejected counts in the result and in the file."""
-    result, ds = run(OSCILLATOR, ["solver.method=dopri5", "solver.step=0.03", "output.every=3",
-                                  "solver.end_time=2.0"])
+    result, ds = run(OSCILLATOR, ["solver.method=dopri5", "solver.step=0.03", "output.every=3", "solver.end_time=2.0"])
     expected = np.minimum(np.arange(ds.time.size) * 0.09, 2.0)
     np.testing.assert_array_equal(ds.time.values, expected)
     assert ds.attrs["solver_accepted_steps"] == result.accepted > 0
@@ -260,8 +287,9 @@ def test_results_do_not_depend_on_how_the_runner_splits_the_run(method):
     """The runner calls the kernels in blocks sized by wall time; the steps taken must
     not depend on them: one call for the whole run, or one per frame interval, give
     bitwise the same state."""
-    loaded = fydik.load_text(CHAIN, [f"solver.method={method}", "solver.step=2e-3", "output.every=5",
-                                     "solver.end_time=0.5"])
+    loaded = fydik.load_text(
+        CHAIN, [f"solver.method={method}", "solver.step=2e-3", "output.every=5", "solver.end_time=0.5"]
+    )
     compiled = compile_scene(loaded)
     states = []
     for block in (compiled.total_steps, compiled.every):
@@ -279,7 +307,8 @@ def test_results_do_not_depend_on_how_the_runner_splits_the_run(method):
 def test_dopri5_energy_balance_follows_the_tolerance():
     """The energy integrals are not error-controlled, but they are integrated with the
     motion by the same 5th-order steps: the balance closes far below the work involved."""
-    result, ds = run(CHAIN, ["solver.method=dopri5", "solver.step=1e-2", "output.every=5", "solver.rtol=1e-9",
-                             "solver.atol=1e-9"])
+    result, ds = run(
+        CHAIN, ["solver.method=dopri5", "solver.step=1e-2", "output.every=5", "solver.rtol=1e-9", "solver.atol=1e-9"]
+    )
     scale = float(np.abs(ds.kinetic_energy).max())
     assert np.abs(balance_residual(ds)).max() < 1e-6 * scale

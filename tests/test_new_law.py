@@ -11,6 +11,7 @@ oscillator u'' = −(k/m)·u³ of amplitude A:
 
 its elastic energy k·A⁴/4, and the stiffness the estimate must use at the start, 3k·A².
 """
+
 from __future__ import annotations
 
 import math
@@ -110,8 +111,11 @@ def add_cubic_law(root: Path) -> None:
     naive = root / "naive.py"
     for anchor, branch in NAIVE_BRANCHES:
         insert(naive, anchor, branch)
-    replace(naive, "    if kind == codes.POLYNOMIAL:\n        nodes",  # law_energy: Gauss–Legendre, exact
-            "    if kind in (codes.POLYNOMIAL, codes.CUBIC):\n        nodes")
+    replace(
+        naive,
+        "    if kind == codes.POLYNOMIAL:\n        nodes",  # law_energy: Gauss–Legendre, exact
+        "    if kind in (codes.POLYNOMIAL, codes.CUBIC):\n        nodes",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -142,8 +146,11 @@ def test_the_copy_is_what_runs(copy):
 def test_only_the_four_files_differ(copy):
     root, _ = copy
     original = Path(fydik_cli.__file__).parent
-    changed = sorted(str(path.relative_to(root / "fydik_cli")) for path in (root / "fydik_cli").rglob("*.py")
-                     if path.read_bytes() != (original / path.relative_to(root / "fydik_cli")).read_bytes())
+    changed = sorted(
+        str(path.relative_to(root / "fydik_cli"))
+        for path in (root / "fydik_cli").rglob("*.py")
+        if path.read_bytes() != (original / path.relative_to(root / "fydik_cli")).read_bytes()
+    )
     assert changed == ["engine/codes.py", "engine/laws.py", "scenario/laws.py"]
     assert (root / "naive.py").read_bytes() != (TESTS / "naive.py").read_bytes()
 
@@ -151,8 +158,10 @@ def test_only_the_four_files_differ(copy):
 def test_the_law_tests_cover_the_new_law(copy):
     done = run(copy, "-m", "pytest", "-q", "-p", "no:cacheprovider", "test_law_slope.py", check=False)
     assert done.returncode == 0, done.stdout + done.stderr
-    assert re.search(r"\bcubic\b", run(copy, "-m", "pytest", "-q", "--collect-only", "-p", "no:cacheprovider",
-                                       "test_law_slope.py").stdout)
+    assert re.search(
+        r"\bcubic\b",
+        run(copy, "-m", "pytest", "-q", "--collect-only", "-p", "no:cacheprovider", "test_law_slope.py").stdout,
+    )
 
 
 def test_a_scenario_with_the_new_law_validates_and_predicts_its_stable_step(copy):
@@ -161,9 +170,11 @@ def test_a_scenario_with_the_new_law_validates_and_predicts_its_stable_step(copy
     omega = math.sqrt(3.0 * K * A * A / MASS)  # the slope 3k·A² at the start; only x is free
     printed = float(re.search(r"highest frequency <= ([0-9.]+) rad/s", done.stdout).group(1))  # rounded up
     assert omega <= printed <= omega * (1 + 1e-3), done.stdout
-    script = ("from fydik_cli.compile import compile_scene; from fydik_cli.scenario import load_file; "
-              "from fydik_cli.stability import estimate; print(repr(estimate(compile_scene(load_file('cubic.yaml')))"
-              ".omega_max))")
+    script = (
+        "from fydik_cli.compile import compile_scene; from fydik_cli.scenario import load_file; "
+        "from fydik_cli.stability import estimate; print(repr(estimate(compile_scene(load_file('cubic.yaml')))"
+        ".omega_max))"
+    )
     assert float(run(copy, "-c", script).stdout) == pytest.approx(omega, rel=1e-12)
 
 

@@ -3,6 +3,7 @@ cli.py's one failure handler turns into a message and an exit code) or calls the
 `progress` callbacks it is given. A module that printed or exited on its own would bypass the
 handler (no exit code of the table, text on stdout that `fydik expand` pipes as YAML) and
 could not be used from Python or a notebook."""
+
 from __future__ import annotations
 
 import ast
@@ -13,13 +14,30 @@ PACKAGE = Path(__file__).resolve().parents[1] / "fydik_cli"
 ALLOWED = {
     "cli.py": "the command line: the only module that prints, shows progress and exits",
     "progress.py": "the progress bar of the Python API (`simulate(progress=True)`), drawn by rich in a terminal "
-                   "or by IPython's display in a notebook: the one display outside the CLI, and it prints nothing "
-                   "else",
+    "or by IPython's display in a notebook: the one display outside the CLI, and it prints nothing "
+    "else",
 }
 
-CALLS = {"print", "exit", "quit", "sys.exit", "os._exit", "typer.Exit", "typer.echo", "typer.secho",
-         "click.echo", "click.secho", "Console", "rich.console.Console", "rich.print", "display",
-         "IPython.display.display", "pprint", "pprint.pprint", "breakpoint"}
+CALLS = {
+    "print",
+    "exit",
+    "quit",
+    "sys.exit",
+    "os._exit",
+    "typer.Exit",
+    "typer.echo",
+    "typer.secho",
+    "click.echo",
+    "click.secho",
+    "Console",
+    "rich.console.Console",
+    "rich.print",
+    "display",
+    "IPython.display.display",
+    "pprint",
+    "pprint.pprint",
+    "breakpoint",
+}
 RAISED = {"SystemExit", "typer.Exit", "click.exceptions.Exit", "typer.Abort", "click.Abort"}
 STREAMS = {"sys.stdout", "sys.stderr", "sys.__stdout__", "sys.__stderr__"}
 
@@ -56,8 +74,10 @@ def test_only_cli_prints_or_exits():
 
 
 def test_the_scan_finds_each_kind():
-    source = ("import sys\nfrom rich.console import Console\nprint(1)\nsys.exit(2)\nraise SystemExit(3)\n"
-              "raise typer.Exit(1)\nsys.stderr.write('x')\nConsole().print('y')\nprint('z', file=sys.stdout)\n")
+    source = (
+        "import sys\nfrom rich.console import Console\nprint(1)\nsys.exit(2)\nraise SystemExit(3)\n"
+        "raise typer.Exit(1)\nsys.stderr.write('x')\nConsole().print('y')\nprint('z', file=sys.stdout)\n"
+    )
     lines = {int(line.split(":")[0]) for line in _offences(ast.parse(source))}
     assert lines == set(range(2, 10))  # every line but `import sys`
     assert _offences(ast.parse("import sys\nnotice('x')\nraise ValueError('y')\nsys.path.append('z')\n")) == []

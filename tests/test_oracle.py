@@ -15,6 +15,7 @@ the magnitudes of the forces on a point). We allow 1e-12 of that scale: three or
 margin for round-off, yet a wrong sign, factor, missing term or wrong branch of an angle
 shows up at order 1.
 """
+
 from __future__ import annotations
 
 import sys
@@ -47,9 +48,9 @@ def random_sample(compiled, rng):
     turned round a few times), and a time that falls before, inside and after the ramps and tables."""
     n = compiled.n_points
     state = compiled.initial_state.copy()
-    state[0:2 * n] += rng.normal(scale=0.02, size=2 * n)
-    state[2 * n:4 * n] = rng.normal(size=2 * n)
-    state[4 * n:] = rng.normal(size=codes.N_AUX)
+    state[0 : 2 * n] += rng.normal(scale=0.02, size=2 * n)
+    state[2 * n : 4 * n] = rng.normal(size=2 * n)
+    state[4 * n :] = rng.normal(size=codes.N_AUX)
     turns = rng.integers(-2, 3, compiled.initial_angles.size) * (rng.random(compiled.initial_angles.size) < 0.3)
     committed = compiled.initial_angles + naive.TWO_PI * turns
     t = float(rng.uniform(0.0, 2.0))
@@ -122,12 +123,14 @@ def test_compiled_scene_matches_scenario(network):
     np.testing.assert_allclose(np.c_[sc.constant_fx, sc.constant_fy], expected, rtol=1e-14, atol=1e-12)
     xy = np.array([[p["x"], p["y"]] for p in data["points"]])
     v = np.array([p["velocity"] for p in data["points"]])
-    np.testing.assert_array_equal(compiled.initial_state[:4 * n], np.r_[xy[:, 0], xy[:, 1], v[:, 0], v[:, 1]])
+    np.testing.assert_array_equal(compiled.initial_state[: 4 * n], np.r_[xy[:, 0], xy[:, 1], v[:, 0], v[:, 1]])
     np.testing.assert_allclose(compiled.initial_angles, naive.initial_rotations(data), rtol=0, atol=1e-13)
     # damping: a point's own, else the scenario's; only c > 0 is visited
     # (linear damping, c2 = c3 = 0, is listed apart with c·m: its mode cannot matter)
-    damped = {int(i): (c, c2, c3, bool(pc)) for i, c, c2, c3, pc in
-              zip(sc.damp_point, sc.damp_c, sc.damp_c2, sc.damp_c3, sc.damp_per_component)}
+    damped = {
+        int(i): (c, c2, c3, bool(pc))
+        for i, c, c2, c3, pc in zip(sc.damp_point, sc.damp_c, sc.damp_c2, sc.damp_c3, sc.damp_per_component)
+    }
     linear = {int(i): sc.linear_damp_cm[i] for i in np.flatnonzero(sc.linear_damp_cm)}
     assert not set(damped) & set(linear)
     for m, point in enumerate(data["points"]):
@@ -139,8 +142,10 @@ def test_compiled_scene_matches_scenario(network):
         else:
             assert damped[m] == (d["c"], d.get("c2", 0.0), d.get("c3", 0.0), d.get("mode") == "per_component")
     # prescriptions: one per driven or held axis; positions start from the initial position
-    held = {(int(i), int(a)): (bool(v), int(tf), b) for i, a, v, tf, b in
-            zip(sc.presc_point, sc.presc_axis, sc.presc_velocity, sc.presc_tf, sc.presc_base)}
+    held = {
+        (int(i), int(a)): (bool(v), int(tf), b)
+        for i, a, v, tf, b in zip(sc.presc_point, sc.presc_axis, sc.presc_velocity, sc.presc_tf, sc.presc_base)
+    }
     assert len(held) == sc.presc_point.size
     for m, point in enumerate(data["points"]):
         fixed, driven = point.get("fixed", []), point.get("prescribed", {})
@@ -169,13 +174,13 @@ def test_rhs_matches_naive(network):
         # prescriptions imposed on the state: the same formulas, evaluated identically
         np.testing.assert_allclose(imposed, ref["state"], rtol=1e-14, atol=1e-15)
         # positions' derivatives are velocities: exact copies
-        np.testing.assert_allclose(deriv[:2 * n], ref["deriv"][:2 * n], rtol=1e-14, atol=1e-15)
+        np.testing.assert_allclose(deriv[: 2 * n], ref["deriv"][: 2 * n], rtol=1e-14, atol=1e-15)
         accel_scale = np.tile(ref["scale"] / sc.mass, 2)
         # a prescribed point's acceleration comes from its prescription (of order 1-100)
-        accel_scale = np.maximum(accel_scale, np.abs(ref["deriv"][2 * n:4 * n]))
-        err = np.abs(deriv[2 * n:4 * n] - ref["deriv"][2 * n:4 * n])
+        accel_scale = np.maximum(accel_scale, np.abs(ref["deriv"][2 * n : 4 * n]))
+        err = np.abs(deriv[2 * n : 4 * n] - ref["deriv"][2 * n : 4 * n])
         assert np.all(err <= RTOL * accel_scale + 1e-300), (t, np.max(err / accel_scale))
-        err_aux = np.abs(deriv[4 * n:] - ref["deriv"][4 * n:])
+        err_aux = np.abs(deriv[4 * n :] - ref["deriv"][4 * n :])
         assert np.all(err_aux <= RTOL * ref["aux_scale"] + 1e-300), (err_aux, ref["aux_scale"])
 
 
@@ -184,8 +189,10 @@ def test_gravity_in_time_is_a_load_per_point_and_matches_naive():
     with one time function, before the scenario's own; the right-hand side matches naive.py's."""
     data = naive.random_network(3)
     g = data["gravity"]
-    data["gravity"] = {"acceleration": g, "time": {"type": "harmonic", "frequency": 1.3, "amplitude": 0.7,
-                                                   "offset": 0.4}}
+    data["gravity"] = {
+        "acceleration": g,
+        "time": {"type": "harmonic", "frequency": 1.3, "amplitude": 0.7, "offset": 0.4},
+    }
     compiled = compile_data(data)
     sc = compiled.scene
     n = compiled.n_points
@@ -204,9 +211,9 @@ def test_gravity_in_time_is_a_load_per_point_and_matches_naive():
         t, state, committed = random_sample(compiled, rng)
         status, _, deriv = engine_rhs(compiled, t, state, committed)
         ref = naive.rhs(sc, t, state, committed)
-        accel_scale = np.maximum(np.tile(ref["scale"] / sc.mass, 2), np.abs(ref["deriv"][2 * n:4 * n]))
-        assert np.all(np.abs(deriv[2 * n:4 * n] - ref["deriv"][2 * n:4 * n]) <= RTOL * accel_scale + 1e-300)
-        assert np.all(np.abs(deriv[4 * n:] - ref["deriv"][4 * n:]) <= RTOL * ref["aux_scale"] + 1e-300)
+        accel_scale = np.maximum(np.tile(ref["scale"] / sc.mass, 2), np.abs(ref["deriv"][2 * n : 4 * n]))
+        assert np.all(np.abs(deriv[2 * n : 4 * n] - ref["deriv"][2 * n : 4 * n]) <= RTOL * accel_scale + 1e-300)
+        assert np.all(np.abs(deriv[4 * n :] - ref["deriv"][4 * n :]) <= RTOL * ref["aux_scale"] + 1e-300)
 
 
 def test_rhs_is_nontrivial(network):
@@ -238,7 +245,7 @@ def test_energies_match_naive(network):
         kinetic, elastic, scale = naive.energies(sc, state, committed)
         assert energy[0] == pytest.approx(kinetic, rel=1e-13)
         assert abs(energy[1] - elastic) <= 1e-12 * scale
-        np.testing.assert_array_equal(energy[2:5], state[4 * n:4 * n + 3])
+        np.testing.assert_array_equal(energy[2:5], state[4 * n : 4 * n + 3])
         assert energy[5] == 0.0  # no history-dependent law: nothing dissipated by damage
 
 

@@ -1,4 +1,5 @@
 """The netCDF file: readable by xarray without warnings, CF-compliant, streamed, never half-written."""
+
 from __future__ import annotations
 
 import json
@@ -9,17 +10,15 @@ import warnings
 from pathlib import Path
 
 import netCDF4
-
 import numpy as np
 import pytest
 import xarray as xr
 
 import fydik_cli as fydik
-from fydik_cli.errors import RunError
 from fydik_cli import checkpoint as ck
+from fydik_cli.errors import RunError
 from fydik_cli.output import partial_path
 from fydik_cli.runner import Interrupted, run
-
 
 CHAIN = """
 name: chain
@@ -64,8 +63,12 @@ def fydik_run(folder: Path, text: str, name: str, *options: str) -> Path:
     """`fydik run` in its own process, as a user runs it; the result's path."""
     scenario, target = folder / f"{name}.yaml", folder / f"{name}.nc"
     scenario.write_text(text)
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(target), "-q",
-                           *options], capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(target), "-q", *options],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert done.returncode == 0, done.stderr
     return target
 
@@ -103,10 +106,19 @@ def test_opens_without_warnings(chain_file):
 def test_variables_units_labels_and_network(chain_file):
     with fydik.open_result(chain_file) as ds:
         np.testing.assert_allclose(ds.time.values, np.linspace(0, 0.2, 11), atol=1e-12)
-        for name, units in [("x", "m"), ("vx", "m s-1"), ("spring_force", "N"), ("spring_elongation", "m"),
-                            ("moment", "N m"), ("rotation", "rad"), ("kinetic_energy", "J"),
-                            ("elastic_energy", "J"), ("damping_dissipation", "J"), ("load_work", "J"),
-                            ("support_work", "J")]:
+        for name, units in [
+            ("x", "m"),
+            ("vx", "m s-1"),
+            ("spring_force", "N"),
+            ("spring_elongation", "m"),
+            ("moment", "N m"),
+            ("rotation", "rad"),
+            ("kinetic_energy", "J"),
+            ("elastic_energy", "J"),
+            ("damping_dissipation", "J"),
+            ("load_work", "J"),
+            ("support_work", "J"),
+        ]:
             assert ds[name].attrs["units"] == units and ds[name].attrs["long_name"]
         assert list(ds.point_id.values) == ["a", "b", "c"]
         assert list(ds.spring_id.values) == ["ab", "bc"]
@@ -126,11 +138,17 @@ def test_cf_compliance(tmp_path, scene):
     checker = str(beside) if beside.exists() else shutil.which("compliance-checker")
     if checker is None:
         pytest.fail("compliance-checker is not installed (pip install -e '.[test]')")
-    done = subprocess.run([checker, "--test=cf:1.11", "--format=json", "--output=-", str(path)],
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [checker, "--test=cf:1.11", "--format=json", "--output=-", str(path)], capture_output=True, text=True
+    )
     report = json.loads(done.stdout)["cf:1.11"]
-    findings = [message for level in ("high", "medium", "low") for check in report[f"{level}_priorities"]
-                if check["value"][0] < check["value"][1] for message in check["msgs"]]
+    findings = [
+        message
+        for level in ("high", "medium", "low")
+        for check in report[f"{level}_priorities"]
+        if check["value"][0] < check["value"][1]
+        for message in check["msgs"]
+    ]
     # the one finding is the checker's gap: CF-1.11 takes in UGRID's cf_role by reference
     # (output.py); a scene without springs has no network, and no finding
     gap = ["mesh_topology is not a valid cf_role value. It must be one of timeseries_id, profile_id, trajectory_id"]
@@ -138,8 +156,9 @@ def test_cf_compliance(tmp_path, scene):
 
 
 def test_variable_selection_precision_and_compression(tmp_path):
-    loaded = fydik.load_text(CHAIN, overrides=["output.variables=[position, energy]", "output.precision=float32",
-                                               "output.compression=4"])
+    loaded = fydik.load_text(
+        CHAIN, overrides=["output.variables=[position, energy]", "output.precision=float32", "output.compression=4"]
+    )
     path = run(loaded, tmp_path / "sel.nc").path
     with fydik.open_result(path) as ds:
         assert "x" in ds and "kinetic_energy" in ds
@@ -204,8 +223,10 @@ def test_existing_output_untouched_until_run_completes(tmp_path):
 def test_blow_up_is_reported_and_frames_kept(tmp_path):
     # explicit Euler far above its limit on a stiff spring: the energy check (or, failing
     # that, the overflow of the state) stops it
-    loaded = fydik.load_text(CHAIN, overrides=["solver.method=euler", "solver.step=0.5", "solver.end_time=2000",
-                                               "springs[ab].function.k=1e8"])
+    loaded = fydik.load_text(
+        CHAIN,
+        overrides=["solver.method=euler", "solver.step=0.5", "solver.end_time=2000", "springs[ab].function.k=1e8"],
+    )
     with pytest.raises(RunError, match="blew up|non-finite") as info:
         run(loaded, tmp_path / "boom.nc")
     assert not (tmp_path / "boom.nc").exists()
@@ -228,8 +249,12 @@ def test_ctrl_c_in_a_real_process(tmp_path):
     scenario = tmp_path / "long.yaml"
     scenario.write_text(CHAIN.replace("end_time: 0.2", "end_time: 1.0e6"))
     target = tmp_path / "long.nc"
-    process = subprocess.Popen([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(target), "-q"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(target), "-q"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     partial = partial_path(target)
     deadline = time.monotonic() + 60
     while not partial.exists() and time.monotonic() < deadline:
@@ -274,8 +299,13 @@ def test_the_network_opens_as_ugrid_in_xugrid(tmp_path):
     np.testing.assert_array_equal(grid.node_x, [0.0, 1.0, 2.0])
     np.testing.assert_array_equal(grid.edge_node_connectivity, [[0, 1], [1, 2]])
     with fydik.open_result(path) as ds:
-        for name, location, dim in [("x", "node", "point"), ("vy", "node", "point"), ("mass", "node", "point"),
-                                    ("spring_force", "edge", "spring"), ("rest_length", "edge", "spring")]:
+        for name, location, dim in [
+            ("x", "node", "point"),
+            ("vy", "node", "point"),
+            ("mass", "node", "point"),
+            ("spring_force", "edge", "spring"),
+            ("rest_length", "edge", "spring"),
+        ]:
             assert (ds[name].attrs["mesh"], ds[name].attrs["location"]) == ("network", location), name
             assert dim in uds[name].dims and isinstance(uds[name], xugrid.UgridDataArray), name
         force = ds.spring_force.values[-1]
@@ -335,18 +365,22 @@ def test_scenes_without_elements_plot_animate_and_resume(tmp_path, scene):
         fydik.write_animation(a, tmp_path / "movie.gif", frames=4)
     assert (tmp_path / "movie.gif").stat().st_size > 0
 
-@pytest.mark.parametrize("given, says", [
-    ("", "the output path is empty"),
-    (".", "is a folder: give a file name"),
-    ("./", "ends with a slash, so it names a folder"),
-    ("{folder}", "is a folder: give a file name"),
-    ("{folder}/", "ends with a slash, so it names a folder"),
-    ("{folder}/out.nc", "is a folder: give a file name"),  # an existing folder named like a file
-    ("{folder}/missing/run.nc", "folder {folder}/missing does not exist"),
-    ("{folder}/missing/", "ends with a slash"),
-    ("{folder}/notes.txt/run.nc", "which is a file, not a folder"),
-    ("{folder}/chain.yaml", "would overwrite the scenario file"),
-])
+
+@pytest.mark.parametrize(
+    "given, says",
+    [
+        ("", "the output path is empty"),
+        (".", "is a folder: give a file name"),
+        ("./", "ends with a slash, so it names a folder"),
+        ("{folder}", "is a folder: give a file name"),
+        ("{folder}/", "ends with a slash, so it names a folder"),
+        ("{folder}/out.nc", "is a folder: give a file name"),  # an existing folder named like a file
+        ("{folder}/missing/run.nc", "folder {folder}/missing does not exist"),
+        ("{folder}/missing/", "ends with a slash"),
+        ("{folder}/notes.txt/run.nc", "which is a file, not a folder"),
+        ("{folder}/chain.yaml", "would overwrite the scenario file"),
+    ],
+)
 def test_unusable_output_paths_are_refused_before_anything_runs(tmp_path, monkeypatch, given, says):
     """`-o` that names no file the run may write: a clear message, exit code 2, and nothing
     written or removed (the scenario file above all)."""
@@ -374,8 +408,9 @@ def test_unusable_output_path_in_the_scenario_names_its_line(tmp_path):
 
     scenario = tmp_path / "chain.yaml"
     scenario.write_text(CHAIN.replace("output: {every: 20}", f"output:\n  every: 20\n  path: {tmp_path}/runs/\n"))
-    done = subprocess.run([sys.executable, "-m", "fydik_cli", "run", str(scenario), "-q"], capture_output=True,
-                          text=True, cwd=tmp_path)
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "run", str(scenario), "-q"], capture_output=True, text=True, cwd=tmp_path
+    )
     line = scenario.read_text().splitlines().index(f"  path: {tmp_path}/runs/") + 1
     assert done.returncode == 2, done.stderr
     assert f"output.path (line {line}): the output path '{tmp_path}/runs/' ends with a slash" in done.stderr

@@ -1,13 +1,14 @@
 """The opt-in parallel engine computes what the serial one does, to round-off."""
+
 from __future__ import annotations
 
 from pathlib import Path
 
+import naive
 import numpy as np
 import pytest
 import yaml
 
-import naive
 from fydik_cli.compile import compile_scene
 from fydik_cli.engine.parallel import advance_parallel, evaluate_parallel
 from fydik_cli.engine.rhs import evaluate
@@ -28,8 +29,8 @@ def test_parallel_right_hand_side_matches_serial(seed):
     n = serial.n_points
     rng = np.random.default_rng(seed)
     state = serial.initial_state.copy()
-    state[:2 * n] += rng.normal(scale=0.01, size=2 * n)
-    state[2 * n:4 * n] = rng.normal(size=2 * n)
+    state[: 2 * n] += rng.normal(scale=0.01, size=2 * n)
+    state[2 * n : 4 * n] = rng.normal(size=2 * n)
     results = []
     for compiled, fn in ((serial, evaluate), (parallel, evaluate_parallel)):
         deriv, s = np.zeros_like(state), state.copy()
@@ -52,8 +53,23 @@ def test_parallel_time_loop_matches_serial():
         work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
         frames = [np.zeros(2), np.zeros((2, 0))] + [np.zeros((2, 0))] * 6
         h = compiled.step
-        status = fn(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, 200,
-                    h, 200 * h, 200, 200, *frames)
+        status = fn(
+            compiled.scene,
+            tableau.a,
+            tableau.b,
+            tableau.c,
+            state,
+            committed,
+            work,
+            stages,
+            0,
+            200,
+            h,
+            200 * h,
+            200,
+            200,
+            *frames,
+        )
         assert status[0] == 0
         finals.append(state)
     np.testing.assert_allclose(finals[1], finals[0], rtol=0, atol=1e-11 * np.abs(finals[0]).max())

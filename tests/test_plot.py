@@ -7,6 +7,7 @@ are checked against the variables' documented layout without running a fracture 
 Images are decoded and checked to be non-trivial: their size, more than a few distinct
 colours, not one flat colour.
 """
+
 from __future__ import annotations
 
 import json
@@ -23,12 +24,12 @@ import fydik_cli as fydik
 from fydik_cli.cli import app
 
 pytest.importorskip("matplotlib")
+from conftest import collected_oscillator_sweep  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from PIL import Image  # noqa: E402
 
 from fydik_cli.animate import animation_frames  # noqa: E402
 from fydik_cli.plot import PlotError, default_color, energy_balance, history, one_case, supports  # noqa: E402
-from conftest import collected_oscillator_sweep
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 runner = CliRunner()
@@ -46,8 +47,9 @@ def files(tmp_path_factory):
         "oscillator": _run("oscillator", folder / "oscillator.nc"),
         "lattice": _run("lattice", folder / "lattice.nc", ["solver.end_time=4"]),  # 201 frames
         "short": _run("oscillator", folder / "short.nc", ["solver.end_time=0.05"]),  # 6 frames
-        "positions": _run("oscillator", folder / "positions.nc",
-                          ["solver.end_time=0.1", "output.variables=[position]"]),
+        "positions": _run(
+            "oscillator", folder / "positions.nc", ["solver.end_time=0.1", "output.variables=[position]"]
+        ),
     }
     out["fracture"] = _with_fracture(out["lattice"], folder / "fracture.nc")
     out["folder"] = folder
@@ -75,8 +77,11 @@ def _with_fracture(source: Path, target: Path) -> Path:
     ds["rotational_plastic_rotation"] = (("time", "rotational_spring"), 1e-3 * rotational, {"units": "rad"})
     ds["material_dissipation"] = (("time",), np.zeros(nt), {"units": "J"})
     ds["event_time"] = (("event",), np.array(event_times + [2.0, 0.5]), {"units": "s"})
-    ds["event_kind"] = (("event",), np.array([2] * len(BROKEN_SPRINGS) + [2, 1], "i1"),
-                        {"flag_values": np.array([1, 2, 3], "i1"), "flag_meanings": "yield break unload"})
+    ds["event_kind"] = (
+        ("event",),
+        np.array([2] * len(BROKEN_SPRINGS) + [2, 1], "i1"),
+        {"flag_values": np.array([1, 2, 3], "i1"), "flag_meanings": "yield break unload"},
+    )
     ds["event_element_type"] = (("event",), np.array([0] * len(BROKEN_SPRINGS) + [1, 0], "i1"))
     ds["event_element"] = (("event",), np.array(BROKEN_SPRINGS + [9, 5], "i4"))
     ds.to_netcdf(target)
@@ -107,6 +112,7 @@ def image(path: Path) -> np.ndarray:
 
 # --- help and start-up ---------------------------------------------------------------
 
+
 @pytest.mark.parametrize("command", ["plot", "animate"])
 def test_help(command):
     result = invoke(command, "--help")
@@ -118,18 +124,21 @@ def test_help(command):
 def test_help_does_not_import_matplotlib():
     """`fydik --help` stays fast: the pictures' imports (matplotlib, PIL, xarray) happen
     only when a picture is drawn, not for the top-level or the commands' help."""
-    code = ("import sys, json\n"
-            "from typer.testing import CliRunner\n"
-            "from fydik_cli.cli import app\n"
-            "for args in (['--help'], ['plot', '--help'], ['animate', '--help']):\n"
-            "    assert CliRunner().invoke(app, args).exit_code == 0\n"
-            "heavy = ('matplotlib', 'PIL', 'xarray', 'netCDF4', 'fydik_cli.plot', 'fydik_cli.animate')\n"
-            "print(json.dumps(sorted(m for m in sys.modules if m.split('.')[0] in heavy or m in heavy)))\n")
+    code = (
+        "import sys, json\n"
+        "from typer.testing import CliRunner\n"
+        "from fydik_cli.cli import app\n"
+        "for args in (['--help'], ['plot', '--help'], ['animate', '--help']):\n"
+        "    assert CliRunner().invoke(app, args).exit_code == 0\n"
+        "heavy = ('matplotlib', 'PIL', 'xarray', 'netCDF4', 'fydik_cli.plot', 'fydik_cli.animate')\n"
+        "print(json.dumps(sorted(m for m in sys.modules if m.split('.')[0] in heavy or m in heavy)))\n"
+    )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert json.loads(done.stdout) == []
 
 
 # --- fydik plot ----------------------------------------------------------------------
+
 
 def test_plot_default_is_first_and_last_frame_coloured_by_force(files, tmp_path):
     out = tmp_path / "lattice.png"
@@ -168,17 +177,44 @@ def test_colourings_differ(files, tmp_path):
 def test_plot_times_histories_and_energy_in_one_png(files, tmp_path):
     plain, full = tmp_path / "plain.png", tmp_path / "full.png"
     assert invoke("plot", files["oscillator"], "-o", plain).exit_code == 0
-    result = invoke("plot", files["oscillator"], "-o", full, "-t", 0, "-t", 0.25, "-t", 0.5,
-                    "--history", "point:mass:x", "--history", "point:mass:displacement",
-                    "--history", "spring:spring:force", "--energy")
+    result = invoke(
+        "plot",
+        files["oscillator"],
+        "-o",
+        full,
+        "-t",
+        0,
+        "-t",
+        0.25,
+        "-t",
+        0.5,
+        "--history",
+        "point:mass:x",
+        "--history",
+        "point:mass:displacement",
+        "--history",
+        "spring:spring:force",
+        "--energy",
+    )
     assert result.exit_code == 0, result.output
     assert image(full).shape[0] > image(plain).shape[0] * 1.5  # the history panels below
 
 
 def test_plot_histories_only(files, tmp_path):
     out = tmp_path / "histories.png"
-    result = invoke("plot", files["lattice"], "-o", out, "--no-structure", "-H", "rotational:r3:moment",
-                    "-H", "rotational:r4:rotation", "-H", "point:19:vy")
+    result = invoke(
+        "plot",
+        files["lattice"],
+        "-o",
+        out,
+        "--no-structure",
+        "-H",
+        "rotational:r3:moment",
+        "-H",
+        "rotational:r4:rotation",
+        "-H",
+        "point:19:vy",
+    )
     assert result.exit_code == 0, result.output
     image(out)
 
@@ -207,18 +243,21 @@ def test_supports_come_from_the_stored_scenario(files):
         assert list(marked) == ["fixed"] and list(marked["fixed"]) == [0]
 
 
-@pytest.mark.parametrize("args, names", [
-    (["--color", "damage"], ["spring_damage", "spring_force"]),     # names what is in the file
-    (["--history", "spring:0-1:damage"], ["spring_damage"]),
-    (["--history", "rotational:r0:plastic_rotation"], ["rotational_plastic_rotation"]),
-    (["--events"], ["event_time"]),
-    (["--history", "point:99:x"], ["'99'", "points: 0, 1, 2"]),
-    (["--history", "point:19:speed"], ["speed", "displacement"]),
-    (["--history", "node:19:x"], ["node"]),
-    (["--history", "19:x"], ["KIND:ID:QUANTITY"]),
-    (["--time", "99"], ["--time 99", "0 to 4"]),
-    (["--scale", "0"], ["--scale"]),
-])
+@pytest.mark.parametrize(
+    "args, names",
+    [
+        (["--color", "damage"], ["spring_damage", "spring_force"]),  # names what is in the file
+        (["--history", "spring:0-1:damage"], ["spring_damage"]),
+        (["--history", "rotational:r0:plastic_rotation"], ["rotational_plastic_rotation"]),
+        (["--events"], ["event_time"]),
+        (["--history", "point:99:x"], ["'99'", "points: 0, 1, 2"]),
+        (["--history", "point:19:speed"], ["speed", "displacement"]),
+        (["--history", "node:19:x"], ["node"]),
+        (["--history", "19:x"], ["KIND:ID:QUANTITY"]),
+        (["--time", "99"], ["--time 99", "0 to 4"]),
+        (["--scale", "0"], ["--scale"]),
+    ],
+)
 def test_plot_errors_exit_2_naming_what_is_missing(files, tmp_path, args, names):
     result = invoke("plot", files["lattice"], "-o", tmp_path / "x.png", *args)
     assert result.exit_code == 2, result.output
@@ -230,8 +269,12 @@ def test_plot_errors_exit_2_naming_what_is_missing(files, tmp_path, args, names)
 
 def test_plot_errors_for_variables_left_out_of_the_file(files, tmp_path):
     """output.variables = [position]: no forces and no energies in the file."""
-    for args, missing in ((["--color", "force"], "spring_force"), (["--energy"], "kinetic_energy"),
-                          (["-H", "point:mass:vx"], "'vx'"), (["-H", "spring:spring:elongation"], "spring_elongation")):
+    for args, missing in (
+        (["--color", "force"], "spring_force"),
+        (["--energy"], "kinetic_energy"),
+        (["-H", "point:mass:vx"], "'vx'"),
+        (["-H", "spring:spring:elongation"], "spring_elongation"),
+    ):
         result = invoke("plot", files["positions"], "-o", tmp_path / "x.png", *args)
         assert result.exit_code == 2, result.output
         assert missing in result.output and "x, y" in result.output
@@ -260,15 +303,33 @@ def test_plot_unreadable_files(tmp_path):
 
 # --- fracture variables --------------------------------------------------------------
 
+
 def test_fracture_defaults_to_damage_and_marks_broken_springs(files, tmp_path):
     with fydik.open_result(files["fracture"]) as ds:
         assert default_color(ds) == "damage"
         curves, _ = energy_balance(ds)
         assert "material dissipation" in curves
     out = tmp_path / "fracture.png"
-    result = invoke("plot", files["fracture"], "-o", out, "--events", "-t", 0, "-t", 2, "-t", 4,
-                    "-H", "spring:15-16:damage", "-H", "spring:15-16:plastic_elongation",
-                    "-H", "rotational:r9:damage", "--energy")
+    result = invoke(
+        "plot",
+        files["fracture"],
+        "-o",
+        out,
+        "--events",
+        "-t",
+        0,
+        "-t",
+        2,
+        "-t",
+        4,
+        "-H",
+        "spring:15-16:damage",
+        "-H",
+        "spring:15-16:plastic_elongation",
+        "-H",
+        "rotational:r9:damage",
+        "--energy",
+    )
     assert result.exit_code == 0, result.output
     image(out)
 
@@ -286,8 +347,12 @@ def test_broken_springs_hidden_and_marked_differ(files, tmp_path):
     assert 50 < changed.sum() < 0.05 * changed.size
     # before any spring breaks, both are the same picture
     for how in ("hide", "mark"):
-        assert invoke("plot", files["fracture"], "-o", tmp_path / f"{how}0.png", "-t", 0, "--broken", how,
-                      "--dpi", 100).exit_code == 0
+        assert (
+            invoke(
+                "plot", files["fracture"], "-o", tmp_path / f"{how}0.png", "-t", 0, "--broken", how, "--dpi", 100
+            ).exit_code
+            == 0
+        )
     early = [image(tmp_path / f"{how}0.png") for how in ("hide", "mark")]
     # (the legend names 'broken' only when marking: compare the panels, above the legend)
     height = min(e.shape[0] for e in early) - 60
@@ -301,6 +366,7 @@ def test_fracture_with_force_colouring_still_marks_broken(files, tmp_path):
 
 
 # --- fydik animate -------------------------------------------------------------------
+
 
 def gif_frames(path: Path) -> tuple[int, tuple[int, int], np.ndarray]:
     with Image.open(path) as im:
@@ -356,11 +422,14 @@ def test_animate_mp4_with_ffmpeg(files, tmp_path):
     assert out.stat().st_size > 1000
 
 
-@pytest.mark.parametrize("args, names", [
-    (["-o", "movie.avi"], [".gif or .mp4"]),
-    (["--color", "damage"], ["spring_damage"]),
-    (["--events"], ["event_time"]),
-])
+@pytest.mark.parametrize(
+    "args, names",
+    [
+        (["-o", "movie.avi"], [".gif or .mp4"]),
+        (["--color", "damage"], ["spring_damage"]),
+        (["--events"], ["event_time"]),
+    ],
+)
 def test_animate_errors_exit_2(files, tmp_path, args, names):
     result = invoke("animate", files["lattice"], *[tmp_path / a if a.endswith(".avi") else a for a in args])
     assert result.exit_code == 2, result.output
@@ -384,11 +453,14 @@ def test_animation_frames():
 
 # --- the Python API ------------------------------------------------------------------
 
+
 def test_python_api_returns_figures(files, tmp_path):
     with fydik.open_result(files["fracture"]) as ds:
-        figures = [fydik.plot_structure(ds, [0.0, 2.0, 4.0], broken="hide"),
-                   fydik.plot_histories(ds, ["point:19:y"], energy=True),
-                   fydik.plot_result(ds, histories=["spring:15-16:damage"], events=True)]
+        figures = [
+            fydik.plot_structure(ds, [0.0, 2.0, 4.0], broken="hide"),
+            fydik.plot_histories(ds, ["point:19:y"], energy=True),
+            fydik.plot_result(ds, histories=["spring:15-16:damage"], events=True),
+        ]
         for k, figure in enumerate(figures):
             assert isinstance(figure, Figure)
             figure.savefig(tmp_path / f"{k}.png")
@@ -408,6 +480,7 @@ def test_decoded_cf_times_are_accepted(files, tmp_path):
 
 # --- a collected sweep -----------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def collected(tmp_path_factory):
     folder = tmp_path_factory.mktemp("sweep")
@@ -423,9 +496,11 @@ def test_a_collected_sweep_needs_a_case_and_says_how_to_choose(collected, comman
     folder, _ = collected
     result = _fydik(command, folder / "all.nc", "-o", folder / f"none.{'png' if command == 'plot' else 'gif'}")
     assert result.returncode == 2 and "Traceback" not in result.stderr, result.stderr
-    assert f"{folder / 'all.nc'} is a collected sweep of 6 cases: choose one with --case: its index in the sweep " \
-           "(0, 1, 2, 3, 4, 5), its case_id, or its swept values (k, points_mass_velocity_0), e.g. --case 0 or " \
-           "--case k=50,points_mass_velocity_0=0.5" in result.stderr
+    assert (
+        f"{folder / 'all.nc'} is a collected sweep of 6 cases: choose one with --case: its index in the sweep "
+        "(0, 1, 2, 3, 4, 5), its case_id, or its swept values (k, points_mass_velocity_0), e.g. --case 0 or "
+        "--case k=50,points_mass_velocity_0=0.5" in result.stderr
+    )
     assert not list(folder.glob("none.*"))
 
 
@@ -434,16 +509,22 @@ def test_plot_and_animate_one_case_of_a_sweep(collected, tmp_path):
     case = plan.cases[3]
     with fydik.open_result(folder / "all.nc") as ds, fydik.open_result(folder / "out" / f"{case.id}.nc") as own:
         before = dict(ds.attrs)
-        for spec in ("3", case.id, "k=100,points_mass_velocity_0=1.5", "parameters.k=1e2,points_mass_velocity_0=1.5",
-                     " points[mass].velocity[0] = 1.5 , k = 100 "):
+        for spec in (
+            "3",
+            case.id,
+            "k=100,points_mass_velocity_0=1.5",
+            "parameters.k=1e2,points_mass_velocity_0=1.5",
+            " points[mass].velocity[0] = 1.5 , k = 100 ",
+        ):
             chosen = one_case(ds, spec)
             assert int(chosen.case) == 3 and str(chosen.case_id.values) == case.id, spec
             np.testing.assert_array_equal(chosen.x.values, own.x.values)
         assert one_case(ds, "3").attrs["title"] == f"{before['title']}, case 3 (k=100, points_mass_velocity_0=1.5)"
         assert ds.attrs == before  # the sweep's own attributes left as they were (the viewer picks case after case)
     out = tmp_path / "three.png"
-    result = _fydik("plot", folder / "all.nc", "--case", "k=100,points_mass_velocity_0=1.5", "-o", out,
-                    "-H", "point:mass:x")
+    result = _fydik(
+        "plot", folder / "all.nc", "--case", "k=100,points_mass_velocity_0=1.5", "-o", out, "-H", "point:mass:x"
+    )
     assert result.returncode == 0, result.stderr
     image(out)
     movie = tmp_path / "three.gif"
@@ -453,13 +534,19 @@ def test_plot_and_animate_one_case_of_a_sweep(collected, tmp_path):
         assert gif.n_frames == 4
 
 
-@pytest.mark.parametrize("spec, message", [
-    ("k=100", r"--case k=100 matches 2 cases \(2, 3\): give more swept values, e.g. --case "
-              r"k=100,points_mass_velocity_0=0.5"),
-    ("7", r"--case 7: no such case in .*all.nc; choose one with --case"),
-    ("k=75", r"--case k=75: no such case"),
-    ("m=1", r"--case m=1: 'm' is not a swept value of the sweep \(swept: k, points_mass_velocity_0\)"),
-])
+@pytest.mark.parametrize(
+    "spec, message",
+    [
+        (
+            "k=100",
+            r"--case k=100 matches 2 cases \(2, 3\): give more swept values, e.g. --case "
+            r"k=100,points_mass_velocity_0=0.5",
+        ),
+        ("7", r"--case 7: no such case in .*all.nc; choose one with --case"),
+        ("k=75", r"--case k=75: no such case"),
+        ("m=1", r"--case m=1: 'm' is not a swept value of the sweep \(swept: k, points_mass_velocity_0\)"),
+    ],
+)
 def test_a_case_that_is_not_one_case_of_the_sweep_is_an_error(collected, spec, message):
     folder, _ = collected
     result = _fydik("plot", folder / "all.nc", "--case", spec, "-o", folder / "bad.png")

@@ -1,6 +1,7 @@
 """`metrics:` of a scenario in a single run: computed at its end (by the code a sweep uses),
 printed by `fydik run`, stored in the result file (and in `simulate`'s dataset), also
 when the run resumed; the values checked against the time histories through xarray."""
+
 from __future__ import annotations
 
 import math
@@ -46,10 +47,15 @@ metrics:
 def expected(ds) -> dict[str, float]:
     """The metrics of SCENE from the time histories, by xarray."""
     c = list(ds.point_id.values).index("c")
-    return {"tip_final": float(ds.y[-1, c]), "tip_initial_speed": float(np.hypot(ds.vx[0, c], ds.vy[0, c])),
-            "peak_force": float(abs(ds.spring_force).max()), "t_lowest": float(ds.time[int(np.argmin(ds.y.values[:, c]))]),
-            "energy_end": float(ds.kinetic_energy[-1] + ds.elastic_energy[-1]), "never": math.nan,
-            "worst_damage": 0.0}  # no spring has a history-dependent law: none is damaged
+    return {
+        "tip_final": float(ds.y[-1, c]),
+        "tip_initial_speed": float(np.hypot(ds.vx[0, c], ds.vy[0, c])),
+        "peak_force": float(abs(ds.spring_force).max()),
+        "t_lowest": float(ds.time[int(np.argmin(ds.y.values[:, c]))]),
+        "energy_end": float(ds.kinetic_energy[-1] + ds.elastic_energy[-1]),
+        "never": math.nan,
+        "worst_damage": 0.0,
+    }  # no spring has a history-dependent law: none is damaged
 
 
 def assert_metrics_stored(path: Path):
@@ -72,7 +78,7 @@ def test_fydik_run_prints_and_stores_the_metrics(tmp_path):
     done = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
     values = assert_metrics_stored(target)
-    table = done.stderr[done.stderr.index("metrics:"):].splitlines()
+    table = done.stderr[done.stderr.index("metrics:") :].splitlines()
     assert len(table) == 1 + len(values)
     for line, (name, value) in zip(table[1:], values.items()):
         assert line.split()[0] == name
@@ -128,10 +134,14 @@ def test_metric_extremes_over_all_elements_read_the_frames_in_blocks(tmp_path, m
 def test_every_name_in_a_result_file_is_reserved_for_metrics(tmp_path):
     """A metric is a variable of the run's file and of the collected sweep: it cannot take
     the name of any variable or dimension either holds (history laws and events included)."""
-    text = SCENE.replace("{id: ab, points: [a, b], function: {type: linear, k: 100}}",
-                         "{id: ab, points: [a, b], function: {type: brittle, k: 100, tension_limit: 1.0e-3}}")
-    text = text.replace("{springs: [ab, bc], function: {type: linear, k: 5}}",
-                        "{springs: [ab, bc], function: {type: plastic, k: 5, yield_force: 1.0e-3}}")
+    text = SCENE.replace(
+        "{id: ab, points: [a, b], function: {type: linear, k: 100}}",
+        "{id: ab, points: [a, b], function: {type: brittle, k: 100, tension_limit: 1.0e-3}}",
+    )
+    text = text.replace(
+        "{springs: [ab, bc], function: {type: linear, k: 5}}",
+        "{springs: [ab, bc], function: {type: plastic, k: 5, yield_force: 1.0e-3}}",
+    )
     path = run(fydik.load_text(text), tmp_path / "all.nc").path
     with netCDF4.Dataset(path) as ds:
         metrics = set(ds.getncattr("fydik_metrics").split())

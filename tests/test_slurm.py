@@ -4,6 +4,7 @@ by dask-jobqueue's SLURMCluster; both collected and compared with a local run.
 Needs a running SLURM (root: `scripts/slurm/up.sh` brings up a single-node one; CI runs
 it where it can); skipped otherwise.
 """
+
 from __future__ import annotations
 
 import shutil
@@ -57,9 +58,21 @@ def _comparable(path):
 def test_job_array_of_shards_covers_the_sweep(scenario, tmp_path):
     folder = tmp_path / "array"
     command = f"{sys.executable} -m fydik_cli sweep {scenario} -o {folder} --shard $SLURM_ARRAY_TASK_ID/3 -w 1 -q"
-    done = subprocess.run(["sbatch", "--wait", "--array=0-2", "--cpus-per-task=1", f"--chdir={tmp_path}",
-                           f"--output={tmp_path}/slurm-%A_%a.out", "--wrap", command],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [
+            "sbatch",
+            "--wait",
+            "--array=0-2",
+            "--cpus-per-task=1",
+            f"--chdir={tmp_path}",
+            f"--output={tmp_path}/slurm-%A_%a.out",
+            "--wrap",
+            command,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     logs = "".join(p.read_text() for p in tmp_path.glob("slurm-*.out"))
     assert done.returncode == 0, done.stderr + logs
     assert sorted(p.name for p in folder.glob("manifest*")) == [f"manifest.shard-{k}-of-3.jsonl" for k in range(3)]
@@ -74,9 +87,16 @@ def test_job_array_of_shards_covers_the_sweep(scenario, tmp_path):
 def test_dask_workers_from_slurmcluster(scenario, tmp_path):
     jobqueue = pytest.importorskip("dask_jobqueue")
     folder = tmp_path / "dask"
-    with jobqueue.SLURMCluster(cores=1, processes=1, memory="1GB", walltime="00:10:00", python=sys.executable,
-                               log_directory=str(tmp_path / "logs"), local_directory=str(tmp_path),
-                               scheduler_options={"dashboard_address": None}) as cluster:
+    with jobqueue.SLURMCluster(
+        cores=1,
+        processes=1,
+        memory="1GB",
+        walltime="00:10:00",
+        python=sys.executable,
+        log_directory=str(tmp_path / "logs"),
+        local_directory=str(tmp_path),
+        scheduler_options={"dashboard_address": None},
+    ) as cluster:
         cluster.scale(jobs=2)
         outcome = run_sweep(make_plan(scenario), folder, Dask(scheduler=cluster.scheduler_address))
     assert outcome.complete and len(outcome.records) == 10
@@ -92,9 +112,21 @@ def test_shards_of_a_one_cpu_array_plan_once_and_run_in_their_driver(scenario, t
     driver's process; the tasks start together and keep one plan (sweep.json)."""
     folder = tmp_path / "array"
     command = f"{sys.executable} -m fydik_cli sweep {scenario} -o {folder} --shard $SLURM_ARRAY_TASK_ID/3 -q"
-    done = subprocess.run(["sbatch", "--wait", "--array=0-2", "--cpus-per-task=1", f"--chdir={tmp_path}",
-                           f"--output={tmp_path}/slurm-%A_%a.out", "--wrap", command],
-                          capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [
+            "sbatch",
+            "--wait",
+            "--array=0-2",
+            "--cpus-per-task=1",
+            f"--chdir={tmp_path}",
+            f"--output={tmp_path}/slurm-%A_%a.out",
+            "--wrap",
+            command,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     logs = "".join(p.read_text() for p in tmp_path.glob("slurm-*.out"))
     assert done.returncode == 0, done.stderr + logs
     records = read_manifest(folder)
@@ -112,13 +144,25 @@ def test_scancel_stops_a_sweep_as_ctrl_c_does(scenario, tmp_path, oscillator_tex
     import time
 
     slow = tmp_path / "slow.yaml"
-    slow.write_text(oscillator_text.replace("end_time: 1", "end_time: 600").replace("every: 10", "every: 50000")
-                    + SWEEP)
+    slow.write_text(
+        oscillator_text.replace("end_time: 1", "end_time: 600").replace("every: 10", "every: 50000") + SWEEP
+    )
     folder = tmp_path / "out"
     log = tmp_path / "job.out"
-    submitted = subprocess.run(["sbatch", "--parsable", "--cpus-per-task=2", f"--chdir={tmp_path}", f"--output={log}",
-                                "--wrap", f"exec {sys.executable} -m fydik_cli sweep {slow} -o {folder} -q"],
-                               capture_output=True, text=True, timeout=60)
+    submitted = subprocess.run(
+        [
+            "sbatch",
+            "--parsable",
+            "--cpus-per-task=2",
+            f"--chdir={tmp_path}",
+            f"--output={log}",
+            "--wrap",
+            f"exec {sys.executable} -m fydik_cli sweep {slow} -o {folder} -q",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert submitted.returncode == 0, submitted.stderr
     job = submitted.stdout.strip().split(";")[0]
     try:

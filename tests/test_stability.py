@@ -5,6 +5,7 @@ References: the textbook stability functions of the methods (closed forms), the 
 eigenproblem of small scenes built from the engine's own forces by finite differences,
 and runs of the engine just below and above the predicted limits.
 """
+
 from __future__ import annotations
 
 import math
@@ -22,8 +23,15 @@ from fydik_cli.compile import compile_scene
 from fydik_cli.engine.rhs import evaluate
 from fydik_cli.errors import RunError
 from fydik_cli.solvers import METHODS
-from fydik_cli.stability import (amplification_excess, damping_rates, estimate, free_dofs, highest_frequency,
-                                 imaginary_limit, method_limit)
+from fydik_cli.stability import (
+    amplification_excess,
+    damping_rates,
+    estimate,
+    free_dofs,
+    highest_frequency,
+    imaginary_limit,
+    method_limit,
+)
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 OSCILLATOR = SCENARIOS / "oscillator.yaml"  # m = 1, k = 4 pi^2: omega = 2 pi exactly
@@ -86,7 +94,7 @@ def dense_highest_frequency(compiled) -> float:
     n = compiled.n_points
     free = np.flatnonzero(free_dofs(compiled).T.ravel())  # x DOFs then y DOFs, as in the state
     base = compiled.initial_state.copy()
-    base[2 * n:4 * n] = 0.0
+    base[2 * n : 4 * n] = 0.0
     work = (np.zeros(compiled.initial_angles.size), np.zeros(n), np.zeros(n))
     columns = []
     eps = 1e-6
@@ -97,7 +105,7 @@ def dense_highest_frequency(compiled) -> float:
             state[a] += sign * eps
             deriv = np.zeros(state.size)
             evaluate(sc, 0.0, state, deriv, compiled.initial_angles.copy(), *work)
-            accel.append(deriv[2 * n:4 * n][free])
+            accel.append(deriv[2 * n : 4 * n][free])
         columns.append(-(accel[0] - accel[1]) / (2 * eps))
     eigenvalues = np.linalg.eigvals(np.array(columns).T)
     return math.sqrt(max(eigenvalues.real.max(), 0.0))
@@ -128,8 +136,9 @@ solver: {method: rk4, step: 1.0e-4, end_time: 0.1}
 """
 
 
-@pytest.mark.parametrize("source", ["oscillator.yaml", "lattice.yaml", "cantilever.yaml", "ring.yaml",
-                                    "pendulum.yaml", "prestressed"])
+@pytest.mark.parametrize(
+    "source", ["oscillator.yaml", "lattice.yaml", "cantilever.yaml", "ring.yaml", "pendulum.yaml", "prestressed"]
+)
 def test_the_gershgorin_bound_is_above_the_true_highest_frequency_and_close_to_it(source):
     """The bound never undershoots the dense eigenproblem (which would make the step
     estimate unsafe) and is tight: within 1.5 in omega (2.25 in omega^2; measured
@@ -149,8 +158,9 @@ def test_the_gershgorin_bound_is_above_the_true_highest_frequency_and_close_to_i
 
 def test_damping_rates_are_linearised_at_the_initial_velocities():
     text = OSCILLATOR.read_text()
-    loaded = fydik.load_text(text, ["points[mass].damping={c: 2.0, c2: 0.5, c3: 4.0}",
-                                    "points[mass].velocity=[0.3, -0.4]"])
+    loaded = fydik.load_text(
+        text, ["points[mass].damping={c: 2.0, c2: 0.5, c3: 4.0}", "points[mass].velocity=[0.3, -0.4]"]
+    )
     # d/dv [c v (1 + c2 |v| + c3 |v|^2)] = c (1 + 2 c2 |v| + 3 c3 |v|^2), |v| = 0.5
     assert damping_rates(compile_scene(loaded)) == pytest.approx((2.0 * (1 + 0.5 + 3.0), 2.0 * (1 + 0.5 + 3.0)))
     # only free points count: the damped anchor is fixed
@@ -174,8 +184,9 @@ def oscillator_run(method: str, ratio: float, damping: float = 0.0, steps: int =
     return predicted, fydik.load_file(OSCILLATOR, overrides)
 
 
-@pytest.mark.parametrize("method, damping", [("rk4", 0.0), ("verlet", 0.0), ("dopri5", 0.0)]
-                         + [(m, 2.0) for m in METHODS])
+@pytest.mark.parametrize(
+    "method, damping", [("rk4", 0.0), ("verlet", 0.0), ("dopri5", 0.0)] + [(m, 2.0) for m in METHODS]
+)
 def test_the_oscillator_is_stable_below_the_prediction_and_blows_up_above(method, damping):
     """For the oscillator the bound is exact (omega = 2 pi), so the prediction is the
     method's true limit: at 0.97 of it the energy stays bounded, at 1.1 of it (dopri5
@@ -222,8 +233,22 @@ def test_run_warns_then_stops_a_blow_up_with_a_useful_message(tmp_path):
     the spring with the largest force and the step to try; exit code 1; the frames so far
     are in the partial file."""
     out = tmp_path / "osc.nc"
-    result = cli.invoke(app, ["run", str(OSCILLATOR), "-o", str(out), "--set", "solver.step=0.5",
-                              "--set", "solver.end_time=100", "--set", "output.every=2", "--quiet"])
+    result = cli.invoke(
+        app,
+        [
+            "run",
+            str(OSCILLATOR),
+            "-o",
+            str(out),
+            "--set",
+            "solver.step=0.5",
+            "--set",
+            "solver.end_time=100",
+            "--set",
+            "output.every=2",
+            "--quiet",
+        ],
+    )
     assert result.exit_code == 1
     text = result.output
     assert "warning: solver.step = 0.5 s exceeds the estimated stable step 0.45 s of rk4" in text
@@ -248,8 +273,20 @@ def test_a_damped_blow_up_is_caught_by_the_energy_check_not_only_by_overflow():
 
 
 def test_run_warns_for_a_method_never_stable(tmp_path):
-    result = cli.invoke(app, ["run", str(OSCILLATOR), "-o", str(tmp_path / "o.nc"), "--set", "solver.method=euler",
-                              "--set", "solver.end_time=0.2", "--quiet"])
+    result = cli.invoke(
+        app,
+        [
+            "run",
+            str(OSCILLATOR),
+            "-o",
+            str(tmp_path / "o.nc"),
+            "--set",
+            "solver.method=euler",
+            "--set",
+            "solver.end_time=0.2",
+            "--quiet",
+        ],
+    )
     assert result.exit_code == 0
     assert "warning: solver.method euler is never stable for an undamped oscillation" in result.output
 
@@ -257,8 +294,21 @@ def test_run_warns_for_a_method_never_stable(tmp_path):
 def test_no_warning_below_the_limit_and_dopri5_reports_its_steps(tmp_path):
     result = cli.invoke(app, ["run", str(OSCILLATOR), "-o", str(tmp_path / "o.nc"), "--set", "solver.end_time=0.2"])
     assert result.exit_code == 0 and "warning:" not in result.output
-    result = cli.invoke(app, ["run", str(OSCILLATOR), "-o", str(tmp_path / "d.nc"), "--set", "solver.method=dopri5",
-                              "--set", "solver.step=0.05", "--set", "output.every=1"])
+    result = cli.invoke(
+        app,
+        [
+            "run",
+            str(OSCILLATOR),
+            "-o",
+            str(tmp_path / "d.nc"),
+            "--set",
+            "solver.method=dopri5",
+            "--set",
+            "solver.step=0.05",
+            "--set",
+            "output.every=1",
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert "dopri5:" in result.output and "accepted and" in result.output and "rejected steps" in result.output
 
@@ -285,8 +335,9 @@ def fydik_process(args, cwd):
     import sys
 
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300
+    )
 
 
 @pytest.mark.parametrize("seed", range(3))
@@ -294,8 +345,13 @@ def test_rounded_bounds_never_cross_the_value(seed):
     from fydik_cli.stability import bound_text, rounded
 
     rng = np.random.default_rng(seed)
-    values = np.concatenate([10.0 ** rng.uniform(-300, 300, 2000), rng.uniform(0, 10, 2000),
-                             [0.28284271247461906, 0.45015815807855303, 2.0, 1e-320, 5e-324, 1.7976931348623157e308]])
+    values = np.concatenate(
+        [
+            10.0 ** rng.uniform(-300, 300, 2000),
+            rng.uniform(0, 10, 2000),
+            [0.28284271247461906, 0.45015815807855303, 2.0, 1e-320, 5e-324, 1.7976931348623157e308],
+        ]
+    )
     for value in values.tolist():
         for digits in (2, 3, 4):
             down, up = float(bound_text(value, "down", digits)), float(bound_text(value, "up", digits))
@@ -329,11 +385,14 @@ def test_validate_prints_a_stable_step_that_is_stable(tmp_path):
 
 def test_run_warning_and_blow_up_advice_print_the_step_rounded_down(tmp_path):
     (tmp_path / "ten.yaml").write_text(TEN_RAD)
-    done = fydik_process(["run", "ten.yaml", "-q", "-o", "ten.nc", "--set", "solver.step=0.3",
-                          "--set", "solver.end_time=300"], tmp_path)
+    done = fydik_process(
+        ["run", "ten.yaml", "-q", "-o", "ten.nc", "--set", "solver.step=0.3", "--set", "solver.end_time=300"], tmp_path
+    )
     assert done.returncode == 1, done.stderr
-    warning, error = (next(line for line in done.stderr.splitlines() if line.startswith(start))
-                      for start in ("warning: solver.step", "error: the run blew up"))
+    warning, error = (
+        next(line for line in done.stderr.splitlines() if line.startswith(start))
+        for start in ("warning: solver.step", "error: the run blew up")
+    )
     assert "exceeds the estimated stable step 0.282 s of rk4" in warning and "try solver.step=0.28" in warning
     assert "above the stable step of rk4 estimated at 0.282 s" in error and "try solver.step=0.28" in error
     assert "0.283" not in done.stderr
@@ -377,8 +436,9 @@ def test_the_estimate_survives_any_finite_mass_and_stiffness(mass, k):
         assert predicted.beyond_floats and predicted.step == 0.0 and "no step is stable" in text
         return
     assert predicted.omega_max == pytest.approx(omega, rel=1e-12)
-    assert predicted.step == pytest.approx(2 * math.sqrt(2) / omega, rel=1e-12) or \
-        (predicted.step == 0.0 and 2 * math.sqrt(2) / omega < 5e-324)
+    assert predicted.step == pytest.approx(2 * math.sqrt(2) / omega, rel=1e-12) or (
+        predicted.step == 0.0 and 2 * math.sqrt(2) / omega < 5e-324
+    )
 
 
 @pytest.mark.parametrize("method", ["euler", "heun", "verlet", "dopri5"])
@@ -414,8 +474,14 @@ stopped a run)."""
 
 
 @pytest.mark.parametrize("method", ["euler", "heun", "rk4", "verlet", "dopri5"])
-@pytest.mark.parametrize("law", ["{type: linear, k: 100}", "{type: polynomial, coefficients: [0, 100, 0, 5]}",
-                                 "{type: brittle, k: 100, tension_limit: 10}"])
+@pytest.mark.parametrize(
+    "law",
+    [
+        "{type: linear, k: 100}",
+        "{type: polynomial, coefficients: [0, 100, 0, 5]}",
+        "{type: brittle, k: 100, tension_limit: 10}",
+    ],
+)
 def test_a_spring_shorter_than_a_millionth_of_the_rest_length_stops_the_run(method, law):
     text = COLLAPSE.replace("{type: linear, k: 100}", law).replace("rk4", method)
     with pytest.raises(RunError) as info:
@@ -440,7 +506,8 @@ def test_a_collapse_through_the_cli_names_the_spring_and_keeps_the_frames(tmp_pa
         "error: spring 's' collapsed at t = 0.49 s (step 49): in an evaluation of this step it was shorter than "
         "1e-06 m, 1e-06 of the shortest rest length in the scene (its own is 1 m; at the start of the step it was "
         "0.02 m long): its two points nearly coincide and its direction is lost in round-off; the structure has "
-        "collapsed there (a load beyond what it carries, a step far too large, or a point driven onto another)")
+        "collapsed there (a load beyond what it carries, a step far too large, or a point driven onto another)"
+    )
     assert not (tmp_path / "c.nc").exists()
     with xr.open_dataset(tmp_path / "c.partial.nc", decode_times=False) as ds:
         assert ds.sizes["time"] == 50 and ds.attrs["fydik_status"].startswith("failed: spring 's' collapsed")
@@ -450,16 +517,23 @@ def test_points_driven_together_at_the_start_name_the_collapsed_spring_not_a_lat
     """The prescribed motion puts 'mass' onto 'wall' at t = 0: spring 's' has no length;
     the NaN it makes in the later stages is not a second collapse (spring 't', 1.41 m long,
     was reported before: the largest index of any spring with a NaN length)."""
-    text = COLLAPSE.replace("{type: ramp, duration: 0.5, amplitude: -0.999999999}",
-                            "{type: harmonic, frequency: 1, amplitude: -1, phase: 1.5707963267948966}")
+    text = COLLAPSE.replace(
+        "{type: ramp, duration: 0.5, amplitude: -0.999999999}",
+        "{type: harmonic, frequency: 1, amplitude: -1, phase: 1.5707963267948966}",
+    )
     text = text.replace("springs:\n", "  - {id: c, x: 1, y: 1, mass: 1}\nsprings:\n")
-    text += ("  - {id: t, points: [mass, c], function: {type: linear, k: 100}}\n"
-             "rotational_springs:\n  - {springs: [s, t], function: {type: linear, k: 1}}\n")
-    text = text.replace("solver: {method: rk4, step: 0.01, end_time: 1}\n", "") + \
-        "solver: {method: rk4, step: 0.01, end_time: 1}\n"
+    text += (
+        "  - {id: t, points: [mass, c], function: {type: linear, k: 100}}\n"
+        "rotational_springs:\n  - {springs: [s, t], function: {type: linear, k: 1}}\n"
+    )
+    text = (
+        text.replace("solver: {method: rk4, step: 0.01, end_time: 1}\n", "")
+        + "solver: {method: rk4, step: 0.01, end_time: 1}\n"
+    )
     loaded = fydik.load_text(text)
     assert "no step is stable" in estimate(compile_scene(loaded)).describe()  # and no exception
     with pytest.raises(RunError) as info:
         fydik.simulate(loaded)
-    assert str(info.value).startswith("spring 's' collapsed at t = 0 s (step 0)") and \
-        "at the start of the step it was 0 m long" in str(info.value), str(info.value)
+    assert str(info.value).startswith(
+        "spring 's' collapsed at t = 0 s (step 0)"
+    ) and "at the start of the step it was 0 m long" in str(info.value), str(info.value)

@@ -1,6 +1,7 @@
 """The table of kernel status codes (fydik_cli/status.py) against the engine: every code a
 kernel returns has its row, every row is a code the engine defines and a kernel returns, and
 every fact a message template names is one the runner computes."""
+
 from __future__ import annotations
 
 import ast
@@ -20,8 +21,12 @@ def _returned_codes() -> set[str]:
     found = set()
     for path in ENGINE.glob("*.py"):
         tree = ast.parse(path.read_text())
-        imported = {alias.asname or alias.name for node in ast.walk(tree)
-                    if isinstance(node, ast.ImportFrom) and node.module == "codes" for alias in node.names}
+        imported = {
+            alias.asname or alias.name
+            for node in ast.walk(tree)
+            if isinstance(node, ast.ImportFrom) and node.module == "codes"
+            for alias in node.names
+        }
         for node in ast.walk(tree):
             if isinstance(node, ast.Return) and node.value is not None:
                 first = node.value.elts[0] if isinstance(node.value, ast.Tuple) and node.value.elts else node.value
@@ -70,11 +75,19 @@ def test_a_template_is_filled_from_the_facts_it_names_only():
     class Facts:
         def __getitem__(self, name):
             asked.append(name)
-            return {"where": "t = 1 s (step 10)", "largest_force": "", "step_advice": "lower solver.step",
-                    "rtol": 1e-6, "atol": 1e-9, "step_floor": 1e-15}[name]
+            return {
+                "where": "t = 1 s (step 10)",
+                "largest_force": "",
+                "step_advice": "lower solver.step",
+                "rtol": 1e-6,
+                "atol": 1e-9,
+                "step_floor": 1e-15,
+            }[name]
 
     text = STATUSES[codes.STEP_TOO_SMALL].text(Facts())
-    assert text == ("dopri5 could not meet rtol = 1e-06, atol = 1e-09 at t = 1 s (step 10): the step fell below "
-                    "1e-15 s; loosen solver.rtol/atol, or look for a singular event (points meeting, a law with a "
-                    "jump)")
+    assert text == (
+        "dopri5 could not meet rtol = 1e-06, atol = 1e-09 at t = 1 s (step 10): the step fell below "
+        "1e-15 s; loosen solver.rtol/atol, or look for a singular event (points meeting, a law with a "
+        "jump)"
+    )
     assert set(asked) == {"rtol", "atol", "where", "step_floor"}  # no force evaluation for this code

@@ -6,6 +6,7 @@ with the crack from the notch tip (three-point bending), cracks from the hole's 
 plate broken in two (plate with a hole), and in both the energy balance with the
 dissipated energy closing.
 """
+
 from __future__ import annotations
 
 import sys
@@ -23,8 +24,14 @@ from plot_three_point_bending import load_deflection  # noqa: E402
 
 
 def residual(ds) -> float:
-    r = (ds.kinetic_energy + ds.elastic_energy + ds.damping_dissipation + ds.material_dissipation
-         - ds.load_work - ds.support_work).values
+    r = (
+        ds.kinetic_energy
+        + ds.elastic_energy
+        + ds.damping_dissipation
+        + ds.material_dissipation
+        - ds.load_work
+        - ds.support_work
+    ).values
     return float(r[-1] - r[0])
 
 
@@ -36,8 +43,11 @@ def test_study_files_validate(path):
 
 
 def test_three_point_bending_peaks_softens_and_cracks_from_the_notch():
-    ds = fydik.simulate(fydik.load_file(STUDIES / "three_point_bending.yaml",
-                                        ["parameters.a=0.01", "solver.step=2.5e-6", "output.every=200"]))
+    ds = fydik.simulate(
+        fydik.load_file(
+            STUDIES / "three_point_bending.yaml", ["parameters.a=0.01", "solver.step=2.5e-6", "output.every=200"]
+        )
+    )
     deflection, load, _ = load_deflection(ds)
     peak = int(np.argmax(load))
     assert 0 < peak < load.size - 5
@@ -56,8 +66,11 @@ def test_three_point_bending_peaks_softens_and_cracks_from_the_notch():
 
 
 def test_plate_with_hole_cracks_from_the_sides_of_the_hole():
-    ds = fydik.simulate(fydik.load_file(STUDIES / "plate_with_hole.yaml",
-                                        ["parameters.a=0.01", "solver.step=2.5e-7", "output.every=200"]))
+    ds = fydik.simulate(
+        fydik.load_file(
+            STUDIES / "plate_with_hole.yaml", ["parameters.a=0.01", "solver.step=2.5e-7", "output.every=200"]
+        )
+    )
     kinds = ds.event_kind.values
     assert np.all(kinds == 2) and kinds.size > 20
     ends = ds.spring_points.values[ds.event_element.values[:2]]

@@ -4,6 +4,7 @@ identical results, sharding, resuming after a kill, metrics and collecting.
 The scenario is the exact oscillator (conftest), small enough that a case takes
 milliseconds; only the kill test makes cases long enough to be caught mid-way.
 """
+
 from __future__ import annotations
 
 import json
@@ -62,7 +63,8 @@ def datasets_equal(a: Path, b: Path) -> bool:
     """Every variable bit for bit (the history attribute holds a time stamp)."""
     with netCDF4.Dataset(a) as x, netCDF4.Dataset(b) as y:
         return set(x.variables) == set(y.variables) and all(
-            np.array_equal(np.asarray(x[v][:]), np.asarray(y[v][:])) for v in x.variables)
+            np.array_equal(np.asarray(x[v][:]), np.asarray(y[v][:])) for v in x.variables
+        )
 
 
 def results(folder: Path) -> dict:
@@ -71,16 +73,24 @@ def results(folder: Path) -> dict:
 
 # --- declaring -----------------------------------------------------------------------
 
+
 def test_grid_zip_random_and_cases_combine_as_a_product():
-    sweep = Sweep.model_validate({
-        "grid": {"parameters.a": [1, 2], "parameters.b": {"type": "arange", "start": 0, "stop": 3, "step": 1}},
-        "zip": {"parameters.c": [10, 20], "parameters.d": ["x", "y"]},
-        "cases": [{"parameters.e": True}, {"parameters.e": False}],
-    })
+    sweep = Sweep.model_validate(
+        {
+            "grid": {"parameters.a": [1, 2], "parameters.b": {"type": "arange", "start": 0, "stop": 3, "step": 1}},
+            "zip": {"parameters.c": [10, 20], "parameters.d": ["x", "y"]},
+            "cases": [{"parameters.e": True}, {"parameters.e": False}],
+        }
+    )
     cases = expand(sweep)
     assert len(cases) == 2 * 3 * 2 * 2
-    assert cases[0] == {"parameters.a": 1, "parameters.b": 0, "parameters.c": 10, "parameters.d": "x",
-                        "parameters.e": True}
+    assert cases[0] == {
+        "parameters.a": 1,
+        "parameters.b": 0,
+        "parameters.c": 10,
+        "parameters.d": "x",
+        "parameters.e": True,
+    }
     assert cases[1]["parameters.e"] is False  # the last block varies fastest
     assert {(c["parameters.c"], c["parameters.d"]) for c in cases} == {(10, "x"), (20, "y")}  # paired
 
@@ -89,22 +99,50 @@ def test_ranges():
     def values(spec):
         return expand(Sweep.model_validate({"grid": {"parameters.p": spec}}))
 
-    assert [c["parameters.p"] for c in values({"type": "linspace", "start": 0.5, "stop": 1.5, "num": 11})] == \
-        [0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5]  # tidied: 0.6, not 0.6000000000000001
-    assert [c["parameters.p"] for c in values({"type": "logspace", "start": 1, "stop": 1000, "num": 4})] == \
-        [1.0, 10.0, 100.0, 1000.0]
-    assert [c["parameters.p"] for c in values({"type": "arange", "start": 0, "stop": 1, "step": 0.25})] == \
-        [0.0, 0.25, 0.5, 0.75]  # stop excluded
-    assert [c["parameters.p"] for c in values({"type": "arange", "start": 0, "stop": 0.3, "step": 0.1})] == \
-        [0.0, 0.1, 0.2]  # 0.30000000000000004 is 'stop' within round-off
+    assert [c["parameters.p"] for c in values({"type": "linspace", "start": 0.5, "stop": 1.5, "num": 11})] == [
+        0.5,
+        0.6,
+        0.7,
+        0.8,
+        0.9,
+        1.0,
+        1.1,
+        1.2,
+        1.3,
+        1.4,
+        1.5,
+    ]  # tidied: 0.6, not 0.6000000000000001
+    assert [c["parameters.p"] for c in values({"type": "logspace", "start": 1, "stop": 1000, "num": 4})] == [
+        1.0,
+        10.0,
+        100.0,
+        1000.0,
+    ]
+    assert [c["parameters.p"] for c in values({"type": "arange", "start": 0, "stop": 1, "step": 0.25})] == [
+        0.0,
+        0.25,
+        0.5,
+        0.75,
+    ]  # stop excluded
+    assert [c["parameters.p"] for c in values({"type": "arange", "start": 0, "stop": 0.3, "step": 0.1})] == [
+        0.0,
+        0.1,
+        0.2,
+    ]  # 0.30000000000000004 is 'stop' within round-off
     assert values([1e3, "2e3"])[1]["parameters.p"] == 2000.0  # YAML's text '2e3' is a number
 
 
 def test_random_samples_are_seeded_and_latin_hypercube_fills_every_stratum():
-    block = {"samples": 50, "seed": 7, "method": "latin_hypercube",
-             "values": {"parameters.a": {"type": "uniform", "low": 2, "high": 4},
-                        "parameters.b": {"type": "normal", "mean": 10, "std": 2},
-                        "parameters.c": {"type": "loguniform", "low": 1, "high": 100}}}
+    block = {
+        "samples": 50,
+        "seed": 7,
+        "method": "latin_hypercube",
+        "values": {
+            "parameters.a": {"type": "uniform", "low": 2, "high": 4},
+            "parameters.b": {"type": "normal", "mean": 10, "std": 2},
+            "parameters.c": {"type": "loguniform", "low": 1, "high": 100},
+        },
+    }
     first = expand(Sweep.model_validate({"random": block}))
     again = expand(Sweep.model_validate({"random": block}))
     other = expand(Sweep.model_validate({"random": {**block, "seed": 8}}))
@@ -132,13 +170,22 @@ def test_override_values_round_trip_exactly(value):
 def test_command_line_declaration_matches_the_file_section(tmp_path):
     csv = tmp_path / "cases.csv"
     csv.write_text("parameters.e,solver.method\n1.5,rk4\n2,heun\n")
-    sweep = from_options(grid=["parameters.a=1,2", "parameters.b=linspace(0,1,3)"], zips=["parameters.c=1,2"],
-                         samples_of=["parameters.d=normal(1,0.1)"], samples=3, seed=1, cases_file=csv)
-    assert sweep == Sweep.model_validate({
-        "grid": {"parameters.a": [1, 2], "parameters.b": {"type": "linspace", "start": 0, "stop": 1, "num": 3}},
-        "zip": {"parameters.c": [1, 2]},
-        "random": {"samples": 3, "seed": 1, "values": {"parameters.d": {"type": "normal", "mean": 1, "std": 0.1}}},
-        "cases": [{"parameters.e": 1.5, "solver.method": "rk4"}, {"parameters.e": 2, "solver.method": "heun"}]})
+    sweep = from_options(
+        grid=["parameters.a=1,2", "parameters.b=linspace(0,1,3)"],
+        zips=["parameters.c=1,2"],
+        samples_of=["parameters.d=normal(1,0.1)"],
+        samples=3,
+        seed=1,
+        cases_file=csv,
+    )
+    assert sweep == Sweep.model_validate(
+        {
+            "grid": {"parameters.a": [1, 2], "parameters.b": {"type": "linspace", "start": 0, "stop": 1, "num": 3}},
+            "zip": {"parameters.c": [1, 2]},
+            "random": {"samples": 3, "seed": 1, "values": {"parameters.d": {"type": "normal", "mean": 1, "std": 0.1}}},
+            "cases": [{"parameters.e": 1.5, "solver.method": "rk4"}, {"parameters.e": 2, "solver.method": "heun"}],
+        }
+    )
     assert from_options() is None
     with pytest.raises(ScenarioError, match="random samples need --seed"):
         from_options(samples_of=["parameters.d=uniform(0,1)"], samples=3)
@@ -146,16 +193,22 @@ def test_command_line_declaration_matches_the_file_section(tmp_path):
         from_options(grid=["parameters.a=linspase(0,1,3)"])
 
 
-@pytest.mark.parametrize("section, message", [
-    ("grid: {parameters.k: 5}", "must be a list of values or a range"),
-    ("grid: {parameters.k: {type: linspace, start: 0, stop: 1}}", "missing required key 'num'"),
-    ("zip: {parameters.k: [1, 2], parameters.m: [1]}", "zipped lists must have the same length"),
-    ("grid: {output.path: [a.nc]}", "cannot be swept"),
-    ("grid: {parameters.k: [1], 'parameters .k': [2]}", "swept twice"),
-    ("grid: {parameters.k: [1, .inf]}", "must be a finite number"),
-    ("random: {samples: 3, seed: 1, values: {parameters.k: {type: uniform, low: 2, high: 1}}}", "high must be > low"),
-    ("cases: [{parameters.k: 1}, {parameters.m: 2}]", "every case must set the same paths"),
-])
+@pytest.mark.parametrize(
+    "section, message",
+    [
+        ("grid: {parameters.k: 5}", "must be a list of values or a range"),
+        ("grid: {parameters.k: {type: linspace, start: 0, stop: 1}}", "missing required key 'num'"),
+        ("zip: {parameters.k: [1, 2], parameters.m: [1]}", "zipped lists must have the same length"),
+        ("grid: {output.path: [a.nc]}", "cannot be swept"),
+        ("grid: {parameters.k: [1], 'parameters .k': [2]}", "swept twice"),
+        ("grid: {parameters.k: [1, .inf]}", "must be a finite number"),
+        (
+            "random: {samples: 3, seed: 1, values: {parameters.k: {type: uniform, low: 2, high: 1}}}",
+            "high must be > low",
+        ),
+        ("cases: [{parameters.k: 1}, {parameters.m: 2}]", "every case must set the same paths"),
+    ],
+)
 def test_bad_sweep_sections_are_reported_with_their_place(oscillator_text, section, message):
     with pytest.raises(ScenarioError, match=message) as info:
         fydik.load_text(oscillator_text + "sweep:\n  " + section + "\n")
@@ -163,12 +216,15 @@ def test_bad_sweep_sections_are_reported_with_their_place(oscillator_text, secti
 
 
 def test_bad_metrics_are_reported(oscillator_text):
-    bad = oscillator_text + """
+    bad = (
+        oscillator_text
+        + """
 metrics:
   - {name: a, variable: x, at: nowhere, reduce: max}
   - {name: a, variable: x, reduce: final}
   - {name: b, variable: kinetic_energy, reduce: first_time_above}
 """
+    )
     with pytest.raises(ScenarioError) as info:
         fydik.load_text(bad)
     text = str(info.value)
@@ -176,8 +232,10 @@ metrics:
     with pytest.raises(ScenarioError, match="unknown point 'nowhere'"):
         fydik.load_text(oscillator_text + "metrics:\n  - {name: a, variable: x, at: nowhere, reduce: max}\n")
     with pytest.raises(ScenarioError, match="needs 'energy' in output.variables"):
-        fydik.load_text(oscillator_text.replace("output: {every: 10}", "output: {every: 10, variables: [position]}")
-                        + "metrics:\n  - {name: e, variable: kinetic_energy, reduce: max}\n")
+        fydik.load_text(
+            oscillator_text.replace("output: {every: 10}", "output: {every: 10, variables: [position]}")
+            + "metrics:\n  - {name: e, variable: kinetic_energy, reduce: max}\n"
+        )
 
 
 def test_case_id_is_the_normalised_scenario(oscillator_text):
@@ -190,6 +248,7 @@ def test_case_id_is_the_normalised_scenario(oscillator_text):
 
 
 # --- planning ------------------------------------------------------------------------
+
 
 def test_plan_lists_every_case_with_count_size_and_time(sweep_file, tmp_path):
     result = cli.invoke(app, ["sweep", str(sweep_file), "--plan", "-o", str(tmp_path / "out"), "--workers", "2"])
@@ -204,8 +263,10 @@ def test_plan_lists_every_case_with_count_size_and_time(sweep_file, tmp_path):
 
 def test_an_invalid_case_is_reported_with_its_values_and_nothing_runs(sweep_file, tmp_path):
     folder = tmp_path / "out"
-    result = cli.invoke(app, ["sweep", str(sweep_file), "-o", str(folder), "--grid", "parameters.m=1,-2",
-                              "--grid", "solver.step=1e-3,2"])
+    result = cli.invoke(
+        app,
+        ["sweep", str(sweep_file), "-o", str(folder), "--grid", "parameters.m=1,-2", "--grid", "solver.step=1e-3,2"],
+    )
     assert result.exit_code == 2
     assert "3 of 4 cases are invalid scenarios; nothing was run" in result.output
     assert "case 1 (parameters.m=1, solver.step=2):" in result.output
@@ -228,18 +289,23 @@ def test_sweeping_an_unknown_parameter_or_nothing_is_an_error(sweep_file, tmp_pa
 
 # --- running -------------------------------------------------------------------------
 
+
 def test_dask_process_pool_and_serial_give_identical_results(sweep_file, tmp_path):
     plan = make_plan(sweep_file)
     folders = {}
-    for name, executor in (("serial", make_executor(1)), ("pool", make_executor(2)),
-                           ("dask", make_executor(2, dask="local"))):
+    for name, executor in (
+        ("serial", make_executor(1)),
+        ("pool", make_executor(2)),
+        ("dask", make_executor(2, dask="local")),
+    ):
         folders[name] = tmp_path / name
         outcome = run_sweep(plan, folders[name], executor)
         assert outcome.complete and len(outcome.records) == 6, [r.error for r in outcome.records]
         if name == "pool":  # measured, not assumed: from starting a worker to its being ready
             assert outcome.worker_start is not None and outcome.worker_start > 0
-    assert {r.worker for r in read_manifest(folders["pool"]).values()} != {r.worker for r in
-                                                                           read_manifest(folders["serial"]).values()}
+    assert {r.worker for r in read_manifest(folders["pool"]).values()} != {
+        r.worker for r in read_manifest(folders["serial"]).values()
+    }
     reference = results(folders["serial"])
     for name in ("pool", "dask"):
         assert results(folders[name]) == reference
@@ -254,8 +320,7 @@ def test_shards_cover_every_case_once_and_collect_like_the_whole(sweep_file, tmp
         assert sorted(ids) == sorted(c.id for c in plan.cases)
     folder = tmp_path / "sharded"
     for k in range(4):
-        result = cli.invoke(app, ["sweep", str(sweep_file), "-o", str(folder), "--shard", f"{k}/4", "-w", "1",
-                                  "-q"])
+        result = cli.invoke(app, ["sweep", str(sweep_file), "-o", str(folder), "--shard", f"{k}/4", "-w", "1", "-q"])
         assert result.exit_code == 0, result.output
     assert sorted(p.name for p in folder.glob("manifest*")) == [f"manifest.shard-{k}-of-4.jsonl" for k in range(4)]
     whole = tmp_path / "whole"
@@ -264,8 +329,9 @@ def test_shards_cover_every_case_once_and_collect_like_the_whole(sweep_file, tmp
     collect(folder, tmp_path / "a.nc")
     collect(whole, tmp_path / "b.nc")
     with fydik.open_result(tmp_path / "a.nc") as a, fydik.open_result(tmp_path / "b.nc") as b:
-        xr.testing.assert_identical(a.drop_vars(["wall_time", "compute_time"]),
-                                    b.drop_vars(["wall_time", "compute_time"]))
+        xr.testing.assert_identical(
+            a.drop_vars(["wall_time", "compute_time"]), b.drop_vars(["wall_time", "compute_time"])
+        )
     assert cli.invoke(app, ["sweep", str(sweep_file), "-o", str(folder), "--shard", "4/4"]).exit_code == 2
 
 
@@ -312,20 +378,25 @@ def test_metrics_added_later_are_computed_from_the_files(sweep_file, tmp_path, o
     assert all(r.metrics == {} for r in read_manifest(folder).values())
     outcome = run_sweep(make_plan(sweep_file), folder, make_executor(1))  # same cases, now with metrics
     assert outcome.records == []
-    assert all(set(r.metrics) == {"amplitude", "x_end", "t_peak", "crossing", "max_force", "energy_end"}
-               for r in read_manifest(folder).values())
+    assert all(
+        set(r.metrics) == {"amplitude", "x_end", "t_peak", "crossing", "max_force", "energy_end"}
+        for r in read_manifest(folder).values()
+    )
 
 
-def test_cases_run_before_their_metrics_were_declared_collect_with_the_others(sweep_file, tmp_path,
-                                                                             oscillator_text):
+def test_cases_run_before_their_metrics_were_declared_collect_with_the_others(sweep_file, tmp_path, oscillator_text):
     """A case's file stores the metrics its run knew; the manifest holds them all, and the
     collected dataset takes them from there: files with and without them stack alike."""
     folder = tmp_path / "out"
     bare = tmp_path / "bare.yaml"
     bare.write_text(oscillator_text)
     run_sweep(make_plan(bare, sweep=from_options(grid=["parameters.k=50,100"])), folder, make_executor(1))
-    outcome = run_sweep(make_plan(sweep_file, sweep=from_options(grid=["parameters.k=50,100,200"])), folder,
-                        make_executor(1), replan=True)  # a new plan (metrics, a case more) into the folder
+    outcome = run_sweep(
+        make_plan(sweep_file, sweep=from_options(grid=["parameters.k=50,100,200"])),
+        folder,
+        make_executor(1),
+        replan=True,
+    )  # a new plan (metrics, a case more) into the folder
     assert len(outcome.records) == 1  # k = 200 ran with the metrics, k = 50 and 100 got them from their files
     collected = collect(folder, tmp_path / "all.nc")
     assert collected.histories, collected.reason
@@ -350,10 +421,12 @@ def test_a_torn_manifest_line_is_skipped_and_fenced_off(sweep_file, tmp_path):
 
 def _slow_sweep(tmp_path, oscillator_text, end_time: int = 60) -> Path:
     path = tmp_path / "slow.yaml"
-    text = oscillator_text.replace("end_time: 1", f"end_time: {end_time}").replace("output: {every: 10}",
-                                                                                    "output: {every: 5000}")
-    path.write_text(text + METRICS + "sweep:\n  grid:\n    parameters.k: {type: linspace, start: 50, stop: 150, "
-                                     "num: 10}\n")
+    text = oscillator_text.replace("end_time: 1", f"end_time: {end_time}").replace(
+        "output: {every: 10}", "output: {every: 5000}"
+    )
+    path.write_text(
+        text + METRICS + "sweep:\n  grid:\n    parameters.k: {type: linspace, start: 50, stop: 150, num: 10}\n"
+    )
     return path
 
 
@@ -376,8 +449,9 @@ def test_a_killed_sweep_resumes_and_completes_with_the_same_results(tmp_path, os
     command = [sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-w", "2", "-q"]
     driver = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
-        assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 2), driver.stderr.read() if \
-            driver.poll() is not None else "no case finished"
+        assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 2), (
+            driver.stderr.read() if driver.poll() is not None else "no case finished"
+        )
         os.kill(driver.pid, signal.SIGKILL)
         driver.wait(10)
     finally:
@@ -427,6 +501,7 @@ def test_a_killed_worker_costs_only_its_case(tmp_path, oscillator_text):
 
 # --- collecting ----------------------------------------------------------------------
 
+
 def test_collect_gives_one_dataset_with_a_case_dimension(sweep_file, tmp_path):
     plan = make_plan(sweep_file)
     folder = tmp_path / "out"
@@ -449,8 +524,10 @@ def test_collect_gives_one_dataset_with_a_case_dimension(sweep_file, tmp_path):
                 for metric in plan.metrics:
                     np.testing.assert_array_equal(ds[metric.name].values[n], one[metric.name].values)
         assert ds.amplitude.dims == ("case",) and ds.amplitude.attrs["units"] == "m"
-        assert ds.t_peak.attrs["units"] == "s" and ds.max_force.attrs["long_name"] == \
-            "max_abs of spring_force over all springs"
+        assert (
+            ds.t_peak.attrs["units"] == "s"
+            and ds.max_force.attrs["long_name"] == "max_abs of spring_force over all springs"
+        )
         # summaries answer questions without the histories: the amplitude v0 / sqrt(k)
         np.testing.assert_allclose(ds.amplitude, ds.points_mass_velocity_0 / np.sqrt(ds.k), rtol=1e-3)
         picked = ds.where(ds.k == 100, drop=True)
@@ -577,9 +654,25 @@ def test_sweep_command_runs_resumes_and_reports(sweep_file, tmp_path):
 
 def test_random_sweep_from_the_command_line(sweep_file, tmp_path):
     folder = tmp_path / "random"
-    args = ["sweep", str(sweep_file), "-o", str(folder), "--sample", "parameters.k=loguniform(50,200)",
-            "--sample", "points[mass].velocity[0]=normal(1,0.1)", "--samples", "4", "--seed", "3",
-            "--sampling", "latin_hypercube", "-w", "1", "-q"]
+    args = [
+        "sweep",
+        str(sweep_file),
+        "-o",
+        str(folder),
+        "--sample",
+        "parameters.k=loguniform(50,200)",
+        "--sample",
+        "points[mass].velocity[0]=normal(1,0.1)",
+        "--samples",
+        "4",
+        "--seed",
+        "3",
+        "--sampling",
+        "latin_hypercube",
+        "-w",
+        "1",
+        "-q",
+    ]
     assert cli.invoke(app, args).exit_code == 0
     records = read_manifest(folder)
     assert len(records) == 4 and all(r.status == "done" for r in records.values())
@@ -590,18 +683,24 @@ def test_random_sweep_from_the_command_line(sweep_file, tmp_path):
     assert bad.exit_code == 2 and "--samples, --seed and --sampling go with --sample" in bad.output
 
 
-@pytest.mark.parametrize("header, message", [
-    ("parameters.k,parameters.m,parameters.k", r"names 'parameters.k' twice \(columns 1 and 3\)"),
-    ("parameters.k,parameters .k", r"names 'parameters .k' twice \(columns 1 \('parameters.k'\) and 2\)"),
-    ("parameters.k,,parameters.m", "column 2 of the header is empty"),
-])
+@pytest.mark.parametrize(
+    "header, message",
+    [
+        ("parameters.k,parameters.m,parameters.k", r"names 'parameters.k' twice \(columns 1 and 3\)"),
+        ("parameters.k,parameters .k", r"names 'parameters .k' twice \(columns 1 \('parameters.k'\) and 2\)"),
+        ("parameters.k,,parameters.m", "column 2 of the header is empty"),
+    ],
+)
 def test_a_cases_file_with_a_repeated_or_empty_column_is_an_error(sweep_file, tmp_path, header, message):
     csv = tmp_path / "cases.csv"
     csv.write_text(header + "\n" + ",".join(["1"] * (header.count(",") + 1)) + "\n")
     with pytest.raises(ScenarioError, match=message):
         from_options(cases_file=csv)
-    result = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--cases", str(csv),
-                             "--plan"], capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--cases", str(csv), "--plan"],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert f"--cases: {csv}: " in result.stderr and re.search(message, result.stderr)
 
@@ -619,9 +718,11 @@ def test_a_failed_case_has_no_metrics_and_its_status_says_why(sweep_file, tmp_pa
     manifest = folder / "manifest.jsonl"
     manifest.write_text(manifest.read_text().replace('"amplitude":null', '"amplitude":0.001'))
     assert read_manifest(folder)[failed.case].metrics["amplitude"] == 0.001
-    result = subprocess.run([sys.executable, "-m", "fydik_cli", "collect", str(folder), "-o", str(tmp_path / "c.nc"),
-                             "--summaries"],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "collect", str(folder), "-o", str(tmp_path / "c.nc"), "--summaries"],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 0, result.stderr
     with xr.open_dataset(tmp_path / "c.nc") as ds:
         row = list(ds.status.values).index("failed")
@@ -631,6 +732,7 @@ def test_a_failed_case_has_no_metrics_and_its_status_says_why(sweep_file, tmp_pa
 
 
 # --- clusters: workers, snapshots, locks, signals -------------------------------------
+
 
 @pytest.mark.parametrize("variable", ["SLURM_CPUS_PER_TASK", "PBS_NUM_PPN", "NCPUS", "NSLOTS"])
 def test_the_default_workers_follow_the_batch_systems_allocation(monkeypatch, variable):
@@ -668,8 +770,12 @@ def test_the_default_workers_follow_the_affinity_mask(monkeypatch):
 
 def test_plan_says_how_many_workers_a_one_cpu_task_gets(sweep_file, tmp_path):
     env = {**os.environ, "SLURM_CPUS_PER_TASK": "1"}
-    result = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--plan", "-o",
-                             str(tmp_path / "out")], capture_output=True, text=True, env=env)
+    result = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "sweep", str(sweep_file), "--plan", "-o", str(tmp_path / "out")],
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     assert result.returncode == 0, result.stderr
     assert "on 1 worker (SLURM_CPUS_PER_TASK=1 (SLURM))" in result.stdout
     assert "0.5 s" not in result.stdout  # no made-up start-up constant
@@ -696,8 +802,9 @@ def test_compression_changes_no_value(tmp_path, oscillator_text):
 
 
 def _fydik(*args, **kwargs) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "fydik_cli", *map(str, args)], capture_output=True, text=True,
-                          **kwargs)
+    return subprocess.run(
+        [sys.executable, "-m", "fydik_cli", *map(str, args)], capture_output=True, text=True, **kwargs
+    )
 
 
 def test_a_shard_after_the_file_changed_is_refused_unless_replanned(sweep_file, tmp_path):
@@ -711,8 +818,11 @@ def test_a_shard_after_the_file_changed_is_refused_unless_replanned(sweep_file, 
     refused = _fydik("sweep", sweep_file, "-o", folder, "--shard", "1/2", "-w", "1", "-q")
     assert refused.returncode == 2, refused.stderr
     assert f"the sweep in {folder} was planned from other inputs" in refused.stderr
-    assert "the scenario file changed" in refused.stderr and "+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}" \
-        in refused.stderr and "-solver: {method: rk4, step: 1.0e-3, end_time: 1}" in refused.stderr
+    assert (
+        "the scenario file changed" in refused.stderr
+        and "+solver: {method: rk4, step: 1.0e-3, end_time: 0.5}" in refused.stderr
+        and "-solver: {method: rk4, step: 1.0e-3, end_time: 1}" in refused.stderr
+    )
     assert "6 of the 6 planned cases are not in the new plan" in refused.stderr and "--replan" in refused.stderr
     assert not (folder / "manifest.shard-1-of-2.jsonl").exists()  # nothing of the new version ran
     plan = _fydik("sweep", sweep_file, "--plan", "-o", folder)  # --plan says so too, and runs nothing
@@ -746,8 +856,9 @@ def test_a_resume_with_the_same_inputs_validates_no_case(sweep_file, tmp_path, m
     assert [m.name for m in again.metrics] == [m.name for m in planned.metrics]
     assert again.template.text == planned.template.text and again.sweep == planned.sweep
     monkeypatch.undo()
-    _, changed = snapshot.plan_in(folder, sweep_file, ["solver.step=5e-4"], None, fydik.load_file(
-        sweep_file, ["solver.step=5e-4"]))
+    _, changed = snapshot.plan_in(
+        folder, sweep_file, ["solver.step=5e-4"], None, fydik.load_file(sweep_file, ["solver.step=5e-4"])
+    )
     assert changed == ["the --set overrides changed: none -> ['solver.step=5e-4']"]
 
 
@@ -757,13 +868,18 @@ def test_a_changed_table_file_is_refused(tmp_path):
     shutil.copytree(Path(__file__).parents[1] / "scenarios" / "tables", tmp_path / "tables")
     scenario = tmp_path / "t.yaml"
     text = (Path(__file__).parents[1] / "scenarios" / "table_lattice.yaml").read_text()
-    scenario.write_text(text.replace("end_time: 20.0", "end_time: 0.02").replace("path: table_lattice.nc, ", "")
-                        + "sweep:\n  grid:\n    parameters.kr: [5, 10]\n")
+    scenario.write_text(
+        text.replace("end_time: 20.0", "end_time: 0.02").replace("path: table_lattice.nc, ", "")
+        + "sweep:\n  grid:\n    parameters.kr: [5, 10]\n"
+    )
     folder = tmp_path / "out"
     assert _fydik("sweep", scenario, "-o", folder, "--shard", "0/2", "-w", "1", "-q").returncode == 0
     snapshot = json.loads((folder / "sweep.json").read_text())
-    assert set(snapshot["tables"]) == {"tables/lattice_points.csv", "tables/lattice_springs.csv",
-                                       "tables/lattice_bending.csv"}
+    assert set(snapshot["tables"]) == {
+        "tables/lattice_points.csv",
+        "tables/lattice_springs.csv",
+        "tables/lattice_bending.csv",
+    }
     points = tmp_path / "tables" / "lattice_points.csv"
     assert points.read_text().endswith("19,4,3,1,0.1,\n")
     points.write_text(points.read_text().replace("19,4,3,1,0.1,", "19,4,3,1.5,0.1,"))  # a heavier corner
@@ -788,10 +904,19 @@ def test_a_folder_planned_before_snapshots_resumes(sweep_file, tmp_path):
     plan = make_plan(sweep_file)
     run_sweep(plan, folder, make_executor(1))
     old = json.loads((folder / "sweep.json").read_text())
-    (folder / "sweep.json").write_text(json.dumps({  # what fydik wrote before snapshots
-        "format": "fydik-sweep-1", "name": old["name"], "scenario": old["scenario"], "overrides": [],
-        "paths": old["paths"], "sweep": old["sweep"],
-        "cases": [{"index": c["index"], "id": c["id"], "parameters": c["parameters"]} for c in old["cases"]]}))
+    (folder / "sweep.json").write_text(
+        json.dumps(
+            {  # what fydik wrote before snapshots
+                "format": "fydik-sweep-1",
+                "name": old["name"],
+                "scenario": old["scenario"],
+                "overrides": [],
+                "paths": old["paths"],
+                "sweep": old["sweep"],
+                "cases": [{"index": c["index"], "id": c["id"], "parameters": c["parameters"]} for c in old["cases"]],
+            }
+        )
+    )
     again = run_sweep(make_plan(sweep_file), folder, make_executor(1))
     assert again.records == [] and len(again.selection.done) == 6
     assert json.loads((folder / "sweep.json").read_text())["format"] == "fydik-sweep-2"
@@ -846,8 +971,12 @@ def test_a_second_driver_is_refused_and_sigterm_stops_the_first_with_its_workers
     driver = _driver(scenario, folder, "-w", "2")
     try:
         assert _wait_for(lambda: _lines(folder / "manifest.jsonl") >= 1), "no case finished"
-        second = subprocess.run([sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-q"],
-                                capture_output=True, text=True, timeout=300)
+        second = subprocess.run(
+            [sys.executable, "-m", "fydik_cli", "sweep", str(scenario), "-o", str(folder), "-q"],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert second.returncode == 1, second.stderr
         assert f"is in use by another fydik sweep (pid {driver.pid} on " in second.stderr
         workers = psutil.Process(driver.pid).children(recursive=True)  # the fork server and its workers
@@ -883,26 +1012,50 @@ def test_sigterm_stops_a_sweep_in_the_drivers_process(tmp_path, oscillator_text)
     assert len(read_manifest(folder)) < 10
 
 
-@pytest.mark.parametrize("name, content, message", [
-    ("sweep.json", "{}", r"sweep.json is not a fydik sweep plan: 'format' is null"),
-    ("sweep.json", '{"format": "fydik-sweep-2", "name": "osc"}',
-     r"sweep.json is not a fydik sweep plan: 'paths' is missing"),
-    ("sweep.json", '{"format": "fydik-sweep-1", "name": "osc", "paths": [], "overrides": [], "sweep": {}, '
-                   '"cases": [{"index": 0, "id": 7}]}', r"cases\[0\].id is not valid"),
-    ("sweep.json", '{"format": "fydik-sweep-2", "cases": [', r"sweep.json is not valid JSON"),
-    ("manifest.jsonl", '{"case": "abc"}\n', r"manifest.jsonl line 1 is not a case record: missing 'index', "
-                                           r"'parameters', 'status', 'wall_time'"),
-    ("manifest.shard-0-of-2.jsonl", '[1, 2]\n', r"manifest.shard-0-of-2.jsonl line 1 is not a case record: "
-                                               r"expected an object, got list"),
-    ("manifest.jsonl", '{"case": "a", "index": 0, "parameters": {}, "status": "fine", "wall_time": 1}\n',
-     r"'status' is 'fine', not one of done, failed, error"),
-])
+@pytest.mark.parametrize(
+    "name, content, message",
+    [
+        ("sweep.json", "{}", r"sweep.json is not a fydik sweep plan: 'format' is null"),
+        (
+            "sweep.json",
+            '{"format": "fydik-sweep-2", "name": "osc"}',
+            r"sweep.json is not a fydik sweep plan: 'paths' is missing",
+        ),
+        (
+            "sweep.json",
+            '{"format": "fydik-sweep-1", "name": "osc", "paths": [], "overrides": [], "sweep": {}, '
+            '"cases": [{"index": 0, "id": 7}]}',
+            r"cases\[0\].id is not valid",
+        ),
+        ("sweep.json", '{"format": "fydik-sweep-2", "cases": [', r"sweep.json is not valid JSON"),
+        (
+            "manifest.jsonl",
+            '{"case": "abc"}\n',
+            r"manifest.jsonl line 1 is not a case record: missing 'index', "
+            r"'parameters', 'status', 'wall_time'",
+        ),
+        (
+            "manifest.shard-0-of-2.jsonl",
+            "[1, 2]\n",
+            r"manifest.shard-0-of-2.jsonl line 1 is not a case record: "
+            r"expected an object, got list",
+        ),
+        (
+            "manifest.jsonl",
+            '{"case": "a", "index": 0, "parameters": {}, "status": "fine", "wall_time": 1}\n',
+            r"'status' is 'fine', not one of done, failed, error",
+        ),
+    ],
+)
 def test_a_malformed_sweep_folder_file_is_an_error_naming_it(sweep_file, tmp_path, name, content, message):
     folder = tmp_path / "out"
     run_sweep(make_plan(sweep_file), folder, make_executor(1))
     (folder / name).write_text(content)
-    for command in (["collect", folder, "-o", tmp_path / "c.nc"], ["sweep", sweep_file, "-o", folder, "-w", "1"],
-                    ["sweep", sweep_file, "-o", folder, "--plan"]):
+    for command in (
+        ["collect", folder, "-o", tmp_path / "c.nc"],
+        ["sweep", sweep_file, "-o", folder, "-w", "1"],
+        ["sweep", sweep_file, "-o", folder, "--plan"],
+    ):
         result = _fydik(*command)
         assert result.returncode == 2, (command, result.stderr)
         assert "Traceback" not in result.stderr and re.search(message, result.stderr), (command, result.stderr)
@@ -964,8 +1117,10 @@ def test_planning_compiles_nothing_and_parses_each_expression_once(tmp_path, mon
 
     scenario = tmp_path / "column.yaml"
     text = (Path(__file__).parents[1] / "scenarios" / "column_sweep.yaml").read_text()
-    scenario.write_text(text[:text.rindex("\nsweep:")] + "\nsweep:\n  grid:\n    parameters.load_factor: "
-                        "{type: linspace, start: 0.5, stop: 1.5, num: 40}\n    parameters.w0: [0.001, 0.002, 0.005]\n")
+    scenario.write_text(
+        text[: text.rindex("\nsweep:")] + "\nsweep:\n  grid:\n    parameters.load_factor: "
+        "{type: linspace, start: 0.5, stop: 1.5, num: 40}\n    parameters.w0: [0.001, 0.002, 0.005]\n"
+    )
     calls = {"compile": 0, "parse": 0}
     real_parse = expressions._parse
 
@@ -973,8 +1128,9 @@ def test_planning_compiles_nothing_and_parses_each_expression_once(tmp_path, mon
         calls["parse"] += 1
         return real_parse(text)
 
-    monkeypatch.setattr(fydik_cli.compile, "compile_scene", lambda *a, **k: calls.__setitem__(
-        "compile", calls["compile"] + 1))
+    monkeypatch.setattr(
+        fydik_cli.compile, "compile_scene", lambda *a, **k: calls.__setitem__("compile", calls["compile"] + 1)
+    )
     monkeypatch.setattr(expressions, "_parse", parse)
     expressions._checked.cache_clear()
     expressions._names.cache_clear()
@@ -1006,8 +1162,11 @@ def test_a_folder_whose_cases_another_fydik_named_is_refused_saying_so(sweep_fil
     old = json.loads((folder / "sweep.json").read_text())
     old["cases"][0]["id"] = "0" * 16  # as a fydik that hashed cases otherwise would have named it
     (folder / "sweep.json").write_text(json.dumps(old))
-    with pytest.raises(PlanChanged, match=r"no input differs that the plan records, but the cases do: this fydik "
-                                          r"identifies cases differently(.|\n)*so 1 of the 6 planned cases"):
+    with pytest.raises(
+        PlanChanged,
+        match=r"no input differs that the plan records, but the cases do: this fydik "
+        r"identifies cases differently(.|\n)*so 1 of the 6 planned cases",
+    ):
         run_sweep(plan, folder, make_executor(1))
 
 
@@ -1051,5 +1210,6 @@ def test_a_cases_file_that_is_not_a_regular_text_file_is_an_error(tmp_path, kind
         from_options(cases_file=path)
     message = str(info.value.problems[0])
     assert message.startswith(f"--cases: {path}: ")
-    assert {"fifo": "a FIFO, not a regular file", "folder": "a folder, not a regular file",
-            "not_utf8": "not UTF-8"}[kind] in message
+    assert {"fifo": "a FIFO, not a regular file", "folder": "a folder, not a regular file", "not_utf8": "not UTF-8"}[
+        kind
+    ] in message

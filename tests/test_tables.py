@@ -5,6 +5,7 @@ run to the same result, bit for bit; every bad table gives one line naming the t
 the file, the row and the column; table points are points like any other (loads, YAML
 springs, supports refer to them by id).
 """
+
 from __future__ import annotations
 
 import time
@@ -51,8 +52,12 @@ def lattice(nx: int = NX, ny: int = NY) -> dict[str, dict[str, list]]:
             points["vy"].append(0.1 if iy == ny - 1 else 0.0)
             points["fixed"].append("x y" if iy == 0 else ("x" if ix == 0 else ""))
     springs = {"id": [], "point1": [], "point2": [], "rest_length": [], "function": []}
-    for kind, (dx0, dy0, dx1, dy1), law in (("h", (0, 0, 1, 0), "axis"), ("v", (0, 0, 0, 1), "axis"),
-                                            ("d", (0, 0, 1, 1), "diagonal"), ("e", (1, 0, 0, 1), "diagonal")):
+    for kind, (dx0, dy0, dx1, dy1), law in (
+        ("h", (0, 0, 1, 0), "axis"),
+        ("v", (0, 0, 0, 1), "axis"),
+        ("d", (0, 0, 1, 1), "diagonal"),
+        ("e", (1, 0, 0, 1), "diagonal"),
+    ):
         for iy in range(ny - (dy0 or dy1)):
             for ix in range(nx - max(dx0, dx1)):
                 springs["id"].append(f"{kind}{pid[iy][ix]}")
@@ -79,18 +84,37 @@ def lattice(nx: int = NX, ny: int = NY) -> dict[str, dict[str, list]]:
 def as_yaml_lists(columns) -> str:
     data = yaml.safe_load(HEAD)
     p = columns["points"]
-    data["points"] = [{"id": p["id"][n], "x": p["x"][n], "y": p["y"][n], "mass": p["mass"][n],
-                       "velocity": [p["vx"][n], p["vy"][n]], "fixed": p["fixed"][n].split()}
-                      for n in range(len(p["id"]))]
+    data["points"] = [
+        {
+            "id": p["id"][n],
+            "x": p["x"][n],
+            "y": p["y"][n],
+            "mass": p["mass"][n],
+            "velocity": [p["vx"][n], p["vy"][n]],
+            "fixed": p["fixed"][n].split(),
+        }
+        for n in range(len(p["id"]))
+    ]
     s = columns["springs"]
-    data["springs"] = [{"id": s["id"][n], "points": [s["point1"][n], s["point2"][n]], "function": s["function"][n],
-                        **({"rest_length": s["rest_length"][n]} if s["rest_length"][n] is not None else {})}
-                       for n in range(len(s["id"]))]
+    data["springs"] = [
+        {
+            "id": s["id"][n],
+            "points": [s["point1"][n], s["point2"][n]],
+            "function": s["function"][n],
+            **({"rest_length": s["rest_length"][n]} if s["rest_length"][n] is not None else {}),
+        }
+        for n in range(len(s["id"]))
+    ]
     r = columns["rotational"]
-    data["rotational_springs"] = [{"springs": [r["spring1"][n], r["spring2"][n]], "function": "bending",
-                                   "correct_angle": r["correct_angle"][n],
-                                   **({"rest_angle": r["rest_angle"][n]} if r["rest_angle"][n] is not None else {})}
-                                  for n in range(len(r["spring1"]))]
+    data["rotational_springs"] = [
+        {
+            "springs": [r["spring1"][n], r["spring2"][n]],
+            "function": "bending",
+            "correct_angle": r["correct_angle"][n],
+            **({"rest_angle": r["rest_angle"][n]} if r["rest_angle"][n] is not None else {}),
+        }
+        for n in range(len(r["spring1"]))
+    ]
     return yaml.safe_dump(data, sort_keys=False)
 
 
@@ -148,8 +172,11 @@ rotational_springs:
 def write_tables(folder: Path, ext: str, columns=None) -> Path:
     columns = columns or lattice()
     writer = WRITERS[ext]
-    for name, table in (("points", columns["points"]), ("springs", columns["springs"]),
-                        ("bending", columns["rotational"])):
+    for name, table in (
+        ("points", columns["points"]),
+        ("springs", columns["springs"]),
+        ("bending", columns["rotational"]),
+    ):
         writer(folder / f"{name}.{ext}", table)
     path = folder / "lattice.yaml"
     path.write_text(HEAD + TABLES_YAML.format(ext=ext))
@@ -194,10 +221,13 @@ def test_rotational_springs_by_points_and_default_ids(tmp_path):
     columns = lattice()
     s, r = columns["springs"], columns["rotational"]
     ends = {sid: (a, b) for sid, a, b in zip(s["id"], s["point1"], s["point2"])}
-    columns["rotational"] = {"point_i": [ends[a][0] for a in r["spring1"]],
-                             "point_j": [ends[a][1] for a in r["spring1"]],
-                             "point_k": [ends[b][1] for b in r["spring2"]],
-                             "rest_angle": r["rest_angle"], "correct_angle": r["correct_angle"]}
+    columns["rotational"] = {
+        "point_i": [ends[a][0] for a in r["spring1"]],
+        "point_j": [ends[a][1] for a in r["spring1"]],
+        "point_k": [ends[b][1] for b in r["spring2"]],
+        "rest_angle": r["rest_angle"],
+        "correct_angle": r["correct_angle"],
+    }
     del s["id"]
     by_points = compile_scene(fydik.load_file(write_tables(tmp_path, "csv", columns)))
     by_springs = compile_scene(load_text(as_yaml_lists(lattice())))
@@ -208,8 +238,16 @@ def test_rotational_springs_by_points_and_default_ids(tmp_path):
 
 
 def test_mixed_yaml_and_table_points_loads_and_springs(tmp_path):
-    write_csv(tmp_path / "pts.csv", {"id": ["a", "b", "c"], "x": [1.0, 2.0, 3.0], "y": [0.0, 0.0, 0.0],
-                                     "mass": [1.0, 2.0, 3.0], "fixed_y": ["true", "false", "0"]})
+    write_csv(
+        tmp_path / "pts.csv",
+        {
+            "id": ["a", "b", "c"],
+            "x": [1.0, 2.0, 3.0],
+            "y": [0.0, 0.0, 0.0],
+            "mass": [1.0, 2.0, 3.0],
+            "fixed_y": ["true", "false", "0"],
+        },
+    )
     write_csv(tmp_path / "spr.csv", {"point1": ["wall", "a", "b"], "point2": ["a", "b", "c"]})
     text = """name: mixed
 functions: {k: {type: linear, k: 10.0}}
@@ -242,8 +280,7 @@ solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
 
 
 def test_supports_and_selections_reach_table_points(tmp_path):
-    write_csv(tmp_path / "pts.csv", {"id": [0, 1, 2, 3], "x": [0.0, 1.0, 2.0, 3.0], "y": [0.0] * 4,
-                                     "mass": [1.0] * 4})
+    write_csv(tmp_path / "pts.csv", {"id": [0, 1, 2, 3], "x": [0.0, 1.0, 2.0, 3.0], "y": [0.0] * 4, "mass": [1.0] * 4})
     write_csv(tmp_path / "spr.csv", {"point1": [0, 1, 2], "point2": [1, 2, 3]})
     text = """name: supported
 functions: {k: {type: linear, k: 10.0}}
@@ -259,8 +296,11 @@ loads:
 solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
 """
     sc = compile_scene(load_text(text, folder=tmp_path)).scene
-    assert list(zip(sc.presc_point.tolist(), sc.presc_axis.tolist(), sc.presc_tf.tolist())) == \
-        [(0, 0, -1), (0, 1, -1), (3, 1, 0)]
+    assert list(zip(sc.presc_point.tolist(), sc.presc_axis.tolist(), sc.presc_tf.tolist())) == [
+        (0, 0, -1),
+        (0, 1, -1),
+        (3, 1, 0),
+    ]
     assert sc.constant_fy.tolist() == [0.0, -1.0, -1.0, 0.0]
 
 
@@ -350,74 +390,130 @@ def test_a_good_base(tmp_path):
 
 
 BAD = [
-    ("mass",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,-1\n2,2,0,1\n"},
-     ["points[1] (line 5): points.csv row 2 (line 3), column mass: must be > 0, got -1"]),
-    ("many rows",
-     {"points": "id,x,y,mass\n" + "".join(f"{i},{i},0,{0 if i > 1 else 1}\n" for i in range(9))},
-     ["points[1] (line 5): points.csv row 3 (line 4), column mass: must be > 0, got 0 "
-      "(and 6 more rows: 4, 5, 6, …)"]),
-    ("not a number",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,abc,0,1\n2,2,0,1\n"},
-     ["points[1] (line 5): points.csv row 2 (line 3), column x: must be a number, got 'abc'"]),
-    ("not finite",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,1,nan,1\n2,2,0,1\n"},
-     ["points[1] (line 5): points.csv row 2 (line 3), column y: must be a finite number, got nan"]),
-    ("empty",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,\n2,2,0,1\n"},
-     ["points[1] (line 5): points.csv row 2 (line 3), column mass: is empty"]),
-    ("comment lines: rows, not lines",
-     {"points": "# a comment\nid,x,y,mass\n0,0,0,1\n\n1,1,0,-1\n2,2,0,1\n"},
-     ["points[1] (line 5): points.csv row 2, column mass: must be > 0, got -1"]),
-    ("unknown column",
-     {"points": "id,x,y,mass,colour\n0,0,0,1,red\n1,1,0,1,red\n2,2,0,1,red\n"},
-     ["points[1] (line 5): points.csv: unknown column 'colour' (columns of points tables: id, x, y, mass, vx, "
-      "vy, fixed, fixed_x, fixed_y, fixed_vx, fixed_vy)"]),
-    ("missing column",
-     {"points": "id,x,y\n0,0,0\n1,1,0\n2,2,0\n"},
-     ["points[1] (line 5): points.csv: missing column 'mass' (required: id, x, y, mass)"]),
-    ("field count",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,1,0\n2,2,0,1\n"},
-     ["points[1].table (line 5): points.csv: row 2 (line 3) has 3 fields, the header has 4"]),
-    ("bad fixed",
-     {"points": "id,x,y,mass,fixed\n0,0,0,1,x z\n1,1,0,1,\n2,2,0,1,x\n"},
-     ["points[1] (line 5): points.csv row 1 (line 2), column fixed: unknown state variable 'z' "
-      "(x, y, vx, vy, separated by spaces)"]),
-    ("bad true/false",
-     {"points": "id,x,y,mass,fixed_x\n0,0,0,1,maybe\n1,1,0,1,1\n2,2,0,1,0\n"},
-     ["points[1] (line 5): points.csv row 1 (line 2), column fixed_x: must be true or false (or 1 / 0), "
-      "got 'maybe'"]),
-    ("duplicate in the table",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,1\n1,2,0,1\n", "springs": "point1,point2\n0,1\n"},
-     ["points[1] (line 5): points.csv row 3 (line 4), column id: duplicate point id '1' "
-      "(first at points[1] (points.csv row 2 (line 3)))"]),
-    ("duplicate of a YAML point",
-     {"points": "id,x,y,mass\n0,0,0,1\nyaml,1,0,1\n2,2,0,1\n", "springs": "point1,point2\n0,2\n"},
-     ["points[1] (line 5): points.csv row 2 (line 3), column id: duplicate point id 'yaml' (first at points[0])"]),
-    ("unknown point",
-     {"springs": "point1,point2\n0,1\n1,7\n"},
-     ["springs[0] (line 7): springs.csv row 2 (line 3), column point2: unknown point '7'"]),
-    ("same point twice",
-     {"springs": "point1,point2\n0,1\n1,1\n"},
-     ["springs[0] (line 7): springs.csv row 2 (line 3), column point2: a spring joins two different points, "
-      "not '1' twice"]),
-    ("zero length",
-     {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,1\n2,1,0,1\n"},
-     ["springs[0] (line 7): springs.csv row 2 (line 3), column point2: points '1' and '2' coincide: "
-      "a zero-length spring has no direction"]),
-    ("rest length",
-     {"springs": "point1,point2,rest_length\n0,1,\n1,2,0\n"},
-     ["springs[0] (line 7): springs.csv row 2 (line 3), column rest_length: must be > 0, got 0"]),
-    ("unknown function",
-     {"springs": "point1,point2,function\n0,1,k\n1,2,kk\n"},
-     ["springs[0] (line 7): springs.csv row 2 (line 3), column function: unknown function 'kk' (functions: k)"]),
-    ("duplicate spring",
-     {"springs": "point1,point2\n0,1\n1,2\n0,1\n"},
-     ["springs[0] (line 7): springs.csv row 3 (line 4), column id: duplicate spring id '0-1' "
-      "(first at springs[0] (springs.csv row 1 (line 2)))"]),
-    ("missing file",
-     {"points": None},
-     ["points[1].table (line 5): points.csv: cannot read {tmp}/points.csv: no such file"]),
+    (
+        "mass",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,-1\n2,2,0,1\n"},
+        ["points[1] (line 5): points.csv row 2 (line 3), column mass: must be > 0, got -1"],
+    ),
+    (
+        "many rows",
+        {"points": "id,x,y,mass\n" + "".join(f"{i},{i},0,{0 if i > 1 else 1}\n" for i in range(9))},
+        [
+            "points[1] (line 5): points.csv row 3 (line 4), column mass: must be > 0, got 0 "
+            "(and 6 more rows: 4, 5, 6, …)"
+        ],
+    ),
+    (
+        "not a number",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,abc,0,1\n2,2,0,1\n"},
+        ["points[1] (line 5): points.csv row 2 (line 3), column x: must be a number, got 'abc'"],
+    ),
+    (
+        "not finite",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,1,nan,1\n2,2,0,1\n"},
+        ["points[1] (line 5): points.csv row 2 (line 3), column y: must be a finite number, got nan"],
+    ),
+    (
+        "empty",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,\n2,2,0,1\n"},
+        ["points[1] (line 5): points.csv row 2 (line 3), column mass: is empty"],
+    ),
+    (
+        "comment lines: rows, not lines",
+        {"points": "# a comment\nid,x,y,mass\n0,0,0,1\n\n1,1,0,-1\n2,2,0,1\n"},
+        ["points[1] (line 5): points.csv row 2, column mass: must be > 0, got -1"],
+    ),
+    (
+        "unknown column",
+        {"points": "id,x,y,mass,colour\n0,0,0,1,red\n1,1,0,1,red\n2,2,0,1,red\n"},
+        [
+            "points[1] (line 5): points.csv: unknown column 'colour' (columns of points tables: id, x, y, mass, vx, "
+            "vy, fixed, fixed_x, fixed_y, fixed_vx, fixed_vy)"
+        ],
+    ),
+    (
+        "missing column",
+        {"points": "id,x,y\n0,0,0\n1,1,0\n2,2,0\n"},
+        ["points[1] (line 5): points.csv: missing column 'mass' (required: id, x, y, mass)"],
+    ),
+    (
+        "field count",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,1,0\n2,2,0,1\n"},
+        ["points[1].table (line 5): points.csv: row 2 (line 3) has 3 fields, the header has 4"],
+    ),
+    (
+        "bad fixed",
+        {"points": "id,x,y,mass,fixed\n0,0,0,1,x z\n1,1,0,1,\n2,2,0,1,x\n"},
+        [
+            "points[1] (line 5): points.csv row 1 (line 2), column fixed: unknown state variable 'z' "
+            "(x, y, vx, vy, separated by spaces)"
+        ],
+    ),
+    (
+        "bad true/false",
+        {"points": "id,x,y,mass,fixed_x\n0,0,0,1,maybe\n1,1,0,1,1\n2,2,0,1,0\n"},
+        [
+            "points[1] (line 5): points.csv row 1 (line 2), column fixed_x: must be true or false (or 1 / 0), "
+            "got 'maybe'"
+        ],
+    ),
+    (
+        "duplicate in the table",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,1\n1,2,0,1\n", "springs": "point1,point2\n0,1\n"},
+        [
+            "points[1] (line 5): points.csv row 3 (line 4), column id: duplicate point id '1' "
+            "(first at points[1] (points.csv row 2 (line 3)))"
+        ],
+    ),
+    (
+        "duplicate of a YAML point",
+        {"points": "id,x,y,mass\n0,0,0,1\nyaml,1,0,1\n2,2,0,1\n", "springs": "point1,point2\n0,2\n"},
+        ["points[1] (line 5): points.csv row 2 (line 3), column id: duplicate point id 'yaml' (first at points[0])"],
+    ),
+    (
+        "unknown point",
+        {"springs": "point1,point2\n0,1\n1,7\n"},
+        ["springs[0] (line 7): springs.csv row 2 (line 3), column point2: unknown point '7'"],
+    ),
+    (
+        "same point twice",
+        {"springs": "point1,point2\n0,1\n1,1\n"},
+        [
+            "springs[0] (line 7): springs.csv row 2 (line 3), column point2: a spring joins two different points, "
+            "not '1' twice"
+        ],
+    ),
+    (
+        "zero length",
+        {"points": "id,x,y,mass\n0,0,0,1\n1,1,0,1\n2,1,0,1\n"},
+        [
+            "springs[0] (line 7): springs.csv row 2 (line 3), column point2: points '1' and '2' coincide: "
+            "a zero-length spring has no direction"
+        ],
+    ),
+    (
+        "rest length",
+        {"springs": "point1,point2,rest_length\n0,1,\n1,2,0\n"},
+        ["springs[0] (line 7): springs.csv row 2 (line 3), column rest_length: must be > 0, got 0"],
+    ),
+    (
+        "unknown function",
+        {"springs": "point1,point2,function\n0,1,k\n1,2,kk\n"},
+        ["springs[0] (line 7): springs.csv row 2 (line 3), column function: unknown function 'kk' (functions: k)"],
+    ),
+    (
+        "duplicate spring",
+        {"springs": "point1,point2\n0,1\n1,2\n0,1\n"},
+        [
+            "springs[0] (line 7): springs.csv row 3 (line 4), column id: duplicate spring id '0-1' "
+            "(first at springs[0] (springs.csv row 1 (line 2)))"
+        ],
+    ),
+    (
+        "missing file",
+        {"points": None},
+        ["points[1].table (line 5): points.csv: cannot read {tmp}/points.csv: no such file"],
+    ),
 ]
 
 
@@ -434,23 +530,44 @@ def test_bad_table(case, tmp_path):
 ROT = "rotational_springs:\n  - {{table: rot.csv{extra}}}\n"
 
 
-@pytest.mark.parametrize("table, extra, expected", [
-    ("spring1,spring2\n0-1,1-2\n0-1,5-6\n", ", function: k",
-     "rotational_springs[0] (line 9): rot.csv row 2 (line 3), column spring2: unknown spring '5-6'"),
-    ("spring1,spring2\n0-1,0-1\n", ", function: k",
-     "rotational_springs[0] (line 9): rot.csv row 1 (line 2), column spring2: springs '0-1' and '0-1' "
-     "are the same spring"),
-    ("point_i,point_j,point_k\n0,1,2\n2,0,1\n", ", function: k",
-     "rotational_springs[0] (line 9): rot.csv row 2 (line 3), column point_j: no spring joins '2' and '0'"),
-    ("point_i,point_j,point_k\n0,1,1\n", ", function: k",
-     "rotational_springs[0] (line 9): rot.csv row 1 (line 2), column point_k: the three points must be different"),
-    ("point_i,point_j,point_k\n0,1,2\n", "",
-     "rotational_springs[0] (line 9): rot.csv: no `function` column, so the item needs a `function:` "
-     "(the moment law: a name from `functions` or inline)"),
-    ("point_i,point_j,spring1\n0,1,2\n", ", function: k",
-     "rotational_springs[0] (line 9): rot.csv: give the columns point_i, point_j, point_k or spring1, "
-     "spring2, not both"),
-])
+@pytest.mark.parametrize(
+    "table, extra, expected",
+    [
+        (
+            "spring1,spring2\n0-1,1-2\n0-1,5-6\n",
+            ", function: k",
+            "rotational_springs[0] (line 9): rot.csv row 2 (line 3), column spring2: unknown spring '5-6'",
+        ),
+        (
+            "spring1,spring2\n0-1,0-1\n",
+            ", function: k",
+            "rotational_springs[0] (line 9): rot.csv row 1 (line 2), column spring2: springs '0-1' and '0-1' "
+            "are the same spring",
+        ),
+        (
+            "point_i,point_j,point_k\n0,1,2\n2,0,1\n",
+            ", function: k",
+            "rotational_springs[0] (line 9): rot.csv row 2 (line 3), column point_j: no spring joins '2' and '0'",
+        ),
+        (
+            "point_i,point_j,point_k\n0,1,1\n",
+            ", function: k",
+            "rotational_springs[0] (line 9): rot.csv row 1 (line 2), column point_k: the three points must be different",  # noqa: E501
+        ),
+        (
+            "point_i,point_j,point_k\n0,1,2\n",
+            "",
+            "rotational_springs[0] (line 9): rot.csv: no `function` column, so the item needs a `function:` "
+            "(the moment law: a name from `functions` or inline)",
+        ),
+        (
+            "point_i,point_j,spring1\n0,1,2\n",
+            ", function: k",
+            "rotational_springs[0] (line 9): rot.csv: give the columns point_i, point_j, point_k or spring1, "
+            "spring2, not both",
+        ),
+    ],
+)
 def test_bad_rotational_table(table, extra, expected, tmp_path):
     found = problems(tmp_path, rest=ROT.format(extra=extra), files={"rot.csv": table})
     assert found == [expected]
@@ -462,7 +579,8 @@ def test_unknown_format_and_bad_archive(tmp_path):
     with pytest.raises(ScenarioError) as info:
         load_text(text, folder=tmp_path)
     assert [str(p) for p in info.value.problems] == [
-        "points[1].table (line 5): unknown table format '.xlsx': give a .csv, .npz or .nc (netCDF) file"]
+        "points[1].table (line 5): unknown table format '.xlsx': give a .csv, .npz or .nc (netCDF) file"
+    ]
     (tmp_path / "points.npz").write_text("not a zip")
     with pytest.raises(ScenarioError, match=r"points\[1\]\.table \(line 5\): points\.npz: not a numpy \.npz"):
         load_text(BAD_YAML.format(points="points.npz", springs="springs.csv", rest=""), folder=tmp_path)
@@ -483,7 +601,8 @@ solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
         load_text(text, folder=tmp_path)
     assert [str(p) for p in info.value.problems] == [
         "points[0].colour (line 3): unknown key 'colour'",
-        "points[1].table (line 4): input should be a valid string, got 5"]
+        "points[1].table (line 4): input should be a valid string, got 5",
+    ]
 
 
 def test_cli_reports_a_bad_table_with_exit_code_2(tmp_path):
@@ -530,8 +649,9 @@ solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
 
 def test_text_ids_and_references_across_yaml_and_tables(tmp_path):
     """Text ids in an .npz; a rotational table that names a YAML spring and a table spring."""
-    np.savez(tmp_path / "p.npz", id=np.array(["a", "b", "c"]), x=np.array([0.0, 1.0, 2.0]), y=np.zeros(3),
-             mass=np.ones(3))
+    np.savez(
+        tmp_path / "p.npz", id=np.array(["a", "b", "c"]), x=np.array([0.0, 1.0, 2.0]), y=np.zeros(3), mass=np.ones(3)
+    )
     np.savez(tmp_path / "s.npz", point1=np.array(["b"]), point2=np.array(["c"]), id=np.array(["bc"]))
     write_csv(tmp_path / "r.csv", {"spring1": ["ab"], "spring2": ["bc"], "function": ["k"]})
     text = """name: text
@@ -551,10 +671,14 @@ solver: {method: rk4, step: 1.0e-3, end_time: 0.01}
 
 def test_object_arrays_and_netcdf_dimensions_are_explained(tmp_path):
     (tmp_path / "springs.csv").write_text(SPRINGS)
-    np.savez(tmp_path / "obj.npz", id=np.array([0, "b", 2], dtype=object), x=np.zeros(3), y=np.zeros(3),
-             mass=np.ones(3))
-    with pytest.raises(ScenarioError, match=r"points\[1\]\.table \(line 5\): obj\.npz: column 'id' holds "
-                                            "Python objects; store text"):
+    np.savez(
+        tmp_path / "obj.npz", id=np.array([0, "b", 2], dtype=object), x=np.zeros(3), y=np.zeros(3), mass=np.ones(3)
+    )
+    with pytest.raises(
+        ScenarioError,
+        match=r"points\[1\]\.table \(line 5\): obj\.npz: column 'id' holds "
+        "Python objects; store text",
+    ):
         load_text(BAD_YAML.format(points="obj.npz", springs="springs.csv", rest=""), folder=tmp_path)
     import netCDF4
 
@@ -569,6 +693,7 @@ def test_object_arrays_and_netcdf_dimensions_are_explained(tmp_path):
 
 # --- column kinds, empty tables (issue 13) ----------------------------------------------------
 
+
 def cli_process(args, cwd):
     import os
     import subprocess
@@ -576,8 +701,9 @@ def cli_process(args, cwd):
 
     root = Path(__file__).resolve().parents[1]
     env = dict(os.environ, PYTHONPATH=str(root))
-    return subprocess.run([sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "fydik_cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300
+    )
 
 
 def point_columns(**changed):
@@ -604,23 +730,38 @@ def write_columns(path: Path, columns: dict) -> None:
 
 WRONG_KINDS = [
     ("x", np.array([0, 1 + 2j, 2]), "complex numbers (complex128)", "numbers (floating point or integers)", "npz"),
-    ("x", np.array(["2001-01-01", "2001-01-02", "2001-01-03"], dtype="datetime64[D]"),
-     "dates and times (datetime64[D])", "numbers (floating point or integers)", "npz"),
-    ("mass", np.array([1, 2, 3], dtype="timedelta64[s]"), "time differences (timedelta64[s])",
-     "numbers (floating point or integers)", "npz"),
-    ("y", np.zeros(3, dtype=[("a", "f8"), ("b", "f8")]), "records (fields a, b)",
-     "numbers (floating point or integers)", "npz"),
+    (
+        "x",
+        np.array(["2001-01-01", "2001-01-02", "2001-01-03"], dtype="datetime64[D]"),
+        "dates and times (datetime64[D])",
+        "numbers (floating point or integers)",
+        "npz",
+    ),
+    (
+        "mass",
+        np.array([1, 2, 3], dtype="timedelta64[s]"),
+        "time differences (timedelta64[s])",
+        "numbers (floating point or integers)",
+        "npz",
+    ),
+    (
+        "y",
+        np.zeros(3, dtype=[("a", "f8"), ("b", "f8")]),
+        "records (fields a, b)",
+        "numbers (floating point or integers)",
+        "npz",
+    ),
     ("x", np.array([True, False, True]), "true/false values (bool)", "numbers (floating point or integers)", "npz"),
     ("id", np.array([True, False, True]), "true/false values (bool)", "ids (integers or text)", "npz"),
     ("fixed", np.array([1, 0, 1]), "integers (int64)", "text", "npz"),
-    ("fixed_x", np.array([0, 1j, 0]), "complex numbers (complex128)", "true/false values (bool, 0 / 1 or text)",
-     "npz"),
+    ("fixed_x", np.array([0, 1j, 0]), "complex numbers (complex128)", "true/false values (bool, 0 / 1 or text)", "npz"),
     ("x", np.array([0, 1 + 2j, 2]), "complex numbers (complex128)", "numbers (floating point or integers)", "nc"),
 ]
 
 
-@pytest.mark.parametrize("column, values, holds, takes, ext", WRONG_KINDS,
-                         ids=[f"{c[0]}-{c[1].dtype}-{c[4]}" for c in WRONG_KINDS])
+@pytest.mark.parametrize(
+    "column, values, holds, takes, ext", WRONG_KINDS, ids=[f"{c[0]}-{c[1].dtype}-{c[4]}" for c in WRONG_KINDS]
+)
 def test_a_column_of_the_wrong_kind_is_an_error_naming_file_and_column(column, values, holds, takes, ext, tmp_path):
     """Was: a complex x taken without its imaginary part (and a numpy warning), datetime64
     taken as days."""
@@ -633,7 +774,8 @@ def test_a_column_of_the_wrong_kind_is_an_error_naming_file_and_column(column, v
         with pytest.raises(ScenarioError) as info:
             load_text(BAD_YAML.format(points=f"p.{ext}", springs="springs.csv", rest=""), folder=tmp_path)
     assert [str(p) for p in info.value.problems] == [
-        f"points[1] (line 5): p.{ext}: column '{column}' holds {holds}; it takes {takes}"]
+        f"points[1] (line 5): p.{ext}: column '{column}' holds {holds}; it takes {takes}"
+    ]
 
 
 def test_a_complex_column_through_the_cli_is_refused_without_a_warning(tmp_path):
@@ -653,12 +795,21 @@ def test_every_accepted_kind_reads_to_its_value(ext, tmp_path):
     text, as a CSV reads them: wrapped, they were negative), whole floats, text; flags
     from bool, 0 / 1 or text; references to such ids resolve."""
     big = 2**63 + 5
-    write_columns(tmp_path / f"p.{ext}", {
-        "id": np.array([big, 1, 2], dtype=np.uint64), "x": np.array([0, 1, 2], dtype=np.int32),
-        "y": np.array([0, 0.5, 1], dtype=np.float32), "mass": np.array([1, 2, 3], dtype=np.uint8),
-        "fixed_x": np.array([1, 0, 0], dtype=np.int8), "fixed_y": np.array(["true", "no", "0"])})
-    write_columns(tmp_path / f"s.{ext}", {"point1": np.array([big, 1], dtype=np.uint64),
-                                          "point2": np.array([1, 2], dtype=np.uint64)})
+    write_columns(
+        tmp_path / f"p.{ext}",
+        {
+            "id": np.array([big, 1, 2], dtype=np.uint64),
+            "x": np.array([0, 1, 2], dtype=np.int32),
+            "y": np.array([0, 0.5, 1], dtype=np.float32),
+            "mass": np.array([1, 2, 3], dtype=np.uint8),
+            "fixed_x": np.array([1, 0, 0], dtype=np.int8),
+            "fixed_y": np.array(["true", "no", "0"]),
+        },
+    )
+    write_columns(
+        tmp_path / f"s.{ext}",
+        {"point1": np.array([big, 1], dtype=np.uint64), "point2": np.array([1, 2], dtype=np.uint64)},
+    )
     text = BAD_YAML.format(points=f"p.{ext}", springs=f"s.{ext}", rest="")
     loaded = load_text(text, folder=tmp_path)
     assert list(loaded.topology.point_ids) == ["yaml", str(big), "1", "2"]
@@ -687,17 +838,21 @@ def test_a_variable_length_netcdf_column_is_an_error(tmp_path):
     (tmp_path / "springs.csv").write_text("point1,point2\n1,2\n")
     done = cli_process(["validate", "s.yaml"], tmp_path)
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
-    assert done.stderr.splitlines()[1:] == ["  points[1].table (line 5): p.nc: column 'x' is a variable-length netCDF "
-                                            "variable (a vlen of float64): a column holds one value per row"]
+    assert done.stderr.splitlines()[1:] == [
+        "  points[1].table (line 5): p.nc: column 'x' is a variable-length netCDF "
+        "variable (a vlen of float64): a column holds one value per row"
+    ]
 
 
 def empty_tables(folder: Path) -> dict[str, str]:
     """A table of no rows in each format: a header-only CSV, zero-length arrays, a zero-length dimension."""
     (folder / "empty.csv").write_text("id,x,y,mass\n")
-    write_columns(folder / "empty.npz", point_columns(id=np.zeros(0, int), x=np.zeros(0), y=np.zeros(0),
-                                                      mass=np.zeros(0)))
-    write_columns(folder / "empty.nc", point_columns(id=np.zeros(0, int), x=np.zeros(0), y=np.zeros(0),
-                                                     mass=np.zeros(0)))
+    write_columns(
+        folder / "empty.npz", point_columns(id=np.zeros(0, int), x=np.zeros(0), y=np.zeros(0), mass=np.zeros(0))
+    )
+    write_columns(
+        folder / "empty.nc", point_columns(id=np.zeros(0, int), x=np.zeros(0), y=np.zeros(0), mass=np.zeros(0))
+    )
     return {"csv": "empty.csv", "npz": "empty.npz", "nc": "empty.nc"}
 
 
@@ -708,11 +863,14 @@ def test_an_empty_points_table_is_an_error_alone_or_among_other_points(ext, tmp_
     file (declaring none is leaving the item out)."""
     name = empty_tables(tmp_path)[ext]
     alone = f"name: e\npoints:\n  - {{table: {name}}}\nsolver: {{step: 0.01, end_time: 0.1}}\n"
-    message = (f"{name}: the table has no rows: a table item stands for one point per row (to declare none, "
-               "leave the item out)")
-    for text, line in ((alone, f"points[0] (line 3): {message}"),
-                       (BAD_YAML.format(points=name, springs="springs.csv", rest=""),
-                        f"points[1] (line 5): {message}")):
+    message = (
+        f"{name}: the table has no rows: a table item stands for one point per row (to declare none, "
+        "leave the item out)"
+    )
+    for text, line in (
+        (alone, f"points[0] (line 3): {message}"),
+        (BAD_YAML.format(points=name, springs="springs.csv", rest=""), f"points[1] (line 5): {message}"),
+    ):
         (tmp_path / "springs.csv").write_text("point1,point2\nyaml,yaml2\n")
         (tmp_path / "s.yaml").write_text(text)
         for command in (["validate", "s.yaml"], ["run", "s.yaml", "-o", "out.nc"]):
@@ -728,15 +886,20 @@ def test_empty_spring_tables_and_files_without_columns_are_errors(tmp_path):
     np.savez(tmp_path / "nothing.npz")
     assert problems(tmp_path, springs="point1,point2\n") == [
         "springs[0] (line 7): springs.csv: the table has no rows: a table item stands for one spring per row "
-        "(to declare none, leave the item out)"]
+        "(to declare none, leave the item out)"
+    ]
     with pytest.raises(ScenarioError) as info:
         load_text(BAD_YAML.format(points="nothing.npz", springs="springs.csv", rest=""), folder=tmp_path)
-    assert str(info.value.problems[0]) == ("points[1] (line 5): nothing.npz: the file holds no columns (required: "
-                                           "id, x, y, mass)")
+    assert str(info.value.problems[0]) == (
+        "points[1] (line 5): nothing.npz: the file holds no columns (required: id, x, y, mass)"
+    )
 
 
-@pytest.mark.parametrize("ids", [["a\ud800", "b"], ["a\x00b", "b"], ["a\x07", "b"], [b"a\xff", b"b"]],
-                         ids=["surrogate", "nul", "control", "not_utf8"])
+@pytest.mark.parametrize(
+    "ids",
+    [["a\ud800", "b"], ["a\x00b", "b"], ["a\x07", "b"], [b"a\xff", b"b"]],
+    ids=["surrogate", "nul", "control", "not_utf8"],
+)
 def test_table_ids_with_characters_text_may_not_hold_are_errors(tmp_path, ids):
     """A lone surrogate in an npz id column ran until the writer's UTF-8 encoding failed
     with a traceback (exit 0, no output); NUL and control characters are refused in YAML

@@ -20,6 +20,7 @@ depends on how the clamped end and the tip mass are modelled; docs/verification.
 
 Slow refinements (one more halving of N or h) are marked `slow`.
 """
+
 from __future__ import annotations
 
 import math
@@ -36,8 +37,11 @@ SCHEMA_LINE = "# yaml-language-server: $schema=../../schemas/scenario.schema.jso
 
 
 def simulate(source: str | Path, overrides=()):
-    loaded = fydik.load_file(source, list(overrides)) if isinstance(source, Path) \
+    loaded = (
+        fydik.load_file(source, list(overrides))
+        if isinstance(source, Path)
         else fydik.load_text(source, list(overrides))
+    )
     return fydik.simulate(loaded)
 
 
@@ -64,6 +68,7 @@ def number(value: float) -> str:
 # References
 # =====================================================================================
 
+
 def elliptic_k(k: float) -> float:
     """Complete elliptic integral of the first kind K(k) = pi / (2 AGM(1, sqrt(1 - k^2)))."""
     a, b = 1.0, math.sqrt(1.0 - k * k)
@@ -80,8 +85,10 @@ def gauss_legendre(a: float, b: float, n: int = 64):
 def beam_roots(count: int) -> list[float]:
     """beta_n L of the clamped-free Euler-Bernoulli beam: roots of cos x cosh x + 1 = 0,
     by bisection (one root in each interval ((n - 1/2) pi - 1/2, (n - 1/2) pi + 1/2))."""
+
     def f(x):
         return math.cos(x) * math.cosh(x) + 1.0
+
     roots = []
     for n in range(1, count + 1):
         a, b = (n - 0.5) * math.pi - 0.5, (n - 0.5) * math.pi + 0.5
@@ -108,8 +115,7 @@ def elastica_tip(load_parameter: float, axial_stiffness: float = math.inf, steps
     def rhs(u):
         phi, kappa = u[0], u[1]
         stretch = 1.0 + alpha * math.sin(phi) * inv_ea
-        return np.array([kappa, -alpha * stretch * math.cos(phi), stretch * math.cos(phi),
-                         -stretch * math.sin(phi)])
+        return np.array([kappa, -alpha * stretch * math.cos(phi), stretch * math.cos(phi), -stretch * math.sin(phi)])
 
     def shoot(kappa0):
         u, h = np.array([0.0, kappa0, 0.0, 0.0]), 1.0 / steps
@@ -154,8 +160,15 @@ TIP_MASSES = {"half": [], "full": ["parameters.tip_mass=m"]}
 TIP_MASS_FACTOR = {"half": 0.5, "full": 1.0}
 
 
-def chain_matrices(N: int, support: str, clamp: str = "half_segment_joint", tip_mass: str = "half",
-                   EI: float = 1.0, L: float = 1.0, mu: float = 1.0):
+def chain_matrices(
+    N: int,
+    support: str,
+    clamp: str = "half_segment_joint",
+    tip_mass: str = "half",
+    EI: float = 1.0,
+    L: float = 1.0,
+    mu: float = 1.0,
+):
     """Linearised lateral stiffness K (from the joints), geometric matrix G (per unit axial
     compression P in every link) and lumped mass M of the chain about its straight state,
     over the lateral displacements of the free points; returns K, G, M and the free points.
@@ -206,8 +219,9 @@ def generalized_eigen(A: np.ndarray, B: np.ndarray):
     return values, Ci.T @ vectors
 
 
-def chain_critical_load_closed_form(N: int, support: str, clamp: str = "half_segment_joint",
-                                    EI: float = 1.0, L: float = 1.0) -> float:
+def chain_critical_load_closed_form(
+    N: int, support: str, clamp: str = "half_segment_joint", EI: float = 1.0, L: float = 1.0
+) -> float:
     """Critical loads of the chains (derivations in the scenario files). In the link angles
     the chain's stability matrix is (EI / l) tridiag(-1, 2, -1) with end rows fixed by the
     supports; its eigenvectors are sines, and P_cr = (4 EI / l^2) sin^2(theta):
@@ -215,17 +229,20 @@ def chain_critical_load_closed_form(N: int, support: str, clamp: str = "half_seg
       half_segment_joint: pi / (4 N) (the half of a pinned chain of 2N links);
       first_link_fixed: pi / (2 (2N - 1)) (full_joint with N - 1 links)."""
     l = L / N
-    theta = {"pinned": math.pi / (2 * N)} if support == "pinned" else {
-        "full_joint": math.pi / (2 * (2 * N + 1)),
-        "half_segment_joint": math.pi / (4 * N),
-        "first_link_fixed": math.pi / (2 * (2 * N - 1)),
-    }
+    theta = (
+        {"pinned": math.pi / (2 * N)}
+        if support == "pinned"
+        else {
+            "full_joint": math.pi / (2 * (2 * N + 1)),
+            "half_segment_joint": math.pi / (4 * N),
+            "first_link_fixed": math.pi / (2 * (2 * N - 1)),
+        }
+    )
     key = "pinned" if support == "pinned" else clamp
     return 4 * EI / l**2 * math.sin(theta[key]) ** 2
 
 
-def chain_tip_equilibrium(N: int, load_parameter: float, clamp: str, EA: float,
-                          EI: float = 1.0, L: float = 1.0):
+def chain_tip_equilibrium(N: int, load_parameter: float, clamp: str, EA: float, EI: float = 1.0, L: float = 1.0):
     """Exact static equilibrium of the discrete cantilever chain under a downward tip load
     P = load_parameter EI / L^2 (Newton's method, numerical Jacobian, load continuation).
 
@@ -272,8 +289,16 @@ def chain_tip_equilibrium(N: int, load_parameter: float, clamp: str, EA: float,
 # Scenario builders (the beam files are these at their N)
 # =====================================================================================
 
-def beam_elements(N: int, support: str, *, rest_length: str | None = None, tip_velocity: str | None = None,
-                  probe_at: int | None = None, clamp_extra: str = ", fixed: [x, y]") -> str:
+
+def beam_elements(
+    N: int,
+    support: str,
+    *,
+    rest_length: str | None = None,
+    tip_velocity: str | None = None,
+    probe_at: int | None = None,
+    clamp_extra: str = ", fixed: [x, y]",
+) -> str:
     """points, springs and rotational_springs of a beam of N segments along +x, x_j = j l.
 
     cantilever: 'clamp' at -l and p0 with clamp_extra (fixed by default), springs s0
@@ -305,8 +330,9 @@ def beam_elements(N: int, support: str, *, rest_length: str | None = None, tip_v
         joints.append(f"  - {{id: j{i}, springs: [s{i}, s{i + 1}], function: bending}}")
     if probe_at is not None:
         points.append(f"  - {{id: anchor, x: {probe_at} * l, y: -probe_length, mass: m, fixed: [x, y]}}")
-        springs.append(f"  - {{id: probe, points: [anchor, p{probe_at}], function: probe, "
-                       "rest_length: probe_length + probe_push}")
+        springs.append(
+            f"  - {{id: probe, points: [anchor, p{probe_at}], function: probe, rest_length: probe_length + probe_push}}"
+        )
     return "\n".join(["points:", *points, "springs:", *springs, "rotational_springs:", *joints]) + "\n"
 
 
@@ -343,84 +369,110 @@ def buckling_text(N: int, support: str) -> str:
     its tip (cantilever) or midspan (pinned) sideways (scenarios/verification/buckling_*.yaml)."""
     pinned = support == "pinned"
     name = "buckling_pinned" if pinned else "buckling_cantilever"
-    critical = ("4 * EI / l**2 * sin(pi / (2 * N))**2   # the chain's critical load (N)" if pinned
-                else "4 * EI / l**2 * sin(pi / (4 * N))**2   # the chain's critical load (N)")
-    probe_stiffness = "192 * EI / L**3   # 4 x the column's own lateral stiffness there" if pinned \
+    critical = (
+        "4 * EI / l**2 * sin(pi / (2 * N))**2   # the chain's critical load (N)"
+        if pinned
+        else "4 * EI / l**2 * sin(pi / (4 * N))**2   # the chain's critical load (N)"
+    )
+    probe_stiffness = (
+        "192 * EI / L**3   # 4 x the column's own lateral stiffness there"
+        if pinned
         else "12 * EI / L**3    # 4 x the column's own lateral stiffness there"
+    )
     omega_low = "18.0" if pinned else "5.3"
-    head = (f"name: {name}\n"
-            f"description: {'pinned-pinned' if pinned else 'cantilever'} column under an axial load, "
-            "probed sideways; buckles where the probe force vanishes\n"
-            "parameters:\n" + BEAM_PARAMETERS.format(N=N)
-            + ("" if pinned else CANTILEVER_PARAMETERS)
-            + f"  P: {critical}\n"
-            + f"  k_probe: {probe_stiffness}\n"
-            + "  probe_length: L / 2     # the probe spring's length (m)\n"
-            + "  probe_push: 1.0e-5 * L  # how far the probe pushes: its rest length minus its length (m)\n"
-            + f"  omega_low: {omega_low} * sqrt(EI / (mu * L**4))   # lowest frequency with the probe, near P_cr (rad/s)\n"
-            + "  c: 1.9 * omega_low      # damping: nearly critical for the lowest mode (1/s)\n"
-            + OMEGA_MAX.format(probe=" + k_probe / m")
-            + BEAM_FUNCTIONS.replace("  clamp_bending: {type: linear, k: clamp_factor * EI / l}\n",
-                                     "" if pinned else "  clamp_bending: {type: linear, k: clamp_factor * EI / l}\n")
-            + "  probe: {type: linear, k: k_probe}\n"
-            + "damping: {c: c}\n")
+    head = (
+        f"name: {name}\n"
+        f"description: {'pinned-pinned' if pinned else 'cantilever'} column under an axial load, "
+        "probed sideways; buckles where the probe force vanishes\n"
+        "parameters:\n"
+        + BEAM_PARAMETERS.format(N=N)
+        + ("" if pinned else CANTILEVER_PARAMETERS)
+        + f"  P: {critical}\n"
+        + f"  k_probe: {probe_stiffness}\n"
+        + "  probe_length: L / 2     # the probe spring's length (m)\n"
+        + "  probe_push: 1.0e-5 * L  # how far the probe pushes: its rest length minus its length (m)\n"
+        + f"  omega_low: {omega_low} * sqrt(EI / (mu * L**4))   # lowest frequency with the probe, near P_cr (rad/s)\n"
+        + "  c: 1.9 * omega_low      # damping: nearly critical for the lowest mode (1/s)\n"
+        + OMEGA_MAX.format(probe=" + k_probe / m")
+        + BEAM_FUNCTIONS.replace(
+            "  clamp_bending: {type: linear, k: clamp_factor * EI / l}\n",
+            "" if pinned else "  clamp_bending: {type: linear, k: clamp_factor * EI / l}\n",
+        )
+        + "  probe: {type: linear, k: k_probe}\n"
+        + "damping: {c: c}\n"
+    )
     body = beam_elements(N, support, rest_length="l * (1 + P / EA)", probe_at=N // 2 if pinned else N)
-    tail = (f"loads:\n  - {{point: p{N}, force: [-P, 0.0]}}\n"
-            "solver: {method: rk4, step: 2.5 / omega_max, end_time: 60 / c}\n"
-            f"output: {{path: {name}.nc, every: 20}}\n")
+    tail = (
+        f"loads:\n  - {{point: p{N}, force: [-P, 0.0]}}\n"
+        "solver: {method: rk4, step: 2.5 / omega_max, end_time: 60 / c}\n"
+        f"output: {{path: {name}.nc, every: 20}}\n"
+    )
     return head + body + tail
 
 
 def modes_text(N: int) -> str:
     """The free cantilever, struck at its tip (scenarios/verification/cantilever_modes.yaml)."""
-    return ("name: cantilever_modes\n"
-            "description: cantilever struck at its tip; its free vibration against beta_n L = 1.8751, 4.6941, 7.8548\n"
-            "parameters:\n" + BEAM_PARAMETERS.format(N=N) + CANTILEVER_PARAMETERS
-            + "  v0: 1.0e-4 * sqrt(EI / (mu * L**2))   # the tip's initial velocity (m/s): a linear vibration\n"
-            + "  T1: 2 * pi / (1.8751**2 * sqrt(EI / (mu * L**4)))   # first period of the beam (s)\n"
-            + OMEGA_MAX.format(probe="")
-            + BEAM_FUNCTIONS
-            + beam_elements(N, "cantilever", tip_velocity="v0")
-            + "solver: {method: rk4, step: 2.5 / omega_max, end_time: 3 * T1}\n"
-            + "output: {path: cantilever_modes.nc, every: 1, variables: [position, velocity, energy]}\n")
+    return (
+        "name: cantilever_modes\n"
+        "description: cantilever struck at its tip; its free vibration against beta_n L = 1.8751, 4.6941, 7.8548\n"
+        "parameters:\n"
+        + BEAM_PARAMETERS.format(N=N)
+        + CANTILEVER_PARAMETERS
+        + "  v0: 1.0e-4 * sqrt(EI / (mu * L**2))   # the tip's initial velocity (m/s): a linear vibration\n"
+        + "  T1: 2 * pi / (1.8751**2 * sqrt(EI / (mu * L**4)))   # first period of the beam (s)\n"
+        + OMEGA_MAX.format(probe="")
+        + BEAM_FUNCTIONS
+        + beam_elements(N, "cantilever", tip_velocity="v0")
+        + "solver: {method: rk4, step: 2.5 / omega_max, end_time: 3 * T1}\n"
+        + "output: {path: cantilever_modes.nc, every: 1, variables: [position, velocity, energy]}\n"
+    )
 
 
 def elastica_text(N: int) -> str:
     """The cantilever under a large tip load, relaxed by damping (cantilever_elastica.yaml)."""
-    return ("name: cantilever_elastica\n"
-            "description: large deflection of a cantilever under a tip load, by damped dynamic relaxation\n"
-            "parameters:\n" + BEAM_PARAMETERS.format(N=N) + CANTILEVER_PARAMETERS
-            + "  load_parameter: 2.0     # P L^2 / EI\n"
-            + "  P: load_parameter * EI / L**2   # tip load (N), downward\n"
-            + "  c: 5.0 * sqrt(EI / (mu * L**4))   # damping (1/s): below 2 omega_1 of every chain here\n"
-            + OMEGA_MAX.format(probe="")
-            + BEAM_FUNCTIONS + "damping: {c: c}\n"
-            + beam_elements(N, "cantilever")
-            + f"loads:\n  - {{point: p{N}, force: [0.0, -P], time: {{type: ramp, duration: 1.0}}}}\n"
-            + "solver: {method: rk4, step: 2.5 / omega_max, end_time: 14.0}\n"
-            + "output: {path: cantilever_elastica.nc, every: 50}\n")
+    return (
+        "name: cantilever_elastica\n"
+        "description: large deflection of a cantilever under a tip load, by damped dynamic relaxation\n"
+        "parameters:\n"
+        + BEAM_PARAMETERS.format(N=N)
+        + CANTILEVER_PARAMETERS
+        + "  load_parameter: 2.0     # P L^2 / EI\n"
+        + "  P: load_parameter * EI / L**2   # tip load (N), downward\n"
+        + "  c: 5.0 * sqrt(EI / (mu * L**4))   # damping (1/s): below 2 omega_1 of every chain here\n"
+        + OMEGA_MAX.format(probe="")
+        + BEAM_FUNCTIONS
+        + "damping: {c: c}\n"
+        + beam_elements(N, "cantilever")
+        + f"loads:\n  - {{point: p{N}, force: [0.0, -P], time: {{type: ramp, duration: 1.0}}}}\n"
+        + "solver: {method: rk4, step: 2.5 / omega_max, end_time: 14.0}\n"
+        + "output: {path: cantilever_elastica.nc, every: 50}\n"
+    )
 
 
 def energy_text(N: int = 6) -> str:
     """Nonlinear, damped, loaded, support-driven cantilever (energy_balance.yaml)."""
     clamp = ", fixed: [x], prescribed: {y: {type: harmonic, frequency: 1.1, amplitude: 0.05}}"
-    return ("name: energy_balance\n"
-            "description: a nonlinear, damped, loaded cantilever shaken at its clamp; the energy balance closes\n"
-            "parameters:\n" + BEAM_PARAMETERS.format(N=N) + CANTILEVER_PARAMETERS
-            + "  hardening: 10.0         # cubic term of the joints: M = k (phi + hardening phi^3)\n"
-            + "  step_fraction: 0.5      # the step as a fraction of 2.5 / omega_max (the test refines it)\n"
-            + OMEGA_MAX.format(probe="")
-            + "functions:\n"
-            + "  axial: {type: polynomial, coefficients: [0.0, EA / l, 0.0, 1.0e4 * EA / l**3]}\n"
-            + "  bending: {type: polynomial, coefficients: [0.0, EI / l, 0.0, hardening * EI / l]}\n"
-            + "  clamp_bending: {type: polynomial, coefficients: [0.0, clamp_factor * EI / l, 0.0, "
-              "hardening * clamp_factor * EI / l]}\n"
-            + "damping: {c: 0.5, c3: 2.0}\n"
-            + "gravity: [0.0, -9.81]\n"
-            + beam_elements(N, "cantilever", clamp_extra=clamp)
-            + f"loads:\n  - {{point: p{N}, force: [0.0, 1.0], time: {{type: harmonic, frequency: 0.7, amplitude: 2.0}}}}\n"
-            + "solver: {method: rk4, step: step_fraction * 2.5 / omega_max, end_time: 2.0}\n"
-            + "output: {path: energy_balance.nc, every: 4, variables: [position, velocity, rotation, energy]}\n")
+    return (
+        "name: energy_balance\n"
+        "description: a nonlinear, damped, loaded cantilever shaken at its clamp; the energy balance closes\n"
+        "parameters:\n"
+        + BEAM_PARAMETERS.format(N=N)
+        + CANTILEVER_PARAMETERS
+        + "  hardening: 10.0         # cubic term of the joints: M = k (phi + hardening phi^3)\n"
+        + "  step_fraction: 0.5      # the step as a fraction of 2.5 / omega_max (the test refines it)\n"
+        + OMEGA_MAX.format(probe="")
+        + "functions:\n"
+        + "  axial: {type: polynomial, coefficients: [0.0, EA / l, 0.0, 1.0e4 * EA / l**3]}\n"
+        + "  bending: {type: polynomial, coefficients: [0.0, EI / l, 0.0, hardening * EI / l]}\n"
+        + "  clamp_bending: {type: polynomial, coefficients: [0.0, clamp_factor * EI / l, 0.0, "
+        "hardening * clamp_factor * EI / l]}\n"
+        + "damping: {c: 0.5, c3: 2.0}\n"
+        + "gravity: [0.0, -9.81]\n"
+        + beam_elements(N, "cantilever", clamp_extra=clamp)
+        + f"loads:\n  - {{point: p{N}, force: [0.0, 1.0], time: {{type: harmonic, frequency: 0.7, amplitude: 2.0}}}}\n"
+        + "solver: {method: rk4, step: step_fraction * 2.5 / omega_max, end_time: 2.0}\n"
+        + "output: {path: energy_balance.nc, every: 4, variables: [position, velocity, rotation, energy]}\n"
+    )
 
 
 def chain_text(n: int = 8) -> str:
@@ -432,22 +484,24 @@ def chain_text(n: int = 8) -> str:
         points.append(f"  - {{id: m{j}, x: {j} * a, y: 0.0, mass: m{kick}}}")
     points.append(f"  - {{id: wall1, x: {n + 1} * a, y: 0.0, mass: m, fixed: [x, y]}}")
     springs = [f"  - {{points: [{ids[i]}, {ids[i + 1]}], function: spring, rest_length: a}}" for i in range(n + 1)]
-    return ("name: chain_modes\n"
-            "description: fixed-fixed chain of masses and springs; its normal modes against the dispersion relation\n"
-            "parameters:\n"
-            f"  n: {n}                    # moving masses (the lists below have m1 ... m{n})\n"
-            "  a: 0.1                  # spacing = rest length of the springs (m)\n"
-            "  m: 0.01                 # mass (kg)\n"
-            "  k: 1.0                  # spring stiffness (N/m)\n"
-            "  v0: 1.0e-3              # initial velocity of m1 (m/s): excites every mode\n"
-            "  omega_max: 2 * sqrt(k / m)   # top of the dispersion band (rad/s)\n"
-            "  omega_h: 0.4            # omega_max * h\n"
-            "  steps: 800              # the run is steps * h: a whole number of steps\n"
-            "functions:\n"
-            "  spring: {type: linear, k: k}\n"
-            "points:\n" + "\n".join(points) + "\nsprings:\n" + "\n".join(springs) + "\n"
-            "solver: {method: rk4, step: omega_h / omega_max, end_time: steps * omega_h / omega_max}\n"
-            "output: {path: chain_modes.nc, every: 1, variables: [position, velocity]}\n")
+    return (
+        "name: chain_modes\n"
+        "description: fixed-fixed chain of masses and springs; its normal modes against the dispersion relation\n"
+        "parameters:\n"
+        f"  n: {n}                    # moving masses (the lists below have m1 ... m{n})\n"
+        "  a: 0.1                  # spacing = rest length of the springs (m)\n"
+        "  m: 0.01                 # mass (kg)\n"
+        "  k: 1.0                  # spring stiffness (N/m)\n"
+        "  v0: 1.0e-3              # initial velocity of m1 (m/s): excites every mode\n"
+        "  omega_max: 2 * sqrt(k / m)   # top of the dispersion band (rad/s)\n"
+        "  omega_h: 0.4            # omega_max * h\n"
+        "  steps: 800              # the run is steps * h: a whole number of steps\n"
+        "functions:\n"
+        "  spring: {type: linear, k: k}\n"
+        "points:\n" + "\n".join(points) + "\nsprings:\n" + "\n".join(springs) + "\n"
+        "solver: {method: rk4, step: omega_h / omega_max, end_time: steps * omega_h / omega_max}\n"
+        "output: {path: chain_modes.nc, every: 1, variables: [position, velocity]}\n"
+    )
 
 
 BUILDERS = {
@@ -465,6 +519,7 @@ EXPECTED_FILES = {"damped_oscillator", "pendulum_period", *BUILDERS}
 # =====================================================================================
 # The files
 # =====================================================================================
+
 
 def test_every_case_has_its_file():
     assert EXPECTED_FILES <= {p.stem for p in FILES}
@@ -520,8 +575,15 @@ def test_oscillator_converges_to_the_exact_solution_at_the_method_order(method, 
     steps = [OSCILLATOR_STEP[method] / 2**i for i in range(3)]
     errors = []
     for h in steps:
-        ds = simulate(OSCILLATOR, [f"parameters.zeta={zeta}", f"solver.method={method}",
-                                   f"solver.step={h!r} * period", f"output.every={round(0.25 / h)}"])
+        ds = simulate(
+            OSCILLATOR,
+            [
+                f"parameters.zeta={zeta}",
+                f"solver.method={method}",
+                f"solver.step={h!r} * period",
+                f"output.every={round(0.25 / h)}",
+            ],
+        )
         t = ds.time.values
         u, v = oscillator_exact(t, zeta)
         assert t[-1] == pytest.approx(3.0)
@@ -575,8 +637,9 @@ def rod_compliance_coefficient(theta0: float = THETA0) -> float:
     theta = 2 * np.arcsin(kk * np.sin(psi))
     p0_squared = 2 * g / L * (np.cos(theta) - math.cos(theta0))
     radial = m * L * p0_squared + m * g * np.cos(theta)
-    p1_squared = (-(m * g * math.cos(theta0)) ** 2 / 2 - 2 * m * L * p0_squared * radial
-                  + radial**2 / 2) * 2 / (m * L**2)
+    p1_squared = (
+        (-((m * g * math.cos(theta0)) ** 2) / 2 - 2 * m * L * p0_squared * radial + radial**2 / 2) * 2 / (m * L**2)
+    )
     correction = float(np.sum(w * (-p1_squared / (2 * p0_squared)) / np.sqrt(1 - (kk * np.sin(psi)) ** 2)))
     return -math.cos(theta0) / 2 + correction / elliptic_k(kk) * L / (m * g)
 
@@ -620,6 +683,7 @@ def test_pendulum_period_converges_to_the_elliptic_integral_as_the_rod_stiffens(
 # 3. Euler buckling: pinned-pinned and clamped-free columns
 # =====================================================================================
 
+
 def probe_stiffness_ratio(ds, N: int, support: str) -> float:
     """-T / y: the column's own lateral stiffness at the probed point (N/m), from the probe
     spring's tension T (it pushes: T < 0 while the column resists) and the point's y."""
@@ -661,7 +725,8 @@ def test_chain_critical_loads_closed_form_equal_the_matrix_eigenvalues():
         for clamp in CLAMPS:
             K, G, _, _ = chain_matrices(N, "cantilever", clamp)
             assert generalized_eigen(K, G)[0][0] == pytest.approx(
-                chain_critical_load_closed_form(N, "cantilever", clamp), rel=1e-12)
+                chain_critical_load_closed_form(N, "cantilever", clamp), rel=1e-12
+            )
 
 
 @pytest.mark.parametrize("support", ["pinned", "cantilever"])
@@ -680,15 +745,27 @@ def test_buckling_file_at_the_chain_critical_load_carries_no_probe_force(support
     k_probe = 192.0 if support == "pinned" else 12.0
     assert abs(tension) < 1e-6 * k_probe * push
     assert ds.y.values[-1, point_index(ds, f"p{probed}")] == pytest.approx(push, rel=1e-6)
-    below = probe_stiffness_ratio(simulate(path, ["parameters.P=0.99 * 4 * EI / l**2 * sin(pi / (2 * N))**2"
-                                                  if support == "pinned" else
-                                                  "parameters.P=0.99 * 4 * EI / l**2 * sin(pi / (4 * N))**2"]),
-                                  N, support)
+    below = probe_stiffness_ratio(
+        simulate(
+            path,
+            [
+                "parameters.P=0.99 * 4 * EI / l**2 * sin(pi / (2 * N))**2"
+                if support == "pinned"
+                else "parameters.P=0.99 * 4 * EI / l**2 * sin(pi / (4 * N))**2"
+            ],
+        ),
+        N,
+        support,
+    )
     assert below > 0
 
 
-BUCKLING_CASES = [("pinned", "pinned"), ("cantilever", "full_joint"), ("cantilever", "half_segment_joint"),
-                  ("cantilever", "first_link_fixed")]
+BUCKLING_CASES = [
+    ("pinned", "pinned"),
+    ("cantilever", "full_joint"),
+    ("cantilever", "half_segment_joint"),
+    ("cantilever", "first_link_fixed"),
+]
 # order of P_cr,chain - P_cr in N (closed forms expanded: pinned 1 - pi^2 / (12 N^2);
 # full_joint (2N / (2N + 1))^2 ~ 1 - 1/N; half_segment_joint 1 - pi^2 / (48 N^2);
 # first_link_fixed (2N / (2N - 1))^2 ~ 1 + 1/N)
@@ -717,9 +794,9 @@ def buckling_convergence(support, clamp, sizes):
 def test_buckling_load_converges_at_the_order_of_the_support_model(support, clamp):
     errors = buckling_convergence(support, clamp, [4, 8, 16])
     if clamp == "half_segment_joint":  # the leading term of the expansion, -pi^2 / (48 N^2)
-        assert errors[-1] * 16**2 == pytest.approx(-math.pi**2 / 48, rel=0.01)
+        assert errors[-1] * 16**2 == pytest.approx(-(math.pi**2) / 48, rel=0.01)
     if support == "pinned":
-        assert errors[-1] * 16**2 == pytest.approx(-math.pi**2 / 12, rel=0.01)
+        assert errors[-1] * 16**2 == pytest.approx(-(math.pi**2) / 12, rel=0.01)
 
 
 @pytest.mark.slow
@@ -731,6 +808,7 @@ def test_buckling_load_converges_fine(support, clamp):
 # =====================================================================================
 # 4. Natural frequencies of a cantilever
 # =====================================================================================
+
 
 def zero_crossings(t, q, qdot):
     """Times where q changes sign, each refined by a Newton step from the nearer frame."""
@@ -773,8 +851,12 @@ def measured_frequencies(N: int, clamp: str, tip_mass: str, modes: int = 3):
 # 2 EI / l clamp joint with the half tip mass is second order in every mode (the full
 # joint with the half tip mass has exactly the frequencies of the 2 EI / l joint with the
 # full tip mass: a duality of the chain, see docs/verification.md)
-MODE_CASES = [("half_segment_joint", "half", 2), ("full_joint", "full", 1), ("half_segment_joint", "full", 1),
-              ("full_joint", "half", 1)]
+MODE_CASES = [
+    ("half_segment_joint", "half", 2),
+    ("full_joint", "full", 1),
+    ("half_segment_joint", "full", 1),
+    ("full_joint", "half", 1),
+]
 
 
 def modes_convergence(clamp, tip_mass, order, sizes):
@@ -901,6 +983,7 @@ def test_large_deflection_converges_fine(alpha, clamp):
 # 6. Normal modes of a 1D chain: the dispersion relation
 # =====================================================================================
 
+
 def rk4_growth(z):
     return 1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24
 
@@ -916,8 +999,8 @@ def chain_mode_frequencies(omega_h: float, n: int = 8):
     h = t[1] - t[0]
     assert np.allclose(np.diff(t), h, rtol=1e-9)  # whole steps only
     j = np.arange(1, n + 1)
-    u = ds.x.values[:, 1:n + 1] - a * j
-    v = ds.vx.values[:, 1:n + 1]
+    u = ds.x.values[:, 1 : n + 1] - a * j
+    v = ds.vx.values[:, 1 : n + 1]
     measured, exact = [], []
     for q in range(1, n + 1):
         shape = np.sin(q * j * math.pi / (n + 1))
@@ -940,7 +1023,7 @@ def test_chain_modes_follow_the_dispersion_relation():
         assert measured == pytest.approx(discrete, rel=1e-10)
         # the leading term of the phase error; the next, +(omega h)^6 / 336, is smaller by
         # 0.36 (omega h)^2; 1e-10 for the round-off, as above
-        leading = -(exact * h) ** 4 / 120
+        leading = -((exact * h) ** 4) / 120
         assert np.all(np.abs(measured / exact - 1 - leading) < 0.4 * (exact * h) ** 2 * np.abs(leading) + 1e-10)
         steps.append(h)
         errors.append(measured / exact - 1)
@@ -958,8 +1041,13 @@ ENERGY = VERIFICATION / "energy_balance.yaml"
 
 def balance_residual(ds) -> np.ndarray:
     """kinetic + elastic + dissipated - load work - support work, minus its value at t = 0."""
-    residual = (ds.kinetic_energy.values + ds.elastic_energy.values + ds.damping_dissipation.values
-                - ds.load_work.values - ds.support_work.values)
+    residual = (
+        ds.kinetic_energy.values
+        + ds.elastic_energy.values
+        + ds.damping_dissipation.values
+        - ds.load_work.values
+        - ds.support_work.values
+    )
     return residual - residual[0]
 
 
@@ -981,8 +1069,10 @@ def test_energy_balance_closes_at_the_method_order(method, order, base):
     fractions = [base / 2**i for i in range(3)]
     residuals = []
     for f in fractions:
-        ds = simulate(ENERGY, [f"solver.method={method}", f"parameters.step_fraction={f}",
-                               f"output.every={int(round(4 * base / f))}"])
+        ds = simulate(
+            ENERGY,
+            [f"solver.method={method}", f"parameters.step_fraction={f}", f"output.every={int(round(4 * base / f))}"],
+        )
         residuals.append(float(np.abs(balance_residual(ds)).max()))
     fitted = observed_order(fractions, residuals)
     assert order - 0.3 < fitted < order + 1.5, residuals

@@ -8,6 +8,7 @@ an artifacts folder (FYDIK_TEST_ARTIFACTS, else <tmp>/fydik-view-artifacts), pri
 the end. Waits are on events (the page's `window.fydik` state) with generous hang
 timeouts, never on the machine's speed.
 """
+
 from __future__ import annotations
 
 import base64
@@ -29,9 +30,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import collected_oscillator_sweep
 
 import fydik_cli as fydik
-from conftest import collected_oscillator_sweep
 
 pytest.importorskip("starlette")
 pytest.importorskip("uvicorn")
@@ -40,8 +41,16 @@ pytest.importorskip("matplotlib")
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 HANG = 120_000  # ms: a wait this long is a hang, not a slow machine
 CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 BROKEN = [12, 13, 31, 44]  # springs of the lattice that break in the fracture file
 
 
@@ -85,8 +94,13 @@ def results(tmp_path_factory):
     lattice = fydik.run(fydik.load_file(SCENARIOS / "lattice.yaml", ["solver.end_time=4"]), folder / "lattice.nc").path
     (folder / "held.yaml").write_text(SUPPORTED)
     held = fydik.run(fydik.load_file(folder / "held.yaml"), folder / "held.nc").path
-    return {"folder": folder, "lattice": lattice, "fracture": with_fracture(lattice, folder / "fracture.nc"),
-            "held": held, "held_yaml": folder / "held.yaml"}
+    return {
+        "folder": folder,
+        "lattice": lattice,
+        "fracture": with_fracture(lattice, folder / "fracture.nc"),
+        "held": held,
+        "held_yaml": folder / "held.yaml",
+    }
 
 
 def with_fracture(source: Path, target: Path) -> Path:
@@ -99,8 +113,11 @@ def with_fracture(source: Path, target: Path) -> Path:
     ds["spring_damage"] = (("time", "spring"), damage, {"units": "1"})
     ds["material_dissipation"] = (("time",), np.zeros(ds.sizes["time"]), {"units": "J"})
     ds["event_time"] = (("event",), 1.0 + 0.5 * np.arange(len(BROKEN)), {"units": "s"})
-    ds["event_kind"] = (("event",), np.full(len(BROKEN), 2, "i1"),
-                        {"flag_values": np.array([1, 2, 3], "i1"), "flag_meanings": "yield break unload"})
+    ds["event_kind"] = (
+        ("event",),
+        np.full(len(BROKEN), 2, "i1"),
+        {"flag_values": np.array([1, 2, 3], "i1"), "flag_meanings": "yield break unload"},
+    )
     ds["event_element_type"] = (("event",), np.zeros(len(BROKEN), "i1"))
     ds["event_element"] = (("event",), np.array(BROKEN, "i4"))
     ds.to_netcdf(target)
@@ -108,6 +125,7 @@ def with_fracture(source: Path, target: Path) -> Path:
 
 
 # --- what the file records of supports and loads ---------------------------------------
+
 
 def test_supports_and_loads_are_recorded_in_the_file(results):
     from fydik_cli.plot import supports
@@ -130,7 +148,9 @@ def test_files_without_the_support_variables_take_them_from_the_stored_scenario(
     from fydik_cli.view.scene import loads, support_points
 
     old = tmp_path / "old.nc"
-    xr.load_dataset(results["held"], decode_times=False).drop_vars(["point_support", "load_fx", "load_fy"]).to_netcdf(old)
+    xr.load_dataset(results["held"], decode_times=False).drop_vars(["point_support", "load_fx", "load_fy"]).to_netcdf(
+        old
+    )
     with fydik.open_result(old) as ds:
         assert support_points(ds) == {"fixed": [0], "partly fixed": [1, 4], "prescribed": [3]}
         assert loads(ds) == {"points": [2, 4], "fx": [1.0, 0.5], "fy": [-2.0, 0.0]}
@@ -157,7 +177,9 @@ def _compare_frame(ds, frame, points, point_data, cells, cell_data, rotational=T
     kinds = [c.type for c in cells]
     line = kinds.index("line")
     np.testing.assert_array_equal(cells[line].data, ds["spring_points"].values)
-    expected = {n for n in SPRING_ARRAYS if n in ds} | ({n for n in ROTATIONAL_ARRAYS if n in ds} if rotational else set())
+    expected = {n for n in SPRING_ARRAYS if n in ds} | (
+        {n for n in ROTATIONAL_ARRAYS if n in ds} if rotational else set()
+    )
     assert set(cell_data) == expected and {"spring_force", "spring_elongation"} <= expected
     for name in expected & set(SPRING_ARRAYS):
         np.testing.assert_array_equal(cell_data[name][line], ds[name].values[frame])
@@ -198,8 +220,10 @@ def test_export_xdmf_reads_back_as_the_netcdf_file(results, tmp_path):
     assert done.returncode == 0, done.stderr
     assert "holds the springs only" in done.stderr  # lines + vertices: meshio cannot write the mixed topology
     assert sorted(p.name for p in (tmp_path / "x").iterdir()) == ["lattice.h5", "lattice.xdmf"]
-    with fydik.open_result(results["lattice"]) as ds, \
-            meshio.xdmf.TimeSeriesReader(tmp_path / "x" / "lattice.xdmf") as reader:
+    with (
+        fydik.open_result(results["lattice"]) as ds,
+        meshio.xdmf.TimeSeriesReader(tmp_path / "x" / "lattice.xdmf") as reader,
+    ):
         points, cells = reader.read_points_cells()
         np.testing.assert_array_equal(points[:, :2], np.column_stack([ds.node_x, ds.node_y]))
         assert reader.num_steps == ds.sizes["time"]
@@ -222,13 +246,16 @@ def test_export_errors(results, tmp_path):
 
 # --- fydik view: bad input, --html -----------------------------------------------------
 
+
 def test_view_bad_input_exits_2(results, tmp_path):
     (tmp_path / "junk.nc").write_text("not netCDF")
-    for args, said in ((["view", tmp_path / "none.nc"], "no such file"),
-                       (["view", tmp_path / "junk.nc"], "not a readable netCDF file"),
-                       (["view", results["lattice"], "--case", "3"], "one run, not a collected sweep"),
-                       (["view", "--follow", tmp_path / "none.nc"], "cannot follow"),
-                       (["view", "--follow", results["lattice"], "--html", tmp_path / "a.html"], "does not go with")):
+    for args, said in (
+        (["view", tmp_path / "none.nc"], "no such file"),
+        (["view", tmp_path / "junk.nc"], "not a readable netCDF file"),
+        (["view", results["lattice"], "--case", "3"], "one run, not a collected sweep"),
+        (["view", "--follow", tmp_path / "none.nc"], "cannot follow"),
+        (["view", "--follow", results["lattice"], "--html", tmp_path / "a.html"], "does not go with"),
+    ):
         done = run_cli(*args, "--no-browser")
         assert done.returncode == 2, (args, done.stderr)
         assert said in done.stderr and "Traceback" not in done.stderr
@@ -256,9 +283,13 @@ def test_html_embeds_the_frames(results, tmp_path):
 
 def _points_only(path: Path, points: int, frames: int) -> Path:
     rng = np.random.default_rng(1)
-    xr.Dataset({"x": (("time", "point"), rng.random((frames, points))),
-                "y": (("time", "point"), rng.random((frames, points)))},
-               coords={"time": np.arange(frames, dtype=float)}).to_netcdf(path)
+    xr.Dataset(
+        {
+            "x": (("time", "point"), rng.random((frames, points))),
+            "y": (("time", "point"), rng.random((frames, points))),
+        },
+        coords={"time": np.arange(frames, dtype=float)},
+    ).to_netcdf(path)
     return path
 
 
@@ -281,11 +312,13 @@ def test_html_above_the_size_limit_is_subsampled_or_refused(tmp_path):
 
 # --- the server, by HTTP (follow mode) ---------------------------------------------------
 
+
 @contextmanager
 def viewer(*args, expect=130):
     """`fydik view ARGS --no-browser` in its own process: its URL; stopped by Ctrl-C (SIGINT)."""
-    proc = subprocess.Popen(fydik_cmd("view", *args, "--no-browser"), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        fydik_cmd("view", *args, "--no-browser"), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     try:
         url = _first_line(proc)
         assert url.startswith("http://127.0.0.1:"), proc.stderr.read()
@@ -394,6 +427,7 @@ def test_follow_waits_for_a_partial_file_not_yet_there(results, tmp_path):
 
 # --- in the browser ----------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def artifacts(request):
     folder = Path(os.environ.get("FYDIK_TEST_ARTIFACTS") or Path(tempfile.gettempdir()) / "fydik-view-artifacts")
@@ -409,15 +443,20 @@ def browser(tmp_path_factory):
     required = os.environ.get("FYDIK_REQUIRE_BROWSER") == "1"  # set by .ci/run once chromium is installed
     if CHROMIUM is None:
         (pytest.fail if required else pytest.skip)(
-            "BROWSER TESTS SKIPPED: no chromium on this machine (apt-get install chromium, as root; .ci/run installs it)")
+            "BROWSER TESTS SKIPPED: no chromium on this machine (apt-get install chromium, as root; .ci/run installs it)"  # noqa: E501
+        )
     try:
         import playwright.sync_api as playwright_api
     except ImportError:
         (pytest.fail if required else pytest.skip)("BROWSER TESTS SKIPPED: pip install playwright (in the test extra)")
     with playwright_api.sync_playwright() as p:
         context = p.chromium.launch_persistent_context(
-            str(tmp_path_factory.mktemp("chromium-profile")), executable_path=CHROMIUM, headless=True, args=ARGS,
-            viewport={"width": 1280, "height": 760})
+            str(tmp_path_factory.mktemp("chromium-profile")),
+            executable_path=CHROMIUM,
+            headless=True,
+            args=ARGS,
+            viewport={"width": 1280, "height": 760},
+        )
         context.set_default_timeout(HANG)
         yield context
         context.close()
@@ -465,30 +504,37 @@ def test_the_page_draws_springs_coloured_and_the_slider_changes_the_picture(brow
             pytest.skip(f"no {renderer} in this browser (fell back to {page.evaluate('fydik.renderer.kind')})")
         page.select_option("#color", "force")
         page.wait_for_function("fydik.color === 'force' && fydik.drawnFrame === 0")
-        page.evaluate("s => { const e = document.getElementById('slider'); e.value = s; e.dispatchEvent(new Event('input')); }",
-                      60)
+        page.evaluate(
+            "s => { const e = document.getElementById('slider'); e.value = s; e.dispatchEvent(new Event('input')); }",
+            60,
+        )
         page.wait_for_function("fydik.drawnFrame === 60")
         at_60 = canvas_pixels(page, artifacts, f"lattice-{renderer}-frame60")
         assert coloured(at_60).sum() > 500  # the springs, in red and blue
         # where the springs are: along the bottom spring 0-1 (a fixed support row, force ~0 there: any ink)
         spring = page.evaluate("""() => { const v = fydik, t = v.transform, xy = v.xy, r = devicePixelRatio;
               const [i, j] = [v.meta.springs.points[2 * 20], v.meta.springs.points[2 * 20 + 1]];
-              return [(t.ox + t.scale * (xy[2*i] + xy[2*j]) / 2) / r, (t.oy - t.scale * (xy[2*i+1] + xy[2*j+1]) / 2) / r]; }""")
+              return [(t.ox + t.scale * (xy[2*i] + xy[2*j]) / 2) / r, (t.oy - t.scale * (xy[2*i+1] + xy[2*j+1]) / 2) / r]; }""")  # noqa: E501
         x, y = int(round(spring[0])), int(round(spring[1]))
-        assert (at_60[y - 2:y + 3, x - 2:x + 3] < 230).any()  # ink where spring 20 is
-        page.evaluate("s => { const e = document.getElementById('slider'); e.value = s; e.dispatchEvent(new Event('input')); }",
-                      150)
+        assert (at_60[y - 2 : y + 3, x - 2 : x + 3] < 230).any()  # ink where spring 20 is
+        page.evaluate(
+            "s => { const e = document.getElementById('slider'); e.value = s; e.dispatchEvent(new Event('input')); }",
+            150,
+        )
         page.wait_for_function("fydik.drawnFrame === 150")
         at_150 = canvas_pixels(page, artifacts, f"lattice-{renderer}-frame150")
         assert (np.abs(at_150 - at_60).sum(axis=2) > 60).sum() > 200  # the picture moved and recoloured
 
 
 def _spring_on_screen(page, index: int):
-    return page.evaluate("""k => { const v = fydik, t = v.transform, xy = v.xy, r = devicePixelRatio;
+    return page.evaluate(
+        """k => { const v = fydik, t = v.transform, xy = v.xy, r = devicePixelRatio;
           const [i, j] = [v.meta.springs.points[2 * k], v.meta.springs.points[2 * k + 1]];
           const box = document.getElementById('overlay').getBoundingClientRect();
           return [box.left + (t.ox + t.scale * (0.6 * xy[2*i] + 0.4 * xy[2*j])) / r,
-                  box.top + (t.oy - t.scale * (0.6 * xy[2*i+1] + 0.4 * xy[2*j+1])) / r]; }""", index)
+                  box.top + (t.oy - t.scale * (0.6 * xy[2*i+1] + 0.4 * xy[2*j+1])) / r]; }""",
+        index,
+    )
 
 
 def test_hover_and_click_on_a_spring_show_its_id_and_history(browser, served, results, artifacts):
@@ -497,7 +543,9 @@ def test_hover_and_click_on_a_spring_show_its_id_and_history(browser, served, re
     assert force != 0
     with page_of(browser, served) as page:
         page.select_option("#color", "force")
-        page.evaluate("() => { const e = document.getElementById('slider'); e.value = 60; e.dispatchEvent(new Event('input')); }")
+        page.evaluate(
+            "() => { const e = document.getElementById('slider'); e.value = 60; e.dispatchEvent(new Event('input')); }"
+        )
         page.wait_for_function("fydik.color === 'force' && fydik.drawnFrame === 60 && 'spring_force' in fydik.values")
         x, y = _spring_on_screen(page, 31)  # a diagonal (0-6), broken at t = 1.5 s
         page.mouse.move(x, y)
@@ -521,10 +569,13 @@ def test_hover_and_click_on_a_spring_show_its_id_and_history(browser, served, re
 def test_break_events_are_marked_on_the_time_line_and_broken_springs_dashed_or_hidden(browser, served, artifacts):
     with page_of(browser, served) as page:
         marks = page.evaluate("""() => { const c = document.getElementById('marks'), d = c.getContext('2d')
-              .getImageData(0, 0, c.width, 1).data; let n = 0; for (let k = 0; k < d.length; k += 4) if (d[k] > 150 && d[k+1] < 80) n++;
+              .getImageData(0, 0, c.width, 1).data; let n = 0;
+              for (let k = 0; k < d.length; k += 4) if (d[k] > 150 && d[k+1] < 80) n++;
               return n; }""")
         assert marks >= len(BROKEN)  # a red tick per break
-        page.evaluate("() => { const e = document.getElementById('slider'); e.value = 200; e.dispatchEvent(new Event('input')); }")
+        page.evaluate(
+            "() => { const e = document.getElementById('slider'); e.value = 200; e.dispatchEvent(new Event('input')); }"
+        )
         page.wait_for_function("fydik.drawnFrame === 200")
         x, y = _spring_on_screen(page, 31)
         shot = artifacts / "lattice-broken-dashed.png"
@@ -555,9 +606,24 @@ def test_run_view_shows_the_running_simulation(browser, tmp_path, artifacts):
     scenario = SCENARIOS / "lattice.yaml"
     out = tmp_path / "long.nc"
     # long enough to be still running while looked at; stopped by Ctrl-C once seen
-    proc = subprocess.Popen(fydik_cmd("run", scenario, "-o", out, "--set", "solver.end_time=1e5", "--set",
-                                      "output.every=200", "--view", "--no-browser", "-q"),
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        fydik_cmd(
+            "run",
+            scenario,
+            "-o",
+            out,
+            "--set",
+            "solver.end_time=1e5",
+            "--set",
+            "output.every=200",
+            "--view",
+            "--no-browser",
+            "-q",
+        ),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         url = _first_line(proc)
         assert url.startswith("http://127.0.0.1:")
@@ -581,16 +647,21 @@ def test_html_page_draws_offline(browser, results, tmp_path, artifacts):
     target = tmp_path / "offline.html"
     assert run_cli("view", results["fracture"], "--html", target).returncode == 0
     with page_of(browser, target.as_uri()) as page:
-        page.evaluate("() => { const e = document.getElementById('slider'); e.value = 120; e.dispatchEvent(new Event('input')); }")
+        page.evaluate(
+            "() => { const e = document.getElementById('slider'); e.value = 120; e.dispatchEvent(new Event('input')); }"
+        )
         page.wait_for_function("fydik.drawnFrame === 120")
-        assert coloured(canvas_pixels(page, artifacts, "html-frame120")).sum() > 200 or \
-            page.evaluate("fydik.color") == "damage"
+        assert (
+            coloured(canvas_pixels(page, artifacts, "html-frame120")).sum() > 200
+            or page.evaluate("fydik.color") == "damage"
+        )
         x, y = _spring_on_screen(page, 31)
         page.mouse.click(x, y)
         page.wait_for_function("document.querySelector('#history-chart .u-wrap') !== null")
 
 
 # --- a collected sweep -----------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):

@@ -5,6 +5,7 @@ leave a stale compiled caller in another. We therefore point numba at a cache fo
 named after a hash of all engine sources (inside NUMBA_CACHE_DIR if the user set it, else
 in the user's cache folder), set before numba is first imported.
 """
+
 from __future__ import annotations
 
 import hashlib

@@ -20,6 +20,7 @@ accepted state, not an interpolant. The shortening does not shrink the next step
 
 `control` carries the controller between calls: see the C_* indices.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,8 +28,8 @@ import math
 import numpy as np
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK, STEP_TOO_SMALL
-from .history import commit, events_full
 from .guard import guard_tick
+from .history import commit, events_full
 from .jit import kernel
 from .rhs import evaluate
 from .stepper import all_finite, record
@@ -40,9 +41,36 @@ N_CONTROL = 6
 
 
 @kernel
-def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, guard, error_weight, first_step,
-                     n_steps, step, end_time, total_steps, every, rtol, atol, frame_time, frame_state,
-                     frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
+def adaptive_advance(
+    sc,
+    a,
+    b,
+    e,
+    c,
+    state,
+    committed,
+    work,
+    stages,
+    control,
+    guard,
+    error_weight,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    rtol,
+    atol,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """Integrate from the time of nominal step `first_step` to that of first_step + n_steps,
     recording a frame at every `every`-th nominal step time and at the end of the run.
 
@@ -114,7 +142,7 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
                 commit(sc, committed, angles, t)  # history of y_new, from the FSAL evaluation
                 control[C_TIME] = t
                 control[C_ACCEPTED] += 1.0
-                fac = FAC_MAX if err == 0.0 else min(FAC_MAX, max(FAC_MIN, SAFETY * err ** -0.2))
+                fac = FAC_MAX if err == 0.0 else min(FAC_MAX, max(FAC_MIN, SAFETY * err**-0.2))
                 if rejected:
                     fac = min(fac, 1.0)
                 proposal = hh * fac
@@ -133,7 +161,7 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
                 if status != OK or not math.isfinite(err):
                     fac = FAC_MIN
                 else:
-                    fac = max(FAC_MIN, SAFETY * err ** -0.2)
+                    fac = max(FAC_MIN, SAFETY * err**-0.2)
                 h = hh * fac
                 rejected = True
                 if h < floor:
@@ -144,8 +172,20 @@ def adaptive_advance(sc, a, b, e, c, state, committed, work, stages, control, gu
         covered = j
         if index % every == 0 or index == total_steps:
             frame_time[frames] = t
-            record(sc, state, committed, angles, frames, frame_state, frame_spring_force,
-                   frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy)
+            record(
+                sc,
+                state,
+                committed,
+                angles,
+                frames,
+                frame_state,
+                frame_spring_force,
+                frame_spring_elongation,
+                frame_moment,
+                frame_rotation,
+                frame_history,
+                frame_energy,
+            )
             frames += 1
             if events_full(sc) and j < n_steps:  # the runner drains the events (at a frame time)
                 control[C_STEP] = h

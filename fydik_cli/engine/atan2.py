@@ -5,6 +5,7 @@ spring here, most of a bend's cost); this one is Cephes' atan (range reduction t
 |t| <= tan(π/8) and a rational approximation, within 2 ulp of libm over the whole
 plane) written with selects instead of branches: about 2 ns per angle in a loop.
 """
+
 from __future__ import annotations
 
 import math
@@ -13,10 +14,20 @@ from numba import njit
 
 TAN_3PI_8 = 2.41421356237309504880
 MOREBITS = 6.123233995736765886130e-17  # π/2 − its double, the extra bits of the base angles
-P0, P1, P2, P3, P4 = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
-                      -1.228866684490136173410e2, -6.485021904942025371773e1)
-Q0, Q1, Q2, Q3, Q4 = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
-                      4.853903996359136964868e2, 1.945506571482613964425e2)
+P0, P1, P2, P3, P4 = (
+    -8.750608600031904122785e-1,
+    -1.615753718733365076637e1,
+    -7.500855792314704667340e1,
+    -1.228866684490136173410e2,
+    -6.485021904942025371773e1,
+)
+Q0, Q1, Q2, Q3, Q4 = (
+    2.485846490142306297962e1,
+    1.650270098316988542046e2,
+    4.328810604912902668951e2,
+    4.853903996359136964868e2,
+    1.945506571482613964425e2,
+)
 HALF_PI = 0.5 * math.pi
 QUARTER_PI = 0.25 * math.pi
 

@@ -17,6 +17,7 @@ starting at its offset, in the order its model's `pool_values()` gives them
   T_HARMONIC        [omega, amplitude, phase, offset]
   T_TABLE           [n, t0 … t(n-1), v0 … v(n-1)]
 """
+
 LINEAR, ASYMMETRIC_LINEAR, POLYNOMIAL, TABLE, TENSION_ONLY, COMPRESSION_ONLY = 0, 1, 2, 3, 4, 5
 # laws with history (engine/history.py): codes from HISTORY on
 HISTORY = 10
@@ -25,9 +26,17 @@ N_SLOTS = 4  # history slots per element: [s0, s1, active, broken]
 T_CONSTANT, T_RAMP, T_HARMONIC, T_TABLE = 0, 1, 2, 3
 NO_TIME_FUNCTION = -1  # f(t) = 0: a fixed value
 
-LAW_CODES = {"linear": LINEAR, "asymmetric_linear": ASYMMETRIC_LINEAR, "polynomial": POLYNOMIAL, "table": TABLE,
-             "tension_only": TENSION_ONLY, "compression_only": COMPRESSION_ONLY, "brittle": BRITTLE,
-             "softening": SOFTENING, "plastic": PLASTIC}
+LAW_CODES = {
+    "linear": LINEAR,
+    "asymmetric_linear": ASYMMETRIC_LINEAR,
+    "polynomial": POLYNOMIAL,
+    "table": TABLE,
+    "tension_only": TENSION_ONLY,
+    "compression_only": COMPRESSION_ONLY,
+    "brittle": BRITTLE,
+    "softening": SOFTENING,
+    "plastic": PLASTIC,
+}
 """The code of each force law, by its model's `type` (the compiler's only table of laws)."""
 TIME_FUNCTION_CODES = {"constant": T_CONSTANT, "ramp": T_RAMP, "harmonic": T_HARMONIC, "table": T_TABLE}
 """The code of each time function, by its model's `type`."""
@@ -37,8 +46,14 @@ AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK = 0, 1, 2
 N_AUX = 3
 
 # Energies recorded per frame, in this order.
-ENERGIES = ("kinetic_energy", "elastic_energy", "damping_dissipation", "load_work", "support_work",
-            "material_dissipation")
+ENERGIES = (
+    "kinetic_energy",
+    "elastic_energy",
+    "damping_dissipation",
+    "load_work",
+    "support_work",
+    "material_dissipation",
+)
 
 # Kernel status codes.
 OK, NON_FINITE, DEGENERATE_SPRING = 0, 1, 2

@@ -26,6 +26,7 @@ energy grows too.
 The guard array (float64) holds the settings and the running values, so that block
 boundaries of the runner never change when the check happens.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -82,9 +83,31 @@ def guard_tick(sc, state, guard, steps):
 
 
 @kernel
-def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time,
-                    total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                    frame_moment, frame_rotation, frame_history, frame_energy):
+def guarded_advance(
+    sc,
+    a,
+    b,
+    c,
+    state,
+    committed,
+    work,
+    stages,
+    guard,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """`advance` (the explicit Runge–Kutta loop) in chunks that end where the energy check
     is due; same arguments and results, plus the guard array."""
     taken = 0
@@ -92,10 +115,29 @@ def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_st
     while taken < n_steps:
         chunk = min(n_steps - taken, max(1, int(guard[G_INTERVAL] - guard[G_COUNTER])))
         status, done, recorded, element = advance(
-            sc, a, b, c, state, committed, work, stages, first_step + taken, chunk, step, end_time, total_steps,
-            every, frame_time[frames:], frame_state[frames:], frame_spring_force[frames:],
-            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:], frame_history[frames:],
-            frame_energy[frames:])
+            sc,
+            a,
+            b,
+            c,
+            state,
+            committed,
+            work,
+            stages,
+            first_step + taken,
+            chunk,
+            step,
+            end_time,
+            total_steps,
+            every,
+            frame_time[frames:],
+            frame_state[frames:],
+            frame_spring_force[frames:],
+            frame_spring_elongation[frames:],
+            frame_moment[frames:],
+            frame_rotation[frames:],
+            frame_history[frames:],
+            frame_energy[frames:],
+        )
         taken += done
         frames += recorded
         if status != OK:

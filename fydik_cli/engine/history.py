@@ -24,6 +24,7 @@ brittle k·l²/2 at the limit l it broke at; softening the work along the envelo
 kappa minus what the damaged secant stores, ∫₀^κ F_env du − F_env(κ)·κ/2 (the fracture
 energy once broken); plastic the plastic work F_y·α + H·α²/2.
 """
+
 from __future__ import annotations
 
 import math
@@ -184,9 +185,13 @@ def commit(sc, committed, angles, t):
     for r in range(angles.size):  # (a loop: slice assignment may allocate a copy)
         committed[r] = angles[r]
     if sc.spring_history.shape[0] > 0:
-        commit_elements(sc.spring_history, sc.hist_spring, sc.hist_counts, np.int64(0), np.int64(SPRING_ELEMENT), t, sc.events)
+        commit_elements(
+            sc.spring_history, sc.hist_spring, sc.hist_counts, np.int64(0), np.int64(SPRING_ELEMENT), t, sc.events
+        )
     if sc.rot_history.shape[0] > 0:
-        commit_elements(sc.rot_history, sc.hist_rot, sc.hist_counts, np.int64(1), np.int64(ROTATIONAL_ELEMENT), t, sc.events)
+        commit_elements(
+            sc.rot_history, sc.hist_rot, sc.hist_counts, np.int64(1), np.int64(ROTATIONAL_ELEMENT), t, sc.events
+        )
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -11,6 +11,7 @@ a kernel inherits the options it does not set itself, `_nrt` among them, and num
 one compiled version per signature (the first caller's options win); so the parallel
 engine's loops (parallel.py), whose thread launch allocates, keep numba's default.
 """
+
 from __future__ import annotations
 
 from numba import njit

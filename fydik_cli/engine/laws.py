@@ -7,14 +7,29 @@ engine/history.py, but have their `law_slope` here. Each time function has a bra
 state (tests/test_law_slope.py catches a law without an example first). How to add a
 law: docs/architecture.md.
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-from .codes import (ASYMMETRIC_LINEAR, BRITTLE, COMPRESSION_ONLY, LINEAR, NO_TIME_FUNCTION, PLASTIC, POLYNOMIAL,
-                    SOFTENING, T_CONSTANT, T_HARMONIC, T_RAMP, T_TABLE, TABLE, TENSION_ONLY)
+from .codes import (
+    ASYMMETRIC_LINEAR,
+    BRITTLE,
+    COMPRESSION_ONLY,
+    LINEAR,
+    NO_TIME_FUNCTION,
+    PLASTIC,
+    POLYNOMIAL,
+    SOFTENING,
+    T_CONSTANT,
+    T_HARMONIC,
+    T_RAMP,
+    T_TABLE,
+    TABLE,
+    TENSION_ONLY,
+)
 from .jit import inlined, internal, kernel
 
 

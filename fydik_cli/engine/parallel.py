@@ -6,17 +6,29 @@ contiguous parts as there are force buffers; part c adds its forces into buffer 
 buffers in a fixed order. A run is reproducible for a given number of parts and agrees
 with the serial engine to round-off.
 """
+
 from __future__ import annotations
 
 import numpy as np
 from numba import njit, prange
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
-from .history import commit, events_full
 from .guard import G_COUNTER, G_INTERVAL, guard_tick
-from .rhs import (accelerations, add_bend_forces, add_history_bend_forces, add_history_spring_forces,
-                  add_linear_bend_forces, add_linear_spring_forces, add_point_forces, add_spring_forces, energy_rates,
-                  impose, part, prescribed_derivatives)
+from .history import commit, events_full
+from .rhs import (
+    accelerations,
+    add_bend_forces,
+    add_history_bend_forces,
+    add_history_spring_forces,
+    add_linear_bend_forces,
+    add_linear_spring_forces,
+    add_point_forces,
+    add_spring_forces,
+    energy_rates,
+    impose,
+    part,
+    prescribed_derivatives,
+)
 from .stepper import combine_range, conclude_step
 
 
@@ -30,7 +42,7 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
     derivatives. Only the impose and the few listed and prescribed points are serial."""
     n = sc.mass.size
     buffer_x, buffer_y = sc.buffer_x, sc.buffer_y
-    x, y = state[0:n], state[n:2 * n]
+    x, y = state[0:n], state[n : 2 * n]
     impose(sc, t, state)
     parts = buffer_x.shape[0]
     status = np.zeros(parts, dtype=np.int64)
@@ -44,9 +56,11 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
         for i in range(lo, hi):
             fx[i] = 0.0
             fy[i] = 0.0
-        status[c] = max(add_linear_spring_forces(sc, x, y, bx, by, c, parts),
-                        add_spring_forces(sc, x, y, bx, by, c, parts),
-                        add_history_spring_forces(sc, x, y, bx, by, c, parts))
+        status[c] = max(
+            add_linear_spring_forces(sc, x, y, bx, by, c, parts),
+            add_spring_forces(sc, x, y, bx, by, c, parts),
+            add_history_spring_forces(sc, x, y, bx, by, c, parts),
+        )
         add_linear_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_history_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
@@ -81,9 +95,30 @@ def combine_parallel(state, stages, weights, h, out, parts):
 
 
 @njit(cache=True, error_model="numpy")  # not `kernel`: a caller's _nrt=False reaches its callees
-def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
-                     total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                     frame_moment, frame_rotation, frame_history, frame_energy):
+def advance_parallel(
+    sc,
+    a,
+    b,
+    c,
+    state,
+    committed,
+    work,
+    stages,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """stepper.advance with the parallel right-hand side (numba compiles a parallel
     region only where it is asked for, so the serial engine does not pay its compile
     time). Take up to n_steps steps from global step `first_step`; record a frame after every
@@ -107,9 +142,25 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
         if status != OK:
             return DEGENERATE_SPRING, m, frames, status - 1
         combine_parallel(state, stages, b, h, state, sc.buffer_x.shape[0])
-        finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
-                                       frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_history, frame_energy)
+        finite, frames = conclude_step(
+            sc,
+            state,
+            committed,
+            angles,
+            t + h,
+            index + 1,
+            total_steps,
+            every,
+            frames,
+            frame_time,
+            frame_state,
+            frame_spring_force,
+            frame_spring_elongation,
+            frame_moment,
+            frame_rotation,
+            frame_history,
+            frame_energy,
+        )
         if not finite:
             return NON_FINITE, m + 1, frames, -1
         if events_full(sc):
@@ -118,19 +169,60 @@ def advance_parallel(sc, a, b, c, state, committed, work, stages, first_step, n_
 
 
 @njit(cache=True, error_model="numpy")
-def guarded_advance_parallel(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step,
-                             end_time, total_steps, every, frame_time, frame_state, frame_spring_force,
-                             frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
+def guarded_advance_parallel(
+    sc,
+    a,
+    b,
+    c,
+    state,
+    committed,
+    work,
+    stages,
+    guard,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """guard.guarded_advance over advance_parallel (the blow-up check between chunks)."""
     taken = 0
     frames = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     while taken < n_steps:
         chunk = min(n_steps - taken, max(1, int(guard[G_INTERVAL] - guard[G_COUNTER])))
         status, done, recorded, element = advance_parallel(
-            sc, a, b, c, state, committed, work, stages, first_step + taken, chunk, step, end_time, total_steps,
-            every, frame_time[frames:], frame_state[frames:], frame_spring_force[frames:],
-            frame_spring_elongation[frames:], frame_moment[frames:], frame_rotation[frames:], frame_history[frames:],
-            frame_energy[frames:])
+            sc,
+            a,
+            b,
+            c,
+            state,
+            committed,
+            work,
+            stages,
+            first_step + taken,
+            chunk,
+            step,
+            end_time,
+            total_steps,
+            every,
+            frame_time[frames:],
+            frame_state[frames:],
+            frame_spring_force[frames:],
+            frame_spring_elongation[frames:],
+            frame_moment[frames:],
+            frame_rotation[frames:],
+            frame_history[frames:],
+            frame_energy[frames:],
+        )
         taken += done
         frames += recorded
         if status != OK:

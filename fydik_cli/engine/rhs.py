@@ -4,6 +4,7 @@ State layout: x[0:n], y[n:2n], vx[2n:3n], vy[3n:4n], then N_AUX energy integrals
 (dissipated by damping, work of loads, work of supports), integrated with the motion
 so that the energy balance closes to the method's own order.
 """
+
 from __future__ import annotations
 
 import math
@@ -11,8 +12,8 @@ import math
 import numpy as np
 from numba import njit
 
-from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
 from .atan2 import atan2
+from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .jit import internal, kernel
 from .laws import law_energy, law_value, time_value
@@ -90,6 +91,7 @@ def add_damping(sc, vx, vy, fx, fy):
 # copies of their data (compile.py): a law dispatch in the loop costs 2–4x their time.
 # Each loop does part c of `parts` of its list (the serial engine: part 0 of 1), so the
 # parallel engine runs the same code on its chunks.
+
 
 @njit(cache=True, error_model="numpy", inline="always")
 def part(count, c, parts):
@@ -225,8 +227,14 @@ def add_history_spring_forces(sc, x, y, fx, fy, c=0, parts=1):
         dx, dy = x[j] - x[i], y[j] - y[i]
         length2 = dx * dx + dy * dy
         length = math.sqrt(length2)
-        force, s0, s1, active, broken = response(sc.spring_law[s], sc.law_pool, sc.spring_start[s],
-                                                 length - sc.spring_rest[s], history[q, 0, S0], history[q, 0, S1])
+        force, s0, s1, active, broken = response(
+            sc.spring_law[s],
+            sc.law_pool,
+            sc.spring_start[s],
+            length - sc.spring_rest[s],
+            history[q, 0, S0],
+            history[q, 0, S1],
+        )
         if degenerate(length2, sc.degenerate_length2, force):
             status = 1 + s
         history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
@@ -246,8 +254,9 @@ def add_history_bend_forces(sc, x, y, committed, angles, fx, fy, c=0, parts=1):
         i, j, k = sc.rot_i[r], sc.rot_j[r], sc.rot_k[r]
         phi, ux, uy, wx, wy = bend(x, y, i, j, k, committed[r])
         angles[r] = phi
-        moment, s0, s1, active, broken = response(sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi - sc.rot_rest[r],
-                                                  history[q, 0, S0], history[q, 0, S1])
+        moment, s0, s1, active, broken = response(
+            sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi - sc.rot_rest[r], history[q, 0, S0], history[q, 0, S1]
+        )
         history[q, 1, S0], history[q, 1, S1], history[q, 1, ACTIVE], history[q, 1, BROKEN] = s0, s1, active, broken
         add_couples(i, j, k, moment, ux, uy, wx, wy, fx, fy)
 
@@ -261,7 +270,7 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
     `fx`, `fy` are workspace. Returns OK or 1 + index of a degenerate spring (codes.py).
     """
     n = sc.mass.size
-    x, y = state[0:n], state[n:2 * n]
+    x, y = state[0:n], state[n : 2 * n]
     load_power, dissipation = point_forces(sc, t, state, fx, fy)
     status = add_linear_spring_forces(sc, x, y, fx, fy)
     status = max(status, add_spring_forces(sc, x, y, fx, fy))
@@ -291,7 +300,7 @@ def add_point_forces(sc, t, state, fx, fy):
     """Add the forces that act on listed points (gravity and constant loads where they are
     non-zero, time-dependent loads, nonlinear damping); returns (load power, dissipated power)."""
     n = sc.mass.size
-    vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
+    vx, vy = state[2 * n : 3 * n], state[3 * n : 4 * n]
     load_power = 0.0
     forced, cfx, cfy = sc.forced_point, sc.forced_fx, sc.forced_fy
     for q in range(forced.size):
@@ -326,7 +335,7 @@ def accelerations(sc, state, deriv, fx, fy, lo, hi):
     damping when energies are written (a serial sum that costs as much as the damping;
     the work of loads and supports is always integrated: the blow-up guard needs it)."""
     n = sc.mass.size
-    vx, vy = state[2 * n:3 * n], state[3 * n:4 * n]
+    vx, vy = state[2 * n : 3 * n], state[3 * n : 4 * n]
     cm, inverse_mass = sc.linear_damp_cm, sc.inverse_mass
     dissipation = 0.0
     if cm.size == 0:
@@ -397,7 +406,7 @@ def measure(sc, state, committed, angles, spring_force, spring_elongation, momen
     """
     n = sc.mass.size
     ns, nr = sc.spring_i.size, sc.rot_i.size
-    x, y = state[0:n], state[n:2 * n]
+    x, y = state[0:n], state[n : 2 * n]
     want_energy = energy.size > 0
     want_history = history.size > 0
     want_springs = want_energy or want_history or spring_force.size > 0 or spring_elongation.size > 0
@@ -421,8 +430,17 @@ def measure(sc, state, committed, angles, spring_force, spring_elongation, momen
             s = sc.hist_spring[0, q]
             i, j = sc.spring_i[s], sc.spring_j[s]
             elongation = math.hypot(x[j] - x[i], y[j] - y[i]) - sc.spring_rest[s]
-            value, e, d = history_measure(sc.spring_law[s], sc.law_pool, sc.spring_start[s], elongation,
-                                          sc.spring_history[q, 0], history, s, ns, want_energy)
+            value, e, d = history_measure(
+                sc.spring_law[s],
+                sc.law_pool,
+                sc.spring_start[s],
+                elongation,
+                sc.spring_history[q, 0],
+                history,
+                s,
+                ns,
+                want_energy,
+            )
             if spring_force.size > 0:
                 spring_force[s] = value
             elastic += e
@@ -442,8 +460,17 @@ def measure(sc, state, committed, angles, spring_force, spring_elongation, momen
         for q in range(sc.rot_history.shape[0]):
             r = sc.hist_rot[0, q]
             phi = bend(x, y, sc.rot_i[r], sc.rot_j[r], sc.rot_k[r], committed[r])[0] - sc.rot_rest[r]
-            value, e, d = history_measure(sc.rot_law[r], sc.law_pool, sc.rot_start[r], phi, sc.rot_history[q, 0],
-                                          history, 2 * ns + r, nr, want_energy)
+            value, e, d = history_measure(
+                sc.rot_law[r],
+                sc.law_pool,
+                sc.rot_start[r],
+                phi,
+                sc.rot_history[q, 0],
+                history,
+                2 * ns + r,
+                nr,
+                want_energy,
+            )
             if moment.size > 0:
                 moment[r] = value
             elastic += e
@@ -473,5 +500,8 @@ def history_measure(kind, pool, start, x, committed, history, column, stride, wa
         history[column + stride] = s0 if kind == PLASTIC else 0.0
     if not want_energy:
         return force, 0.0, 0.0
-    return force, stored_energy(kind, pool, start, x, s0, s1, broken), dissipated_energy(kind, pool, start, s0, s1,
-                                                                                           broken)
+    return (
+        force,
+        stored_energy(kind, pool, start, x, s0, s1, broken),
+        dissipated_energy(kind, pool, start, s0, s1, broken),
+    )

@@ -2,39 +2,79 @@
 
 An absent element kind is a zero-length array: one compiled kernel serves every scene.
 """
+
 from collections import namedtuple
 
 SCENE_FIELDS = (
     # points (n)
-    "mass", "inverse_mass", "constant_fx", "constant_fy",
+    "mass",
+    "inverse_mass",
+    "constant_fx",
+    "constant_fy",
     # points with a non-zero constant force (gravity, constant loads) and that force
-    "forced_point", "forced_fx", "forced_fy",
+    "forced_point",
+    "forced_fx",
+    "forced_fy",
     # whether the dissipated energy is integrated (only when energies are written)
     "track_energy",
     # time-dependent loads (n_loads)
-    "load_point", "load_fx", "load_fy", "load_tf",
+    "load_point",
+    "load_fx",
+    "load_fy",
+    "load_tf",
     # time functions (n_tf) and their pool
-    "tf_kind", "tf_start", "tf_pool",
+    "tf_kind",
+    "tf_start",
+    "tf_pool",
     # damping: linear (c2 = c3 = 0) as c·m per point (n; 0 where none; size 0 when no point
     # has it), applied in the pass that computes accelerations; the others listed
     "linear_damp_cm",
-    "damp_point", "damp_c", "damp_c2", "damp_c3", "damp_per_component",
+    "damp_point",
+    "damp_c",
+    "damp_c2",
+    "damp_c3",
+    "damp_per_component",
     # prescribed state variables (n_prescribed): axis 0 = x, 1 = y; velocity 0 = position prescribed
-    "presc_point", "presc_axis", "presc_velocity", "presc_tf", "presc_base",
+    "presc_point",
+    "presc_axis",
+    "presc_velocity",
+    "presc_tf",
+    "presc_base",
     # springs (n_springs); laws of springs and rotational springs share law_pool
-    "spring_i", "spring_j", "spring_rest", "spring_law", "spring_start", "law_pool",
+    "spring_i",
+    "spring_j",
+    "spring_rest",
+    "spring_law",
+    "spring_start",
+    "law_pool",
     # (DEGENERATE_FRACTION x the shortest rest length)^2, a float: a spring carrying a force
     # whose squared length is not above it is degenerate (codes.py)
     "degenerate_length2",
     # the hot loops: linear springs as contiguous copies (their index in `linear_spring`),
     # the others by index
-    "linear_spring", "linear_spring_i", "linear_spring_j", "linear_spring_k", "linear_spring_rest",
+    "linear_spring",
+    "linear_spring_i",
+    "linear_spring_j",
+    "linear_spring_k",
+    "linear_spring_rest",
     "nonlinear_spring",
     # rotational springs (n_rot): points i, j (centre), k; the two springs (for reference);
     # rotation phi = angle(j->k) - angle(i->j), accumulated; dphi = phi - rest
-    "rot_i", "rot_j", "rot_k", "rot_spring1", "rot_spring2", "rot_rest", "rot_law", "rot_start",
+    "rot_i",
+    "rot_j",
+    "rot_k",
+    "rot_spring1",
+    "rot_spring2",
+    "rot_rest",
+    "rot_law",
+    "rot_start",
     # linear rotational springs (index, stiffness) and the others (index)
-    "linear_rot", "linear_rot_i", "linear_rot_j", "linear_rot_k_point", "linear_rot_k", "linear_rot_rest",
+    "linear_rot",
+    "linear_rot_i",
+    "linear_rot_j",
+    "linear_rot_k_point",
+    "linear_rot_k",
+    "linear_rot_rest",
     "nonlinear_rot",
     # workspace of the linear rotational springs' passes (3, n_linear_rot)
     "rot_scratch",
@@ -44,9 +84,15 @@ SCENE_FIELDS = (
     # *_history (n, 2, 4) = [committed, trial] slots; hist_counts = [live springs, live
     # rotational springs, events recorded]; events (capacity, 4) = [time, kind, element
     # type, element], drained by the runner after each block
-    "hist_spring", "hist_rot", "spring_history", "rot_history", "hist_counts", "events",
+    "hist_spring",
+    "hist_rot",
+    "spring_history",
+    "rot_history",
+    "hist_counts",
+    "events",
     # workspace of the parallel engine: one force buffer per thread (shape (1, 0) when serial)
-    "buffer_x", "buffer_y",
+    "buffer_x",
+    "buffer_y",
 )
 
 Scene = namedtuple("Scene", SCENE_FIELDS)

@@ -1,5 +1,6 @@
 """The compiled time loop: explicit Runge–Kutta steps given by a tableau, frames recorded
 in place, no Python call per step or stage."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,9 +13,30 @@ from .rhs import evaluate, impose, measure
 
 
 @inlined
-def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time,
-            total_steps, every, frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-            frame_moment, frame_rotation, frame_history, frame_energy):
+def advance(
+    sc,
+    a,
+    b,
+    c,
+    state,
+    committed,
+    work,
+    stages,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """Take up to n_steps steps from global step `first_step`; record a frame after every
     `every`-th step and after the last step of the run.
 
@@ -36,9 +58,25 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
         if status != OK:
             return DEGENERATE_SPRING, m, frames, status - 1
         combine(state, stages, b, h, state)
-        finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
-                                       frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_history, frame_energy)
+        finite, frames = conclude_step(
+            sc,
+            state,
+            committed,
+            angles,
+            t + h,
+            index + 1,
+            total_steps,
+            every,
+            frames,
+            frame_time,
+            frame_state,
+            frame_spring_force,
+            frame_spring_elongation,
+            frame_moment,
+            frame_rotation,
+            frame_history,
+            frame_energy,
+        )
         if not finite:
             return NON_FINITE, m + 1, frames, -1
         if events_full(sc):
@@ -47,8 +85,25 @@ def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, st
 
 
 @inlined
-def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame_time, frame_state,
-                  frame_spring_force, frame_spring_elongation, frame_moment, frame_rotation, frame_history, frame_energy):
+def conclude_step(
+    sc,
+    state,
+    committed,
+    angles,
+    t,
+    done,
+    total_steps,
+    every,
+    frames,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """After a step to time t (`done` steps in all): impose the prescribed values, check
     the state is finite, and record a frame when one is due. Returns (finite, frames)."""
     impose(sc, t, state)
@@ -56,8 +111,20 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
         return False, frames
     if done % every == 0 or done == total_steps:
         frame_time[frames] = t
-        record(sc, state, committed, angles, frames, frame_state, frame_spring_force, frame_spring_elongation,
-               frame_moment, frame_rotation, frame_history, frame_energy)
+        record(
+            sc,
+            state,
+            committed,
+            angles,
+            frames,
+            frame_state,
+            frame_spring_force,
+            frame_spring_elongation,
+            frame_moment,
+            frame_rotation,
+            frame_history,
+            frame_energy,
+        )
         frames += 1
     return True, frames
 
@@ -130,14 +197,36 @@ def all_finite(values):
 
 
 @inlined
-def record(sc, state, committed, angles, f, frame_state, frame_spring_force, frame_spring_elongation,
-           frame_moment, frame_rotation, frame_history, frame_energy):
+def record(
+    sc,
+    state,
+    committed,
+    angles,
+    f,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """Store frame f: the state (points only) and what `measure` computes."""
     n4 = frame_state.shape[1]
     for q in range(n4):
         frame_state[f, q] = state[q]
-    measure(sc, state, committed, angles, frame_spring_force[f], frame_spring_elongation[f],
-            frame_moment[f], frame_rotation[f], frame_history[f], frame_energy[f])
+    measure(
+        sc,
+        state,
+        committed,
+        angles,
+        frame_spring_force[f],
+        frame_spring_elongation[f],
+        frame_moment[f],
+        frame_rotation[f],
+        frame_history[f],
+        frame_energy[f],
+    )
 
 
 @kernel

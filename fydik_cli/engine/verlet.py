@@ -23,22 +23,42 @@ two evaluations, which is also of order 2.
 History: the evaluation at x_{n+1} is the first (and only) one at the accepted state, so
 the accumulated spring angles are committed right after it, once per step.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
-from .history import commit, events_full
 from .guard import guard_tick
+from .history import commit, events_full
 from .jit import kernel
 from .rhs import evaluate
 from .stepper import conclude_step
 
 
 @kernel
-def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps,
-                   every, frame_time, frame_state, frame_spring_force, frame_spring_elongation, frame_moment,
-                   frame_rotation, frame_history, frame_energy):
+def verlet_advance(
+    sc,
+    state,
+    committed,
+    work,
+    stages,
+    guard,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    frame_time,
+    frame_state,
+    frame_spring_force,
+    frame_spring_elongation,
+    frame_moment,
+    frame_rotation,
+    frame_history,
+    frame_energy,
+):
     """Take up to n_steps Verlet steps from global step `first_step`; frames as `advance`.
 
     `stages[0]` carries the last evaluation (a_n and the powers) from step to step and from
@@ -76,9 +96,25 @@ def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_step
             state[2 * n + q] += half * deriv[2 * n + q]
         for q in range(4 * n, size):
             state[q] += half * (trial[q] + deriv[q])
-        finite, frames = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames,
-                                       frame_time, frame_state, frame_spring_force, frame_spring_elongation,
-                                       frame_moment, frame_rotation, frame_history, frame_energy)
+        finite, frames = conclude_step(
+            sc,
+            state,
+            committed,
+            angles,
+            t + h,
+            index + 1,
+            total_steps,
+            every,
+            frames,
+            frame_time,
+            frame_state,
+            frame_spring_force,
+            frame_spring_elongation,
+            frame_moment,
+            frame_rotation,
+            frame_history,
+            frame_energy,
+        )
         if not finite:
             return NON_FINITE, m + 1, frames, -1
         if guard_tick(sc, state, guard, 1) != OK:

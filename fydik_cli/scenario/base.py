@@ -4,6 +4,7 @@ A numeric field takes a number or an expression over `parameters` (a string such
 "EA / l"); the expression is evaluated during validation with the parameters passed in
 the validation context, so every number the engine sees is a plain float.
 """
+
 from __future__ import annotations
 
 import math
@@ -28,14 +29,16 @@ class TypeName:
 class StrictModel(BaseModel):
     """Unknown keys are errors, no NaN or infinity, no silent type coercion."""
 
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False,
-                              use_attribute_docstrings=True, frozen=True)
+    model_config = ConfigDict(
+        extra="forbid", strict=True, allow_inf_nan=False, use_attribute_docstrings=True, frozen=True
+    )
 
 
 def _resolve(value: object, info: ValidationInfo) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise PydanticCustomError("number_type", "must be a number or an expression, got {value}",
-                                  {"value": repr(value)})
+        raise PydanticCustomError(
+            "number_type", "must be a number or an expression, got {value}", {"value": repr(value)}
+        )
     if isinstance(value, str):
         parameters = (info.context or {}).get("parameters", {})
         try:
@@ -45,8 +48,11 @@ def _resolve(value: object, info: ValidationInfo) -> float:
     try:
         value = float(value)
     except OverflowError:  # an integer beyond the float range
-        raise PydanticCustomError("finite_number", "must be a finite number, got an integer too large "
-                                  "for a float ({digits} digits)", {"digits": len(str(abs(value)))}) from None
+        raise PydanticCustomError(
+            "finite_number",
+            "must be a finite number, got an integer too large for a float ({digits} digits)",
+            {"digits": len(str(abs(value)))},
+        ) from None
     if not math.isfinite(value):
         raise PydanticCustomError("finite_number", "must be a finite number, not {value}", {"value": value})
     return value
@@ -61,8 +67,10 @@ def _positive(value: float) -> float:
 LEAST_MASS = 2.2250738585072014e-308
 """The least normal float64 (kg): below it a mass is subnormal, its inverse overflows and
 it keeps fewer than 53 bits; no choice of units needs one."""
-SUBNORMAL_MASS = (f"must be at least {LEAST_MASS:.1e} kg, the least normal float (below it 1/mass overflows: "
-                  "choose units in which the masses are ordinary numbers)")
+SUBNORMAL_MASS = (
+    f"must be at least {LEAST_MASS:.1e} kg, the least normal float (below it 1/mass overflows: "
+    "choose units in which the masses are ordinary numbers)"
+)
 
 
 def mass_problem(value: float) -> str | None:
@@ -108,8 +116,9 @@ def _as_id(value: object) -> str:
     return str(value)
 
 
-Id = Annotated[str, PlainValidator(_as_id),
-               WithJsonSchema({"anyOf": [{"type": "string"}, {"type": "integer"}]}), TypeName("id")]
+Id = Annotated[
+    str, PlainValidator(_as_id), WithJsonSchema({"anyOf": [{"type": "string"}, {"type": "integer"}]}), TypeName("id")
+]
 """A name (string or integer) that other entries refer to."""
 
 STATE_VARIABLES = ("x", "y", "vx", "vy")

@@ -9,6 +9,7 @@ point id belongs is replaced by the id. What reaches the Scenario model is an or
 scenario (`fydik expand` prints it: expanded.py). `expand_with_tables` does the same with
 the points of table files visible to supports and selections.
 """
+
 from __future__ import annotations
 
 import re
@@ -45,11 +46,17 @@ def needs_expansion(data: dict) -> bool:
     if "generators" in data or "supports" in data:
         return True
     loads, metrics = data.get("loads"), data.get("metrics")
-    return (isinstance(loads, list) and any(isinstance(load, dict) and (
-        any(key in load for key in LOAD_ON_SELECTION)
-        or isinstance(load.get("point"), (dict, list))) for load in loads)) or \
-        (isinstance(metrics, list) and any(isinstance(m, dict) and isinstance(m.get("at"), (dict, list))
-                                           for m in metrics))
+    return (
+        isinstance(loads, list)
+        and any(
+            isinstance(load, dict)
+            and (any(key in load for key in LOAD_ON_SELECTION) or isinstance(load.get("point"), (dict, list)))
+            for load in loads
+        )
+    ) or (
+        isinstance(metrics, list)
+        and any(isinstance(m, dict) and isinstance(m.get("at"), (dict, list)) for m in metrics)
+    )
 
 
 def expand(data: dict, parameters: dict[str, float], source=None) -> tuple[dict, list[Problem]]:
@@ -105,8 +112,10 @@ def _list_of(data: dict, key: str, message: str, problems: list[Problem]) -> lis
 def _lists(data: dict) -> tuple[dict[str, list], list[Problem]]:
     """Copies of the lists that expansion reads and appends to."""
     problems: list[Problem] = []
-    lists = {key: _list_of(data, key, "must be a list", problems)
-             for key in ("points", "springs", "rotational_springs", "loads", "metrics")}
+    lists = {
+        key: _list_of(data, key, "must be a list", problems)
+        for key in ("points", "springs", "rotational_springs", "loads", "metrics")
+    }
     return lists, problems
 
 
@@ -187,9 +196,12 @@ def _lattice_law(raw_function, gen, data: dict, where: tuple) -> tuple[object, O
         kind_of_law = law_raw.get("type")
         cls = _law_models().get(kind_of_law) if isinstance(kind_of_law, str) else None
         if cls is not None and STIFFNESS_FIELD not in cls.model_fields:
-            return None, Problem(where + ("function",), "the springs take their stiffness k from young_modulus: "
-                                                        "give a law that has one (such as linear, brittle, "
-                                                        f"softening or plastic), not '{law_raw['type']}'")
+            return None, Problem(
+                where + ("function",),
+                "the springs take their stiffness k from young_modulus: "
+                "give a law that has one (such as linear, brittle, "
+                f"softening or plastic), not '{law_raw['type']}'",
+            )
         if cls is not None:
             law_raw[STIFFNESS_FIELD] = main_stiffness(gen)
     return law_raw, None
@@ -200,8 +212,12 @@ def _duplicate_names(generators: list[tuple]) -> list[Problem]:
     problems = []
     for n, (gen, _) in enumerate(generators):
         if gen.name in names:
-            problems.append(Problem(("generators", n, "name"), f"duplicate generator name '{gen.name}' "
-                                                               f"(first at generators[{names[gen.name]}])"))
+            problems.append(
+                Problem(
+                    ("generators", n, "name"),
+                    f"duplicate generator name '{gen.name}' (first at generators[{names[gen.name]}])",
+                )
+            )
         names.setdefault(gen.name, n)
     return problems
 
@@ -218,8 +234,14 @@ def _build_all(generators: list[tuple]) -> tuple[list[Built], list[Problem]]:
         except BuildError as exc:
             problems.append(Problem(("generators", n) + exc.where, exc.message))
             continue
-        light = next(((p["id"], why) for p in sorted(b.points, key=lambda p: p["id"] in b.ghosts)  # ghosts last
-                      if (why := mass_problem(p["mass"])) is not None), None)
+        light = next(
+            (
+                (p["id"], why)
+                for p in sorted(b.points, key=lambda p: p["id"] in b.ghosts)  # ghosts last
+                if (why := mass_problem(p["mass"])) is not None
+            ),
+            None,
+        )
         if light is not None:
             problems.append(Problem(("generators", n), f"the mass of point '{light[0]}' {light[1]}"))
             continue
@@ -255,11 +277,13 @@ def _user_ids(lists: dict[str, list], parameters: dict, points: PointIndex) -> t
     return user_point_at, user_springs, user_rotational
 
 
-def _index(lists: dict[str, list], generators: list[tuple], built: list[Built], parameters: dict,
-           source) -> tuple[Selector, dict[str, int], list[Problem]]:
+def _index(
+    lists: dict[str, list], generators: list[tuple], built: list[Built], parameters: dict, source
+) -> tuple[Selector, dict[str, int], list[Problem]]:
     """Every point, user's and generated, for the selections; generated ids must not be
     the user's, nor selection names the user's point ids. Also the user's point ids ->
     their index in `points`."""
+
     def line(path) -> str:
         number = source.line_of(path) if source is not None else None
         return f" (line {number})" if number is not None else ""
@@ -270,17 +294,22 @@ def _index(lists: dict[str, list], generators: list[tuple], built: list[Built], 
     problems = []
     for n, ((gen, _), b) in enumerate(zip(generators, built)):
         clashes = []
-        for table, kind, ids in ((user_point_at, "points", [p["id"] for p in b.points]),
-                                 (user_springs, "springs", [s["id"] for s in b.springs]),
-                                 (user_rotational, "rotational_springs", [r["id"] for r in b.rotational]),
-                                 (user_point_at, "points", list(b.selections))):
+        for table, kind, ids in (
+            (user_point_at, "points", [p["id"] for p in b.points]),
+            (user_springs, "springs", [s["id"] for s in b.springs]),
+            (user_rotational, "rotational_springs", [r["id"] for r in b.rotational]),
+            (user_point_at, "points", list(b.selections)),
+        ):
             for gid in ids:
                 if gid in table:
                     clashes.append(f"'{gid}' of {kind}[{table[gid]}]{line((kind, table[gid]))}")
         if clashes:
             shown = "; ".join(clashes[:3]) + (f"; and {len(clashes) - 3} more" if len(clashes) > 3 else "")
-            problems.append(Problem(("generators", n, "name"),
-                                    f"generated id{'s' if len(clashes) > 1 else ''} already taken: {shown}"))
+            problems.append(
+                Problem(
+                    ("generators", n, "name"), f"generated id{'s' if len(clashes) > 1 else ''} already taken: {shown}"
+                )
+            )
         for p in b.points:
             points.add(p["id"], p["x"], p["y"], gen.name)
         points.ghosts |= b.ghosts
@@ -288,8 +317,14 @@ def _index(lists: dict[str, list], generators: list[tuple], built: list[Built], 
     return Selector(points, selections, [gen.name for gen, _ in generators]), user_point_at, problems
 
 
-def _apply_supports(user_points: list, user_point_at: dict[str, int], built: list[Built], raw_supports: list,
-                    supports: list[Support], selector: Selector) -> list[Problem]:
+def _apply_supports(
+    user_points: list,
+    user_point_at: dict[str, int],
+    built: list[Built],
+    raw_supports: list,
+    supports: list[Support],
+    selector: Selector,
+) -> list[Problem]:
     """Each support written into its points' `fixed` and `prescribed` (a user's point is
     copied before it is changed, so that an unchanged one stays the same object)."""
     generated = {p["id"]: p for b in built for p in b.points}
@@ -355,8 +390,9 @@ def _support_conflict(fixed: list, prescribed: dict, support: Support) -> str:
     return ""
 
 
-def _expand_loads(loads: list, generators: list[tuple], built: list[Built], selector: Selector,
-                  context: dict) -> list[Problem]:
+def _expand_loads(
+    loads: list, generators: list[tuple], built: list[Built], selector: Selector, context: dict
+) -> list[Problem]:
     """Loads on selections and along lines as one load per point (the first in the load's
     place, the others after every load), and a one-point selection as its point id."""
     lines = {name: segments for b in built for name, segments in b.lines.items()}
@@ -381,8 +417,9 @@ def _expand_loads(loads: list, generators: list[tuple], built: list[Built], sele
     return problems
 
 
-def _point_loads(entry: dict, n: int, lines: dict, kinds: dict, selector: Selector, context: dict,
-                 problems: list[Problem]) -> list[dict]:
+def _point_loads(
+    entry: dict, n: int, lines: dict, kinds: dict, selector: Selector, context: dict, problems: list[Problem]
+) -> list[dict]:
     """The point loads of a load on a selection or along a line ([] with a problem)."""
     try:
         load = Load.model_validate(entry, context=context)
@@ -415,11 +452,15 @@ def _tributary(name: str, lines: dict, kinds: dict, path: tuple) -> tuple[dict[s
     """Each point's tributary length along a line: half of each segment next to it."""
     if name not in lines:
         if name in kinds:
-            return {}, Problem(path, f"'{name}' is a {kinds[name]}: a line_load acts along a beam, polyline, "
-                                     "arc, ring or frame (or a frame member)")
+            return {}, Problem(
+                path,
+                f"'{name}' is a {kinds[name]}: a line_load acts along a beam, polyline, "
+                "arc, ring or frame (or a frame member)",
+            )
         known = listing(lines) if lines else "none: the scenario has no beam, polyline, arc, ring or frame"
-        return {}, Problem(path, f"unknown beam '{name}'{did_you_mean(name, lines)} (lines that take a "
-                                 f"line_load: {known})")
+        return {}, Problem(
+            path, f"unknown beam '{name}'{did_you_mean(name, lines)} (lines that take a line_load: {known})"
+        )
     shares: dict[str, float] = {}
     for first, second, length in lines[name]:
         for pid in (first, second):
@@ -480,6 +521,7 @@ def _assembled(data: dict, lists: dict[str, list], built: list[Built]) -> dict:
 
 # --- generators, supports and selections over table points ---------------------------------
 
+
 @dataclass(frozen=True)
 class _Owner:
     """Where the stubs of one points table stand in the temporary list of points."""
@@ -506,12 +548,13 @@ def expand_with_tables(data: dict, parameters: dict, source, tables: Tables) -> 
     if problems:
         return data, [_table_point_names(p, user, owners) for p in problems]
     out_points = expanded["points"]
-    added = out_points[user:user + len(stubs)]
-    if len(added) != len(stubs) or (stubs and (added[0].get("id") != stubs[0]["id"]
-                                               or added[-1].get("id") != stubs[-1]["id"])):
+    added = out_points[user : user + len(stubs)]
+    if len(added) != len(stubs) or (
+        stubs and (added[0].get("id") != stubs[0]["id"] or added[-1].get("id") != stubs[-1]["id"])
+    ):
         raise RuntimeError("expand no longer keeps the user's points first and in order")
     _supports_into_tables(tables, owners, added, stubs, parameters)
-    return {**expanded, "points": out_points[:user] + out_points[user + len(stubs):]}, []
+    return {**expanded, "points": out_points[:user] + out_points[user + len(stubs) :]}, []
 
 
 def _stubs(tables: Tables) -> tuple[list[dict], list[_Owner]]:
@@ -528,8 +571,9 @@ def _stubs(tables: Tables) -> tuple[list[dict], list[_Owner]]:
     return stubs, owners
 
 
-def _supports_into_tables(tables: Tables, owners: list[_Owner], added: list[dict], stubs: list[dict],
-                          parameters: dict) -> None:
+def _supports_into_tables(
+    tables: Tables, owners: list[_Owner], added: list[dict], stubs: list[dict], parameters: dict
+) -> None:
     """What the supports wrote into the stubs (fixed, prescribed), back into the tables."""
     adapter = None
     for owner in owners:
@@ -541,12 +585,14 @@ def _supports_into_tables(tables: Tables, owners: list[_Owner], added: list[dict
                 owner.table.fixed[row, STATE_VARIABLES.index(var)] = True
             if entry.get("prescribed"):
                 adapter = adapter or TypeAdapter(dict[str, TimeFunction])
-                tables.prescribed[(owner.item, row)] = adapter.validate_python(entry["prescribed"],
-                                                                               context={"parameters": parameters})
+                tables.prescribed[(owner.item, row)] = adapter.validate_python(
+                    entry["prescribed"], context={"parameters": parameters}
+                )
 
 
 def _table_point_names(problem: Problem, user: int, owners: list[_Owner]) -> Problem:
     """A problem of the expansion that names a table point by its place in the temporary list."""
+
     def name(match):
         index = int(match.group(1))
         for owner in owners:

@@ -1,5 +1,6 @@
 """What `fydik expand` prints: a scenario's data with --set overrides applied and its
 generators, supports and selections expanded (expand.py), written as YAML."""
+
 from __future__ import annotations
 
 import yaml
@@ -35,13 +36,12 @@ class _FlowList(list):
 
 def to_yaml(data: dict, header: str = "") -> str:
     """YAML of scenario data: top-level keys in block style, each list entry on one line."""
+
     class Dumper(yaml.SafeDumper):
         pass
 
-    Dumper.add_representer(_Flow, lambda d, v: d.represent_mapping("tag:yaml.org,2002:map", v.items(),
-                                                                   flow_style=True))
-    Dumper.add_representer(_FlowList, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", v,
-                                                                        flow_style=True))
+    Dumper.add_representer(_Flow, lambda d, v: d.represent_mapping("tag:yaml.org,2002:map", v.items(), flow_style=True))
+    Dumper.add_representer(_FlowList, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", v, flow_style=True))
 
     def flow(value):
         if isinstance(value, dict):
@@ -59,6 +59,7 @@ def to_yaml(data: dict, header: str = "") -> str:
             return [flow(v) for v in value]
         return value
 
-    body = yaml.dump(block(data, 0), Dumper=Dumper, sort_keys=False, allow_unicode=True, width=1 << 20,
-                     default_flow_style=False)
+    body = yaml.dump(
+        block(data, 0), Dumper=Dumper, sort_keys=False, allow_unicode=True, width=1 << 20, default_flow_style=False
+    )
     return header + body

@@ -14,6 +14,7 @@ rejected adaptive step (engine/history.py); the energy they dissipate is written
 `material_dissipation`, so that the energy balance still closes. docs/laws.md shows each
 law's curve.
 """
+
 from __future__ import annotations
 
 import math
@@ -155,8 +156,10 @@ class Brittle(LawModel):
         tension = _limit(self.tension_limit, self.tension_strength, self.k, "tension")
         compression = _limit(self.compression_limit, self.compression_strength, self.k, "compression")
         if math.isinf(tension) and math.isinf(compression):
-            raise ValueError("give a limit in tension or in compression (tension_limit, tension_strength, "
-                             "compression_limit or compression_strength); without one the law is linear")
+            raise ValueError(
+                "give a limit in tension or in compression (tension_limit, tension_strength, "
+                "compression_limit or compression_strength); without one the law is linear"
+            )
         return self
 
     @property
@@ -210,8 +213,10 @@ class Softening(LawModel):
         peak = self.peak_elongation
         elastic = 0.5 * self.k * peak * peak
         if not self.fracture_energy > elastic:
-            raise ValueError(f"fracture_energy ({self.fracture_energy:g} J) must exceed the elastic energy at "
-                             f"the peak, k·limit²/2 = {elastic:.6g} J (otherwise the softening branch snaps back)")
+            raise ValueError(
+                f"fracture_energy ({self.fracture_energy:g} J) must exceed the elastic energy at "
+                f"the peak, k·limit²/2 = {elastic:.6g} J (otherwise the softening branch snaps back)"
+            )
         return self
 
     @property
@@ -247,8 +252,17 @@ class Plastic(LawModel):
         return [self.k, self.yield_force, self.hardening]
 
 
-LAWS: tuple[type[LawModel], ...] = (Linear, AsymmetricLinear, Polynomial, Table, TensionOnly, CompressionOnly,
-                                    Brittle, Softening, Plastic)
+LAWS: tuple[type[LawModel], ...] = (
+    Linear,
+    AsymmetricLinear,
+    Polynomial,
+    Table,
+    TensionOnly,
+    CompressionOnly,
+    Brittle,
+    Softening,
+    Plastic,
+)
 """Every force law, in the order of the reference and the schema: the one list of laws."""
 
 
@@ -265,6 +279,7 @@ def _name_or_inline(value) -> str:
     return "law-name" if isinstance(value, (str, int)) else "law-inline"
 
 
-LawRef = Annotated[Union[Annotated[str, Tag("law-name")], Annotated[Law, Tag("law-inline")]],
-                   Discriminator(_name_or_inline)]
+LawRef = Annotated[
+    Union[Annotated[str, Tag("law-name")], Annotated[Law, Tag("law-inline")]], Discriminator(_name_or_inline)
+]
 """The name of an entry in `functions`, or a law written inline."""

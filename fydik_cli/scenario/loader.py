@@ -1,5 +1,6 @@
 """From YAML text to a validated Scenario: parse, apply --set overrides, resolve
 parameters, validate, check cross-references; every problem carries its YAML line."""
+
 from __future__ import annotations
 
 import os
@@ -46,11 +47,14 @@ def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> 
 def read_scenario(path: Path) -> str:
     """The UTF-8 text of a scenario file. Only a regular file is read (a FIFO would block,
     /dev/zero never end), and only if it has at most MAX_BYTES, before any parsing."""
+
     def refuse(why: str) -> ScenarioError:
         return ScenarioError([Problem((), f"cannot read {path}: {why}")])
 
-    too_large = refuse(f"the file has more than {MAX_BYTES // 2**20} MB, the most a scenario file may have: put "
-                       "large lists of points and springs in tables (- {table: FILE}, docs/tables.md)")
+    too_large = refuse(
+        f"the file has more than {MAX_BYTES // 2**20} MB, the most a scenario file may have: put "
+        "large lists of points and springs in tables (- {table: FILE}, docs/tables.md)"
+    )
     try:  # opened without blocking (a FIFO with no writer), then looked at
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as exc:
@@ -78,12 +82,22 @@ def read_scenario(path: Path) -> str:
 
 
 def _file_kind(mode: int) -> str:
-    return "a folder" if stat.S_ISDIR(mode) else "a FIFO" if stat.S_ISFIFO(mode) else \
-        "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode) else "not a file"
+    return (
+        "a folder"
+        if stat.S_ISDIR(mode)
+        else "a FIFO"
+        if stat.S_ISFIFO(mode)
+        else "a device"
+        if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+        else "a socket"
+        if stat.S_ISSOCK(mode)
+        else "not a file"
+    )
 
 
-def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
-              folder: str | Path | None = None) -> LoadedScenario:
+def load_text(
+    text: str, overrides: list[str] | tuple[str, ...] = (), folder: str | Path | None = None
+) -> LoadedScenario:
     """`folder`: where the tables' relative paths start (default: the working directory).
     A mapping instead of text is loaded as by `load_data`."""
     if isinstance(text, Mapping):
@@ -93,8 +107,9 @@ def load_text(text: str, overrides: list[str] | tuple[str, ...] = (),
     return _load(parse(text), overrides, Path(folder) if folder is not None else None)
 
 
-def load_data(data: Mapping, overrides: list[str] | tuple[str, ...] = (),
-              folder: str | Path | None = None) -> LoadedScenario:
+def load_data(
+    data: Mapping, overrides: list[str] | tuple[str, ...] = (), folder: str | Path | None = None
+) -> LoadedScenario:
     """A scenario given as data (a dict of lists, numbers and text, as YAML would give it),
     checked exactly as a file is: the same errors, with paths but no line numbers. Tuples
     count as lists and numpy numbers and arrays as numbers and lists; `data` is not changed.
@@ -126,18 +141,21 @@ def _plain(value, path: tuple, problems: list[Problem]):
         return out
     if isinstance(value, (list, tuple)):
         return [_plain(item, path + (n,), problems) for n, item in enumerate(value)]
-    problems.append(Problem(path, f"must be a number, text, true/false, null, a list or a mapping, "
-                                  f"got {type(value).__name__} {value!r}"))
+    problems.append(
+        Problem(
+            path, f"must be a number, text, true/false, null, a list or a mapping, got {type(value).__name__} {value!r}"
+        )
+    )
     return None
 
 
-def load_parsed(source: Source, overrides: list[str] | tuple[str, ...] = (),
-                path: str | Path | None = None) -> LoadedScenario:
+def load_parsed(
+    source: Source, overrides: list[str] | tuple[str, ...] = (), path: str | Path | None = None
+) -> LoadedScenario:
     """As `load_text`, from YAML parsed once by `yamlsource.parse` and loaded many times
     with different overrides (the cases of a sweep); `source` itself is left unchanged."""
     folder = Path(path).parent if path is not None else None
-    loaded = _load(Source(_copy_data(source.data), source.lines, source.text, values=source.values), overrides,
-                   folder)
+    loaded = _load(Source(_copy_data(source.data), source.lines, source.text, values=source.values), overrides, folder)
     return replace(loaded, path=Path(path)) if path is not None else loaded
 
 
@@ -154,8 +172,9 @@ def _copy_data(value):
 def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path | None = None) -> LoadedScenario:
     text = source.text
     if not isinstance(source.data, dict):
-        raise ScenarioError([Problem((), "the scenario must be a mapping of keys (name, points, solver, …)",
-                                     source.lines.get(()))])
+        raise ScenarioError(
+            [Problem((), "the scenario must be a mapping of keys (name, points, solver, …)", source.lines.get(()))]
+        )
     data = source.data
     written = set(data)
     problems = apply_overrides(data, overrides, source.values)
@@ -199,7 +218,8 @@ def _validation_problems(exc: ValidationError, data, source: Source) -> list[Pro
     if count <= MAX_VALIDATION_ERRORS:
         return problems
     return problems[:MAX_VALIDATION_ERRORS] + [
-        Problem((), f"{count:,} problems in all; the first {MAX_VALIDATION_ERRORS:,} are shown", source.lines.get(()))]
+        Problem((), f"{count:,} problems in all; the first {MAX_VALIDATION_ERRORS:,} are shown", source.lines.get(()))
+    ]
 
 
 def _chunked_problems(data: dict, parameters: dict, source: Source) -> list[Problem]:
@@ -208,18 +228,29 @@ def _chunked_problems(data: dict, parameters: dict, source: Source) -> list[Prob
     each long top-level list is validated in parts of CHUNK_ITEMS items (the other lists cut
     to their first SHOWN_ITEMS), stopping at the first part with problems. [] if all are valid."""
     base = {key: value[:SHOWN_ITEMS] if isinstance(value, list) else value for key, value in data.items()}
-    trials = [(None, 0, base)] + [(key, start, {**base, key: value[start:start + CHUNK_ITEMS]})
-                                  for key, value in data.items() if isinstance(value, list) and len(value) > SHOWN_ITEMS
-                                  for start in range(0, len(value), CHUNK_ITEMS)]
+    trials = [(None, 0, base)] + [
+        (key, start, {**base, key: value[start : start + CHUNK_ITEMS]})
+        for key, value in data.items()
+        if isinstance(value, list) and len(value) > SHOWN_ITEMS
+        for start in range(0, len(value), CHUNK_ITEMS)
+    ]
     for key, start, trial in trials:
         try:
             Scenario.model_validate(trial, context={"parameters": parameters})
         except ValidationError as exc:
             problems = [_shifted(p, key, start) for p in _validation_problems(exc, trial, source)]
-            where = f"{key}[{start}:{start + CHUNK_ITEMS}]" if key is not None else \
-                f"the first {SHOWN_ITEMS} items of each list"
-            return problems + [Problem((), f"(a large scenario, checked in parts: only the problems in {where} "
-                                           "are shown)", source.lines.get(()))]
+            where = (
+                f"{key}[{start}:{start + CHUNK_ITEMS}]"
+                if key is not None
+                else f"the first {SHOWN_ITEMS} items of each list"
+            )
+            return problems + [
+                Problem(
+                    (),
+                    f"(a large scenario, checked in parts: only the problems in {where} are shown)",
+                    source.lines.get(()),
+                )
+            ]
     return []
 
 

@@ -7,6 +7,7 @@ keeps them in its manifest and in the collected dataset, so thousands of cases c
 compared without opening their time histories. Cross-references (ids, written variables)
 are checked with the topology.
 """
+
 from __future__ import annotations
 
 from typing import Literal, Optional
@@ -17,30 +18,96 @@ from ..errors import Problem
 from .base import Num, StrictModel
 from .structures import Selection
 
-POINT_METRICS = {"x": "position", "y": "position", "displacement": "position", "displacement_x": "position",
-                 "displacement_y": "position", "vx": "velocity", "vy": "velocity", "speed": "velocity"}
+POINT_METRICS = {
+    "x": "position",
+    "y": "position",
+    "displacement": "position",
+    "displacement_x": "position",
+    "displacement_y": "position",
+    "vx": "velocity",
+    "vy": "velocity",
+    "speed": "velocity",
+}
 SPRING_METRICS = {"spring_force": "spring_force", "spring_elongation": "spring_elongation", "spring_damage": "damage"}
 ROTATIONAL_METRICS = {"moment": "moment", "rotation": "rotation"}
-GLOBAL_METRICS = {"kinetic_energy": "energy", "elastic_energy": "energy", "total_energy": "energy",
-                  "damping_dissipation": "energy", "load_work": "energy", "support_work": "energy",
-                  "material_dissipation": "energy"}
+GLOBAL_METRICS = {
+    "kinetic_energy": "energy",
+    "elastic_energy": "energy",
+    "total_energy": "energy",
+    "damping_dissipation": "energy",
+    "load_work": "energy",
+    "support_work": "energy",
+    "material_dissipation": "energy",
+}
 GROUP_OF = {**POINT_METRICS, **SPRING_METRICS, **ROTATIONAL_METRICS, **GLOBAL_METRICS}
 """Metric variable -> the output.variables group it is computed from."""
 
 MetricVariable = Literal[tuple(GROUP_OF)]
-Reduction = Literal["final", "initial", "mean", "max", "min", "max_abs", "time_of_max", "time_of_min",
-                    "time_of_max_abs", "first_time_above", "first_time_below"]
+Reduction = Literal[
+    "final",
+    "initial",
+    "mean",
+    "max",
+    "min",
+    "max_abs",
+    "time_of_max",
+    "time_of_min",
+    "time_of_max_abs",
+    "first_time_above",
+    "first_time_below",
+]
 NEEDS_ELEMENT = ("final", "initial", "mean")
 """Reductions that need `at` for a point or element variable (the others take the
 extreme over all elements when `at` is omitted)."""
-RESERVED = {"case", "case_id", "case_index", "status", "error", "wall_time", "compute_time", "steps", "time",
-            "x", "y", "vx", "vy", "spring_force", "spring_elongation", "moment", "rotation", "kinetic_energy",
-            "elastic_energy", "damping_dissipation", "load_work", "support_work", "material_dissipation",
-            "spring_damage", "node_x", "node_y", "mass",
-            "rest_length", "spring_points", "rotational_spring_points", "network", "point_id", "spring_id",
-            "rotational_spring_id", "spring_plastic_elongation", "rotational_damage", "rotational_plastic_rotation",
-            "event_time", "event_kind", "event_element_type", "event_element",
-            "point", "spring", "rotational_spring", "two", "three", "event"}
+RESERVED = {
+    "case",
+    "case_id",
+    "case_index",
+    "status",
+    "error",
+    "wall_time",
+    "compute_time",
+    "steps",
+    "time",
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "spring_force",
+    "spring_elongation",
+    "moment",
+    "rotation",
+    "kinetic_energy",
+    "elastic_energy",
+    "damping_dissipation",
+    "load_work",
+    "support_work",
+    "material_dissipation",
+    "spring_damage",
+    "node_x",
+    "node_y",
+    "mass",
+    "rest_length",
+    "spring_points",
+    "rotational_spring_points",
+    "network",
+    "point_id",
+    "spring_id",
+    "rotational_spring_id",
+    "spring_plastic_elongation",
+    "rotational_damage",
+    "rotational_plastic_rotation",
+    "event_time",
+    "event_kind",
+    "event_element_type",
+    "event_element",
+    "point",
+    "spring",
+    "rotational_spring",
+    "two",
+    "three",
+    "event",
+}
 """Names of the variables and dimensions of a run's file and of the collected dataset: a
 metric is a variable of both (named as the metric), so it cannot take one of these."""
 
@@ -50,10 +117,12 @@ class Metric(StrictModel):
 
     Point variables: x, y (m), displacement (distance from the initial position, m),
     displacement_x, displacement_y (m), vx, vy, speed (m/s). Spring variables: spring_force
-    (N), spring_elongation (m), spring_damage (history-dependent laws; 1 = broken); rotational springs: moment (N·m), rotation (rad). Global:
-    kinetic_energy, elastic_energy, total_energy (kinetic + elastic), damping_dissipation,
-    material_dissipation (damage and plasticity), load_work, support_work (J). A metric that has no value (a threshold never crossed) is
-    empty: null in the manifest, NaN in the collected dataset.
+    (N), spring_elongation (m), spring_damage (history-dependent laws; 1 = broken);
+    rotational springs: moment (N·m), rotation (rad). Global: kinetic_energy,
+    elastic_energy, total_energy (kinetic + elastic), damping_dissipation,
+    material_dissipation (damage and plasticity), load_work, support_work (J). A metric
+    that has no value (a threshold never crossed) is empty: null in the manifest, NaN in
+    the collected dataset.
     """
 
     name: StrictStr
@@ -79,8 +148,9 @@ class Metric(StrictModel):
         if not self.name.isidentifier():
             raise ValueError(f"metric name '{self.name}' must be letters, digits and _ (not starting with a digit)")
         if self.name in RESERVED:
-            raise ValueError(f"metric name '{self.name}' is the name of a variable or dimension of the result "
-                             "files; choose another")
+            raise ValueError(
+                f"metric name '{self.name}' is the name of a variable or dimension of the result files; choose another"
+            )
         crossing = self.reduce.startswith("first_time")
         if crossing and self.threshold is None:
             raise ValueError(f"reduce '{self.reduce}' needs a threshold")
@@ -90,8 +160,9 @@ class Metric(StrictModel):
             raise ValueError(f"'{self.variable}' is a global quantity: leave out 'at'")
         if self.at is not None and not isinstance(self.at, str):  # point selections are resolved by the loader
             kind = "spring" if self.variable in SPRING_METRICS else "rotational spring"
-            raise ValueError(f"'{self.variable}' is measured at a {kind}: 'at' takes its id (a selection "
-                             "chooses points)")
+            raise ValueError(
+                f"'{self.variable}' is measured at a {kind}: 'at' takes its id (a selection chooses points)"
+            )
         if self.variable not in GLOBAL_METRICS and self.at is None and self.reduce in NEEDS_ELEMENT:
             raise ValueError(f"reduce '{self.reduce}' of '{self.variable}' needs 'at' (which element)")
         return self
@@ -102,12 +173,19 @@ def metric_problems(scenario, point_ids, spring_ids, rotational_ids) -> list[Pro
     problems = []
     written = set(scenario.output.variables) if scenario.output.variables is not None else None
     seen: dict[str, int] = {}
-    kinds = ((POINT_METRICS, set(point_ids), "point"), (SPRING_METRICS, set(spring_ids), "spring"),
-             (ROTATIONAL_METRICS, set(rotational_ids), "rotational spring"))
+    kinds = (
+        (POINT_METRICS, set(point_ids), "point"),
+        (SPRING_METRICS, set(spring_ids), "spring"),
+        (ROTATIONAL_METRICS, set(rotational_ids), "rotational spring"),
+    )
     for n, metric in enumerate(scenario.metrics):
         if metric.name in seen:
-            problems.append(Problem(("metrics", n, "name"), f"duplicate metric name '{metric.name}' "
-                                                             f"(first at metrics[{seen[metric.name]}])"))
+            problems.append(
+                Problem(
+                    ("metrics", n, "name"),
+                    f"duplicate metric name '{metric.name}' (first at metrics[{seen[metric.name]}])",
+                )
+            )
         seen.setdefault(metric.name, n)
         for table, ids, kind in kinds:
             if metric.variable in table:
@@ -117,6 +195,7 @@ def metric_problems(scenario, point_ids, spring_ids, rotational_ids) -> list[Pro
                     problems.append(Problem(("metrics", n, "variable"), f"the scenario has no {kind}s"))
         group = GROUP_OF[metric.variable]
         if written is not None and group not in written:
-            problems.append(Problem(("metrics", n, "variable"), f"'{metric.variable}' needs '{group}' in "
-                                                                 "output.variables"))
+            problems.append(
+                Problem(("metrics", n, "variable"), f"'{metric.variable}' needs '{group}' in output.variables")
+            )
     return problems

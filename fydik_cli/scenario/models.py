@@ -3,12 +3,22 @@
 Cross-references (unknown ids, duplicates, geometry) are checked afterwards in
 topology.py, so that every problem of a file is reported at once.
 """
+
 from __future__ import annotations
 
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import (AfterValidator, ConfigDict, Discriminator, Field, StrictBool, StrictInt, StrictStr, Tag,
-                      model_validator)
+from pydantic import (
+    AfterValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    StrictBool,
+    StrictInt,
+    StrictStr,
+    Tag,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
@@ -29,14 +39,16 @@ def _distinct_groups(groups: list[str]) -> list[str]:
         raise ValueError("give at least one variable group, or leave out 'variables' to write all of them")
     twice = [g for g in dict.fromkeys(groups) if groups.count(g) > 1]
     if twice:
-        where = "; ".join(f"'{g}' at items {', '.join(str(n) for n, h in enumerate(groups) if h == g)}"
-                          for g in twice)
+        where = "; ".join(f"'{g}' at items {', '.join(str(n) for n, h in enumerate(groups) if h == g)}" for g in twice)
         raise ValueError(f"each variable group is written once: {where}")
     return groups
 
 
-VariableGroups = Annotated[list[Literal[VARIABLES]], AfterValidator(_distinct_groups),
-                           Field(json_schema_extra={"uniqueItems": True, "minItems": 1})]
+VariableGroups = Annotated[
+    list[Literal[VARIABLES]],
+    AfterValidator(_distinct_groups),
+    Field(json_schema_extra={"uniqueItems": True, "minItems": 1}),
+]
 
 
 class Damping(StrictModel):
@@ -156,14 +168,19 @@ class RotationalSpringsFromTable(StrictModel):
 def _element_or_table(value) -> str:
     if isinstance(value, dict):
         return "table-file" if "table" in value else "yaml-element"
-    return "table-file" if isinstance(value, (PointsFromTable, SpringsFromTable, RotationalSpringsFromTable)) \
+    return (
+        "table-file"
+        if isinstance(value, (PointsFromTable, SpringsFromTable, RotationalSpringsFromTable))
         else "yaml-element"
+    )
 
 
 def _or_table(element, table):
     """A list item: one element written out, or a table of them ({table: FILE, ...})."""
-    return Annotated[Union[Annotated[element, Tag("yaml-element")], Annotated[table, Tag("table-file")]],
-                     Discriminator(_element_or_table)]
+    return Annotated[
+        Union[Annotated[element, Tag("yaml-element")], Annotated[table, Tag("table-file")]],
+        Discriminator(_element_or_table),
+    ]
 
 
 PointItem = _or_table(Point, PointsFromTable)
@@ -205,17 +222,21 @@ class Load(StrictModel):
     @model_validator(mode="after")
     def _point_and_force(self):
         if sum(where is not None for where in (self.point, self.points, self.beam)) != 1:
-            raise ValueError("give exactly one of 'point' (a point id), 'points' (a selection) or 'beam' "
-                             "(with a line_load)")
+            raise ValueError(
+                "give exactly one of 'point' (a point id), 'points' (a selection) or 'beam' (with a line_load)"
+            )
         if sum(force is not None for force in (self.force, self.total_force, self.line_load)) != 1:
             raise ValueError("give exactly one of 'force', 'total_force' or 'line_load'")
         if self.total_force is not None and self.points is None:
-            raise ValueError("total_force is shared by the points of a selection: give 'points', "
-                             "or 'force' for one point")
+            raise ValueError(
+                "total_force is shared by the points of a selection: give 'points', or 'force' for one point"
+            )
         if (self.line_load is None) != (self.beam is None):
-            raise ValueError("a line_load (N/m) acts along a 'beam': give 'beam' (a beam, polyline, arc, ring "
-                             "or frame)" if self.beam is None else
-                             "a 'beam' carries a line_load [qx, qy] (N/m): give line_load, not force")
+            raise ValueError(
+                "a line_load (N/m) acts along a 'beam': give 'beam' (a beam, polyline, arc, ring or frame)"
+                if self.beam is None
+                else "a 'beam' carries a line_load [qx, qy] (N/m): give line_load, not force"
+            )
         return self
 
 
@@ -312,8 +333,9 @@ def _points_or_generators(schema: dict) -> None:
 
 def _some_points(points: list) -> list:
     if not points:
-        raise PydanticCustomError("no_points", "the scenario has no points: give `points` (at least one), or "
-                                               "`generators` that make them", {})
+        raise PydanticCustomError(
+            "no_points", "the scenario has no points: give `points` (at least one), or `generators` that make them", {}
+        )
     return points
 
 
@@ -350,8 +372,10 @@ class Scenario(StrictModel):
     supports: list[Support] = []
     """Supports of selected points: {at: <point id or selection>, fixed: [x, y], prescribed:
     {...}}, added to the points' own `fixed` and `prescribed`."""
-    gravity: Annotated[Union[Annotated[Pair, Tag("gravity-vector")], Annotated[Gravity, Tag("gravity-with-time")]],
-                       Discriminator(_vector_or_gravity)] = [0.0, 0.0]
+    gravity: Annotated[
+        Union[Annotated[Pair, Tag("gravity-vector")], Annotated[Gravity, Tag("gravity-with-time")]],
+        Discriminator(_vector_or_gravity),
+    ] = [0.0, 0.0]
     """Gravitational acceleration [gx, gy] (m/s²), acting on every point; or
     {acceleration: [gx, gy], time: <time function>} for gravity that changes in time."""
     damping: Optional[Damping] = None

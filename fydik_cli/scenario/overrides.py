@@ -8,6 +8,7 @@ misspelt `parameters.p` for `P` would silently run the file unchanged. (A value 
 --set may itself be an expression over the declared parameters, and a law may be given
 inline, so there is nothing a new name could do that the override cannot say directly.)
 """
+
 from __future__ import annotations
 
 import typing
@@ -52,8 +53,9 @@ def apply_override(data: dict, item: str, values: int = 0) -> tuple[list[Problem
     try:
         value, values = parse_value(value_text, values) if value_text.strip() else ("", values)
     except ScenarioError as exc:
-        return [Problem(where, f"bad override {_shown(item)}: {_value_problem(p, shown)}")
-                for p in exc.problems], values
+        return [
+            Problem(where, f"bad override {_shown(item)}: {_value_problem(p, shown)}") for p in exc.problems
+        ], values
     try:
         node, key = _walk(data, parts)
     except _PathError as exc:
@@ -97,31 +99,40 @@ def _walk(data: dict, parts: list):
                 raise _PathError(f"[{part}] addresses a list item, but {_describe(node, here)}")
             if not -len(node) <= part < len(node):
                 span = f"0 … {len(node) - 1}" if node else "none"
-                raise _PathError(f"index {part} is out of range: {here} has {len(node)} "
-                                 f"item{'' if len(node) == 1 else 's'} (indices {span})")
+                raise _PathError(
+                    f"index {part} is out of range: {here} has {len(node)} "
+                    f"item{'' if len(node) == 1 else 's'} (indices {span})"
+                )
             label = written or f"{here}[{part}]"
         else:
             if isinstance(node, list) and any(isinstance(item, dict) for item in node):
-                raise _PathError(f"{here} is a list: address its items by id or index, "
-                                 f"e.g. {_item_example(node, here)}.{part}")
+                raise _PathError(
+                    f"{here} is a list: address its items by id or index, e.g. {_item_example(node, here)}.{part}"
+                )
             if not isinstance(node, dict):
-                raise _PathError(f"{_describe(node, here)}, not a mapping: it has no key '{part}'"
-                                 + (f" (address its items by index, {here}[0])" if isinstance(node, list) and node
-                                    else ""))
+                raise _PathError(
+                    f"{_describe(node, here)}, not a mapping: it has no key '{part}'"
+                    + (f" (address its items by index, {here}[0])" if isinstance(node, list) and node else "")
+                )
             if part not in node:
                 if n == 1 and parts[0] in DECLARATIONS:
                     kind = DECLARATIONS[parts[0]]
                     if not node:
-                        raise _PathError(f"the scenario declares no {kind}s; --set changes those a scenario declares "
-                                         "and adds none")
-                    raise _PathError(f"the scenario declares no {kind} '{part}'{did_you_mean(part, node)}; --set "
-                                     f"changes the {kind}s it declares ({listing(node)}) and adds none")
+                        raise _PathError(
+                            f"the scenario declares no {kind}s; --set changes those a scenario declares and adds none"
+                        )
+                    raise _PathError(
+                        f"the scenario declares no {kind} '{part}'{did_you_mean(part, node)}; --set "
+                        f"changes the {kind}s it declares ({listing(node)}) and adds none"
+                    )
                 if not last:
                     default = _default_list(part)
                     if default and isinstance(parts[n + 1], str):
                         label = f"{here}.{part}" if here else part
-                        raise _PathError(f"{label} is a list (default {default}), not a mapping: it has no key "
-                                         f"'{parts[n + 1]}' (address its items by index, {label}[0])")
+                        raise _PathError(
+                            f"{label} is a list (default {default}), not a mapping: it has no key "
+                            f"'{parts[n + 1]}' (address its items by index, {label}[0])"
+                        )
                     node[part] = {} if isinstance(parts[n + 1], str) else default
             label = f"{here}.{part}" if here else part
         if last:
@@ -139,16 +150,25 @@ def _by_id(node, ref: str, here: str) -> int:
         names = [str(item[key]) if isinstance(item, dict) and key in item else None for item in node]
         if ref in names:
             return names.index(ref)
-    known = [str(item.get("id", item.get("name"))) for item in node
-             if isinstance(item, dict) and ("id" in item or "name" in item)]
-    kinds = {"id" if "id" in item else "name" for item in node if isinstance(item, dict) and
-             ("id" in item or "name" in item)}
+    known = [
+        str(item.get("id", item.get("name")))
+        for item in node
+        if isinstance(item, dict) and ("id" in item or "name" in item)
+    ]
+    kinds = {
+        "id" if "id" in item else "name" for item in node if isinstance(item, dict) and ("id" in item or "name" in item)
+    }
     if not known:
-        hint = f"its items have no id or name: address them by index, {here}[0] … {here}[{len(node) - 1}]" \
-            if node else "it is empty"
+        hint = (
+            f"its items have no id or name: address them by index, {here}[0] … {here}[{len(node) - 1}]"
+            if node
+            else "it is empty"
+        )
         raise _PathError(f"no item of {here} has the id '{ref}' ({hint})")
-    raise _PathError(f"no item of {here} has the id or name '{ref}'{did_you_mean(ref, known)} "
-                     f"({' and '.join(sorted(kinds, reverse=True))}s: {listing(known)})")
+    raise _PathError(
+        f"no item of {here} has the id or name '{ref}'{did_you_mean(ref, known)} "
+        f"({' and '.join(sorted(kinds, reverse=True))}s: {listing(known)})"
+    )
 
 
 def _describe(node, here: str) -> str:

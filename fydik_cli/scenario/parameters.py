@@ -1,6 +1,7 @@
 """The `parameters:` section: named scalars, each a number or an expression over the
 others, evaluated in dependency order before anything else is validated (every numeric
 field may use them)."""
+
 from __future__ import annotations
 
 import math
@@ -44,8 +45,12 @@ def _numbers(raw: dict) -> tuple[dict[str, float], dict[str, str], list[Problem]
         elif isinstance(value, str):
             pending[name] = value
         elif isinstance(value, int) and not _fits_float(value):
-            problems.append(Problem(("parameters", name), "must be a finite number, got an integer too large "
-                                                           f"for a float ({len(str(abs(value)))} digits)"))
+            problems.append(
+                Problem(
+                    ("parameters", name),
+                    f"must be a finite number, got an integer too large for a float ({len(str(abs(value)))} digits)",
+                )
+            )
         elif not math.isfinite(value):
             problems.append(Problem(("parameters", name), f"must be a finite number, not {float(value)}"))
         else:
@@ -63,8 +68,9 @@ def _unknown_names(raw: dict, pending: dict[str, str]) -> list[Problem]:
             problems.append(Problem(("parameters", name), str(exc)))
             continue
         if unknown:
-            problems.append(Problem(("parameters", name), f"unknown name '{sorted(unknown)[0]}' "
-                                                           f"(parameters: {', '.join(raw)})"))
+            problems.append(
+                Problem(("parameters", name), f"unknown name '{sorted(unknown)[0]}' (parameters: {', '.join(raw)})")
+            )
     return problems
 
 

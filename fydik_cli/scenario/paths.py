@@ -4,6 +4,7 @@ A path is keys joined by dots, with list items addressed by index (`points[0]`) 
 the item's `id` or `name` (`points[c]`, `generators[beam1]`). The overrides
 (overrides.py) and the sweep declaration (sweeps.py) read paths with this one grammar.
 """
+
 from __future__ import annotations
 
 import re

@@ -6,6 +6,7 @@ discriminator tag, 'law-inline' or 'linear', or the member's type, 'bool'); thos
 are not keys of the data. They are read from the schema of the model validated
 (`union_labels`), so a new law or union member needs no list updated here.
 """
+
 from __future__ import annotations
 
 from functools import cache
@@ -55,8 +56,12 @@ def _message(error: dict, path: tuple, data) -> str:
     if kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal") and "input" in error:
         return f"{msg[0].lower()}{msg[1:]}, got {error['input']!r}"
     msg = msg[0].lower() + msg[1:] if msg else msg
-    if "input" in error and not isinstance(error["input"], (dict, list)) and kind.endswith("_type") \
-            and "value" not in error.get("ctx", {}):  # fydik's own type errors quote the value already
+    if (
+        "input" in error
+        and not isinstance(error["input"], (dict, list))
+        and kind.endswith("_type")
+        and "value" not in error.get("ctx", {})
+    ):  # fydik's own type errors quote the value already
         msg += f", got {error['input']!r}"
     return msg
 
@@ -85,8 +90,9 @@ def union_labels(model: Validated) -> frozenset[str]:
                 if isinstance(choice, tuple):  # (schema, label)
                     labels.add(choice[1])
                 else:  # named as pydantic-core names the member's validator
-                    labels.add(SchemaValidator({"type": "definitions", "schema": choice,
-                                                "definitions": definitions}).title)
+                    labels.add(
+                        SchemaValidator({"type": "definitions", "schema": choice, "definitions": definitions}).title
+                    )
         pending.extend(value for key, value in node.items() if key != "serialization")
     return frozenset(labels)
 
@@ -106,8 +112,9 @@ def _walk(loc: tuple, data, kind: str, labels: frozenset) -> tuple[tuple, int | 
             path.append(part)
         elif part == "[key]":
             continue
-        elif isinstance(part, str) and (part in labels or n < len(loc) - 1 or kind.endswith("_type")
-                                        or not isinstance(node, dict)):  # a type error's last part: a member
+        elif isinstance(part, str) and (
+            part in labels or n < len(loc) - 1 or kind.endswith("_type") or not isinstance(node, dict)
+        ):  # a type error's last part: a member
             first_tag = n if first_tag is None else first_tag  # a member of a union, not a key of the data
         else:
             path.append(part)  # a missing key: name it
@@ -132,8 +139,11 @@ def _meant_branches(errors: list[dict], data, labels: frozenset) -> list[dict]:
             result.append(error)
             continue
         union = error["loc"][:tag]
-        refused = {name for name, found in members.items()
-                   if all(len(e["loc"]) == tag + 1 and e["type"].endswith("_type") for e in found)}
+        refused = {
+            name
+            for name, found in members.items()
+            if all(len(e["loc"]) == tag + 1 and e["type"].endswith("_type") for e in found)
+        }
         if len(refused) < len(members):
             if error["loc"][tag] not in refused:
                 result.append(error)
@@ -149,8 +159,13 @@ def _expected(error: dict) -> str:
     kind = error["type"]
     if kind in ("model_type", "dict_type", "model_attributes_type"):
         return "a mapping"
-    return {"bool_type": "true/false", "int_type": "an integer", "float_type": "a number", "string_type": "text",
-            "list_type": "a list"}.get(kind, error["msg"].removeprefix("Input should be "))
+    return {
+        "bool_type": "true/false",
+        "int_type": "an integer",
+        "float_type": "a number",
+        "string_type": "text",
+        "list_type": "a list",
+    }.get(kind, error["msg"].removeprefix("Input should be "))
 
 
 def _suggestion(path: tuple, data) -> str:

@@ -2,6 +2,7 @@
 documented exactly as it is validated: docs/scenario-format.md (`markdown`, printed by
 `fydik schema --format markdown`) and the reference section of docs/generators.md
 (`generators_markdown`). One renderer (`model_table`) writes both."""
+
 from __future__ import annotations
 
 import inspect
@@ -25,19 +26,54 @@ Unknown keys are errors. The JSON Schema is in `schemas/scenario.schema.json`.
 
 def format_models() -> list[type[BaseModel]]:
     """The models docs/scenario-format.md documents, in its order."""
-    return [models.Scenario, models.Point, models.Damping, models.Spring, models.RotationalSpring,
-            models.PointsFromTable, models.SpringsFromTable, models.RotationalSpringsFromTable,
-            models.Load, models.Gravity, models.Solver, models.Output, models.Checkpoint,
-            *laws.LAWS, *timefunctions.TIME_FUNCTIONS,
-            metrics.Metric, sweeps.Sweep, sweeps.Linspace, sweeps.Logspace, sweeps.Arange,
-            sweeps.RandomSamples, sweeps.Uniform, sweeps.LogUniform, sweeps.Normal]
+    return [
+        models.Scenario,
+        models.Point,
+        models.Damping,
+        models.Spring,
+        models.RotationalSpring,
+        models.PointsFromTable,
+        models.SpringsFromTable,
+        models.RotationalSpringsFromTable,
+        models.Load,
+        models.Gravity,
+        models.Solver,
+        models.Output,
+        models.Checkpoint,
+        *laws.LAWS,
+        *timefunctions.TIME_FUNCTIONS,
+        metrics.Metric,
+        sweeps.Sweep,
+        sweeps.Linspace,
+        sweeps.Logspace,
+        sweeps.Arange,
+        sweeps.RandomSamples,
+        sweeps.Uniform,
+        sweeps.LogUniform,
+        sweeps.Normal,
+    ]
 
 
 def generator_models() -> list[type[BaseModel]]:
     """The models the reference section of docs/generators.md documents, in its order."""
     s = structures
-    return [s.Beam, s.Polyline, s.Arc, s.Ring, s.Frame, s.Member, s.EndSupports, s.Lattice, s.RandomLattice,
-            s.Notch, s.Hole, s.StrengthScatter, s.Support, s.SelectionQuery, s.Region]
+    return [
+        s.Beam,
+        s.Polyline,
+        s.Arc,
+        s.Ring,
+        s.Frame,
+        s.Member,
+        s.EndSupports,
+        s.Lattice,
+        s.RandomLattice,
+        s.Notch,
+        s.Hole,
+        s.StrengthScatter,
+        s.Support,
+        s.SelectionQuery,
+        s.Region,
+    ]
 
 
 def markdown() -> str:
@@ -49,8 +85,10 @@ def markdown() -> str:
 def generators_markdown() -> str:
     """The tables between the reference markers of docs/generators.md."""
     generator = set(structures.GENERATOR_TYPES.values())
-    tables = [model_table(model, level=3, descriptions={"type": "The kind of generator."} if model in generator
-                          else None) for model in generator_models()]
+    tables = [
+        model_table(model, level=3, descriptions={"type": "The kind of generator."} if model in generator else None)
+        for model in generator_models()
+    ]
     return "\n".join(tables).rstrip() + "\n"
 
 

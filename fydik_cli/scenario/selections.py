@@ -1,6 +1,7 @@
 """Point selections resolved to point ids: by name ('beam1.end', 'block.top'), list,
 region or nearness, over the points of the scenario being expanded (the user's and the
 generated ones); the grammar of a selection is in structures.py."""
+
 from __future__ import annotations
 
 import math
@@ -83,8 +84,14 @@ class Selector:
         if query.of is not None and query.of not in self.names:
             known = ", ".join(self.names) or "none"
             raise ValueError(f"of: unknown generator '{query.of}' (generators: {known})")
-        pool = [n for n in range(len(pts.ids)) if pts.ids[n] not in pts.ghosts and pts.xy[n][0] is not None
-                and pts.xy[n][1] is not None and (query.of is None or pts.owner[n] == query.of)]
+        pool = [
+            n
+            for n in range(len(pts.ids))
+            if pts.ids[n] not in pts.ghosts
+            and pts.xy[n][0] is not None
+            and pts.xy[n][1] is not None
+            and (query.of is None or pts.owner[n] == query.of)
+        ]
         if query.near is not None:
             if not pool:
                 raise ValueError("near: there is no point to choose from")

@@ -13,6 +13,7 @@ taken: a point id, a selection name, a list of them, `{region: {x: [a, b], y: [c
 (every point in the closed box; x or y may be left out) or `{near: [x, y]}` (the nearest
 point), optionally restricted to one generator with `of: <name>`.
 """
+
 from __future__ import annotations
 
 import math
@@ -20,8 +21,19 @@ import re
 import typing
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import (AfterValidator, Field, PlainValidator, RootModel, StrictInt, StrictStr, TypeAdapter,
-                      ValidationError, ValidationInfo, WithJsonSchema, model_validator)
+from pydantic import (
+    AfterValidator,
+    Field,
+    PlainValidator,
+    RootModel,
+    StrictInt,
+    StrictStr,
+    TypeAdapter,
+    ValidationError,
+    ValidationInfo,
+    WithJsonSchema,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from ..errors import format_path
@@ -40,12 +52,14 @@ SUPPORT_FIXES = {"free": [], "pinned": ["x", "y"], "clamped": ["x", "y"], "rolle
 
 # --- field types -----------------------------------------------------------------------
 
+
 def _count(value: float) -> int:
     if value != math.floor(value) or value < 1:
         raise PydanticCustomError("count", "must be a whole number >= 1, got {value}", {"value": f"{value:g}"})
     if value > MAX_COUNT:
-        raise PydanticCustomError("count", "must be at most {limit}, got {value}",
-                                  {"limit": f"{MAX_COUNT:,}", "value": f"{value:g}"})
+        raise PydanticCustomError(
+            "count", "must be at most {limit}, got {value}", {"limit": f"{MAX_COUNT:,}", "value": f"{value:g}"}
+        )
     return int(value)
 
 
@@ -61,8 +75,9 @@ def _at_least_3(value: int) -> int:
 
 def _at_most_half(value: float) -> float:
     if value > 0.5:
-        raise PydanticCustomError("jitter", "must be <= 0.5 (points stay in their own grid cell), got {value}",
-                                  {"value": f"{value:g}"})
+        raise PydanticCustomError(
+            "jitter", "must be <= 0.5 (points stay in their own grid cell), got {value}", {"value": f"{value:g}"}
+        )
     return value
 
 
@@ -81,16 +96,22 @@ def _counts(value: object, info: ValidationInfo) -> int | list[int]:
 
 
 _PAIR_SCHEMA = {"type": "array", "items": NUM_SCHEMA, "minItems": 2, "maxItems": 2}
-SegmentCounts = Annotated[Union[int, list[int]], PlainValidator(_counts),
-                          WithJsonSchema({"anyOf": [NUM_SCHEMA, {"type": "array", "items": NUM_SCHEMA}]}),
-                          TypeName("whole number or list of whole number")]
+SegmentCounts = Annotated[
+    Union[int, list[int]],
+    PlainValidator(_counts),
+    WithJsonSchema({"anyOf": [NUM_SCHEMA, {"type": "array", "items": NUM_SCHEMA}]}),
+    TypeName("whole number or list of whole number"),
+]
 """One count for every segment, or one per segment."""
 
 
 def _identifier(value: str) -> str:
     if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_\-]*", value):
-        raise PydanticCustomError("name", "'{value}' must be letters, digits, _ and - (no dots or spaces; "
-                                  "the generated ids are '<name>.<k>')", {"value": value})
+        raise PydanticCustomError(
+            "name",
+            "'{value}' must be letters, digits, _ and - (no dots or spaces; the generated ids are '<name>.<k>')",
+            {"value": value},
+        )
     return value
 
 
@@ -126,8 +147,11 @@ class SelectionQuery(StrictModel):
 
 def _selection(value: object, info: ValidationInfo):
     if isinstance(value, bool):
-        raise PydanticCustomError("selection", "must be a point id, a selection name, a list of them, "
-                                  "{{region: ...}} or {{near: [x, y]}}, got {value}", {"value": repr(value)})
+        raise PydanticCustomError(
+            "selection",
+            "must be a point id, a selection name, a list of them, {{region: ...}} or {{near: [x, y]}}, got {value}",
+            {"value": repr(value)},
+        )
     if isinstance(value, (str, int)):
         return str(value)
     if isinstance(value, list):
@@ -135,8 +159,9 @@ def _selection(value: object, info: ValidationInfo):
             raise PydanticCustomError("selection", "an empty list selects no point", {})
         bad = [v for v in value if isinstance(v, bool) or not isinstance(v, (str, int))]
         if bad:
-            raise PydanticCustomError("selection", "a list of point ids or selection names, got {value}",
-                                      {"value": repr(bad[0])})
+            raise PydanticCustomError(
+                "selection", "a list of point ids or selection names, got {value}", {"value": repr(bad[0])}
+            )
         return [str(v) for v in value]
     if isinstance(value, dict):
         try:
@@ -150,25 +175,44 @@ def _selection(value: object, info: ValidationInfo):
                 msg = f"unknown key '{error['loc'][-1]}' (region, near, of)"
             elif error["type"] == "missing":
                 msg = f"missing required key '{error['loc'][-1]}'"
-            raise PydanticCustomError("selection", "{where}{msg}",
-                                      {"where": f"{where}: " if where else "", "msg": msg}) from None
-    raise PydanticCustomError("selection", "must be a point id, a selection name, a list of them, "
-                              "{{region: ...}} or {{near: [x, y]}}, got {value}", {"value": repr(value)})
+            raise PydanticCustomError(
+                "selection", "{where}{msg}", {"where": f"{where}: " if where else "", "msg": msg}
+            ) from None
+    raise PydanticCustomError(
+        "selection",
+        "must be a point id, a selection name, a list of them, {{region: ...}} or {{near: [x, y]}}, got {value}",
+        {"value": repr(value)},
+    )
 
 
 _SELECTION_SCHEMA = {
     "description": "A point id or a selection name (beam1.end, block.top, frame1.A), a list of them, "
-                   "{region: {x: [a, b], y: [c, d]}} or {near: [x, y]} (optionally with of: <generator>).",
+    "{region: {x: [a, b], y: [c, d]}} or {near: [x, y]} (optionally with of: <generator>).",
     "anyOf": [
-        {"type": "string"}, {"type": "integer"},
+        {"type": "string"},
+        {"type": "integer"},
         {"type": "array", "items": {"anyOf": [{"type": "string"}, {"type": "integer"}]}, "minItems": 1},
-        {"type": "object", "additionalProperties": False,
-         "properties": {"region": {"type": "object", "additionalProperties": False,
-                                   "properties": {"x": _PAIR_SCHEMA, "y": _PAIR_SCHEMA}},
-                        "near": _PAIR_SCHEMA, "of": {"type": "string"}}},
-    ]}
-Selection = Annotated[Union[str, list[str], SelectionQuery], PlainValidator(_selection),
-                      WithJsonSchema(_SELECTION_SCHEMA), TypeName("selection")]
+        {
+            "type": "object",
+            "additionalProperties": False,
+            "properties": {
+                "region": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "properties": {"x": _PAIR_SCHEMA, "y": _PAIR_SCHEMA},
+                },
+                "near": _PAIR_SCHEMA,
+                "of": {"type": "string"},
+            },
+        },
+    ],
+}
+Selection = Annotated[
+    Union[str, list[str], SelectionQuery],
+    PlainValidator(_selection),
+    WithJsonSchema(_SELECTION_SCHEMA),
+    TypeName("selection"),
+]
 """Points chosen by id, selection name, list, region or nearness (see the module docstring)."""
 
 
@@ -203,6 +247,7 @@ class EndSupports(StrictModel):
 
 
 # --- generators ------------------------------------------------------------------------
+
 
 class GeneratorModel(StrictModel):
     """What every generator has: its kind and its name."""
@@ -507,8 +552,9 @@ class RandomLattice(Continuum):
     """Seed of the points: the same seed gives the same lattice."""
 
 
-class Generator(RootModel[Annotated[Union[Beam, Polyline, Arc, Ring, Frame, Lattice, RandomLattice],
-                                    Field(discriminator="type")]]):
+class Generator(
+    RootModel[Annotated[Union[Beam, Polyline, Arc, Ring, Frame, Lattice, RandomLattice], Field(discriminator="type")]]
+):
     """A structure written as a few numbers, expanded into points, springs and rotational
     springs before validation: beam, polyline, arc, ring, frame, lattice, random_lattice
     (docs/generators.md)."""
@@ -516,7 +562,6 @@ class Generator(RootModel[Annotated[Union[Beam, Polyline, Arc, Ring, Frame, Latt
 
 GENERATOR_TYPES: dict[str, type[GeneratorModel]] = {
     typing.get_args(model.model_fields["type"].annotation)[0]: model
-    for model in typing.get_args(Generator.model_fields["root"].annotation)}
+    for model in typing.get_args(Generator.model_fields["root"].annotation)
+}
 """Each generator model by its `type`, in the order of the `Generator` union."""
-
-

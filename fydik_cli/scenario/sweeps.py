@@ -8,13 +8,24 @@ lists, any YAML scalar such as a method name), never expressions: an expression 
 should follow a swept value belongs in `parameters` (sweep `parameters.load_factor`,
 let `P: load_factor * Pcr`).
 """
+
 from __future__ import annotations
 
 import math
 from typing import Annotated, Literal, Optional, Union
 
-from pydantic import (BeforeValidator, Discriminator, Field, PlainValidator, StrictInt, StrictStr, Tag, WithJsonSchema,
-                      field_validator, model_validator)
+from pydantic import (
+    BeforeValidator,
+    Discriminator,
+    Field,
+    PlainValidator,
+    StrictInt,
+    StrictStr,
+    Tag,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from .base import StrictModel
@@ -41,8 +52,9 @@ def _scalar(value: object) -> bool | int | float | str:
     if isinstance(value, float) and not math.isfinite(value):
         raise PydanticCustomError("finite_number", "must be a finite number, not {value}", {"value": value})
     if not isinstance(value, (bool, int, float)):
-        raise PydanticCustomError("scalar_type", "must be a number, true/false or a text value, got {value}",
-                                  {"value": repr(value)})
+        raise PydanticCustomError(
+            "scalar_type", "must be a number, true/false or a text value, got {value}", {"value": repr(value)}
+        )
     return value
 
 
@@ -55,15 +67,19 @@ def _number(value: object) -> int | float:
 
 Number = Annotated[Union[int, float], PlainValidator(_number), WithJsonSchema({"type": "number"})]
 """A finite number (`1e3` is read as 1000.0, not as text)."""
-Scalar = Annotated[Union[bool, int, float, str], PlainValidator(_scalar),
-                   WithJsonSchema({"type": ["number", "boolean", "string"]})]
+Scalar = Annotated[
+    Union[bool, int, float, str], PlainValidator(_scalar), WithJsonSchema({"type": ["number", "boolean", "string"]})
+]
 """A number, true/false, or a text value (for example a solver method)."""
 
 
 def _list_or_range(value: object) -> object:
     if not isinstance(value, (list, dict)):
-        raise PydanticCustomError("values_type", "must be a list of values or a range such as "
-                                  "{type: linspace, start: 0, stop: 1, num: 11}, got {value}", {"value": repr(value)})
+        raise PydanticCustomError(
+            "values_type",
+            "must be a list of values or a range such as {type: linspace, start: 0, stop: 1, num: 11}, got {value}",
+            {"value": repr(value)},
+        )
     return value
 
 
@@ -90,8 +106,9 @@ class Logspace(StrictModel):
     @model_validator(mode="after")
     def _positive(self):
         if not (self.start > 0 and self.stop > 0):
-            raise ValueError(f"start and stop must be > 0 (they are the values, not exponents), "
-                             f"got {self.start} and {self.stop}")
+            raise ValueError(
+                f"start and stop must be > 0 (they are the values, not exponents), got {self.start} and {self.stop}"
+            )
         return self
 
 
@@ -117,9 +134,11 @@ class Arange(StrictModel):
 
 Range = Annotated[Union[Linspace, Logspace, Arange], Field(discriminator="type")]
 """A range of numbers, chosen by its `type`."""
-Values = Annotated[Union[Annotated[list[Scalar], Field(min_length=1), Tag("list")], Annotated[Range, Tag("range")]],
-                   Discriminator(lambda value: "list" if isinstance(value, list) else "range"),
-                   BeforeValidator(_list_or_range)]
+Values = Annotated[
+    Union[Annotated[list[Scalar], Field(min_length=1), Tag("list")], Annotated[Range, Tag("range")]],
+    Discriminator(lambda value: "list" if isinstance(value, list) else "range"),
+    BeforeValidator(_list_or_range),
+]
 """An explicit list of values, or a range."""
 
 
@@ -206,8 +225,10 @@ class Sweep(StrictModel):
                 raise ValueError("a case must set at least one path")
             for n, case in enumerate(cases[1:], 1):
                 if set(case) != first:
-                    raise ValueError(f"case {n} sets {sorted(case)} but case 0 sets {sorted(first)}: "
-                                     "every case must set the same paths")
+                    raise ValueError(
+                        f"case {n} sets {sorted(case)} but case 0 sets {sorted(first)}: "
+                        "every case must set the same paths"
+                    )
         return cases
 
     @field_validator("zip")
@@ -222,9 +243,12 @@ class Sweep(StrictModel):
     @model_validator(mode="after")
     def _paths(self):
         seen: dict[str, str] = {}
-        blocks = [("grid", self.grid), ("zip", self.zip),
-                  ("random", self.random.values if self.random else {}),
-                  ("cases", self.cases[0] if self.cases else {})]
+        blocks = [
+            ("grid", self.grid),
+            ("zip", self.zip),
+            ("random", self.random.values if self.random else {}),
+            ("cases", self.cases[0] if self.cases else {}),
+        ]
         for block, paths in blocks:
             for path in paths:
                 try:
@@ -232,11 +256,16 @@ class Sweep(StrictModel):
                 except ValueError as exc:
                     raise ValueError(f"{block}: '{path}' is not a --set path: {exc}") from None
                 if tuple(parts[:2]) in (*EXECUTION, ("output", "checkpoint")):
-                    raise ValueError(f"{block}: '{path}' cannot be swept: it sets how a case runs, not what it "
-                                     "computes (give it to every case with --set)")
+                    raise ValueError(
+                        f"{block}: '{path}' cannot be swept: it sets how a case runs, not what it "
+                        "computes (give it to every case with --set)"
+                    )
                 if parts[0] in FORBIDDEN_ROOTS or parts[:2] == ["output", "path"]:
-                    raise ValueError(f"{block}: '{path}' cannot be swept (each case's output path is set by the sweep)"
-                                     if parts[0] == "output" else f"{block}: '{path}' cannot be swept")
+                    raise ValueError(
+                        f"{block}: '{path}' cannot be swept (each case's output path is set by the sweep)"
+                        if parts[0] == "output"
+                        else f"{block}: '{path}' cannot be swept"
+                    )
                 key = normal_path(path)
                 if key in seen:
                     raise ValueError(f"'{path}' is swept twice (in {seen[key]} and {block})")
@@ -247,5 +276,9 @@ class Sweep(StrictModel):
 
     def paths(self) -> list[str]:
         """The swept paths, in the order of the blocks."""
-        return [*self.grid, *self.zip, *(self.random.values if self.random else {}),
-                *(self.cases[0] if self.cases else {})]
+        return [
+            *self.grid,
+            *self.zip,
+            *(self.random.values if self.random else {}),
+            *(self.cases[0] if self.cases else {}),
+        ]

@@ -10,6 +10,7 @@ Every problem is one line: the YAML path of the table item, then the file, the f
 row and column, and how many more rows share the problem. Rows count from 1 at the first
 data row (the line after a CSV's header; index 0 of the arrays of .npz and .nc files).
 """
+
 from __future__ import annotations
 
 import re
@@ -30,11 +31,25 @@ ids: integers, whole floating-point numbers or text; true/false: bool, 0 / 1 or 
 in a number column is parsed, as a CSV's always is). Every other kind is an error naming
 the file and the column: complex numbers (their imaginary part would be dropped), dates
 and times (datetime64 would count days), records, Python objects."""
-TAKES = {FLOAT: "numbers (floating point or integers)", ID: "ids (integers or text)", TEXT: "text",
-         BOOL: "true/false values (bool, 0 / 1 or text)"}
-DTYPE_KINDS = {"b": "true/false values", "i": "integers", "u": "unsigned integers", "f": "floating-point numbers",
-               "c": "complex numbers", "M": "dates and times", "m": "time differences", "U": "text", "S": "bytes",
-               "O": "Python objects", "V": "records"}
+TAKES = {
+    FLOAT: "numbers (floating point or integers)",
+    ID: "ids (integers or text)",
+    TEXT: "text",
+    BOOL: "true/false values (bool, 0 / 1 or text)",
+}
+DTYPE_KINDS = {
+    "b": "true/false values",
+    "i": "integers",
+    "u": "unsigned integers",
+    "f": "floating-point numbers",
+    "c": "complex numbers",
+    "M": "dates and times",
+    "m": "time differences",
+    "U": "text",
+    "S": "bytes",
+    "O": "Python objects",
+    "V": "records",
+}
 INT64_MAX = np.iinfo(np.int64).max
 EXAMPLES = 3
 """Rows quoted besides the first when many rows share a problem."""
@@ -50,14 +65,37 @@ class Column:
 
 
 COLUMNS = {
-    "points": (Column("id", ID, True), Column("x", FLOAT, True), Column("y", FLOAT, True),
-               Column("mass", FLOAT, True), Column("vx", FLOAT), Column("vy", FLOAT), Column("fixed", TEXT),
-               Column("fixed_x", BOOL), Column("fixed_y", BOOL), Column("fixed_vx", BOOL), Column("fixed_vy", BOOL)),
-    "springs": (Column("point1", ID, True), Column("point2", ID, True), Column("id", ID),
-                Column("rest_length", FLOAT), Column("function", TEXT)),
-    "rotational_springs": (Column("point_i", ID), Column("point_j", ID), Column("point_k", ID),
-                           Column("spring1", ID), Column("spring2", ID), Column("id", ID),
-                           Column("rest_angle", FLOAT), Column("function", TEXT), Column("correct_angle", BOOL)),
+    "points": (
+        Column("id", ID, True),
+        Column("x", FLOAT, True),
+        Column("y", FLOAT, True),
+        Column("mass", FLOAT, True),
+        Column("vx", FLOAT),
+        Column("vy", FLOAT),
+        Column("fixed", TEXT),
+        Column("fixed_x", BOOL),
+        Column("fixed_y", BOOL),
+        Column("fixed_vx", BOOL),
+        Column("fixed_vy", BOOL),
+    ),
+    "springs": (
+        Column("point1", ID, True),
+        Column("point2", ID, True),
+        Column("id", ID),
+        Column("rest_length", FLOAT),
+        Column("function", TEXT),
+    ),
+    "rotational_springs": (
+        Column("point_i", ID),
+        Column("point_j", ID),
+        Column("point_k", ID),
+        Column("spring1", ID),
+        Column("spring2", ID),
+        Column("id", ID),
+        Column("rest_angle", FLOAT),
+        Column("function", TEXT),
+        Column("correct_angle", BOOL),
+    ),
 }
 """The columns of each kind of table; a table's other columns are errors (a typo is never ignored)."""
 ELEMENT = {"points": "point", "springs": "spring", "rotational_springs": "rotational spring"}
@@ -67,6 +105,7 @@ ROTATIONAL_BY_POINTS, ROTATIONAL_BY_SPRINGS = ("point_i", "point_j", "point_k"),
 
 
 # --- what a table holds ------------------------------------------------------------------
+
 
 @dataclass(frozen=True, eq=False)
 class TableFile:
@@ -169,6 +208,7 @@ def is_table_item(entry) -> bool:
 
 # --- problems ----------------------------------------------------------------------------
 
+
 def _value(value) -> str:
     if isinstance(value, (float, np.floating)):
         return f"{float(value):g}"
@@ -189,7 +229,7 @@ def row_problem(path: tuple, table: TableFile, rows, column: str, message: str, 
     got = f", got {_value(values[first])}" if values is not None else ""
     text = f"{table.where(first)}, column {column}: {message}{got}"
     if rows.size > 1:
-        more = ", ".join(f"{int(r) + 1:,}" for r in rows[1:1 + EXAMPLES])
+        more = ", ".join(f"{int(r) + 1:,}" for r in rows[1 : 1 + EXAMPLES])
         etc = ", …" if rows.size > 1 + EXAMPLES else ""
         text += f" (and {rows.size - 1:,} more row{'s' if rows.size > 2 else ''}: {more}{etc})"
     return Problem(path, text)
@@ -209,6 +249,7 @@ class _Report:
 
 
 # --- reading -----------------------------------------------------------------------------
+
 
 class _Unreadable(Exception):
     """A file or column that cannot be read at all; the message says why."""
@@ -246,8 +287,12 @@ def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tupl
         file = (folder if folder is not None else Path.cwd()) / file
     fmt = FORMATS.get(file.suffix.lower())
     if fmt is None:
-        return None, [Problem(path + ("table",), f"unknown table format '{file.suffix or name}': "
-                                                  "give a .csv, .npz or .nc (netCDF) file")]
+        return None, [
+            Problem(
+                path + ("table",),
+                f"unknown table format '{file.suffix or name}': give a .csv, .npz or .nc (netCDF) file",
+            )
+        ]
     spec = {c.name: c for c in COLUMNS[key]}
     try:
         if not file.is_file():
@@ -268,8 +313,10 @@ def read_table(key: str, name: str, folder: Optional[Path], path: tuple) -> tupl
         return None, report.problems
     table = {"points": _points, "springs": _springs, "rotational_springs": _rotational}[key](base, columns, report)
     if not report.problems and len(table) == 0:
-        report.file(f"the table has no rows: a table item stands for one {ELEMENT[key]} per row (to declare none, "
-                    "leave the item out)")
+        report.file(
+            f"the table has no rows: a table item stands for one {ELEMENT[key]} per row (to declare none, "
+            "leave the item out)"
+        )
     return (table if not report.problems else None), report.problems
 
 
@@ -284,51 +331,88 @@ def _column_problems(key: str, columns: dict, spec: dict, table: TableFile, path
             problems.append(Problem(path, f"{table.file}: unknown column '{name}' (columns of {key} tables: {names})"))
     for column in spec.values():
         if column.required and column.name not in columns:
-            problems.append(Problem(path, f"{table.file}: missing column '{column.name}' "
-                                          f"(required: {', '.join(c.name for c in spec.values() if c.required)})"))
+            problems.append(
+                Problem(
+                    path,
+                    f"{table.file}: missing column '{column.name}' "
+                    f"(required: {', '.join(c.name for c in spec.values() if c.required)})",
+                )
+            )
     if key == "rotational_springs":
         by_points = [c for c in ROTATIONAL_BY_POINTS if c in columns]
         by_springs = [c for c in ROTATIONAL_BY_SPRINGS if c in columns]
         if by_points and by_springs:
-            problems.append(Problem(path, f"{table.file}: give the columns point_i, point_j, point_k or "
-                                          "spring1, spring2, not both"))
+            problems.append(
+                Problem(path, f"{table.file}: give the columns point_i, point_j, point_k or spring1, spring2, not both")
+            )
         elif by_springs and len(by_springs) < 2:
-            problems.append(Problem(path, f"{table.file}: missing column "
-                                          f"'{next(c for c in ROTATIONAL_BY_SPRINGS if c not in columns)}' "
-                                          "(a rotational spring by springs needs spring1, spring2)"))
+            problems.append(
+                Problem(
+                    path,
+                    f"{table.file}: missing column "
+                    f"'{next(c for c in ROTATIONAL_BY_SPRINGS if c not in columns)}' "
+                    "(a rotational spring by springs needs spring1, spring2)",
+                )
+            )
         elif by_points and len(by_points) < 3:
             missing = [c for c in ROTATIONAL_BY_POINTS if c not in columns]
-            problems.append(Problem(path, f"{table.file}: missing column '{missing[0]}' "
-                                          "(a rotational spring by points needs point_i, point_j, point_k)"))
+            problems.append(
+                Problem(
+                    path,
+                    f"{table.file}: missing column '{missing[0]}' "
+                    "(a rotational spring by points needs point_i, point_j, point_k)",
+                )
+            )
         elif not by_points and not by_springs:
-            problems.append(Problem(path, f"{table.file}: missing columns: give point_i, point_j, point_k "
-                                          "(three point ids) or spring1, spring2 (two spring ids)"))
+            problems.append(
+                Problem(
+                    path,
+                    f"{table.file}: missing columns: give point_i, point_j, point_k "
+                    "(three point ids) or spring1, spring2 (two spring ids)",
+                )
+            )
     known = {name: values for name, values in columns.items() if name in spec}
     for name, values in known.items():
         if np.ndim(values) != 1:
-            problems.append(Problem(path, f"{table.file}: column '{name}' must be one-dimensional, "
-                                          f"got shape {np.shape(values)}"))
+            problems.append(
+                Problem(path, f"{table.file}: column '{name}' must be one-dimensional, got shape {np.shape(values)}")
+            )
     for name, values in known.items():
         dtype = np.asarray(np.ma.getdata(values)).dtype
         kind = spec[name].kind
         if dtype.kind not in ACCEPTED_KINDS[kind]:
             detail = f"fields {', '.join(dtype.names)}" if dtype.names else str(dtype)
             holds = DTYPE_KINDS.get(dtype.kind, "values")
-            problems.append(Problem(path, f"{table.file}: column '{name}' holds {holds} ({detail}); "
-                                          f"it takes {TAKES[kind]}"))
+            problems.append(
+                Problem(path, f"{table.file}: column '{name}' holds {holds} ({detail}); it takes {TAKES[kind]}")
+            )
     sizes = {name: np.shape(values)[0] for name, values in known.items() if np.ndim(values) == 1}
     if len(set(sizes.values())) > 1:
         short, long = min(sizes, key=sizes.get), max(sizes, key=sizes.get)
-        problems.append(Problem(path, f"{table.file}: the columns differ in length: '{short}' has "
-                                      f"{sizes[short]:,} rows, '{long}' has {sizes[long]:,}"))
+        problems.append(
+            Problem(
+                path,
+                f"{table.file}: the columns differ in length: '{short}' has "
+                f"{sizes[short]:,} rows, '{long}' has {sizes[long]:,}",
+            )
+        )
     return problems
 
 
 def _loadtxt(file: Path, skip: int, usecols, dtype):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "input contained no data": a table of no rows
-        return np.loadtxt(file, delimiter=",", skiprows=skip, usecols=usecols, dtype=dtype, ndmin=1,
-                          quotechar='"', comments="#", encoding="utf-8")
+        return np.loadtxt(
+            file,
+            delimiter=",",
+            skiprows=skip,
+            usecols=usecols,
+            dtype=dtype,
+            ndmin=1,
+            quotechar='"',
+            comments="#",
+            encoding="utf-8",
+        )
 
 
 def _read_csv(file: Path, spec: dict) -> _Raw:
@@ -423,8 +507,10 @@ def _read_npz(file: Path, spec: dict) -> _Raw:
             try:
                 columns[name] = archive[name]
             except ValueError:
-                raise _Unreadable(f"column '{name}' holds Python objects; store text as a string array "
-                                  "(e.g. np.array(ids, dtype=str))") from None
+                raise _Unreadable(
+                    f"column '{name}' holds Python objects; store text as a string array "
+                    "(e.g. np.array(ids, dtype=str))"
+                ) from None
     return _Raw(columns)
 
 
@@ -447,12 +533,14 @@ def _read_netcdf(file: Path, spec: dict) -> _Raw:
                 columns[name] = np.zeros(0)  # reported as unknown; its values are never read
                 continue
             if isinstance(var.datatype, netCDF4.VLType) and var.dtype is not str:
-                raise _Unreadable(f"column '{name}' is a variable-length netCDF variable (a vlen of "
-                                  f"{np.dtype(var.dtype)}): a column holds one value per row")
+                raise _Unreadable(
+                    f"column '{name}' is a variable-length netCDF variable (a vlen of "
+                    f"{np.dtype(var.dtype)}): a column holds one value per row"
+                )
             values = var[:]
             if var.dtype == "S1" and values.ndim == 2:  # text as a character array
                 values = netCDF4.chartostring(values)
-            elif var.dtype is str or getattr(values, "dtype", None) == object:
+            elif var.dtype is str or getattr(getattr(values, "dtype", None), "kind", None) == "O":
                 try:
                     values = np.asarray(values, dtype=str)
                 except (TypeError, ValueError):
@@ -461,12 +549,15 @@ def _read_netcdf(file: Path, spec: dict) -> _Raw:
             dims[name] = var.dimensions[0] if var.dimensions else None
     used = {dim for name, dim in dims.items() if name in spec}
     if len(used) > 1:
-        raise _Unreadable(f"the variables lie along different dimensions ({', '.join(sorted(map(str, used)))}); "
-                          "a table's columns share one")
+        raise _Unreadable(
+            f"the variables lie along different dimensions ({', '.join(sorted(map(str, used)))}); "
+            "a table's columns share one"
+        )
     return _Raw(columns)
 
 
 # --- columns -------------------------------------------------------------------------------
+
 
 def _text(values: np.ndarray) -> np.ndarray:
     if values.dtype.kind == "S":  # bytes that are not UTF-8 become lone surrogates: refused by _bad_text
@@ -484,7 +575,9 @@ def _bad_text(text: np.ndarray) -> np.ndarray:
     length = codes.shape[1] - np.argmax(codes[:, ::-1] != 0, axis=1)  # numpy pads with NUL: a NUL inside counts
     length[~(codes != 0).any(axis=1)] = 0
     inside = np.arange(codes.shape[1])[None, :] < length[:, None]
-    control = (codes < 0x20) & ~np.isin(codes, (0x09, 0x0A, 0x0D)) | ((codes >= 0x7F) & (codes <= 0x9F) & (codes != 0x85))
+    control = (codes < 0x20) & ~np.isin(codes, (0x09, 0x0A, 0x0D)) | (
+        (codes >= 0x7F) & (codes <= 0x9F) & (codes != 0x85)
+    )
     bad = (codes >= 0xD800) & (codes <= 0xDFFF) | (codes == 0xFFFE) | (codes == 0xFFFF) | control
     return (bad & inside).any(axis=1)
 
@@ -518,8 +611,12 @@ def _convert(values, column: Column, report: _Report):
         empty = text == ""
         blank = empty if blank is None else blank | empty
         if kind in (TEXT, ID):
-            report.rows(_bad_text(text), name, "holds a character text may not hold (a lone surrogate or bytes that "
-                        "are not UTF-8, NUL or another control character)")
+            report.rows(
+                _bad_text(text),
+                name,
+                "holds a character text may not hold (a lone surrogate or bytes that "
+                "are not UTF-8, NUL or another control character)",
+            )
             return text, (blank if blank.any() else None)
         if values.size == 0:
             return np.zeros(0, dtype=bool if kind == BOOL else np.float64), None
@@ -561,8 +658,9 @@ def _convert(values, column: Column, report: _Report):
     return values.astype(np.int64), blank
 
 
-def _number(report: _Report, columns: dict, name: str, size: int, default: float = np.nan,
-            required: bool = False) -> np.ndarray:
+def _number(
+    report: _Report, columns: dict, name: str, size: int, default: float = np.nan, required: bool = False
+) -> np.ndarray:
     """A column of numbers: finite where given; `default` where blank or absent."""
     if name not in columns:
         return np.full(size, default)
@@ -609,8 +707,9 @@ def _points(base: TableFile, columns: dict, report: _Report) -> PointTable:
             words = [w for w in re.split(r"[\s,;|\[\]]+", value) if w]
             unknown = [w for w in words if w not in STATE_VARIABLES]
             if unknown:
-                report.rows(codes == code, "fixed", f"unknown state variable '{unknown[0]}' "
-                                                    "(x, y, vx, vy, separated by spaces)")
+                report.rows(
+                    codes == code, "fixed", f"unknown state variable '{unknown[0]}' (x, y, vx, vy, separated by spaces)"
+                )
                 continue
             for word in words:
                 fixed[codes == code, STATE_VARIABLES.index(word)] = True
@@ -618,8 +717,9 @@ def _points(base: TableFile, columns: dict, report: _Report) -> PointTable:
         if f"fixed_{var}" in columns:
             values, blank = columns[f"fixed_{var}"]
             fixed[:, axis] |= values if blank is None else values & ~blank
-    return PointTable(file=base.file, first_line=base.first_line, ids=ids, x=x, y=y, mass=mass, vx=vx, vy=vy,
-                      fixed=fixed)
+    return PointTable(
+        file=base.file, first_line=base.first_line, ids=ids, x=x, y=y, mass=mass, vx=vx, vy=vy, fixed=fixed
+    )
 
 
 def _springs(base: TableFile, columns: dict, report: _Report) -> SpringTable:
@@ -643,5 +743,13 @@ def _rotational(base: TableFile, columns: dict, report: _Report) -> RotationalTa
     if "correct_angle" in columns:
         values, blank = columns["correct_angle"]
         correct = values.astype(np.int8) if blank is None else np.where(blank, -1, values).astype(np.int8)
-    return RotationalTable(base.file, base.first_line, points, springs, _optional_ids(columns, "id"), rest,
-                           _optional_ids(columns, "function"), correct)
+    return RotationalTable(
+        base.file,
+        base.first_line,
+        points,
+        springs,
+        _optional_ids(columns, "id"),
+        rest,
+        _optional_ids(columns, "function"),
+        correct,
+    )

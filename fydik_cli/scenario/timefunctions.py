@@ -4,6 +4,7 @@ As the force laws (scenario/laws.py): each names its engine code by its `type`
 (engine/codes.TIME_FUNCTION_CODES) and lists its parameters in the engine's pool order
 (`pool_values`); engine/laws.time_value evaluates it. How to add one: docs/architecture.md.
 """
+
 from __future__ import annotations
 
 import math
@@ -89,6 +90,7 @@ TIME_FUNCTIONS: tuple[type[TimeFunctionModel], ...] = (Constant, Ramp, Harmonic,
 def time_function_tags() -> set[str]:
     """The YAML `type` of every time function (the tags pydantic names in its union errors)."""
     return {get_args(model.model_fields["type"].annotation)[0] for model in TIME_FUNCTIONS}
+
 
 TimeFunction = Annotated[Union[TIME_FUNCTIONS], Field(discriminator="type")]
 """A function of time, chosen by its `type`."""

@@ -8,12 +8,13 @@ a float and consecutive step times coincide (a step below half the float resolut
 the end time advances nothing). No run comes near it: 10^15 steps of the smallest scene
 take years, and `fydik validate` and `run` warn long before (fydik_cli/cost.py).
 """
+
 from __future__ import annotations
 
 import math
 from typing import Optional
 
-MAX_STEPS = 2 ** 53
+MAX_STEPS = 2**53
 DEFAULT_FRAMES = 1000
 
 
@@ -48,17 +49,27 @@ def problems(solver, output) -> list[tuple[tuple, str]]:
     if solver.step > solver.end_time:
         found.append((("solver", "step"), f"step {solver.step:g} is larger than end_time {solver.end_time:g}"))
     elif not ratio <= MAX_STEPS:
-        found.append((("solver", "step"), f"end_time / step = {ratio:.3g} steps, more than 2^53 = {MAX_STEPS:.2g}: "
-                                           "beyond it the steps' times cannot be told apart in float64 (and no run "
-                                           "could take them: 10^15 steps take years); raise solver.step or lower "
-                                           "solver.end_time"))
+        found.append(
+            (
+                ("solver", "step"),
+                f"end_time / step = {ratio:.3g} steps, more than 2^53 = {MAX_STEPS:.2g}: "
+                "beyond it the steps' times cannot be told apart in float64 (and no run "
+                "could take them: 10^15 steps take years); raise solver.step or lower "
+                "solver.end_time",
+            )
+        )
     if output.dt is not None:
         dt_ratio = output.dt / solver.step
         whole = _nearest_whole(dt_ratio)
         if whole is not None and (abs(dt_ratio - whole) > 1e-9 * max(1.0, dt_ratio) or whole < 1):
             lower = max(1, math.floor(dt_ratio)) * solver.step
-            found.append((("output", "dt"), f"{output.dt:g} is not a whole multiple of solver.step {solver.step:g} "
-                                            f"(try {lower:g} or {lower + solver.step:g})"))
+            found.append(
+                (
+                    ("output", "dt"),
+                    f"{output.dt:g} is not a whole multiple of solver.step {solver.step:g} "
+                    f"(try {lower:g} or {lower + solver.step:g})",
+                )
+            )
     return found
 
 

@@ -6,6 +6,7 @@ rows of tables (tables.py) column by column with numpy, so that 10^6 rows take a
 second. The resulting Topology holds every element as numpy columns in declaration order
 (YAML elements and table rows alike): it is what `compile.py` builds on.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -22,7 +23,7 @@ from . import timeline
 from .base import STATE_VARIABLES
 from .metrics import metric_problems
 from .models import PointsFromTable, RotationalSpringsFromTable, Scenario, SpringsFromTable
-from .tables import PointState, Tables, TableFile, factorize, id_strings, row_problem
+from .tables import PointState, TableFile, Tables, factorize, id_strings, row_problem
 
 
 @dataclass(frozen=True)
@@ -118,12 +119,14 @@ class Names(Sequence):
                 elif piece[0] == "pairs":
                     _, names, first, second, given = piece
                     pairs = zip(names[first].tolist(), names[second].tolist())
-                    built.extend(f"{a}-{b}" for a, b in pairs) if given is None else \
-                        built.extend(g or f"{a}-{b}" for g, (a, b) in zip(given, pairs))
+                    built.extend(f"{a}-{b}" for a, b in pairs) if given is None else built.extend(
+                        g or f"{a}-{b}" for g, (a, b) in zip(given, pairs)
+                    )
                 else:
                     _, start, stop, given = piece
-                    built.extend(f"r{m}" for m in range(start, stop)) if given is None else \
-                        built.extend(g or f"r{m}" for m, g in zip(range(start, stop), given))
+                    built.extend(f"r{m}" for m in range(start, stop)) if given is None else built.extend(
+                        g or f"r{m}" for m, g in zip(range(start, stop), given)
+                    )
             self._built, self._pieces = built, []
         return self._built
 
@@ -166,8 +169,24 @@ class Topology:
         h = hashlib.sha256()
         h.update("\n".join(map(str, self.point_ids)).encode())
         p, s, r = self.points, self.springs, self.rotational
-        for values in (p.x, p.y, p.mass, p.vx, p.vy, p.fixed, p.damping, s.i, s.j, s.rest_length, s.law,
-                       r.spring1, r.spring2, r.rest_angle, r.correct_angle, r.law):
+        for values in (
+            p.x,
+            p.y,
+            p.mass,
+            p.vx,
+            p.vy,
+            p.fixed,
+            p.damping,
+            s.i,
+            s.j,
+            s.rest_length,
+            s.law,
+            r.spring1,
+            r.spring2,
+            r.rest_angle,
+            r.correct_angle,
+            r.law,
+        ):
             array = np.ascontiguousarray(values)
             h.update(str(array.dtype).encode() + str(array.shape).encode())
             h.update(array.tobytes())
@@ -183,9 +202,18 @@ class Topology:
     @property
     def joints(self) -> list[RotationalJoint]:
         r = self.rotational
-        return [RotationalJoint(*values) for values in zip(
-            r.spring1.tolist(), r.spring2.tolist(), r.i.tolist(), r.j.tolist(), r.k.tolist(),
-            r.flip1.tolist(), r.flip2.tolist())]
+        return [
+            RotationalJoint(*values)
+            for values in zip(
+                r.spring1.tolist(),
+                r.spring2.tolist(),
+                r.i.tolist(),
+                r.j.tolist(),
+                r.k.tolist(),
+                r.flip1.tolist(),
+                r.flip2.tolist(),
+            )
+        ]
 
 
 class _Layout:
@@ -285,7 +313,7 @@ def _joints(s1: np.ndarray, s2: np.ndarray, si: np.ndarray, sj: np.ndarray):
     """Orient springs s1, s2 as i→j and j→k around their shared point j (vectorised `_joint`):
     (i, j, k, flip1, flip2, shared), shared = the number of points the two springs share."""
     a1, b1, a2, b2 = si[s1], sj[s1], si[s2], sj[s2]
-    shared = ((a1 == a2).astype(np.int64) + (a1 == b2) + (b1 == a2) + (b1 == b2))
+    shared = (a1 == a2).astype(np.int64) + (a1 == b2) + (b1 == a2) + (b1 == b2)
     j = np.where((a1 == a2) | (a1 == b2), a1, b1)
     return a1 + b1 - j, j, a2 + b2 - j, a1 == j, b2 == j, shared
 
@@ -314,12 +342,20 @@ class _Laws:
 
     def of_table(self, path: tuple, table, default, out: np.ndarray, problems: list, what: str) -> None:
         """Each row's law: its `function` column, else the item's `function`."""
-        fallback = self.slot(default) if default is not None and (not isinstance(default, str)
-                                                                   or default in self.functions) else None
+        fallback = (
+            self.slot(default)
+            if default is not None and (not isinstance(default, str) or default in self.functions)
+            else None
+        )
         if table.function is None:
             if default is None:
-                problems.append(Problem(path, f"{table.file}: no `function` column, so the item needs a "
-                                              f"`function:` (the {what} law: a name from `functions` or inline)"))
+                problems.append(
+                    Problem(
+                        path,
+                        f"{table.file}: no `function` column, so the item needs a "
+                        f"`function:` (the {what} law: a name from `functions` or inline)",
+                    )
+                )
             out[:] = fallback if fallback is not None else 0
             return
         names, codes = factorize(table.function)
@@ -327,12 +363,14 @@ class _Laws:
             rows = codes == code
             if name == "":
                 if default is None:
-                    problems.append(row_problem(path, table, rows, "function", "is empty and the item gives "
-                                                                               "no `function:`"))
+                    problems.append(
+                        row_problem(path, table, rows, "function", "is empty and the item gives no `function:`")
+                    )
                 out[rows] = fallback if fallback is not None else 0
             elif name not in self.functions:
-                problems.append(row_problem(path, table, rows, "function",
-                                            f"unknown function '{name}' (functions: {self.known()})"))
+                problems.append(
+                    row_problem(path, table, rows, "function", f"unknown function '{name}' (functions: {self.known()})")
+                )
                 out[rows] = 0
             else:
                 out[rows] = self.slot(name)
@@ -357,14 +395,22 @@ def _duplicates(ids: list[str], layout: _Layout, yaml_only: set, kind: str, path
         if layout.tables[k] is None:
             if bisect_right(layout.starts, earlier) - 1 in yaml_only:
                 continue  # YAML and YAML: reported already
-            problems.append(Problem(path_of(layout.items[k]), f"duplicate {kind} id '{eid}' "
-                                                              f"(first at {layout.describe(earlier)})"))
+            problems.append(
+                Problem(path_of(layout.items[k]), f"duplicate {kind} id '{eid}' (first at {layout.describe(earlier)})")
+            )
         else:
             rows_of.setdefault(k, []).append((position - layout.starts[k], eid, earlier))
     for k, found in rows_of.items():
         row, eid, earlier = found[0]
-        problems.append(row_problem((layout.key, layout.items[k]), layout.tables[k], [r for r, _, _ in found], "id",
-                                    f"duplicate {kind} id '{eid}' (first at {layout.describe(earlier)})"))
+        problems.append(
+            row_problem(
+                (layout.key, layout.items[k]),
+                layout.tables[k],
+                [r for r, _, _ in found],
+                "id",
+                f"duplicate {kind} id '{eid}' (first at {layout.describe(earlier)})",
+            )
+        )
 
 
 def resolve(scenario: Scenario, tables: Tables | None = None) -> tuple[Topology, list[Problem]]:
@@ -400,8 +446,15 @@ class _Resolver:
             self.add(path, message)
         if scenario.metrics:
             self.problems.extend(metric_problems(scenario, self.lookup.index, springs.ids, rotational.ids))
-        topology = Topology(self.point_ids, springs.ids, rotational.ids, self.points, springs.columns(),
-                            rotational.columns(), self.lookup.index)
+        topology = Topology(
+            self.point_ids,
+            springs.ids,
+            rotational.ids,
+            self.points,
+            springs.columns(),
+            rotational.columns(),
+            self.lookup.index,
+        )
         return topology, self.problems
 
     def point_ref(self, path, ref) -> int | None:
@@ -418,8 +471,9 @@ class _Resolver:
 
 def _sizes(items: list, tables: dict, table_kind: type) -> int:
     """How many elements a list declares: one per YAML item, one per row of a table item."""
-    return sum(len(tables[n]) if n in tables else 0 if isinstance(item, table_kind) else 1
-               for n, item in enumerate(items))
+    return sum(
+        len(tables[n]) if n in tables else 0 if isinstance(item, table_kind) else 1 for n, item in enumerate(items)
+    )
 
 
 def _each_item(items: list, tables: dict, from_table: type, on_table, on_yaml) -> None:
@@ -487,8 +541,9 @@ class _Springs(_Elements):
         self._each_item()
         r = self.r
         if self.tables and _may_repeat(self.ids, self.named, r.lookup, self.i, self.j, len(r.point_ids)):
-            _duplicates(list(self.ids), self.layout, self.yaml_items, "spring", lambda n: ("springs", n, "id"),
-                        r.problems)
+            _duplicates(
+                list(self.ids), self.layout, self.yaml_items, "spring", lambda n: ("springs", n, "id"), r.problems
+            )
         return self
 
     def _table(self, n: int, item: SpringsFromTable, table, position: int) -> None:
@@ -502,16 +557,25 @@ class _Springs(_Elements):
         same = known & (a == b)
         if same.any():
             ref = id_strings(table.point1[same][:1])[0]
-            problems.append(row_problem(path, table, same, "point2",
-                                        f"a spring joins two different points, not '{ref}' twice"))
+            problems.append(
+                row_problem(path, table, same, "point2", f"a spring joins two different points, not '{ref}' twice")
+            )
         coincide = known & ~same
-        coincide[coincide] = (points.x[a[coincide]] == points.x[b[coincide]]) & \
-                             (points.y[a[coincide]] == points.y[b[coincide]])
+        coincide[coincide] = (points.x[a[coincide]] == points.x[b[coincide]]) & (
+            points.y[a[coincide]] == points.y[b[coincide]]
+        )
         if coincide.any():
             first = int(np.flatnonzero(coincide)[0])
-            problems.append(row_problem(path, table, coincide, "point2",
-                                        f"points '{r.point_ids[a[first]]}' and '{r.point_ids[b[first]]}' "
-                                        "coincide: a zero-length spring has no direction"))
+            problems.append(
+                row_problem(
+                    path,
+                    table,
+                    coincide,
+                    "point2",
+                    f"points '{r.point_ids[a[first]]}' and '{r.point_ids[b[first]]}' "
+                    "coincide: a zero-length spring has no direction",
+                )
+            )
         self.i[position:stop], self.j[position:stop] = a, b
         self.rest[position:stop] = table.rest_length
         if isinstance(item.function, str):
@@ -535,8 +599,10 @@ class _Springs(_Elements):
         sid = spring.id if spring.id is not None else f"{a}-{b}"
         if sid in self.index:
             hint = "" if spring.id is not None else " (the default id is '<point1>-<point2>'; give one an id)"
-            r.add(("springs", n, "id") if spring.id is not None else ("springs", n),
-                  f"duplicate spring id '{sid}' (first at {self.layout.describe(self.index[sid])}){hint}")
+            r.add(
+                ("springs", n, "id") if spring.id is not None else ("springs", n),
+                f"duplicate spring id '{sid}' (first at {self.layout.describe(self.index[sid])}){hint}",
+            )
         else:
             self.index[sid] = position
         self.ids.extend([sid])
@@ -550,8 +616,9 @@ class _Springs(_Elements):
             if i == j:
                 r.add(("springs", n, "points"), f"a spring joins two different points, not '{a}' twice")
             elif math.hypot(points.x[j] - points.x[i], points.y[j] - points.y[i]) == 0.0:
-                r.add(("springs", n, "points"),
-                      f"points '{a}' and '{b}' coincide: a zero-length spring has no direction")
+                r.add(
+                    ("springs", n, "points"), f"points '{a}' and '{b}' coincide: a zero-length spring has no direction"
+                )
         self.i[position] = i if i is not None else -1
         self.j[position] = j if j is not None else -1
 
@@ -588,8 +655,14 @@ class _RotationalSprings(_Elements):
     def resolve(self) -> _RotationalSprings:
         self._each_item()
         if self.tables and self.named and len(set(self.ids)) < len(self.ids):
-            _duplicates(self.ids, self.layout, self.yaml_items, "rotational spring",
-                        lambda n: ("rotational_springs", n, "id"), self.r.problems)
+            _duplicates(
+                self.ids,
+                self.layout,
+                self.yaml_items,
+                "rotational spring",
+                lambda n: ("rotational_springs", n, "id"),
+                self.r.problems,
+            )
         return self
 
     def _store(self, where, springs, joint) -> None:
@@ -608,8 +681,11 @@ class _RotationalSprings(_Elements):
         where = np.flatnonzero(ok)
         self._store(position + where, (s1[where], s2[where]), _joints(s1[where], s2[where], si, sj)[:5])
         self.rest[part] = table.rest_angle
-        self.correct[part] = item.correct_angle if table.correct_angle is None else \
-            np.where(table.correct_angle >= 0, table.correct_angle == 1, item.correct_angle)
+        self.correct[part] = (
+            item.correct_angle
+            if table.correct_angle is None
+            else np.where(table.correct_angle >= 0, table.correct_angle == 1, item.correct_angle)
+        )
         if isinstance(item.function, str):
             r.law_ref(path + ("function",), item.function)
         self.laws.of_table(path, table, item.function, self.law[part], r.problems, "moment")
@@ -629,15 +705,19 @@ class _RotationalSprings(_Elements):
             a, b = s1[rows], s2[rows]
             shared = _joints(a, b, si, sj)[5]
             resolved = (si[a] >= 0) & (sj[a] >= 0) & (si[b] >= 0) & (sj[b] >= 0)
-            for bad, why in ((resolved & (a == b), "are the same spring"),
-                             (resolved & (a != b) & (shared == 2), "join the same two points"),
-                             (resolved & (a != b) & (shared == 0), "share no point")):
+            for bad, why in (
+                (resolved & (a == b), "are the same spring"),
+                (resolved & (a != b) & (shared == 2), "join the same two points"),
+                (resolved & (a != b) & (shared == 0), "share no point"),
+            ):
                 if bad.any():
                     first = int(rows[bad][0])
-                    names = id_strings(table.springs[0][first:first + 1]) + \
-                        id_strings(table.springs[1][first:first + 1])
-                    problems.append(row_problem(path, table, rows[bad], "spring2",
-                                                f"springs '{names[0]}' and '{names[1]}' {why}"))
+                    names = id_strings(table.springs[0][first : first + 1]) + id_strings(
+                        table.springs[1][first : first + 1]
+                    )
+                    problems.append(
+                        row_problem(path, table, rows[bad], "spring2", f"springs '{names[0]}' and '{names[1]}' {why}")
+                    )
             ok[rows[~(resolved & (a != b) & (shared == 1))]] = False
         return s1, s2, ok
 
@@ -658,9 +738,15 @@ class _RotationalSprings(_Elements):
             missing = usable & (found < 0)
             if missing.any():
                 first = int(np.flatnonzero(missing)[0])
-                r.problems.append(row_problem(path, table, missing, "point_j",
-                                              f"no spring joins '{r.point_ids[p[first]]}' and "
-                                              f"'{r.point_ids[q[first]]}'"))
+                r.problems.append(
+                    row_problem(
+                        path,
+                        table,
+                        missing,
+                        "point_j",
+                        f"no spring joins '{r.point_ids[p[first]]}' and '{r.point_ids[q[first]]}'",
+                    )
+                )
         return s1, s2, usable & (s1 >= 0) & (s2 >= 0)
 
     def _yaml(self, n: int, rot, position: int) -> None:
@@ -669,8 +755,10 @@ class _RotationalSprings(_Elements):
         self.yaml_items.add(len(self.layout.items) - 1)
         rid = rot.id if rot.id is not None else f"r{position}"
         if rid in self.seen:
-            r.add(("rotational_springs", n, "id"), f"duplicate rotational spring id '{rid}' "
-                                                   f"(first at {self.layout.describe(self.seen[rid])})")
+            r.add(
+                ("rotational_springs", n, "id"),
+                f"duplicate rotational spring id '{rid}' (first at {self.layout.describe(self.seen[rid])})",
+            )
         self.seen.setdefault(rid, position)
         self.ids.extend([rid])
         self.named = self.named or rot.id is not None
@@ -681,8 +769,7 @@ class _RotationalSprings(_Elements):
         self.correct[position] = rot.correct_angle
         joint = self._yaml_by_springs(n, rot) if rot.springs is not None else self._yaml_by_points(n, rot)
         if joint is not None:
-            self._store(position, (joint.spring1, joint.spring2),
-                        (joint.i, joint.j, joint.k, joint.flip1, joint.flip2))
+            self._store(position, (joint.spring1, joint.spring2), (joint.i, joint.j, joint.k, joint.flip1, joint.flip2))
 
     def _yaml_by_springs(self, n: int, rot) -> RotationalJoint | None:
         r, si, sj = self.r, self.springs.i, self.springs.j
@@ -699,8 +786,11 @@ class _RotationalSprings(_Elements):
         if joint is None:
             s1, s2 = rot.springs
             shared = {si[refs[0]], sj[refs[0]]} & {si[refs[1]], sj[refs[1]]}
-            why = "are the same spring" if refs[0] == refs[1] else (
-                "join the same two points" if len(shared) == 2 else "share no point")
+            why = (
+                "are the same spring"
+                if refs[0] == refs[1]
+                else ("join the same two points" if len(shared) == 2 else "share no point")
+            )
             if -1 not in shared:
                 r.add(("rotational_springs", n, "springs"), f"springs '{s1}' and '{s2}' {why}")
         return joint
@@ -718,8 +808,7 @@ class _RotationalSprings(_Elements):
         for a, b in ((i, j), (j, k)):
             s = self.springs.pairs().get(a, b)
             if s is None:
-                r.add(("rotational_springs", n, "points"),
-                      f"no spring joins '{r.point_ids[a]}' and '{r.point_ids[b]}'")
+                r.add(("rotational_springs", n, "points"), f"no spring joins '{r.point_ids[a]}' and '{r.point_ids[b]}'")
             found.append(s)
         if None in found:
             return None
@@ -727,8 +816,19 @@ class _RotationalSprings(_Elements):
 
     def columns(self) -> RotationalColumns:
         e = self.ends
-        return RotationalColumns(e["spring1"], e["spring2"], e["i"], e["j"], e["k"], self.flips[0], self.flips[1],
-                                 self.rest, self.correct, self.law, self.laws.laws)
+        return RotationalColumns(
+            e["spring1"],
+            e["spring2"],
+            e["i"],
+            e["j"],
+            e["k"],
+            self.flips[0],
+            self.flips[1],
+            self.rest,
+            self.correct,
+            self.law,
+            self.laws.laws,
+        )
 
 
 def _may_repeat(ids: Names, named: bool, lookup: _Lookup, i: np.ndarray, j: np.ndarray, n_points: int) -> bool:
@@ -771,8 +871,9 @@ class _Points:
         mass = self.mass
         if self.total and not math.isfinite(float(mass.max()) / float(mass.min())):
             self.r.problems.append(_mass_ratio_problem(mass, self.ids, self.layout))
-        columns = PointColumns(self.x, self.y, mass, self.vx, self.vy, self.fixed, self.damping,
-                               dict(sorted(prescribed.items())))
+        columns = PointColumns(
+            self.x, self.y, mass, self.vx, self.vy, self.fixed, self.damping, dict(sorted(prescribed.items()))
+        )
         return columns, self.ids, _Lookup(self.index, self.int_keys if self.all_int and self.total else None)
 
     def _table(self, n: int, item: PointsFromTable, table, position: int) -> None:
@@ -780,8 +881,13 @@ class _Points:
         part = slice(position, stop)
         self.layout.add(n, position, table)
         self.starts[n] = position
-        for column, values in ((self.x, table.x), (self.y, table.y), (self.mass, table.mass), (self.vx, table.vx),
-                               (self.vy, table.vy)):
+        for column, values in (
+            (self.x, table.x),
+            (self.y, table.y),
+            (self.mass, table.mass),
+            (self.vx, table.vx),
+            (self.vy, table.vy),
+        ):
             column[part] = values
         self.fixed[part] = table.fixed
         if item.damping is not None:
@@ -800,8 +906,15 @@ class _Points:
                 if first != position + row:
                     rows.append(row)
                     earlier.append(first)
-            self.r.problems.append(row_problem(("points", n), table, rows, "id", f"duplicate point id "
-                                               f"'{new[rows[0]]}' (first at {self.layout.describe(earlier[0])})"))
+            self.r.problems.append(
+                row_problem(
+                    ("points", n),
+                    table,
+                    rows,
+                    "id",
+                    f"duplicate point id '{new[rows[0]]}' (first at {self.layout.describe(earlier[0])})",
+                )
+            )
         else:
             index.update(fresh)
         self.ids.extend(new)
@@ -810,8 +923,10 @@ class _Points:
         add = self.r.add
         self.layout.add(n, position)
         if point.id in self.index:
-            add(("points", n, "id"), f"duplicate point id '{point.id}' "
-                                     f"(first at {self.layout.describe(self.index[point.id])})")
+            add(
+                ("points", n, "id"),
+                f"duplicate point id '{point.id}' (first at {self.layout.describe(self.index[point.id])})",
+            )
         else:
             self.index[point.id] = position
         held = set(point.fixed)
@@ -820,8 +935,10 @@ class _Points:
                 add(("points", n, "prescribed", var), f"'{var}' is both fixed and prescribed")
         for pos, vel in (("x", "vx"), ("y", "vy")):
             if pos in point.prescribed and (vel in point.prescribed or vel in held):
-                add(("points", n, "prescribed", pos),
-                    f"prescribing {pos} also sets {vel}; do not fix or prescribe {vel} as well")
+                add(
+                    ("points", n, "prescribed", pos),
+                    f"prescribing {pos} also sets {vel}; do not fix or prescribe {vel} as well",
+                )
             if pos in held and vel in point.prescribed:
                 add(("points", n, "prescribed", vel), f"{pos} is fixed, so {vel} is 0; it cannot be prescribed")
         if self.all_int:
@@ -863,9 +980,12 @@ def _mass_ratio_problem(mass: np.ndarray, ids: list[str], layout: _Layout) -> Pr
     table = layout.tables[k]
     path = ("points", layout.items[k]) + (("mass",) if table is None else ())
     where = "" if table is None else f"{table.where(light - layout.starts[k])}, column mass: "
-    return Problem(path, f"{where}point '{ids[light]}' has mass {mass[light]:g} kg and point '{ids[heavy]}' "
-                         f"({layout.describe(heavy)}) {mass[heavy]:g} kg: their ratio is beyond the floats "
-                         f"(> 1.8e308); choose units in which the masses are ordinary numbers")
+    return Problem(
+        path,
+        f"{where}point '{ids[light]}' has mass {mass[light]:g} kg and point '{ids[heavy]}' "
+        f"({layout.describe(heavy)}) {mass[heavy]:g} kg: their ratio is beyond the floats "
+        f"(> 1.8e308); choose units in which the masses are ordinary numbers",
+    )
 
 
 def _joint(s1: int, s2: int, spring_i: np.ndarray, spring_j: np.ndarray) -> RotationalJoint | None:

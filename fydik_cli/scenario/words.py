@@ -2,6 +2,7 @@
 
 Shared by every check that writes a `Problem` (overrides, validation, expansion), so
 that all of them phrase a list of names and a suggestion the same way."""
+
 from __future__ import annotations
 
 import difflib

@@ -15,6 +15,7 @@ integers with a leading zero (`010`: octal 8 in YAML 1.1, 10 in YAML 1.2) and th
 (`true:` is the key 'true'). Text may hold only characters that YAML allows in a file, also
 when written as an escape (no NUL, no lone surrogate).
 """
+
 from __future__ import annotations
 
 import gc
@@ -98,14 +99,21 @@ def parse_value(text: str, spent: int = 0) -> tuple[object, int]:
 
 def _check_size(text: str, what: str) -> None:
     if len(text) > MAX_BYTES:
-        raise ScenarioError([Problem((), f"{what} has {len(text):,} characters, more than the "
-                                         f"{MAX_BYTES // 2**20} MB a scenario may have: put large lists of "
-                                         "points and springs in tables (- {table: FILE}, docs/tables.md)")])
+        raise ScenarioError(
+            [
+                Problem(
+                    (),
+                    f"{what} has {len(text):,} characters, more than the "
+                    f"{MAX_BYTES // 2**20} MB a scenario may have: put large lists of "
+                    "points and springs in tables (- {table: FILE}, docs/tables.md)",
+                )
+            ]
+        )
 
 
 # --- characters --------------------------------------------------------------------------
 
-_NOT_ALLOWED = re.compile("[^\x09\x0A\x0D\x20-\x7E\x85\xA0-\uD7FF\uE000-\uFFFD\U00010000-\U0010FFFF]")
+_NOT_ALLOWED = re.compile("[^\x09\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 """What YAML does not allow in a document (the same set as PyYAML's reader)."""
 
 
@@ -115,8 +123,15 @@ def _check_characters(text: str, what: str) -> None:
         return
     if what == "the file":  # decoded from UTF-8: the characters YAML refuses
         line = text.count("\n", 0, bad.start()) + 1
-        raise ScenarioError([Problem((), f"YAML error: unacceptable character #x{ord(bad.group()):04x}: "
-                                         "special characters are not allowed", line)])
+        raise ScenarioError(
+            [
+                Problem(
+                    (),
+                    f"YAML error: unacceptable character #x{ord(bad.group()):04x}: special characters are not allowed",
+                    line,
+                )
+            ]
+        )
     code = ord(bad.group())
     why = "" if 0xDC80 <= code <= 0xDCFF else ", which YAML text may not contain"
     raise ScenarioError([Problem((), f"{what} contains {_character(code)}{why}")])
@@ -125,8 +140,15 @@ def _check_characters(text: str, what: str) -> None:
 def _character(code: int) -> str:
     if 0xDC80 <= code <= 0xDCFF:  # how Python passes on command-line bytes that are not UTF-8
         return f"the byte 0x{code - 0xDC00:02x}, which is not UTF-8"
-    what = "a lone surrogate, not a character" if 0xD800 <= code <= 0xDFFF else \
-        "NUL" if code == 0 else "a control character" if code < 0xA0 else "not a character"
+    what = (
+        "a lone surrogate, not a character"
+        if 0xD800 <= code <= 0xDFFF
+        else "NUL"
+        if code == 0
+        else "a control character"
+        if code < 0xA0
+        else "not a character"
+    )
     return f"U+{code:04X} ({what})"
 
 
@@ -143,13 +165,29 @@ def _character_problem(text: str) -> str | None:
 _TAG = "tag:yaml.org,2002:"
 _NULL_TEXT = {"~", "null", "Null", "NULL", ""}
 _TRUE, _FALSE = {"true", "True", "TRUE"}, {"false", "False", "FALSE"}
-_YAML11_BOOL = {"yes": True, "Yes": True, "YES": True, "on": True, "On": True, "ON": True,
-                "no": False, "No": False, "NO": False, "off": False, "Off": False, "OFF": False}
+_YAML11_BOOL = {
+    "yes": True,
+    "Yes": True,
+    "YES": True,
+    "on": True,
+    "On": True,
+    "ON": True,
+    "no": False,
+    "No": False,
+    "NO": False,
+    "off": False,
+    "Off": False,
+    "OFF": False,
+}
 _INT = re.compile(r"[-+]?(?:0b[0-1_]+|0[0-7_]+|0|[1-9][0-9_]*|0x[0-9a-fA-F_]+|[1-9][0-9_]*(?::[0-5]?[0-9])+)")
-_FLOAT = re.compile(r"[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+][0-9]+)?|\.[0-9][0-9_]*(?:[eE][-+][0-9]+)?"
-                    r"|[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+\.[0-9_]*|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)")
-_TIMESTAMP = re.compile(r"[0-9]{4}-[0-9]{2}-[0-9]{2}|[0-9]{4}-[0-9]{1,2}-[0-9]{1,2}(?:[Tt]|[ \t]+)[0-9]{1,2}"
-                        r":[0-9]{2}:[0-9]{2}(?:\.[0-9]*)?(?:[ \t]*(?:Z|[-+][0-9]{1,2}(?::[0-9]{2})?))?")
+_FLOAT = re.compile(
+    r"[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+][0-9]+)?|\.[0-9][0-9_]*(?:[eE][-+][0-9]+)?"
+    r"|[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+\.[0-9_]*|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"
+)
+_TIMESTAMP = re.compile(
+    r"[0-9]{4}-[0-9]{2}-[0-9]{2}|[0-9]{4}-[0-9]{1,2}-[0-9]{1,2}(?:[Tt]|[ \t]+)[0-9]{1,2}"
+    r":[0-9]{2}:[0-9]{2}(?:\.[0-9]*)?(?:[ \t]*(?:Z|[-+][0-9]{1,2}(?::[0-9]{2})?))?"
+)
 _LEADING_ZERO = re.compile(r"[-+]?0[0-9_]+")
 _SIMPLE = re.compile(r"[A-Za-z_][A-Za-z0-9_ .,/()*+-]*|[1-9][0-9]{0,15}|-?[0-9]{1,15}\.[0-9]{1,15}")
 """Plain text that needs no further look (names, short numbers): the fast path of `_plain`."""
@@ -182,8 +220,10 @@ def _plain(text: str):
         if _INT.fullmatch(text):
             return _int(text)
         if _TIMESTAMP.fullmatch(text):
-            raise _Bad(f"{_shown(text)} is a date (a YAML timestamp), not a number: fydik reads no dates; "
-                       f"quote it if it is text")
+            raise _Bad(
+                f"{_shown(text)} is a date (a YAML timestamp), not a number: fydik reads no dates; "
+                f"quote it if it is text"
+            )
         if _LEADING_ZERO.fullmatch(text):  # 08, 09: decimal in YAML 1.2, text in YAML 1.1
             raise _Bad(_leading_zero(text))
     if text in _YAML11_BOOL:
@@ -192,8 +232,10 @@ def _plain(text: str):
 
 
 def _yaml11_bool(text: str) -> str:
-    return (f"{_shown(text)} is {str(_YAML11_BOOL[text]).lower()} in YAML 1.1 but text in YAML 1.2: "
-            f"write {str(_YAML11_BOOL[text]).lower()}, or quote it if it is text")
+    return (
+        f"{_shown(text)} is {str(_YAML11_BOOL[text]).lower()} in YAML 1.1 but text in YAML 1.2: "
+        f"write {str(_YAML11_BOOL[text]).lower()}, or quote it if it is text"
+    )
 
 
 def _leading_zero(text: str) -> str:
@@ -201,8 +243,10 @@ def _leading_zero(text: str) -> str:
     short = 0 < len(digits) <= 20
     octal = f" (octal {int(digits, 8)} in YAML 1.1)" if short and re.fullmatch("[0-7]+", digits) else ""
     without = f" ({int(digits)})" if short else ""
-    return (f"{_shown(text)} is an integer with a leading zero{octal}: write it without the zero{without}, "
-            "or quote it if it is text")
+    return (
+        f"{_shown(text)} is an integer with a leading zero{octal}: write it without the zero{without}, "
+        "or quote it if it is text"
+    )
 
 
 def _sexagesimal(text: str) -> str:
@@ -212,8 +256,7 @@ def _sexagesimal(text: str) -> str:
         for part in text.lstrip("+-").replace("_", "").split(":"):
             number = number * 60 + (float(part or 0) if "." in part else int(part))
         value = f" ({-number if text.startswith('-') else number:g})"
-    return (f"{_shown(text)} is a base-60 number in YAML 1.1{value}: write the number itself, "
-            f"or quote it if it is text")
+    return f"{_shown(text)} is a base-60 number in YAML 1.1{value}: write the number itself, or quote it if it is text"
 
 
 def _int(text: str) -> int:
@@ -293,8 +336,19 @@ class _Frame:
     """A mapping or sequence being built; `line` is the line `Source.line_of` gives its path
     (a mapping value's is the line of its key)."""
 
-    __slots__ = ("value", "path", "line", "key", "key_line", "explicit", "merges", "anchor", "start", "height",
-                 "entries_from")
+    __slots__ = (
+        "value",
+        "path",
+        "line",
+        "key",
+        "key_line",
+        "explicit",
+        "merges",
+        "anchor",
+        "start",
+        "height",
+        "entries_from",
+    )
 
     def __init__(self, value, path, line, anchor, start, entries_from):
         self.value, self.path, self.line, self.anchor, self.start = value, path, line, anchor, start
@@ -340,10 +394,14 @@ class _Builder:
             mark = exc.problem_mark or exc.context_mark
             context = exc.context if exc.context and not exc.context.startswith("while ") else None
             reason = ", ".join(filter(None, [context, exc.problem])) or "invalid YAML"
-            message = f"nested deeper than {MAX_DEPTH} levels" if "maximum nesting depth" in reason else \
-                f"YAML syntax error: {reason}"  # libyaml's own limit (1000) on flow collections
-            raise ScenarioError([*self.problems, Problem((), message, mark.line + 1 if mark is not None else None)]) \
-                from None
+            message = (
+                f"nested deeper than {MAX_DEPTH} levels"
+                if "maximum nesting depth" in reason
+                else f"YAML syntax error: {reason}"
+            )  # libyaml's own limit (1000) on flow collections
+            raise ScenarioError(
+                [*self.problems, Problem((), message, mark.line + 1 if mark is not None else None)]
+            ) from None
         except yaml.YAMLError as exc:
             raise ScenarioError([Problem((), f"YAML error: {str(exc).splitlines()[0]}")]) from None
         finally:
@@ -371,15 +429,24 @@ class _Builder:
             elif kind is events.DocumentStartEvent:
                 self.documents += 1
                 if self.documents > 1:
-                    raise self._fail((), "YAML syntax error: expected a single document in the stream, but "
-                                         "found another document", event.start_mark.line + 1)
+                    raise self._fail(
+                        (),
+                        "YAML syntax error: expected a single document in the stream, but found another document",
+                        event.start_mark.line + 1,
+                    )
         return self.root
 
     def _plain_in_mapping(self, event, stack: list[_Frame]) -> bool:
         """The common case, kept short: a plain key or value of a mapping (False: not that case)."""
         top = stack[-1] if stack else None
-        if top is None or top.explicit is None or event.anchor is not None or event.style or \
-                not event.implicit[0] or self.values >= MAX_NODES:
+        if (
+            top is None
+            or top.explicit is None
+            or event.anchor is not None
+            or event.style
+            or not event.implicit[0]
+            or self.values >= MAX_NODES
+        ):
             return False
         text, line = event.value, event.start_mark.line + 1
         if top.key is None:  # a key
@@ -435,8 +502,9 @@ class _Builder:
         entries_from = len(self.entries) if self.entries is not None else 0
         own = self._line_of_child(top, line)
         self._record(path, own, top)
-        stack.append(_Frame({} if mapping else [], path, self.lines.get(path, own), event.anchor, self.values,
-                            entries_from))
+        stack.append(
+            _Frame({} if mapping else [], path, self.lines.get(path, own), event.anchor, self.values, entries_from)
+        )
 
     def _on_end(self, stack: list[_Frame]) -> None:
         frame = stack.pop()
@@ -444,9 +512,14 @@ class _Builder:
             self._merge(frame)
         if frame.anchor is not None:
             cut = len(frame.path)
-            self.anchors[frame.anchor] = _Anchor(frame.value, self.values - frame.start + 1, frame.height,
-                                                 [(p[cut:], n) for p, n in self.entries[frame.entries_from:]],
-                                                 None, frame.line)
+            self.anchors[frame.anchor] = _Anchor(
+                frame.value,
+                self.values - frame.start + 1,
+                frame.height,
+                [(p[cut:], n) for p, n in self.entries[frame.entries_from :]],
+                None,
+                frame.line,
+            )
             self.recording -= 1
             if not self.recording:
                 self.entries = None
@@ -467,16 +540,23 @@ class _Builder:
             raise self._fail(path[:4], f"nested deeper than {MAX_DEPTH} levels", line)
         self.aliased += anchor.size
         if self.aliased > MAX_ALIAS_EXPANSION:
-            raise self._fail(path, f"aliases add more than {MAX_ALIAS_EXPANSION:,} values to those "
-                                   "written in the file (exponential aliases?)", line)
+            raise self._fail(
+                path,
+                f"aliases add more than {MAX_ALIAS_EXPANSION:,} values to those "
+                "written in the file (exponential aliases?)",
+                line,
+            )
         self._count(anchor.size, top, line)
         self._record(path, self._line_of_child(top, line), top)
         for relative, number in anchor.entries:
             if relative:
                 self._record(path + relative, number, None)
         value = _copy(anchor.value)
-        if isinstance(value, dict) and top is not None and (
-                top.key is _MERGE or top.explicit is None and len(stack) > 1 and stack[-2].key is _MERGE):
+        if (
+            isinstance(value, dict)
+            and top is not None
+            and (top.key is _MERGE or top.explicit is None and len(stack) > 1 and stack[-2].key is _MERGE)
+        ):
             self.merge_anchors[id(value)] = anchor
         self._attach(stack, value, line, anchor.height, placed=True)
 
@@ -488,16 +568,20 @@ class _Builder:
         if len(self.problems) < MAX_PROBLEMS:
             self.problems.append(Problem(tuple(path), message, line))
         elif len(self.problems) == MAX_PROBLEMS:
-            self.problems.append(Problem((), f"more problems of the same kinds (only the first {MAX_PROBLEMS} "
-                                             "are shown)", line))
+            self.problems.append(
+                Problem((), f"more problems of the same kinds (only the first {MAX_PROBLEMS} are shown)", line)
+            )
 
     def _count(self, n: int, top, line) -> None:
         self.values += n
         if self.values > MAX_NODES:
             why = "aliases expand the document to" if self.aliased else "the document has"
-            raise self._fail(top.path if top is not None else (),
-                             f"{why} more than {MAX_NODES:,} values: put large lists of points and springs in "
-                             "tables (- {table: FILE}, docs/tables.md)", line)
+            raise self._fail(
+                top.path if top is not None else (),
+                f"{why} more than {MAX_NODES:,} values: put large lists of points and springs in "
+                "tables (- {table: FILE}, docs/tables.md)",
+                line,
+            )
 
     def _child_path(self, top: _Frame) -> tuple:
         if top.explicit is None:

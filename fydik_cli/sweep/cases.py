@@ -7,6 +7,7 @@ output path, the `sweep:` section, the `metrics:`, the checkpoints, and the sett
 how a case runs (EXECUTION). So the same case declared twice, or in two spellings, or run
 on another number of threads, has one id, and a changed model gives a new one.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -48,8 +49,12 @@ def _reads_tables(scenario) -> bool:
 
 def table_files(scenario) -> set[str]:
     """The table files a scenario reads, as written in it."""
-    return {item.table for items in (scenario.points, scenario.springs, scenario.rotational_springs)
-            for item in items if isinstance(item, _TABLE_ITEMS)}
+    return {
+        item.table
+        for items in (scenario.points, scenario.springs, scenario.rotational_springs)
+        for item in items
+        if isinstance(item, _TABLE_ITEMS)
+    }
 
 
 def file_digest(name: str, folder: Path | None) -> str | None:
@@ -87,8 +92,9 @@ class Template:
             from ..scenario.yamlsource import Source, parse
 
             source = parse(self.text)
-            data = {k: v for k, v in source.data.items() if k != "sweep"} if isinstance(source.data, dict) \
-                else source.data  # the sweep section is not part of a case
+            data = (
+                {k: v for k, v in source.data.items() if k != "sweep"} if isinstance(source.data, dict) else source.data
+            )  # the sweep section is not part of a case
             self._source = Source(data, source.lines, source.text)
         return self._source
 
@@ -141,8 +147,12 @@ class Plan:
         return self.cases[k::n]
 
 
-def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
-              sweep: Sweep | None = None, base: LoadedScenario | None = None) -> Plan:
+def make_plan(
+    scenario: str | Path,
+    overrides: list[str] | tuple[str, ...] = (),
+    sweep: Sweep | None = None,
+    base: LoadedScenario | None = None,
+) -> Plan:
     """Expand and validate every case (raise InvalidCases listing the bad ones: then
     nothing may run). `sweep` (from the command line) replaces the file's section; `base`
     is the file loaded with `overrides` already, if it was."""
@@ -150,13 +160,22 @@ def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
     sweep_from = "options" if sweep is not None else "file"
     sweep = sweep if sweep is not None else base.scenario.sweep
     if sweep is None:
-        raise SweepError(f"{scenario} declares no sweep: add a `sweep:` section or give --grid, --zip, "
-                         "--sample or --cases")
+        raise SweepError(
+            f"{scenario} declares no sweep: add a `sweep:` section or give --grid, --zip, --sample or --cases"
+        )
     unknown = [p for p in sweep.paths() if _is_new_parameter(p, base)]
     if unknown:
         known = ", ".join(base.scenario.parameters) or "none"
-        raise ScenarioError([Problem(("sweep",), f"'{p}' is not a parameter of the scenario (parameters: {known}); "
-                                                 "a new parameter would change nothing") for p in unknown])
+        raise ScenarioError(
+            [
+                Problem(
+                    ("sweep",),
+                    f"'{p}' is not a parameter of the scenario (parameters: {known}); "
+                    "a new parameter would change nothing",
+                )
+                for p in unknown
+            ]
+        )
     values_list = expand(sweep)
     template = Template(base.text, tuple(overrides), str(scenario))
     cases: list[PlannedCase] = []
@@ -173,8 +192,13 @@ def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
         cid = case_id(loaded)
         if cid in seen:
             first = seen[cid]
-            invalid.append((index, values, [Problem((), f"the same scenario as case {first.index} "
-                                                          f"({first.label()}): every case must differ")]))
+            invalid.append(
+                (
+                    index,
+                    values,
+                    [Problem((), f"the same scenario as case {first.index} ({first.label()}): every case must differ")],
+                )
+            )
             continue
         seen[cid] = case = planned_case(index, values, cid, case_overrides, loaded)
         cases.append(case)
@@ -182,8 +206,16 @@ def make_plan(scenario: str | Path, overrides: list[str] | tuple[str, ...] = (),
     if invalid:
         raise InvalidCases(invalid, len(values_list))
     folder = Path(scenario).parent
-    return Plan(template, sweep, list(values_list[0]), cases, base.scenario.name, list(base.scenario.metrics),
-                sweep_from, {name: file_digest(name, folder) for name in sorted(tables)})
+    return Plan(
+        template,
+        sweep,
+        list(values_list[0]),
+        cases,
+        base.scenario.name,
+        list(base.scenario.metrics),
+        sweep_from,
+        {name: file_digest(name, folder) for name in sorted(tables)},
+    )
 
 
 def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...], loaded: LoadedScenario) -> PlannedCase:
@@ -199,8 +231,9 @@ def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...],
     frames = frame_count(total_steps, every)
     per_frame = frame_bytes(*counts) * (0.5 if sc.output.precision == "float32" else 1)
     stages = getattr(METHODS.get(sc.solver.method), "stages", 4)
-    return PlannedCase(index, values, cid, overrides, frames, int(frames * per_frame),
-                       total_steps * stages * sum(counts))
+    return PlannedCase(
+        index, values, cid, overrides, frames, int(frames * per_frame), total_steps * stages * sum(counts)
+    )
 
 
 def _is_new_parameter(path: str, base: LoadedScenario) -> bool:

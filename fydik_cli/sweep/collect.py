@@ -13,6 +13,7 @@ The cases' UGRID network (output.py) is kept when they also share their initial 
 points, node_x and node_y are per case and the dataset has no network (a UGRID mesh has one
 set of node coordinates), as its `fydik_network` attribute says.
 """
+
 from __future__ import annotations
 
 import json
@@ -101,16 +102,20 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
     return Collected(output, len(chosen), histories, reason if not histories else None, left_out, manifests.torn)
 
 
-def _unreadable(folder: Path, cases: list[tuple["_Case", Exception]]) -> UnreadableCase:
-    lines = [f"{'a case file is' if len(cases) == 1 else f'{len(cases)} case files are'} unreadable, so the "
-             "sweep cannot be collected:"]
+def _unreadable(folder: Path, cases: list[tuple[_Case, Exception]]) -> UnreadableCase:
+    lines = [
+        f"{'a case file is' if len(cases) == 1 else f'{len(cases)} case files are'} unreadable, so the "
+        "sweep cannot be collected:"
+    ]
     for case, exc in cases[:20]:
         lines.append(f"  case {case.index} ({show(case.parameters)}): {folder / case.record.file}: {exc}")
     if len(cases) > 20:
         lines.append(f"  ... and {len(cases) - 20} more")
-    lines.append("remove " + ("it" if len(cases) == 1 else "them") + " and run the sweep again (a finished case "
-                 "whose file is missing runs again), or collect the summaries only (--summaries), which reads "
-                 "the manifest and not the case files")
+    lines.append(
+        "remove " + ("it" if len(cases) == 1 else "them") + " and run the sweep again (a finished case "
+        "whose file is missing runs again), or collect the summaries only (--summaries), which reads "
+        "the manifest and not the case files"
+    )
     return UnreadableCase("\n".join(lines))
 
 
@@ -182,8 +187,10 @@ def coordinate_names(paths: list[str], taken: set[str]) -> dict[str, str]:
 
 def _column(values: list):
     if all(isinstance(v, bool) for v in values):
-        return np.array(values, dtype="i1"), {"flag_values": np.array([0, 1], dtype="i1"),
-                                              "flag_meanings": "false true"}
+        return np.array(values, dtype="i1"), {
+            "flag_values": np.array([0, 1], dtype="i1"),
+            "flag_meanings": "false true",
+        }
     if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
         return np.array(values, dtype="i8"), {}
     if all(isinstance(v, (int, float)) and not isinstance(v, bool) or v is None for v in values):
@@ -191,8 +198,9 @@ def _column(values: list):
     return np.array(["" if v is None else str(v) for v in values], dtype=object), {}
 
 
-def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metrics: list[str], histories: bool,
-           network: bool):
+def _write(
+    path: Path, folder: Path, plan: dict | None, cases: list[_Case], metrics: list[str], histories: bool, network: bool
+):
     import netCDF4
 
     paths = list(plan["paths"]) if plan is not None else list(dict.fromkeys(p for c in cases for p in c.parameters))
@@ -209,26 +217,43 @@ def _write(path: Path, folder: Path, plan: dict | None, cases: list[_Case], metr
             var = out.createVariable(name, str if values.dtype == object else values.dtype, ("case",))
             var[:] = values
             var.setncatts({"long_name": f"swept value {swept}", "fydik_path": swept, **attrs})
-        _strings(out, "status", [c.status for c in cases], "outcome of the case: done, failed, error or not run",
-                 aux)
-        _strings(out, "error", [(c.record.error or "") if c.record else "" for c in cases],
-                 "why the case failed (empty if it did not)", aux)
-        for name, unit, what in (("wall_time", "s", "wall time of the case, loading to measured file"),
-                                 ("compute_time", "s", "time of the case's time loop and output")):
+        _strings(out, "status", [c.status for c in cases], "outcome of the case: done, failed, error or not run", aux)
+        _strings(
+            out,
+            "error",
+            [(c.record.error or "") if c.record else "" for c in cases],
+            "why the case failed (empty if it did not)",
+            aux,
+        )
+        for name, unit, what in (
+            ("wall_time", "s", "wall time of the case, loading to measured file"),
+            ("compute_time", "s", "time of the case's time loop and output"),
+        ):
             var = out.createVariable(name, "f8", ("case",), fill_value=np.nan)
-            var[:] = np.array([getattr(c.record, name) if c.record and getattr(c.record, name) is not None
-                               else np.nan for c in cases])
+            var[:] = np.array(
+                [getattr(c.record, name) if c.record and getattr(c.record, name) is not None else np.nan for c in cases]
+            )
             var.setncatts({"units": unit, "long_name": what, "coordinates": " ".join(aux)})
         for name in metrics:
             var = out.createVariable(name, "f8", ("case",), fill_value=np.nan)
             values = [c.record.metrics.get(name) if c.status == "done" else None for c in cases]
             var[:] = np.array([np.nan if v is None else v for v in values])
-            var.setncatts({"long_name": f"metric {name}", "coordinates": " ".join(aux),
-                           "comment": "NaN where the case is not done (see status and error) or where the "
-                                      "metric has no value (a threshold never crossed)"})
-        out.setncatts({"Conventions": "CF-1.11", "title": f"sweep {plan['name'] if plan else folder.name}",
-                       "fydik_sweep": json.dumps({k: v for k, v in (plan or {}).items() if k != "cases"}),
-                       "fydik_histories": "yes" if histories else "no (summaries only)"})
+            var.setncatts(
+                {
+                    "long_name": f"metric {name}",
+                    "coordinates": " ".join(aux),
+                    "comment": "NaN where the case is not done (see status and error) or where the "
+                    "metric has no value (a threshold never crossed)",
+                }
+            )
+        out.setncatts(
+            {
+                "Conventions": "CF-1.11",
+                "title": f"sweep {plan['name'] if plan else folder.name}",
+                "fydik_sweep": json.dumps({k: v for k, v in (plan or {}).items() if k != "cases"}),
+                "fydik_histories": "yes" if histories else "no (summaries only)",
+            }
+        )
         if histories:
             _histories(out, folder, cases, aux, network)
 
@@ -250,13 +275,24 @@ def _histories(out, folder: Path, cases: list[_Case], aux: list[str], network: b
         if network:
             out.setncattr("Conventions", "CF-1.11 UGRID-1.0")
         elif "network" in first.variables:
-            out.setncattr("fydik_network", "none: the cases' initial coordinates differ (node_x, node_y are per "
-                                           "case, and a UGRID mesh has one set of node coordinates)")
+            out.setncattr(
+                "fydik_network",
+                "none: the cases' initial coordinates differ (node_x, node_y are per "
+                "case, and a UGRID mesh has one set of node coordinates)",
+            )
         growing = {name for name, dim in first.dimensions.items() if dim.isunlimited() and name != "time"}
         for name, dim in first.dimensions.items():  # `event`: as long as the longest case's list
             out.createDimension(name, None if name in growing else dim.size)
-        for key in ("source", "fydik_version", "numba_version", "fydik_scenario", "solver_method", "solver_step",
-                    "solver_end_time", "output_every"):
+        for key in (
+            "source",
+            "fydik_version",
+            "numba_version",
+            "fydik_scenario",
+            "solver_method",
+            "solver_step",
+            "solver_end_time",
+            "output_every",
+        ):
             if key in first.ncattrs():
                 out.setncattr(key, first.getncattr(key))
         per_case = []

@@ -5,6 +5,7 @@ Random samples use only `Generator(PCG64(seed)).random()` (uniform doubles, whos
 stream numpy keeps stable) and transform them here, so a seed gives the same cases on
 every machine; Latin hypercube strata are permutations drawn the same way.
 """
+
 from __future__ import annotations
 
 import csv
@@ -44,8 +45,10 @@ def expand(sweep: Sweep) -> list[dict[str, object]]:
     count = math.prod(len(f) for f in factors)
     if count > MAX_CASES:
         sizes = " x ".join(str(len(f)) for f in factors)
-        raise SweepError(f"the sweep has {count:,} cases ({sizes}); more than {MAX_CASES:,} is not supported: "
-                         "split it into several sweeps")
+        raise SweepError(
+            f"the sweep has {count:,} cases ({sizes}); more than {MAX_CASES:,} is not supported: "
+            "split it into several sweeps"
+        )
     return [{k: v for part in combination for k, v in part.items()} for combination in itertools.product(*factors)]
 
 
@@ -94,6 +97,7 @@ def sample(block: RandomSamples) -> list[dict[str, object]]:
 
 # --- cases as overrides ------------------------------------------------------------
 
+
 def override(path: str, value) -> str:
     """The `--set` text that gives `path` exactly `value` (floats round-trip bit for bit)."""
     return f"{path}={yaml_scalar(value)}"
@@ -127,8 +131,15 @@ def _short(value) -> str:
 _CALL = re.compile(r"^\s*([a-z_]+)\s*\((.*)\)\s*$")
 
 
-def from_options(grid=(), zips=(), samples_of=(), samples: int | None = None, seed: int | None = None,
-                 method: str | None = None, cases_file: str | Path | None = None) -> Sweep | None:
+def from_options(
+    grid=(),
+    zips=(),
+    samples_of=(),
+    samples: int | None = None,
+    seed: int | None = None,
+    method: str | None = None,
+    cases_file: str | Path | None = None,
+) -> Sweep | None:
     """The sweep declared by `fydik sweep` options (None if none is given):
 
     --grid PATH=1,2,3 | PATH=linspace(a,b,n) | logspace(a,b,n) | arange(a,b,step)
@@ -138,8 +149,11 @@ def from_options(grid=(), zips=(), samples_of=(), samples: int | None = None, se
     """
     data: dict = {}
     problems: list[Problem] = []
-    for option, items, parse in (("--grid", grid, _values), ("--zip", zips, _values),
-                                 ("--sample", samples_of, _distribution)):
+    for option, items, parse in (
+        ("--grid", grid, _values),
+        ("--zip", zips, _values),
+        ("--sample", samples_of, _distribution),
+    ):
         for item in items:
             path, sep, text = item.partition("=")
             if not sep or not path.strip():
@@ -151,12 +165,16 @@ def from_options(grid=(), zips=(), samples_of=(), samples: int | None = None, se
                 problems.append(Problem((option,), f"'{item}': {exc}"))
                 continue
             block = {"--grid": "grid", "--zip": "zip", "--sample": "random"}[option]
-            target = data.setdefault(block, {}) if block != "random" else data.setdefault(
-                "random", {"values": {}}).setdefault("values", {})
+            target = (
+                data.setdefault(block, {})
+                if block != "random"
+                else data.setdefault("random", {"values": {}}).setdefault("values", {})
+            )
             target[path.strip()] = value
     if "random" in data:
-        data["random"].update({k: v for k, v in (("samples", samples), ("seed", seed), ("method", method))
-                               if v is not None})
+        data["random"].update(
+            {k: v for k, v in (("samples", samples), ("seed", seed), ("method", method)) if v is not None}
+        )
         for key, flag in (("samples", "--samples"), ("seed", "--seed")):
             if key not in data["random"]:
                 problems.append(Problem(("--sample",), f"random samples need {flag}"))
@@ -174,21 +192,30 @@ def from_options(grid=(), zips=(), samples_of=(), samples: int | None = None, se
     try:
         return Sweep.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError([Problem(("sweep (options)", *[p for p in e["loc"] if not _is_tag(p)]), e["msg"])
-                             for e in exc.errors(include_url=False)]) from None
+        raise ScenarioError(
+            [
+                Problem(("sweep (options)", *[p for p in e["loc"] if not _is_tag(p)]), e["msg"])
+                for e in exc.errors(include_url=False)
+            ]
+        ) from None
 
 
 def _is_tag(part) -> bool:
-    return isinstance(part, str) and (part in ("list", "range", "linspace", "logspace", "arange", "uniform",
-                                               "loguniform", "normal") or part.startswith(("function-", "tagged")))
+    return isinstance(part, str) and (
+        part in ("list", "range", "linspace", "logspace", "arange", "uniform", "loguniform", "normal")
+        or part.startswith(("function-", "tagged"))
+    )
 
 
 def _values(text: str):
     call = _CALL.match(text)
     if call:
         name, args = call.group(1), [_token(a) for a in call.group(2).split(",")]
-        keys = {"linspace": ("start", "stop", "num"), "logspace": ("start", "stop", "num"),
-                "arange": ("start", "stop", "step")}.get(name)
+        keys = {
+            "linspace": ("start", "stop", "num"),
+            "logspace": ("start", "stop", "num"),
+            "arange": ("start", "stop", "step"),
+        }.get(name)
         if keys is None:
             raise ValueError(f"unknown range '{name}' (linspace, logspace, arange)")
         if len(args) != 3:
@@ -246,8 +273,10 @@ def read_cases(path: str | Path) -> list[dict]:
     with os.fdopen(fd, "rb") as handle:
         raw = handle.read(MAX_CASES_BYTES + 1)
     if len(raw) > MAX_CASES_BYTES:
-        raise ValueError(f"the file has more than {MAX_CASES_BYTES // 2**20} MB, the most a cases file may have: "
-                         "split the sweep into several (--shard, or several files)")
+        raise ValueError(
+            f"the file has more than {MAX_CASES_BYTES // 2**20} MB, the most a cases file may have: "
+            "split the sweep into several (--shard, or several files)"
+        )
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -5,6 +5,7 @@ depend on the executor (the files are bit for bit the same but for their `histor
 time stamp). Each yields a record per task as tasks finish, in any order; a worker that
 dies yields an `error` record for the case it held, and the sweep goes on.
 """
+
 from __future__ import annotations
 
 import os
@@ -26,8 +27,7 @@ def share_cores():
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 
-ALLOCATIONS = (("SLURM_CPUS_PER_TASK", "SLURM"), ("PBS_NUM_PPN", "PBS/Torque"), ("NCPUS", "PBS Pro"),
-               ("NSLOTS", "SGE"))
+ALLOCATIONS = (("SLURM_CPUS_PER_TASK", "SLURM"), ("PBS_NUM_PPN", "PBS/Torque"), ("NCPUS", "PBS Pro"), ("NSLOTS", "SGE"))
 """Environment variables in which batch systems give a job's CPU count."""
 
 
@@ -104,8 +104,9 @@ class ProcessPool:
 
         def start_worker():
             here, there = context.Pipe()
-            process = context.Process(target=_serve, args=(there, template, tasks[0]), daemon=True,
-                                      name="fydik-sweep-worker")
+            process = context.Process(
+                target=_serve, args=(there, template, tasks[0]), daemon=True, name="fydik-sweep-worker"
+            )
             born[here] = time.perf_counter()
             process.start()
             there.close()
@@ -151,7 +152,7 @@ class ProcessPool:
         finally:
             for process in retired:
                 process.join(5)
-            for connection, (process, _, _) in busy.items():
+            for process, _, _ in busy.values():
                 process.terminate()
             for connection, (process, _, _) in busy.items():
                 process.join(5)
@@ -193,8 +194,7 @@ class Dask:
         try:
             import distributed  # noqa: F401
         except ImportError:
-            raise SweepError("Dask is not installed: pip install 'fydik[sweep]' "
-                             "(or 'dask[distributed]')") from None
+            raise SweepError("Dask is not installed: pip install 'fydik[sweep]' (or 'dask[distributed]')") from None
 
     def run(self, template: Template, tasks: list[CaseTask], started: Started | None = None) -> Iterator[CaseRecord]:
         import time
@@ -206,8 +206,9 @@ class Dask:
         warm(template, tasks[0])  # populate the disk cache once, before the workers start
         cluster = None
         if self.scheduler is None:
-            cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=40)
+            cluster = LocalCluster(
+                n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+            )
             client = Client(cluster)
         else:
             try:
@@ -239,8 +240,10 @@ def make_executor(workers: int | None = None, dask: str | None = None, scheduler
     """The executor the options ask for: --dask local / --scheduler ADDRESS, else a process
     pool of --workers (default: the core count), in-process for one worker."""
     if dask is not None and dask != "local":
-        raise SweepError(f"--dask takes 'local' (a LocalCluster), not '{dask}'; for a running cluster "
-                         "give --scheduler tcp://host:port")
+        raise SweepError(
+            f"--dask takes 'local' (a LocalCluster), not '{dask}'; for a running cluster "
+            "give --scheduler tcp://host:port"
+        )
     if dask is not None and scheduler is not None:
         raise SweepError("give --dask local or --scheduler, not both")
     if workers is not None and workers < 1:

@@ -12,6 +12,7 @@ the open file and go with the process, however it ends: a killed driver leaves n
 lock; on Linux they work over NFS too. Where the file system has no locks, the sweep runs
 unlocked (with a note); on Windows there are none.
 """
+
 from __future__ import annotations
 
 import json
@@ -59,7 +60,7 @@ class FolderLock:
                 self.handles.remove((handle, False))
                 handle.close()
 
-    def hold(self) -> "FolderLock":
+    def hold(self) -> FolderLock:
         """The locks of this driver's cases; FolderBusy if another driver holds them."""
         if fcntl is None:
             self.note = "no file locks on this system: two drivers on this folder would run its cases twice"
@@ -86,8 +87,10 @@ class FolderLock:
             handle.close()
             if isinstance(exc, BlockingIOError):
                 raise
-            self.note = f"cannot lock {self.folder / name} ({exc.strerror or exc}): two drivers on this folder " \
-                        "would run its cases twice"
+            self.note = (
+                f"cannot lock {self.folder / name} ({exc.strerror or exc}): two drivers on this folder "
+                "would run its cases twice"
+            )
             return None
         self.handles.append((handle, False))
         return handle
@@ -96,16 +99,22 @@ class FolderLock:
         try:
             handle = self._open(name, (fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH) | fcntl.LOCK_NB)
         except BlockingIOError:
-            raise FolderBusy(f"the sweep folder {self.folder} is in use by another fydik sweep "
-                             f"({self._holders(name)}): running the same cases beside it would run each of them "
-                             "twice. Wait for it to finish, or stop it (its finished cases are kept) and run "
-                             "again") from None
+            raise FolderBusy(
+                f"the sweep folder {self.folder} is in use by another fydik sweep "
+                f"({self._holders(name)}): running the same cases beside it would run each of them "
+                "twice. Wait for it to finish, or stop it (its finished cases are kept) and run "
+                "again"
+            ) from None
         if handle is not None and exclusive:  # say who holds it
             self.handles[-1] = (handle, True)
             handle.seek(0)
             handle.truncate()
-            handle.write(json.dumps({"pid": os.getpid(), "host": socket.gethostname(), "since": time.time(),
-                                     "running": self.what}) + "\n")
+            handle.write(
+                json.dumps(
+                    {"pid": os.getpid(), "host": socket.gethostname(), "since": time.time(), "running": self.what}
+                )
+                + "\n"
+            )
             handle.flush()
         return handle
 

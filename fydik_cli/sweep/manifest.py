@@ -7,6 +7,7 @@ the next append. Each writer has its own file (`manifest.jsonl`, or
 file system never interleave; readers merge them all, the latest record of a case winning.
 A line that is JSON but no case record is damage no kill leaves: an error naming the file.
 """
+
 from __future__ import annotations
 
 import json
@@ -58,7 +59,7 @@ class CaseRecord:
         return json.dumps(asdict(self), separators=(",", ":"), allow_nan=False)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "CaseRecord":
+    def from_dict(cls, data: dict) -> CaseRecord:
         known = {k: v for k, v in data.items() if k in cls.__dataclass_fields__}
         return cls(**known)
 
@@ -111,10 +112,21 @@ class Manifests:
     skipped (its case counts as not run, and runs again)."""
 
 
-_FIELDS = {"case": str, "index": int, "parameters": dict, "status": str, "wall_time": (int, float),
-           "compute_time": (int, float, type(None)), "steps": (int, type(None)), "frames": (int, type(None)),
-           "file": (str, type(None)), "error": (str, type(None)), "metrics": dict, "finished": (int, float),
-           "worker": str}
+_FIELDS = {
+    "case": str,
+    "index": int,
+    "parameters": dict,
+    "status": str,
+    "wall_time": (int, float),
+    "compute_time": (int, float, type(None)),
+    "steps": (int, type(None)),
+    "frames": (int, type(None)),
+    "file": (str, type(None)),
+    "error": (str, type(None)),
+    "metrics": dict,
+    "finished": (int, float),
+    "worker": str,
+}
 _REQUIRED = ("case", "index", "parameters", "status", "wall_time")
 
 
@@ -139,9 +151,11 @@ def scan_manifests(folder: Path) -> Manifests:
                 continue
             problem = _record_problem(data)
             if problem:
-                raise SweepError(f"{path} line {number} is not a case record: {problem}. The manifest was "
-                                 "changed by hand or damaged: restore it, or remove that line (its case then "
-                                 "runs again)")
+                raise SweepError(
+                    f"{path} line {number} is not a case record: {problem}. The manifest was "
+                    "changed by hand or damaged: restore it, or remove that line (its case then "
+                    "runs again)"
+                )
             record = CaseRecord.from_dict(data)
             old = found.records.get(record.case)
             if old is None or record.finished >= old.finished:

@@ -1,4 +1,5 @@
 """Texts and tables about a sweep, for the command line to show (nothing here prints)."""
+
 from __future__ import annotations
 
 from ..errors import InvalidCases
@@ -12,9 +13,15 @@ MAX_LISTED = 20
 """Invalid or failed cases listed one by one; the rest are counted."""
 
 
-def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, workers: int,
-               shard: tuple[int, int] | None = None, every_case: bool = False, workers_why: str | None = None) \
-        -> list[str]:
+def plan_lines(
+    plan: Plan,
+    selection: Selection | None,
+    rate: float | None,
+    workers: int,
+    shard: tuple[int, int] | None = None,
+    every_case: bool = False,
+    workers_why: str | None = None,
+) -> list[str]:
     """The plan: what varies, how many cases, their cost; every case when there are few or
     `every_case`, else a summary (one line per swept path, the counts by status)."""
     cases = plan.shard(*shard) if shard else plan.cases
@@ -30,12 +37,16 @@ def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, work
     if rate:
         compute = sum(c.work for c in cases) / rate
         why = f" ({workers_why})" if workers_why else ""
-        lines.append(f"run time: about {_duration(compute)} of compute, {_duration(compute / max(1, workers))} "
-                     f"on {workers} worker{'s' if workers != 1 else ''}{why}, plus the start-up of the workers (not "
-                     "measured here; the run's summary gives it)")
+        lines.append(
+            f"run time: about {_duration(compute)} of compute, {_duration(compute / max(1, workers))} "
+            f"on {workers} worker{'s' if workers != 1 else ''}{why}, plus the start-up of the workers (not "
+            "measured here; the run's summary gives it)"
+        )
     if selection is not None and (selection.done or selection.failed):
-        lines.append(f"already in the folder: {len(selection.done):,} done, {len(selection.failed):,} failed "
-                     f"(kept; --retry-failed reruns them); {len(selection.to_run):,} to run")
+        lines.append(
+            f"already in the folder: {len(selection.done):,} done, {len(selection.failed):,} failed "
+            f"(kept; --retry-failed reruns them); {len(selection.to_run):,} to run"
+        )
     status = {}
     if selection is not None:
         status.update({r.case: "done" for r in selection.done})
@@ -46,8 +57,17 @@ def plan_lines(plan: Plan, selection: Selection | None, rate: float | None, work
         lines.append(f"({len(cases):,} cases: --list shows every one)")
         return lines
     header = ["case", "id", *plan.paths, "frames", "size", "status"]
-    rows = [[str(c.index), c.id, *(_value(c.values[p]) for p in plan.paths), f"{c.frames:,}", _size(c.bytes),
-             status.get(c.id, "to run")] for c in cases]
+    rows = [
+        [
+            str(c.index),
+            c.id,
+            *(_value(c.values[p]) for p in plan.paths),
+            f"{c.frames:,}",
+            _size(c.bytes),
+            status.get(c.id, "to run"),
+        ]
+        for c in cases
+    ]
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
     lines.append("")
     lines.append("  ".join(h.ljust(w) for h, w in zip(header, widths)).rstrip())
@@ -86,9 +106,13 @@ def summary_rows(outcome: Outcome) -> list[tuple[str, str]]:
     """(what, how many / how long) rows of the final table."""
     sel = outcome.selection
     rows = [("cases in this run", f"{sel.total:,}")]
-    for label, count in (("done now", outcome.count("done")), ("done before (skipped)", len(sel.done)),
-                         ("failed now", outcome.count("failed")), ("failed before (kept)", len(sel.failed)),
-                         ("errors (rerun on resume)", outcome.count("error"))):
+    for label, count in (
+        ("done now", outcome.count("done")),
+        ("done before (skipped)", len(sel.done)),
+        ("failed now", outcome.count("failed")),
+        ("failed before (kept)", len(sel.failed)),
+        ("errors (rerun on resume)", outcome.count("error")),
+    ):
         if count or label == "done now":
             rows.append((label, f"{count:,}"))
     if outcome.records:
@@ -97,10 +121,12 @@ def summary_rows(outcome: Outcome) -> list[tuple[str, str]]:
         rows += [("engine warm-up", _duration(outcome.warm_time))]
         if outcome.worker_start is not None:
             rows.append(("worker start-up", f"{_duration(outcome.worker_start)} each (measured)"))
-        rows += [("wall time", _duration(outcome.wall_time)),
-                 ("compute time, summed", _duration(outcome.compute_time)),
-                 ("executor", f"{outcome.executor}, {outcome.workers} worker{'s' if outcome.workers != 1 else ''}"),
-                 ("overhead per case", f"{overhead * 1e3:,.1f} ms (worker time not spent in the time loop)")]
+        rows += [
+            ("wall time", _duration(outcome.wall_time)),
+            ("compute time, summed", _duration(outcome.compute_time)),
+            ("executor", f"{outcome.executor}, {outcome.workers} worker{'s' if outcome.workers != 1 else ''}"),
+            ("overhead per case", f"{overhead * 1e3:,.1f} ms (worker time not spent in the time loop)"),
+        ]
     return rows
 
 

@@ -9,6 +9,7 @@ killed) are run again. `force` reruns everything. A driver first locks the folde
 its cases (lock.py) and makes sure the folder's plan is its own (snapshot.py). Progress
 goes to an `events` object; nothing here prints.
 """
+
 from __future__ import annotations
 
 import glob
@@ -77,8 +78,9 @@ class Outcome:
         return not self.selection.failed and all(r.status == "done" for r in self.records)
 
 
-def select(plan: Plan, folder: Path, shard: tuple[int, int] | None = None, retry_failed: bool = False,
-           force: bool = False) -> Selection:
+def select(
+    plan: Plan, folder: Path, shard: tuple[int, int] | None = None, retry_failed: bool = False, force: bool = False
+) -> Selection:
     cases = plan.shard(*shard) if shard is not None else plan.cases
     existing = read_manifest(folder) if Path(folder).is_dir() else {}
     selection = Selection([])
@@ -95,9 +97,17 @@ def select(plan: Plan, folder: Path, shard: tuple[int, int] | None = None, retry
     return selection
 
 
-def run_sweep(plan: Plan, folder: str | Path, executor, *, shard: tuple[int, int] | None = None,
-              retry_failed: bool = False, force: bool = False, replan: bool = False,
-              events: Events | None = None) -> Outcome:
+def run_sweep(
+    plan: Plan,
+    folder: str | Path,
+    executor,
+    *,
+    shard: tuple[int, int] | None = None,
+    retry_failed: bool = False,
+    force: bool = False,
+    replan: bool = False,
+    events: Events | None = None,
+) -> Outcome:
     """Run what the folder does not hold yet; the manifest is appended as cases finish.
 
     The folder is locked for the cases this driver runs (FolderBusy if another driver runs
@@ -128,26 +138,40 @@ def claim(folder: Path, plan: Plan, replan: bool = False, lock: FolderLock | Non
     if snapshot is None:
         raise SweepError(f"the plan of the sweep in {folder} ({folder / 'sweep.json'}) vanished while it was written")
     if same_cases(snapshot, plan):
-        current = differences(snapshot, plan.template.text, plan.template.overrides,
-                              plan.sweep.model_dump(mode="json", exclude_defaults=True)
-                              if plan.sweep_from == "options" else None, plan.tables)
+        current = differences(
+            snapshot,
+            plan.template.text,
+            plan.template.overrides,
+            plan.sweep.model_dump(mode="json", exclude_defaults=True) if plan.sweep_from == "options" else None,
+            plan.tables,
+        )
         if current or snapshot["format"] != FORMAT:
             save_snapshot(folder, plan, replace=True)  # the same cases: the inputs as they are now
-            return ["the inputs changed since the sweep was planned, but none of its cases did (a comment, a "
-                    "metric, an execution setting): the plan in the folder now records them"] if current else []
+            return (
+                [
+                    "the inputs changed since the sweep was planned, but none of its cases did (a comment, a "
+                    "metric, an execution setting): the plan in the folder now records them"
+                ]
+                if current
+                else []
+            )
         return []
     if not replan:
         raise refusal(folder, snapshot, plan)
     running = lock.others() if lock is not None else None
     if running:
-        raise FolderBusy(f"cannot replan the sweep in {folder} while drivers of its current plan run ({running}): "
-                         "a new plan under them would mix two versions of the sweep in one folder. Wait for them "
-                         "to finish, or stop them, and run again")
+        raise FolderBusy(
+            f"cannot replan the sweep in {folder} while drivers of its current plan run ({running}): "
+            "a new plan under them would mix two versions of the sweep in one folder. Wait for them "
+            "to finish, or stop them, and run again"
+        )
     save_snapshot(folder, plan, replace=True)
     before = {c["id"] for c in snapshot["cases"]}
     kept = sum(c.id in before for c in plan.cases)
-    return [f"replanned: {len(plan.cases):,} cases, {kept:,} of them planned before (their finished runs are "
-            f"kept); {len(before) - kept:,} cases of the old plan are no longer in the sweep"]
+    return [
+        f"replanned: {len(plan.cases):,} cases, {kept:,} of them planned before (their finished runs are "
+        f"kept); {len(before) - kept:,} cases of the old plan are no longer in the sweep"
+    ]
 
 
 def _run(plan: Plan, folder: Path, executor, shard, retry_failed: bool, force: bool, events, notes) -> Outcome:
@@ -173,8 +197,16 @@ def _run(plan: Plan, folder: Path, executor, shard, retry_failed: bool, force: b
     finally:
         writer.close()
     startup = getattr(executor, "startup", None)
-    return Outcome(selection, records, time.perf_counter() - warmed, executor.name, executor.workers,
-                   warmed - started, notes, sum(startup) / len(startup) if startup else None)
+    return Outcome(
+        selection,
+        records,
+        time.perf_counter() - warmed,
+        executor.name,
+        executor.workers,
+        warmed - started,
+        notes,
+        sum(startup) / len(startup) if startup else None,
+    )
 
 
 def _clear_leftovers(folder: Path, case: str):
@@ -186,7 +218,7 @@ def _clear_leftovers(folder: Path, case: str):
     own = re.compile(rf"\.{re.escape(case)}\.\d+-[0-9a-f]+\.nc\.lock")
     for lock in folder.glob(f".{glob.escape(case)}.*.lock"):
         if own.fullmatch(lock.name):
-            remove_unless_claimed(lock.with_name(lock.name[1:-len(".lock")]), keep=True)
+            remove_unless_claimed(lock.with_name(lock.name[1 : -len(".lock")]), keep=True)
 
 
 def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: ManifestWriter):
@@ -195,11 +227,14 @@ def _refresh_metrics(plan: Plan, folder: Path, selection: Selection, writer: Man
 
     names = {m.name for m in plan.metrics}
     overrides = {case.id: case.overrides for case in plan.cases}
-    for n, record in enumerate(selection.done):
+    for _n, record in enumerate(selection.done):
         if names - set(record.metrics):
             # the case's own metrics: a selection (`at: {near: …}`) resolves to its own mesh's point
-            metrics = plan.template.load(overrides[record.case]).scenario.metrics \
-                if record.case in overrides else plan.metrics
+            metrics = (
+                plan.template.load(overrides[record.case]).scenario.metrics
+                if record.case in overrides
+                else plan.metrics
+            )
             record.metrics = compute(metrics, folder / record.file)
             record.finished = time.time()
             writer.append(record)

@@ -9,6 +9,7 @@ for (`replan`), so that one folder never mixes two versions of a sweep. Written 
 atomically (a hard link claims the name, so of two shards starting together one wins);
 replaced only by a replan.
 """
+
 from __future__ import annotations
 
 import difflib
@@ -31,12 +32,22 @@ MAX_DIFF_LINES = 8
 def describe(plan: Plan) -> dict:
     """The snapshot of a plan (deterministic: every driver of one plan writes the same)."""
     text = plan.template.text
-    return {"format": FORMAT, "name": plan.name, "scenario": plan.template.path,
-            "overrides": list(plan.template.overrides), "paths": plan.paths,
-            "sweep": plan.sweep.model_dump(mode="json", exclude_defaults=True), "sweep_from": plan.sweep_from,
-            "text_sha256": hashlib.sha256(text.encode()).hexdigest(), "tables": plan.tables, "text": text,
-            "cases": [{"index": c.index, "id": c.id, "parameters": c.values, "frames": c.frames, "bytes": c.bytes,
-                       "work": c.work} for c in plan.cases]}
+    return {
+        "format": FORMAT,
+        "name": plan.name,
+        "scenario": plan.template.path,
+        "overrides": list(plan.template.overrides),
+        "paths": plan.paths,
+        "sweep": plan.sweep.model_dump(mode="json", exclude_defaults=True),
+        "sweep_from": plan.sweep_from,
+        "text_sha256": hashlib.sha256(text.encode()).hexdigest(),
+        "tables": plan.tables,
+        "text": text,
+        "cases": [
+            {"index": c.index, "id": c.id, "parameters": c.values, "frames": c.frames, "bytes": c.bytes, "work": c.work}
+            for c in plan.cases
+        ],
+    }
 
 
 def read_snapshot(folder: Path) -> dict | None:
@@ -52,12 +63,16 @@ def read_snapshot(folder: Path) -> dict | None:
     try:
         data = json.loads(raw)
     except ValueError as exc:
-        raise SweepError(f"{path} is not valid JSON ({exc}): the sweep's plan is damaged. Plan it again from "
-                         "the scenario with `fydik sweep ... --replan` (finished cases are kept)") from None
+        raise SweepError(
+            f"{path} is not valid JSON ({exc}): the sweep's plan is damaged. Plan it again from "
+            "the scenario with `fydik sweep ... --replan` (finished cases are kept)"
+        ) from None
     problem = _snapshot_problem(data)
     if problem:
-        raise SweepError(f"{path} is not a fydik sweep plan: {problem}. Plan it again from the scenario with "
-                         "`fydik sweep ... --replan` (finished cases are kept)")
+        raise SweepError(
+            f"{path} is not a fydik sweep plan: {problem}. Plan it again from the scenario with "
+            "`fydik sweep ... --replan` (finished cases are kept)"
+        )
     return data
 
 
@@ -132,11 +147,15 @@ def differences(snapshot: dict, text: str, overrides, sweep: dict | None, tables
         found.append(f"the --set overrides changed: {_shown(snapshot['overrides'])} -> {_shown(overrides)}")
     before = snapshot.get("sweep_from", "options" if "text" not in snapshot else "file")
     if sweep is not None and (before != "options" or sweep != snapshot["sweep"]):
-        found.append("the sweep options changed" if before == "options" else
-                     "the sweep is now given by options; it was the file's sweep: section")
+        found.append(
+            "the sweep options changed"
+            if before == "options"
+            else "the sweep is now given by options; it was the file's sweep: section"
+        )
     elif sweep is None and before == "options":
-        found.append("the sweep was given by options (--grid, --zip, --sample, --cases); now it is the file's "
-                     "sweep: section")
+        found.append(
+            "the sweep was given by options (--grid, --zip, --sample, --cases); now it is the file's sweep: section"
+        )
     for name, digest in snapshot.get("tables", {}).items():
         now = tables.get(name)
         if now != digest:
@@ -153,9 +172,11 @@ def input_differences(snapshot: dict, scenario: Path, text: str, overrides, swee
 
 
 def _diff(old: str, new: str) -> str:
-    lines = [line for line in difflib.unified_diff(old.splitlines(), new.splitlines(), "planned", "now", n=0,
-                                                   lineterm="")
-             if not line.startswith(("---", "+++"))]
+    lines = [
+        line
+        for line in difflib.unified_diff(old.splitlines(), new.splitlines(), "planned", "now", n=0, lineterm="")
+        if not line.startswith(("---", "+++"))
+    ]
     shown = [f"      {line}" for line in lines[:MAX_DIFF_LINES]]
     if len(lines) > MAX_DIFF_LINES:
         shown.append(f"      ... ({len(lines) - MAX_DIFF_LINES} more diff lines)")
@@ -168,23 +189,35 @@ def _shown(overrides) -> str:
 
 def refusal(folder: Path, snapshot: dict, plan: Plan, doing: str = "running this one") -> PlanChanged:
     """The error of a plan whose cases differ from the folder's: what changed, how many cases."""
-    changed = differences(snapshot, plan.template.text, plan.template.overrides,
-                          plan.sweep.model_dump(mode="json", exclude_defaults=True)
-                          if plan.sweep_from == "options" else None, plan.tables)
+    changed = differences(
+        snapshot,
+        plan.template.text,
+        plan.template.overrides,
+        plan.sweep.model_dump(mode="json", exclude_defaults=True) if plan.sweep_from == "options" else None,
+        plan.tables,
+    )
     before = {c["id"] for c in snapshot["cases"]}
     now = {c.id for c in plan.cases}
-    lines = [f"the sweep in {folder} was planned from other inputs; {doing} into it would mix two versions "
-             "of the sweep in one folder:"]
+    lines = [
+        f"the sweep in {folder} was planned from other inputs; {doing} into it would mix two versions "
+        "of the sweep in one folder:"
+    ]
     if not changed and before == now:
         changed = ["the cases are in another order"]
     elif not changed:
-        changed = ["no input differs that the plan records, but the cases do: this fydik identifies cases "
-                   "differently from the one that planned the sweep (another version)"]
+        changed = [
+            "no input differs that the plan records, but the cases do: this fydik identifies cases "
+            "differently from the one that planned the sweep (another version)"
+        ]
     lines += [f"  - {what}" for what in changed]
-    lines.append(f"  so {len(before - now):,} of the {len(before):,} planned cases are not in the new plan, "
-                 f"which has {len(now - before):,} cases that were not planned")
-    lines.append("run with --replan to plan the sweep anew as it is now (finished cases that are still in the "
-                 "new plan are kept), or restore the inputs, or give another folder (-o)")
+    lines.append(
+        f"  so {len(before - now):,} of the {len(before):,} planned cases are not in the new plan, "
+        f"which has {len(now - before):,} cases that were not planned"
+    )
+    lines.append(
+        "run with --replan to plan the sweep anew as it is now (finished cases that are still in the "
+        "new plan are kept), or restore the inputs, or give another folder (-o)"
+    )
     return PlanChanged("\n".join(lines))
 
 
@@ -212,8 +245,25 @@ def plan_from_snapshot(snapshot: dict, scenario: str | Path, base=None) -> Plan:
     template = Template(snapshot["text"], tuple(snapshot["overrides"]), str(scenario))
     if base is None:
         base = template.load(())  # once, for the metrics: it was valid when the plan was made
-    cases = [PlannedCase(c["index"], c["parameters"], c["id"],
-                         tuple(override(p, v) for p, v in c["parameters"].items()), c["frames"], c["bytes"], c["work"])
-             for c in snapshot["cases"]]
-    return Plan(template, Sweep.model_validate(snapshot["sweep"]), list(snapshot["paths"]), cases, snapshot["name"],
-                list(base.scenario.metrics), snapshot["sweep_from"], dict(snapshot["tables"]))
+    cases = [
+        PlannedCase(
+            c["index"],
+            c["parameters"],
+            c["id"],
+            tuple(override(p, v) for p, v in c["parameters"].items()),
+            c["frames"],
+            c["bytes"],
+            c["work"],
+        )
+        for c in snapshot["cases"]
+    ]
+    return Plan(
+        template,
+        Sweep.model_validate(snapshot["sweep"]),
+        list(snapshot["paths"]),
+        cases,
+        snapshot["name"],
+        list(base.scenario.metrics),
+        snapshot["sweep_from"],
+        dict(snapshot["tables"]),
+    )

@@ -5,6 +5,7 @@ runner's `.partial.nc`) and is moved to `<id>.nc` only when complete and measure
 runs of one case (a resumed sweep while an orphaned worker still finishes) both leave a
 whole file, never a mixed one. Never prints; everything goes into the returned record.
 """
+
 from __future__ import annotations
 
 import os
@@ -64,8 +65,14 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
     start = time.perf_counter()
     folder = Path(task.folder)
     own = folder / f"{task.id}.{os.getpid()}-{secrets.token_hex(3)}.nc"
-    record = CaseRecord(case=task.id, index=task.index, parameters=task.values, status="error", wall_time=0.0,
-                        worker=f"{socket.gethostname()}:{os.getpid()}")
+    record = CaseRecord(
+        case=task.id,
+        index=task.index,
+        parameters=task.values,
+        status="error",
+        wall_time=0.0,
+        worker=f"{socket.gethostname()}:{os.getpid()}",
+    )
     try:
         loaded = template.load(task.overrides)
         try:
@@ -97,8 +104,15 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
 def lost(task: CaseTask, reason: str, started: float | None = None) -> CaseRecord:
     """The record of a case whose worker disappeared."""
     now = time.time()
-    return CaseRecord(case=task.id, index=task.index, parameters=task.values, status="error",
-                      wall_time=now - started if started else 0.0, error=reason, finished=now)
+    return CaseRecord(
+        case=task.id,
+        index=task.index,
+        parameters=task.values,
+        status="error",
+        wall_time=now - started if started else 0.0,
+        error=reason,
+        finished=now,
+    )
 
 
 def _remove(own: Path):

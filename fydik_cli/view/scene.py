@@ -7,6 +7,7 @@ a collected sweep's cases and metrics (`sweep_summary`).
 Everything is read as `plot.py` reads it (its functions, its colour maps), so that the
 viewer and `fydik plot` agree.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,8 +15,21 @@ import math
 import numpy as np
 
 from .. import plot
-from ..plot import (ELEMENTS, HISTORY, SPRING_COLORS, HistorySpec, PlotError, break_events, connectivity,
-                    element_ids, energy_balance, initial_positions, seconds, stored_scenario, supports)
+from ..plot import (
+    ELEMENTS,
+    HISTORY,
+    SPRING_COLORS,
+    HistorySpec,
+    PlotError,
+    break_events,
+    connectivity,
+    element_ids,
+    energy_balance,
+    initial_positions,
+    seconds,
+    stored_scenario,
+    supports,
+)
 
 COLORS = {  # quantity -> (variable, label, signed, what it colours)
     **{name: (*spec, "spring") for name, spec in SPRING_COLORS.items()},
@@ -82,8 +96,10 @@ def describe(ds, state, light: bool = False) -> dict:
     only what grows while a run goes on (frames, times, breaks, status)."""
     for needed in ("x", "y"):
         if needed not in ds.variables:
-            raise PlotError(f"the viewer needs '{needed}' (positions), which the file does not have: add "
-                            "'position' to output.variables")
+            raise PlotError(
+                f"the viewer needs '{needed}' (positions), which the file does not have: add "
+                "'position' to output.variables"
+            )
     frames = state.frames
     t = seconds(ds)[:frames]
     x0, y0 = initial_positions(ds)
@@ -92,16 +108,28 @@ def describe(ds, state, light: bool = False) -> dict:
     for quantity, (name, label, signed, kind) in COLORS.items():
         if name in variables:
             units = ds[name].attrs.get("units", "")
-            colors[quantity] = {"variable": name, "label": label, "signed": signed, "kind": kind,
-                                "units": "" if units == "1" else units}
-    histories = {kind: [q for q, name in quantities.items() if name is None and "x" in variables
-                        or name in variables] for kind, quantities in HISTORY.items()}
+            colors[quantity] = {
+                "variable": name,
+                "label": label,
+                "signed": signed,
+                "kind": kind,
+                "units": "" if units == "1" else units,
+            }
+    histories = {
+        kind: [q for q, name in quantities.items() if name is None and "x" in variables or name in variables]
+        for kind, quantities in HISTORY.items()
+    }
     try:
         breaks = break_events(ds)
     except PlotError:
         breaks = []
-    growing = {"status": state.status, "generation": state.generation, "frames": frames, "time": _finite(t),
-               "breaks": [[float(time), int(kind), int(element)] for time, kind, element in breaks]}
+    growing = {
+        "status": state.status,
+        "generation": state.generation,
+        "frames": frames,
+        "time": _finite(t),
+        "breaks": [[float(time), int(kind), int(element)] for time, kind, element in breaks],
+    }
     if light:
         return growing
     marked = support_points(ds)
@@ -111,13 +139,21 @@ def describe(ds, state, light: bool = False) -> dict:
         "title": str(ds.attrs.get("title", "") or "result"),
         "path": state.path,
         "points": {"count": len(x0), "ids": element_ids(ds, "point"), "x0": _finite(x0), "y0": _finite(y0)},
-        "springs": {"count": int(ds.sizes.get("spring", 0)), "ids": element_ids(ds, "spring"),
-                    "points": connectivity(ds, "spring_points", 2).ravel().tolist()},
-        "rotational": {"count": int(ds.sizes.get("rotational_spring", 0)), "ids": element_ids(ds, "rotational"),
-                       "points": connectivity(ds, "rotational_spring_points", 3).ravel().tolist()},
+        "springs": {
+            "count": int(ds.sizes.get("spring", 0)),
+            "ids": element_ids(ds, "spring"),
+            "points": connectivity(ds, "spring_points", 2).ravel().tolist(),
+        },
+        "rotational": {
+            "count": int(ds.sizes.get("rotational_spring", 0)),
+            "ids": element_ids(ds, "rotational"),
+            "points": connectivity(ds, "rotational_spring_points", 3).ravel().tolist(),
+        },
         "variables": variables,
-        "units": {name: ("" if ds[name].attrs.get("units", "") == "1" else str(ds[name].attrs.get("units", "")))
-                  for name in variables},
+        "units": {
+            name: ("" if ds[name].attrs.get("units", "") == "1" else str(ds[name].attrs.get("units", "")))
+            for name in variables
+        },
         "colors": colors,
         "default_color": default if default in colors else "none",
         "damage": {"spring": "spring_damage" in variables, "rotational": "rotational_damage" in variables},
@@ -160,8 +196,11 @@ def element_history(ds, kind: str, index: int, frames: int) -> dict:
 def energies(ds, frames: int) -> dict:
     """The energies and the balance residual of `fydik plot --energy` (plot.energy_balance)."""
     curves, residual = energy_balance(ds.isel(time=slice(0, frames)))
-    return {"time": _finite(seconds(ds)[:frames]), "curves": {k: _finite(v) for k, v in curves.items()},
-            "residual": _finite(residual)}
+    return {
+        "time": _finite(seconds(ds)[:frames]),
+        "curves": {k: _finite(v) for k, v in curves.items()},
+        "residual": _finite(residual),
+    }
 
 
 class Scales:
@@ -189,13 +228,21 @@ def sweep_summary(sweep, current: int) -> dict:
     """The swept coordinates of a collected sweep (values per case), its per-case numbers
     (metrics, times) and the case shown."""
     swept = [c for c in sweep.coords if "fydik_path" in sweep[c].attrs]
-    numbers = {name: {"values": _finite(var.values), "units": str(var.attrs.get("units", ""))}
-               for name, var in sweep.data_vars.items() if var.dims == ("case",) and var.dtype.kind == "f"}
+    numbers = {
+        name: {"values": _finite(var.values), "units": str(var.attrs.get("units", ""))}
+        for name, var in sweep.data_vars.items()
+        if var.dims == ("case",) and var.dtype.kind == "f"
+    }
     return {
         "cases": [int(v) for v in sweep["case"].values],
         "current": current,
-        "swept": {c: {"values": [v.item() if hasattr(v, "item") else v for v in sweep[c].values],
-                      "path": sweep[c].attrs["fydik_path"]} for c in swept},
+        "swept": {
+            c: {
+                "values": [v.item() if hasattr(v, "item") else v for v in sweep[c].values],
+                "path": sweep[c].attrs["fydik_path"],
+            }
+            for c in swept
+        },
         "numbers": numbers,
         "status": [str(v) for v in sweep["status"].values] if "status" in sweep.variables else None,
     }

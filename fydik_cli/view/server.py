@@ -14,6 +14,7 @@ on 127.0.0.1.
 Reads run in a worker thread (the source locks around its file), so that a long read does
 not hold up the live messages.
 """
+
 from __future__ import annotations
 
 import asyncio
@@ -57,6 +58,7 @@ def make_app(source) -> Starlette:
             state = source.refresh()
             light = request.query_params.get("light") == "1"
             return JSONResponse(scene.describe(source.dataset(case_of(request)), state, light))
+
         return await guarded(work)
 
     async def frames(request):
@@ -77,8 +79,12 @@ def make_app(source) -> Starlette:
             if (stop - start) * width * 4 > scene.FRAME_LIMIT:
                 raise ValueError(f"frames {start}..{stop}: more than {scene.FRAME_LIMIT >> 20} MiB at once")
             body = scene.frame_block(ds, names, start, stop, lambda n, a, b: source.read(n, a, b, case))
-            return Response(body, media_type="application/octet-stream",
-                            headers={"X-Frames": str(stop - start), "X-Generation": str(state.generation)})
+            return Response(
+                body,
+                media_type="application/octet-stream",
+                headers={"X-Frames": str(stop - start), "X-Generation": str(state.generation)},
+            )
+
         return await guarded(work)
 
     async def scale(request):
@@ -88,20 +94,26 @@ def make_app(source) -> Starlette:
             ds = source.dataset(case_of(request))
             key = (state.path, state.generation, case_of(request))
             return JSONResponse({"var": name, "top": scales.top(ds, name, state.frames, key), "frames": state.frames})
+
         return await guarded(work)
 
     async def history(request):
         def work():
             state = source.refresh()
             ds = source.dataset(case_of(request))
-            return JSONResponse(scene.element_history(ds, request.query_params["kind"],
-                                                      int(request.query_params["index"]), state.frames))
+            return JSONResponse(
+                scene.element_history(
+                    ds, request.query_params["kind"], int(request.query_params["index"]), state.frames
+                )
+            )
+
         return await guarded(work)
 
     async def energy(request):
         def work():
             state = source.refresh()
             return JSONResponse(scene.energies(source.dataset(case_of(request)), state.frames))
+
         return await guarded(work)
 
     async def sweep(request):
@@ -111,6 +123,7 @@ def make_app(source) -> Starlette:
                 return JSONResponse(None)
             case = case_of(request)
             return JSONResponse(scene.sweep_summary(whole, case if case is not None else int(whole["case"].values[0])))
+
         return await guarded(work)
 
     async def live(websocket: WebSocket):
@@ -118,10 +131,14 @@ def make_app(source) -> Starlette:
         state = None
         try:
             while True:
-                state = await run_in_threadpool(source.wait, state, 2.0) if state is not None else \
-                    await run_in_threadpool(source.refresh)
-                await websocket.send_json({"frames": state.frames, "status": state.status,
-                                           "generation": state.generation, "path": state.path})
+                state = (
+                    await run_in_threadpool(source.wait, state, 2.0)
+                    if state is not None
+                    else await run_in_threadpool(source.refresh)
+                )
+                await websocket.send_json(
+                    {"frames": state.frames, "status": state.status, "generation": state.generation, "path": state.path}
+                )
                 if not getattr(source, "follow", False):
                     await websocket.receive_text()  # a finished file does not change: wait for the page to go
         except (WebSocketDisconnect, asyncio.CancelledError, RuntimeError):
@@ -147,10 +164,12 @@ def serve(source, sock, on_ready=None):
     then re-raises the signal: KeyboardInterrupt here). on_ready(): once it accepts."""
     import uvicorn
 
-    config = uvicorn.Config(make_app(source), log_level="warning", lifespan="off", ws="websockets-sansio",
-                            ws_ping_interval=None)
+    config = uvicorn.Config(
+        make_app(source), log_level="warning", lifespan="off", ws="websockets-sansio", ws_ping_interval=None
+    )
     server = uvicorn.Server(config)
     if on_ready is not None:
+
         async def started():
             while not server.started:
                 await asyncio.sleep(0.02)
@@ -160,6 +179,7 @@ def serve(source, sock, on_ready=None):
             waiter = asyncio.ensure_future(started())
             await server.serve(sockets=[sock])
             waiter.cancel()
+
         asyncio.run(main())
     else:
         server.run(sockets=[sock])

@@ -19,6 +19,7 @@ follows a partial file as the run appends to it, block by block:
   the frames after its checkpoint (fewer frames than before: the `generation` grows and the
   page drops what it cached), and a fresh run replaces it (a new file: likewise).
 """
+
 from __future__ import annotations
 
 import os
@@ -106,8 +107,8 @@ class FileSource:
         self.final = final_path(self.path) if follow else self.path
         self._lock = threading.RLock()
         self._changed = threading.Condition(self._lock)
-        self._ds = None          # the opened dataset (the whole file, a sweep with all its cases)
-        self._signature = None   # (inode, size, mtime) of the file opened
+        self._ds = None  # the opened dataset (the whole file, a sweep with all its cases)
+        self._signature = None  # (inode, size, mtime) of the file opened
         self._reading: Path | None = None
         self._state = SourceState(0, "waiting for the file", str(self.path), 0)
         self._checked = 0.0
@@ -145,8 +146,10 @@ class FileSource:
             raise SourceError(f"cannot read {path}: {last}")
         self._ds = ds
         generation = self._state.generation
-        if self._state.frames and (frames < self._state.frames or (self._signature and before[0] != self._signature[0]
-                                                                   and path == self._reading)):
+        if self._state.frames and (
+            frames < self._state.frames
+            or (self._signature and before[0] != self._signature[0] and path == self._reading)
+        ):
             generation += 1  # frames already shown may differ now (a resume wrote over them, a new run)
         self._signature, self._reading = before, path
         self._state = SourceState(frames, status, str(path), generation)
@@ -178,8 +181,12 @@ class FileSource:
             where = self._where()
             if where is None:
                 if self._ds is not None:  # the file went away (a failed rename, a new run starting)
-                    self._state = SourceState(self._state.frames, "the file is gone (a new run starting?)",
-                                              self._state.path, self._state.generation)
+                    self._state = SourceState(
+                        self._state.frames,
+                        "the file is gone (a new run starting?)",
+                        self._state.path,
+                        self._state.generation,
+                    )
                 return self._state
             signature = _signature(where)
             if signature != self._signature or where != self._reading:
@@ -227,8 +234,10 @@ class FileSource:
             with self._lock:
                 try:
                     ds = self.dataset(case)
-                    return {name: np.asarray(ds[name].isel(time=slice(start, stop)).values, dtype=np.float32)
-                            for name in names}
+                    return {
+                        name: np.asarray(ds[name].isel(time=slice(start, stop)).values, dtype=np.float32)
+                        for name in names
+                    }
                 except SourceError:
                     raise
                 except (OSError, RuntimeError, KeyError, IndexError, ValueError) as exc:

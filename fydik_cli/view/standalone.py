@@ -5,6 +5,7 @@ the page draws (positions, the colour quantities, damage) as base64 float32. Abo
 limit the frames are subsampled evenly (first and last kept, as `fydik animate` does);
 when not even two frames fit, it refuses.
 """
+
 from __future__ import annotations
 
 import base64
@@ -51,14 +52,19 @@ def write_html(source, path: str | Path, limit: int) -> Written:
     fixed = len(page) + len(json.dumps(meta)) + len(json.dumps(energy)) + 1024
     fits = int((limit - fixed) // per_frame) if limit > fixed else 0
     if fits < min(2, total):
-        raise PlotError(f"--max-size {limit / 1e6:g} MB: not even two frames fit (the structure alone takes "
-                        f"{fixed / 1e6:.1f} MB, a frame {per_frame / 1e6:.1f} MB); raise --max-size or use "
-                        "fydik view (served)")
+        raise PlotError(
+            f"--max-size {limit / 1e6:g} MB: not even two frames fit (the structure alone takes "
+            f"{fixed / 1e6:.1f} MB, a frame {per_frame / 1e6:.1f} MB); raise --max-size or use "
+            "fydik view (served)"
+        )
     chosen = animation_frames(total, min(total, fits))
     values = {}
     for name in names:
-        read = [source.read([name], int(a), int(a) + 1)[name] for a in chosen] if len(chosen) < total else \
-            [source.read([name], 0, total)[name]]
+        read = (
+            [source.read([name], int(a), int(a) + 1)[name] for a in chosen]
+            if len(chosen) < total
+            else [source.read([name], 0, total)[name]]
+        )
         values[name] = base64.b64encode(np.concatenate(read, axis=0).astype("<f4").tobytes()).decode("ascii")
     meta["frames"] = len(chosen)
     meta["time"] = [meta["time"][int(k)] for k in chosen]
@@ -87,13 +93,19 @@ def _page() -> str:
     """index.html with its style sheets and scripts inlined, and a place for the data."""
     html = (STATIC / "index.html").read_text(encoding="utf-8")
     for name in ("uPlot.min.css", "viewer.css"):
-        html = html.replace(f'<link rel="stylesheet" href="static/{name}">',
-                            f"<style>\n{(STATIC / name).read_text(encoding='utf-8')}\n</style>")
+        html = html.replace(
+            f'<link rel="stylesheet" href="static/{name}">',
+            f"<style>\n{(STATIC / name).read_text(encoding='utf-8')}\n</style>",
+        )
     scripts = "<!-- uPlot (MIT License, Copyright (c) 2022 Leon Sorokin): static/LICENSE.uPlot.txt -->\n"
-    scripts += "".join(f"<script>\n{_script_safe((STATIC / name).read_text(encoding='utf-8'))}\n</script>\n"
-                      for name in ("uPlot.iife.min.js", "viewer.js"))
-    html = html.replace('<script src="static/uPlot.iife.min.js"></script>\n<script src="static/viewer.js"></script>',
-                        "<!--DATA-->\n" + scripts)
+    scripts += "".join(
+        f"<script>\n{_script_safe((STATIC / name).read_text(encoding='utf-8'))}\n</script>\n"
+        for name in ("uPlot.iife.min.js", "viewer.js")
+    )
+    html = html.replace(
+        '<script src="static/uPlot.iife.min.js"></script>\n<script src="static/viewer.js"></script>',
+        "<!--DATA-->\n" + scripts,
+    )
     if "<!--DATA-->" not in html:
         raise RuntimeError("index.html lost the script tags standalone.py replaces")
     return html

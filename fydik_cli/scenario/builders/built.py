@@ -1,5 +1,6 @@
 """What a generator builds: entries of an ordinary scenario (points, springs, rotational
 springs as the YAML would write them), its named selections and its lines."""
+
 from __future__ import annotations
 
 import math
@@ -68,5 +69,6 @@ def series(k1: float, k2: float) -> float:
 def straight(start, end, n) -> tuple[list[tuple[float, float]], float]:
     """n + 1 points evenly from `start` to `end`, and the segment length."""
     dx, dy = (end[0] - start[0]) / n, (end[1] - start[1]) / n
-    return [(start[0] + k * dx, start[1] + k * dy) for k in range(n + 1)], math.hypot(end[0] - start[0],
-                                                                                      end[1] - start[1]) / n
+    return [(start[0] + k * dx, start[1] + k * dy) for k in range(n + 1)], math.hypot(
+        end[0] - start[0], end[1] - start[1]
+    ) / n

@@ -6,6 +6,7 @@ default `m<i>`), member springs `<name>.<member>.s<k>`, rotational springs
 clamped node adds the ghost point `<name>.<node>.clamp`, its spring `<...>.clamp.s` and its
 joints `<...>.clamp.r<q>`. The formulas are in the docstring of `Frame` (structures.py).
 """
+
 from __future__ import annotations
 
 import math
@@ -147,14 +148,14 @@ def _clamp(b: Built, gen: Frame, node: str, here: list[_End], mass: float, point
     if not any(end.bending > 0 for end in here):
         raise BuildError(("supports", node), f"a clamped node needs a member with EI > 0 at '{node}'")
     angles = sorted(math.atan2(end.direction[1], end.direction[0]) for end in here)
-    gaps = [((angles[(q + 1) % len(angles)] - angles[q]) % (2 * math.pi)) or 2 * math.pi
-            for q in range(len(angles))]
+    gaps = [((angles[(q + 1) % len(angles)] - angles[q]) % (2 * math.pi)) or 2 * math.pi for q in range(len(angles))]
     q = max(range(len(gaps)), key=gaps.__getitem__)
     bisector = angles[q] + gaps[q] / 2
     length = min(end.length for end in here)
     x, y = gen.nodes[node]
-    ghost = b.point(f"{gen.name}.{node}.clamp", x + length * math.cos(bisector), y + length * math.sin(bisector),
-                    mass, ["x", "y"])
+    ghost = b.point(
+        f"{gen.name}.{node}.clamp", x + length * math.cos(bisector), y + length * math.sin(bisector), mass, ["x", "y"]
+    )
     b.ghosts.add(ghost)
     ghost_spring = b.spring(f"{gen.name}.{node}.clamp.s", ghost, point, linear(max(end.axial for end in here)))
     for q, end in enumerate(here):

@@ -5,6 +5,7 @@ the limit fields of the springs' law and their scatter.
 Ids: points `<name>.<i>.<j>` (column i, row j), springs `<name>.s<k>`. The lattice
 constants are derived in the docstring of `Lattice` (structures.py).
 """
+
 from __future__ import annotations
 
 import math
@@ -17,8 +18,15 @@ from ..laws import Law
 from ..structures import MAX_COUNT, Lattice, StrengthScatter
 from .built import MAX_POINTS, BuildError, Built, linear
 
-LIMIT_FIELDS = ("tension_limit", "compression_limit", "limit", "strength", "tension_strength",
-                "compression_strength", "yield_force")
+LIMIT_FIELDS = (
+    "tension_limit",
+    "compression_limit",
+    "limit",
+    "strength",
+    "tension_strength",
+    "compression_strength",
+    "yield_force",
+)
 """Fields of a spring law that `strength_scatter` multiplies (those the law has)."""
 STIFFNESS_FIELD = "k"
 """The field of a lattice's `function` that the lattice sets from young_modulus."""
@@ -30,9 +38,12 @@ LAW = TypeAdapter(Law)
 
 def check_nu(gen, lattice: str) -> None:
     if gen.poisson_ratio is not None and abs(gen.poisson_ratio - ISOTROPIC_NU) > NU_TOLERANCE:
-        raise BuildError(("poisson_ratio",), f"{gen.poisson_ratio:g} is not possible: {lattice} is isotropic only "
-                                            "with poisson_ratio = 1/3 (plane stress; central-force springs obey the "
-                                            "Cauchy relation C12 = C66); give 1/3 or leave poisson_ratio out")
+        raise BuildError(
+            ("poisson_ratio",),
+            f"{gen.poisson_ratio:g} is not possible: {lattice} is isotropic only "
+            "with poisson_ratio = 1/3 (plane stress; central-force springs obey the "
+            "Cauchy relation C12 = C66); give 1/3 or leave poisson_ratio out",
+        )
 
 
 def overlap(a: np.ndarray, b: np.ndarray) -> bool:
@@ -61,8 +72,12 @@ def overlapping(polygons: np.ndarray, shape: np.ndarray) -> np.ndarray:
     """Which of the polygons (an array n × corners × 2) overlap the convex `shape`: a
     bounding-box test for all, the separating-axis test for those that pass it."""
     lo, hi = shape.min(axis=0), shape.max(axis=0)
-    near = np.flatnonzero((polygons[:, :, 0].max(axis=1) > lo[0]) & (polygons[:, :, 0].min(axis=1) < hi[0])
-                          & (polygons[:, :, 1].max(axis=1) > lo[1]) & (polygons[:, :, 1].min(axis=1) < hi[1]))
+    near = np.flatnonzero(
+        (polygons[:, :, 0].max(axis=1) > lo[0])
+        & (polygons[:, :, 0].min(axis=1) < hi[0])
+        & (polygons[:, :, 1].max(axis=1) > lo[1])
+        & (polygons[:, :, 1].min(axis=1) < hi[1])
+    )
     hit = np.zeros(len(polygons), dtype=bool)
     hit[near] = [overlap(polygons[c], shape) for c in near]
     return hit
@@ -75,22 +90,32 @@ def remove_cells(gen, cells: list[tuple], corners: dict, block: np.ndarray) -> n
     for n, notch in enumerate(gen.notches):
         shape = rectangle(notch.x, notch.y)
         if not overlap(shape, block):
-            raise BuildError(("notches", n), f"the notch x {notch.x[0]:g}..{notch.x[1]:g}, y {notch.y[0]:g}.."
-                                            f"{notch.y[1]:g} lies outside the block (x {block[0, 0]:g}.."
-                                            f"{block[1, 0]:g}, y {block[0, 1]:g}..{block[2, 1]:g})")
+            raise BuildError(
+                ("notches", n),
+                f"the notch x {notch.x[0]:g}..{notch.x[1]:g}, y {notch.y[0]:g}.."
+                f"{notch.y[1]:g} lies outside the block (x {block[0, 0]:g}.."
+                f"{block[1, 0]:g}, y {block[0, 1]:g}..{block[2, 1]:g})",
+            )
         hit = overlapping(polygons, shape)
         if not hit.any():
-            raise BuildError(("notches", n), "the notch removes no cell (it lies on the lines between cells): "
-                                            "widen it or move it off the grid lines")
+            raise BuildError(
+                ("notches", n),
+                "the notch removes no cell (it lies on the lines between cells): "
+                "widen it or move it off the grid lines",
+            )
         active &= ~hit
     centroids = polygons.mean(axis=1)
     for n, hole in enumerate(gen.holes):
         (cx, cy), r = hole.centre, hole.radius
         inside = np.hypot(centroids[:, 0] - cx, centroids[:, 1] - cy) < r
         if not inside.any():
-            far = (cx + r < block[0, 0] or cx - r > block[1, 0] or cy + r < block[0, 1] or cy - r > block[2, 1])
-            raise BuildError(("holes", n), "the hole lies outside the block" if far else
-                            "the hole removes no cell (no cell centroid lies inside it): enlarge it")
+            far = cx + r < block[0, 0] or cx - r > block[1, 0] or cy + r < block[0, 1] or cy - r > block[2, 1]
+            raise BuildError(
+                ("holes", n),
+                "the hole lies outside the block"
+                if far
+                else "the hole removes no cell (no cell centroid lies inside it): enlarge it",
+            )
         active &= ~inside
     if not active.any():
         raise BuildError(("notches",), "the notches and holes remove every cell")
@@ -115,17 +140,25 @@ def _lattice_grid(gen: Lattice) -> tuple[float, int, int]:
                 c = L / a
                 _check_cells(c)
                 if abs(c - round(c)) > 1e-6 * max(1.0, c) or round(c) < 1:
-                    raise BuildError(("spacing",), f"size {L:g} along {axis} is {c:g} cells of {a:g}, not a whole "
-                                                  "number: adjust size or spacing, or give cells: [nx, ny]")
+                    raise BuildError(
+                        ("spacing",),
+                        f"size {L:g} along {axis} is {c:g} cells of {a:g}, not a whole "
+                        "number: adjust size or spacing, or give cells: [nx, ny]",
+                    )
                 counts.append(int(round(c)))
             if max(counts) > MAX_COUNT:
-                raise BuildError(("spacing",), f"{counts[0]:,} x {counts[1]:,} cells: at most {MAX_COUNT:,} along a side")
+                raise BuildError(
+                    ("spacing",), f"{counts[0]:,} x {counts[1]:,} cells: at most {MAX_COUNT:,} along a side"
+                )
             return a, counts[0], counts[1]
         nx, ny = gen.cells
         a, ay = Lx / nx, Ly / ny
         if abs(a - ay) > 1e-9 * a:
-            raise BuildError(("cells",), f"cells of {a:g} x {ay:g}: a square lattice needs square cells "
-                                        "(size[0] / cells[0] = size[1] / cells[1]); rectangular cells are anisotropic")
+            raise BuildError(
+                ("cells",),
+                f"cells of {a:g} x {ay:g}: a square lattice needs square cells "
+                "(size[0] / cells[0] = size[1] / cells[1]); rectangular cells are anisotropic",
+            )
         return a, nx, ny
     if gen.spacing is not None:
         a = gen.spacing
@@ -133,21 +166,27 @@ def _lattice_grid(gen: Lattice) -> tuple[float, int, int]:
         _check_cells(c)
         _check_cells(Ly / (a * math.sqrt(3) / 2))
         if abs(c - round(c)) > 1e-6 * max(1.0, c) or round(c) < 1:
-            raise BuildError(("spacing",), f"size {Lx:g} along x is {c:g} triangles of side {a:g}, not a whole "
-                                          "number: adjust size[0] or spacing, or give cells: [nx, ny]")
+            raise BuildError(
+                ("spacing",),
+                f"size {Lx:g} along x is {c:g} triangles of side {a:g}, not a whole "
+                "number: adjust size[0] or spacing, or give cells: [nx, ny]",
+            )
         nx = int(round(c))
         ny = max(1, int(round(Ly / (a * math.sqrt(3) / 2))))
     else:
         nx, ny = gen.cells
         a = Lx / nx
     if nx > MAX_COUNT or ny > MAX_COUNT:
-        raise BuildError(("spacing",) if gen.spacing is not None else ("cells",),
-                        f"{nx:,} x {ny:,} cells: at most {MAX_COUNT:,} along a side")
+        raise BuildError(
+            ("spacing",) if gen.spacing is not None else ("cells",),
+            f"{nx:,} x {ny:,} cells: at most {MAX_COUNT:,} along a side",
+        )
     if nx < 2 and ny > 1:
-        raise BuildError(("spacing",) if gen.spacing is not None else ("cells",),
-                        "a triangular lattice of more than one row needs at least 2 triangles along x")
+        raise BuildError(
+            ("spacing",) if gen.spacing is not None else ("cells",),
+            "a triangular lattice of more than one row needs at least 2 triangles along x",
+        )
     return a, nx, ny
-
 
 
 def build_lattice(gen: Lattice, law) -> Built:
@@ -209,8 +248,16 @@ def _square_cells(gen: Lattice, a: float, nx: int, ny: int) -> _Cells:
         for i in range(nx):
             c = ((i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1))
             grid.cells.append(c)
-            grid.edges.append([(c[0], c[1], k_side / 2), (c[3], c[2], k_side / 2), (c[0], c[3], k_side / 2),
-                               (c[1], c[2], k_side / 2), (c[0], c[2], k_diag), (c[1], c[3], k_diag)])
+            grid.edges.append(
+                [
+                    (c[0], c[1], k_side / 2),
+                    (c[3], c[2], k_side / 2),
+                    (c[0], c[3], k_side / 2),
+                    (c[1], c[2], k_side / 2),
+                    (c[0], c[2], k_diag),
+                    (c[1], c[3], k_diag),
+                ]
+            )
     return grid
 
 
@@ -248,7 +295,9 @@ def _lumped(grid: _Cells, active: np.ndarray, mass_per_area: float) -> tuple[dic
         if not on:
             continue
         poly = np.array([grid.corners[c] for c in cell])
-        area = 0.5 * abs(float(np.dot(poly[:, 0], np.roll(poly[:, 1], -1)) - np.dot(poly[:, 1], np.roll(poly[:, 0], -1))))
+        area = 0.5 * abs(
+            float(np.dot(poly[:, 0], np.roll(poly[:, 1], -1)) - np.dot(poly[:, 1], np.roll(poly[:, 0], -1)))
+        )
         for c in cell:
             mass[c] = mass.get(c, 0.0) + mass_per_area * area / len(cell)
         for p, q, kk in edges:
@@ -264,11 +313,14 @@ def corner_selections(b: Built, name: str, xy, ids, block: np.ndarray) -> None:
     if not ids:
         return
     xy = np.asarray(xy, dtype=float)
-    for label, corner in (("bottom_left", block[0]), ("bottom_right", block[1]), ("top_right", block[2]),
-                          ("top_left", block[3])):
+    for label, corner in (
+        ("bottom_left", block[0]),
+        ("bottom_right", block[1]),
+        ("top_right", block[2]),
+        ("top_left", block[3]),
+    ):
         d = np.hypot(xy[:, 0] - corner[0], xy[:, 1] - corner[1])
         b.selections[f"{name}.{label}"] = [ids[int(np.argmin(d))]]
-
 
 
 def lattice_springs(b: Built, gen, name: str, pairs: list[tuple[str, str, float]], law) -> None:
@@ -280,9 +332,12 @@ def lattice_springs(b: Built, gen, name: str, pairs: list[tuple[str, str, float]
         template = base if base is not None else {"type": "linear"}
         present = [f for f in LIMIT_FIELDS if template.get(f) is not None]
         if not present:
-            raise BuildError(("strength_scatter",), f"the springs' law ('{template['type']}') has no limit field to "
-                                                   f"scatter ({', '.join(LIMIT_FIELDS)}): give a function such as "
-                                                   "brittle, softening or plastic")
+            raise BuildError(
+                ("strength_scatter",),
+                f"the springs' law ('{template['type']}') has no limit field to "
+                f"scatter ({', '.join(LIMIT_FIELDS)}): give a function such as "
+                "brittle, softening or plastic",
+            )
     checked: set[float] = set()
     for s, (p, q, k) in enumerate(pairs):
         if base is None:
@@ -296,7 +351,9 @@ def lattice_springs(b: Built, gen, name: str, pairs: list[tuple[str, str, float]
                     LAW.validate_python(spring_law)
                 except ValidationError as exc:
                     msg = exc.errors(include_url=False)[0]["msg"].removeprefix("Value error, ")
-                    raise BuildError(("function",), f"with the stiffness k = {k:.6g} of spring '{name}.s{s}': {msg}")
+                    raise BuildError(
+                        ("function",), f"with the stiffness k = {k:.6g} of spring '{name}.s{s}': {msg}"
+                    ) from None
             if factors is not None:
                 f = float(factors[s])
                 for key in LIMIT_FIELDS:

@@ -3,6 +3,7 @@ triangulation (the method is in the docstring of `RandomLattice`, structures.py)
 
 Ids: points `<name>.<k>`, springs `<name>.s<k>`.
 """
+
 from __future__ import annotations
 
 import math
@@ -64,9 +65,12 @@ def _notches_in(gen: RandomLattice, block: np.ndarray) -> list[np.ndarray]:
     notches = [rectangle(n.x, n.y) for n in gen.notches]
     for n, shape in enumerate(notches):
         if not overlap(shape, block):
-            raise BuildError(("notches", n), f"the notch x {gen.notches[n].x[0]:g}..{gen.notches[n].x[1]:g}, "
-                                             f"y {gen.notches[n].y[0]:g}..{gen.notches[n].y[1]:g} lies outside the "
-                                             f"block (x {x0:g}..{x0 + Lx:g}, y {y0:g}..{y0 + Ly:g})")
+            raise BuildError(
+                ("notches", n),
+                f"the notch x {gen.notches[n].x[0]:g}..{gen.notches[n].x[1]:g}, "
+                f"y {gen.notches[n].y[0]:g}..{gen.notches[n].y[1]:g} lies outside the "
+                f"block (x {x0:g}..{x0 + Lx:g}, y {y0:g}..{y0 + Ly:g})",
+            )
     for n, hole in enumerate(gen.holes):
         (cx, cy), rad = hole.centre, hole.radius
         if cx + rad <= x0 or cx - rad >= x0 + Lx or cy + rad <= y0 or cy - rad >= y0 + Ly:
@@ -90,8 +94,7 @@ def _removed_array(gen: RandomLattice, xy: np.ndarray) -> np.ndarray:
     """Points in a (closed) notch or in a hole."""
     out = np.zeros(len(xy), dtype=bool)
     for notch in gen.notches:
-        out |= (xy[:, 0] >= notch.x[0]) & (xy[:, 0] <= notch.x[1]) & (xy[:, 1] >= notch.y[0]) \
-            & (xy[:, 1] <= notch.y[1])
+        out |= (xy[:, 0] >= notch.x[0]) & (xy[:, 0] <= notch.x[1]) & (xy[:, 1] >= notch.y[0]) & (xy[:, 1] <= notch.y[1])
     for h in gen.holes:
         out |= np.hypot(xy[:, 0] - h.centre[0], xy[:, 1] - h.centre[1]) < h.radius * (1 - 1e-9)
     return out
@@ -123,8 +126,13 @@ def _boundary_points(gen: RandomLattice, block: np.ndarray) -> list[tuple[float,
         candidates += _subdivide(p, s, r)
     for hole in gen.holes:
         n = max(8, math.ceil(2 * math.pi * hole.radius / r))
-        candidates += [(hole.centre[0] + hole.radius * math.cos(2 * math.pi * k / n),
-                        hole.centre[1] + hole.radius * math.sin(2 * math.pi * k / n)) for k in range(n)]
+        candidates += [
+            (
+                hole.centre[0] + hole.radius * math.cos(2 * math.pi * k / n),
+                hole.centre[1] + hole.radius * math.sin(2 * math.pi * k / n),
+            )
+            for k in range(n)
+        ]
     for x, y in candidates:
         if not _in_block(gen, x, y) or _removed(gen, x, y):
             continue
@@ -150,8 +158,13 @@ def _interior_points(gen: RandomLattice, seed_xy: np.ndarray) -> np.ndarray:
         trial = np.array(rows, dtype=float).reshape(-1, 2)
         trial += rng.uniform(-gen.jitter / 2, gen.jitter / 2, trial.shape) * np.array([ax, ay])
     trial = trial.reshape(-1, 2)
-    keep = ~_removed_array(gen, trial) & (trial[:, 0] > x0) & (trial[:, 0] < x0 + Lx) & (trial[:, 1] > y0) \
+    keep = (
+        ~_removed_array(gen, trial)
+        & (trial[:, 0] > x0)
+        & (trial[:, 0] < x0 + Lx)
+        & (trial[:, 1] > y0)
         & (trial[:, 1] < y0 + Ly)
+    )
     trial = trial[keep]
     minimum = r if gen.method == "poisson_disk" else 0.5 * r
     if len(trial):
@@ -171,8 +184,9 @@ def _interior_points(gen: RandomLattice, seed_xy: np.ndarray) -> np.ndarray:
     return trial
 
 
-def _kept_triangles(gen: RandomLattice, xy: np.ndarray, tri: np.ndarray,
-                    notches: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+def _kept_triangles(
+    gen: RandomLattice, xy: np.ndarray, tri: np.ndarray, notches: list[np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
     """The triangles (and their areas) that are not degenerate, overlap no notch and have
     their centroid outside every hole."""
     r = gen.spacing
