@@ -98,7 +98,7 @@ def add_cubic_law(root: Path) -> None:
     # 1. scenario/laws.py: the model, which encodes itself, and its place in LAWS
     laws = package / "scenario" / "laws.py"
     insert(laws, "LAWS: tuple[", CUBIC_MODEL)
-    replace(laws, "Brittle, Softening, Plastic)", "Brittle, Softening, Plastic, Cubic)")
+    replace(laws, "    Plastic,\n)", "    Plastic,\n    Cubic,\n)")
     # 2. engine/codes.py: a code below HISTORY (a law without history) and its tag
     codes = package / "engine" / "codes.py"
     codes.write_text(codes.read_text() + '\nCUBIC = 6\nLAW_CODES["cubic"] = CUBIC\n')
