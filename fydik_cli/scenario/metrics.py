@@ -107,6 +107,9 @@ RESERVED = {
     "two",
     "three",
     "event",
+    "point_support",
+    "load_fx",
+    "load_fy",
 }
 """Names of the variables and dimensions of a run's file and of the collected dataset: a
 metric is a variable of both (named as the metric), so it cannot take one of these."""
