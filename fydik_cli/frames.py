@@ -1,6 +1,7 @@
 """The frame buffer of a run: a record of frame arrays (engine/scene.FrameRecord) for the
 kernels to fill, each field as wide as the variable table (variables.py) makes it for the
 variables the run writes (zero wide for the others: `measure` skips them)."""
+
 from __future__ import annotations
 
 from . import variables
@@ -11,8 +12,13 @@ from .engine.scene import FrameRecord, new_frames
 def scene_sizes(compiled: CompiledScene) -> dict[str, int]:
     """The sizes of variables.py for a compiled scene (its history elements counted)."""
     sc = compiled.scene
-    return variables.sizes(compiled.n_points, len(compiled.spring_ids), len(compiled.rotational_ids),
-                           sc.spring_history.shape[0], sc.rot_history.shape[0])
+    return variables.sizes(
+        compiled.n_points,
+        len(compiled.spring_ids),
+        len(compiled.rotational_ids),
+        sc.spring_history.shape[0],
+        sc.rot_history.shape[0],
+    )
 
 
 class Frames:

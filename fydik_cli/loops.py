@@ -9,9 +9,11 @@ Every loop's `advance(first_step, n_steps, frames)` returns (status, steps taken
 recorded, element), as engine/stepper.advance, the frames recorded from frame 0 of
 `frames` (engine/scene.FrameRecord).
 """
+
 from __future__ import annotations
 
 import numpy as np
+
 
 class Loop:
     """What is the same for every kind; `run` is the integrator (runner's)."""
@@ -52,8 +54,24 @@ class ExplicitLoop(Loop):
         else:
             from .engine.guard import guarded_advance as loop
 
-        return loop(c.scene, m.a, m.b, m.c, run.state, run.committed, run.work, run.stages, run.guard, first_step,
-                    n_steps, c.step, c.end_time, c.total_steps, c.every, frames)
+        return loop(
+            c.scene,
+            m.a,
+            m.b,
+            m.c,
+            run.state,
+            run.committed,
+            run.work,
+            run.stages,
+            run.guard,
+            first_step,
+            n_steps,
+            c.step,
+            c.end_time,
+            c.total_steps,
+            c.every,
+            frames,
+        )
 
 
 class VerletLoop(Loop):
@@ -63,8 +81,21 @@ class VerletLoop(Loop):
         from .engine.verlet import verlet_advance
 
         run, c = self.run, self.run.compiled
-        return verlet_advance(c.scene, run.state, run.committed, run.work, run.stages, run.guard, first_step, n_steps,
-                              c.step, c.end_time, c.total_steps, c.every, frames)
+        return verlet_advance(
+            c.scene,
+            run.state,
+            run.committed,
+            run.work,
+            run.stages,
+            run.guard,
+            first_step,
+            n_steps,
+            c.step,
+            c.end_time,
+            c.total_steps,
+            c.every,
+            frames,
+        )
 
     def carried(self):
         return {"stages": self.run.stages[0]}
@@ -94,9 +125,29 @@ class AdaptiveLoop(Loop):
         from .engine.adaptive import adaptive_advance
 
         run, c, m = self.run, self.run.compiled, self.run.method
-        return adaptive_advance(c.scene, m.a, m.b, m.error_weights, m.c, run.state, run.committed, run.work,
-                                run.stages, self.control, run.guard, self.error_weight, first_step, n_steps, c.step,
-                                c.end_time, c.total_steps, c.every, c.rtol, c.atol, frames)
+        return adaptive_advance(
+            c.scene,
+            m.a,
+            m.b,
+            m.error_weights,
+            m.c,
+            run.state,
+            run.committed,
+            run.work,
+            run.stages,
+            self.control,
+            run.guard,
+            self.error_weight,
+            first_step,
+            n_steps,
+            c.step,
+            c.end_time,
+            c.total_steps,
+            c.every,
+            c.rtol,
+            c.atol,
+            frames,
+        )
 
     def carried(self):
         return {"stages": self.run.stages[0], "control": self.control}

@@ -1,4 +1,5 @@
 """The summary that `fydik validate` prints: counts, features, and the size of a run."""
+
 from __future__ import annotations
 
 import math
@@ -21,9 +22,11 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     size = frames * frame_bytes(scene_sizes(compiled), sc.output.variables, sc.output.precision)
     predicted = estimate(compiled)
     if method.adaptive:
-        cost = (f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
-                f"{method.evaluations_per_step} force evaluations per accepted step; frames every "
-                f"{compiled.every * compiled.step:g} s")
+        cost = (
+            f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
+            f"{method.evaluations_per_step} force evaluations per accepted step; frames every "
+            f"{compiled.every * compiled.step:g} s"
+        )
     else:
         evaluations = compiled.total_steps * method.evaluations_per_step
         cost = f"{compiled.total_steps:,} steps, {evaluations:,} force evaluations"
@@ -48,4 +51,3 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
 def warnings(compiled: CompiledScene) -> list[str]:
     """What `fydik validate` warns about besides the summary (as `fydik run` does before it starts)."""
     return [text for text in (long_run_warning(compiled),) if text is not None]
-

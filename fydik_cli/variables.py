@@ -9,6 +9,7 @@ and what `engine/rhs.measure` writes into its field (a new field: one more name 
 FRAME_FIELDS). Pure data: the scenario layer imports it, so it imports nothing of the
 engine or the output.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -91,14 +92,33 @@ TABLE: tuple[Variable, ...] = (
     _energy("support_work", "work done by supports and prescribed motions since t = 0"),
     _energy("material_dissipation", "energy dissipated by damage, fracture and plasticity since t = 0"),
     # per-element history of history-dependent laws (engine/history.py)
-    _spring("spring_damage", "1", "damage of translational spring (loss of secant stiffness; 1 = broken)",
-            "history", "damage", "spring_history"),
-    _spring("spring_plastic_elongation", "m", "plastic elongation of translational spring", "history", "damage",
-            "spring_history"),
-    _rotational("rotational_damage", "1", "damage of rotational spring (1 = broken)", "history", "damage",
-                "rotational_history"),
-    _rotational("rotational_plastic_rotation", "rad", "plastic rotation of rotational spring", "history", "damage",
-                "rotational_history"),
+    _spring(
+        "spring_damage",
+        "1",
+        "damage of translational spring (loss of secant stiffness; 1 = broken)",
+        "history",
+        "damage",
+        "spring_history",
+    ),
+    _spring(
+        "spring_plastic_elongation",
+        "m",
+        "plastic elongation of translational spring",
+        "history",
+        "damage",
+        "spring_history",
+    ),
+    _rotational(
+        "rotational_damage", "1", "damage of rotational spring (1 = broken)", "history", "damage", "rotational_history"
+    ),
+    _rotational(
+        "rotational_plastic_rotation",
+        "rad",
+        "plastic rotation of rotational spring",
+        "history",
+        "damage",
+        "rotational_history",
+    ),
 )
 """Every output variable. The order is the files' order within a group, and each field's layout."""
 
@@ -117,13 +137,22 @@ def by_name() -> dict[str, Variable]:
     return {v.name: v for v in TABLE}
 
 
-def sizes(points: int, springs: int, rotational_springs: int, spring_history: int | None = None,
-          rotational_history: int | None = None) -> dict[str, int]:
+def sizes(
+    points: int,
+    springs: int,
+    rotational_springs: int,
+    spring_history: int | None = None,
+    rotational_history: int | None = None,
+) -> dict[str, int]:
     """The sizes the table refers to. The elements with history-dependent laws default to
     all of them (as a plan that knows no laws counts them: an upper bound)."""
-    return {"point": points, "spring": springs, "rotational_spring": rotational_springs,
-            "spring_history": springs if spring_history is None else spring_history,
-            "rotational_history": rotational_springs if rotational_history is None else rotational_history}
+    return {
+        "point": points,
+        "spring": springs,
+        "rotational_spring": rotational_springs,
+        "spring_history": springs if spring_history is None else spring_history,
+        "rotational_history": rotational_springs if rotational_history is None else rotational_history,
+    }
 
 
 def layout(sizes: dict[str, int]) -> dict[str, tuple[str, int, int]]:
@@ -152,8 +181,9 @@ def frame_bytes(sizes: dict[str, int], chosen=None, precision: str = "float64") 
     output-size estimate (`fydik validate`, a sweep's plan, the disk-space notice)."""
     chosen = groups() if chosen is None else chosen
     itemsize = 4 if precision == "float32" else 8
-    return 8 + sum(v.width(sizes) * (itemsize if v.stored_at_precision else 8)
-                   for v in in_groups(chosen) if v.present(sizes))
+    return 8 + sum(
+        v.width(sizes) * (itemsize if v.stored_at_precision else 8) for v in in_groups(chosen) if v.present(sizes)
+    )
 
 
 def size_text(nbytes: float) -> str:

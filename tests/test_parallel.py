@@ -1,13 +1,14 @@
 """The opt-in parallel engine computes what the serial one does, to round-off."""
+
 from __future__ import annotations
 
 from pathlib import Path
 
+import naive
 import numpy as np
 import pytest
 import yaml
 
-import naive
 from fydik_cli.compile import compile_scene
 from fydik_cli.engine.parallel import advance_parallel, evaluate_parallel
 from fydik_cli.engine.rhs import evaluate
@@ -29,8 +30,8 @@ def test_parallel_right_hand_side_matches_serial(seed):
     n = serial.n_points
     rng = np.random.default_rng(seed)
     state = serial.initial_state.copy()
-    state[:2 * n] += rng.normal(scale=0.01, size=2 * n)
-    state[2 * n:4 * n] = rng.normal(size=2 * n)
+    state[: 2 * n] += rng.normal(scale=0.01, size=2 * n)
+    state[2 * n : 4 * n] = rng.normal(size=2 * n)
     results = []
     for compiled, fn in ((serial, evaluate), (parallel, evaluate_parallel)):
         deriv, s = np.zeros_like(state), state.copy()
@@ -53,8 +54,24 @@ def test_parallel_time_loop_matches_serial():
         work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
         frames = new_frames(2)
         h = compiled.step
-        status = fn(compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages, 0, 200,
-                    h, 200 * h, 200, 200, frames, 0)
+        status = fn(
+            compiled.scene,
+            tableau.a,
+            tableau.b,
+            tableau.c,
+            state,
+            committed,
+            work,
+            stages,
+            0,
+            200,
+            h,
+            200 * h,
+            200,
+            200,
+            frames,
+            0,
+        )
         assert status[0] == 0
         finals.append(state)
     np.testing.assert_allclose(finals[1], finals[0], rtol=0, atol=1e-11 * np.abs(finals[0]).max())
@@ -80,21 +97,39 @@ def spring_grids(side: int) -> str:
     forces), and the two engines' right-hand sides agree bit for bit."""
     points, springs = [], []
     for g in range(2):
-        def name(i, j):
+
+        def name(i, j, g=g):
             return f"g{g}_{i}_{j}"
 
         for i in range(side):
             for j in range(side):
-                points.append({"id": name(i, j), "x": float(i + (side + 1) * g), "y": float(j),
-                               "mass": 1.0 + 0.1 * ((i * 7 + j * 3 + g) % 5),
-                               "velocity": [0.05 * ((i + 2 * j + g) % 3 - 1), 0.03 * ((2 * i + j) % 5 - 2)]})
+                points.append(
+                    {
+                        "id": name(i, j),
+                        "x": float(i + (side + 1) * g),
+                        "y": float(j),
+                        "mass": 1.0 + 0.1 * ((i * 7 + j * 3 + g) % 5),
+                        "velocity": [0.05 * ((i + 2 * j + g) % 3 - 1), 0.03 * ((2 * i + j) % 5 - 2)],
+                    }
+                )
                 for di, dj in ((1, 0), (0, 1), (1, 1)):
                     if i + di < side and j + dj < side:
-                        springs.append({"points": [name(i, j), name(i + di, j + dj)],
-                                        "function": {"type": "linear", "k": 100.0 + 10 * ((i + j + g) % 4)}})
+                        springs.append(
+                            {
+                                "points": [name(i, j), name(i + di, j + dj)],
+                                "function": {"type": "linear", "k": 100.0 + 10 * ((i + j + g) % 4)},
+                            }
+                        )
         points[side * side * g]["fixed"] = ["x", "y"]
-    return yaml.safe_dump({"name": "grids", "points": points, "springs": springs,
-                           "solver": {"method": "rk4", "step": 1e-3, "end_time": 0.2}, "output": {"every": 7}})
+    return yaml.safe_dump(
+        {
+            "name": "grids",
+            "points": points,
+            "springs": springs,
+            "solver": {"method": "rk4", "step": 1e-3, "end_time": 0.2},
+            "output": {"every": 7},
+        }
+    )
 
 
 def test_parallel_loop_copies_agree_bit_for_bit_with_the_serial_loops():
@@ -111,15 +146,18 @@ def test_parallel_loop_copies_agree_bit_for_bit_with_the_serial_loops():
     for method in ("rk4", "heun"):
         tableau = METHODS[method]
         results = []
-        for compiled, fn, guarded in ((serial, advance, guarded_advance),
-                                      (parallel, advance_parallel, guarded_advance_parallel)):
+        for compiled, fn, guarded in (
+            (serial, advance, guarded_advance),
+            (parallel, advance_parallel, guarded_advance_parallel),
+        ):
             n = compiled.total_steps
             outcome = []
             for with_guard in (False, True):
                 state, committed = compiled.initial_state.copy(), compiled.initial_angles.copy()
                 work, stages = allocate_work(state.size, compiled.n_points, committed.size, tableau.stages)
-                frames = new_frames(compiled.n_frames, state=4 * compiled.n_points,
-                                    spring_force=len(compiled.spring_ids), energy=6)
+                frames = new_frames(
+                    compiled.n_frames, state=4 * compiled.n_points, spring_force=len(compiled.spring_ids), energy=6
+                )
                 common = (compiled.scene, tableau.a, tableau.b, tableau.c, state, committed, work, stages)
                 tail = (0, n, compiled.step, compiled.end_time, n, compiled.every, frames)
                 if with_guard:
@@ -158,7 +196,8 @@ def test_parallel_loop_copies_are_the_serial_loops_but_for_the_right_hand_side()
     combine = ("combine(state, stages, a[s], h, stage_state)", "combine(state, stages, b, h, state)")
     serial_args, serial_text = body(stepper.advance, to_parallel)
     for call in combine:
-        serial_text = serial_text.replace(call, call.replace("combine(", "combine_parallel(")[:-1]
-                                          + ", sc.buffer_x.shape[0])")
+        serial_text = serial_text.replace(
+            call, call.replace("combine(", "combine_parallel(")[:-1] + ", sc.buffer_x.shape[0])"
+        )
     assert (serial_args, serial_text) == body(parallel.advance_parallel)
     assert body(guard.guarded_advance, to_parallel) == body(parallel.guarded_advance_parallel)

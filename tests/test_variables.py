@@ -2,11 +2,13 @@
 of its rows with the declared dimensions and attributes, the size estimate is the bytes the
 file's data variables hold, and a new row alone reaches the frame record, the writer and
 the estimate."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
 import xarray as xr
+from test_output import CHAIN, POINTS_ONLY
 
 import fydik_cli as fydik
 from fydik_cli import variables
@@ -15,7 +17,6 @@ from fydik_cli.frames import scene_sizes
 from fydik_cli.runner import run
 from fydik_cli.scenario.models import VARIABLES
 from fydik_cli.summary import describe
-from test_output import CHAIN, POINTS_ONLY
 
 LINEAR_AB = "{id: ab, points: [a, b], function: {type: linear, k: 100}}"
 PLASTIC_AB = "{id: ab, points: [a, b], function: {type: plastic, k: 100, yield_force: 0.01, hardening: 20}}"
@@ -24,8 +25,10 @@ assert PLASTIC_CHAIN != CHAIN
 SCENES = {
     "all variables, no history": (CHAIN, []),
     "all variables, a plastic spring": (PLASTIC_CHAIN, ["solver.method=dopri5"]),
-    "some groups, float32": (PLASTIC_CHAIN, ["output.variables=[moment, position, damage, energy]",
-                                             "output.precision=float32", "output.compression=4"]),
+    "some groups, float32": (
+        PLASTIC_CHAIN,
+        ["output.variables=[moment, position, damage, energy]", "output.precision=float32", "output.compression=4"],
+    ),
     "no elements": (POINTS_ONLY, ["solver.method=verlet"]),
     "no elements, element groups asked": (POINTS_ONLY, ["output.variables=[spring_force, rotation, velocity]"]),
 }
@@ -77,13 +80,13 @@ def test_a_new_row_reaches_the_frame_record_the_file_and_the_estimate(tmp_path, 
     """A toy variable: one more row, a column of an existing field that `measure` leaves
     at zero. The frame record widens, the writer writes it with its attributes and the size
     estimate counts it, with no other change."""
-    toy = variables.Variable("toy_energy", "toy", None, "J", "a toy energy nobody measures", "energy",
-                             stored_at_precision=False)
+    toy = variables.Variable(
+        "toy_energy", "toy", None, "J", "a toy energy nobody measures", "energy", stored_at_precision=False
+    )
     monkeypatch.setattr(variables, "TABLE", variables.TABLE + (toy,))
     assert "toy" in variables.groups()
     loaded, result, ds = written(tmp_path, CHAIN, [])
-    assert ds["toy_energy"].dims == ("time",) and ds["toy_energy"].attrs == {"units": "J",
-                                                                              "long_name": toy.long_name}
+    assert ds["toy_energy"].dims == ("time",) and ds["toy_energy"].attrs == {"units": "J", "long_name": toy.long_name}
     np.testing.assert_array_equal(ds["toy_energy"].values, 0.0)  # measure writes the six energies only
     assert ds.sizes["time"] * variables.frame_bytes(scene_sizes(result.compiled)) == data_bytes(ds)
     widths = variables.field_widths(scene_sizes(compile_scene(loaded)), ["toy"])

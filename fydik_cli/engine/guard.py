@@ -26,6 +26,7 @@ energy grows too.
 The guard array (float64) holds the settings and the running values, so that block
 boundaries of the runner never change when the check happens.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -82,8 +83,9 @@ def guard_tick(sc, state, guard, steps):
 
 
 @kernel
-def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time,
-                    total_steps, every, frames):
+def guarded_advance(
+    sc, a, b, c, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps, every, frames
+):
     """`advance` (the explicit Runge–Kutta loop) in chunks that end where the energy check
     is due; the same arguments (frames from frame 0 of `frames`) and results, plus the
     guard array. parallel.guarded_advance_parallel is a copy over the parallel loop (why:
@@ -92,8 +94,24 @@ def guarded_advance(sc, a, b, c, state, committed, work, stages, guard, first_st
     recorded = 0
     while taken < n_steps:
         chunk = min(n_steps - taken, max(1, int(guard[G_INTERVAL] - guard[G_COUNTER])))
-        status, done, count, element = advance(sc, a, b, c, state, committed, work, stages, first_step + taken, chunk,
-                                               step, end_time, total_steps, every, frames, recorded)
+        status, done, count, element = advance(
+            sc,
+            a,
+            b,
+            c,
+            state,
+            committed,
+            work,
+            stages,
+            first_step + taken,
+            chunk,
+            step,
+            end_time,
+            total_steps,
+            every,
+            frames,
+            recorded,
+        )
         taken += done
         recorded += count
         if status != OK:

@@ -1,5 +1,6 @@
 """The compiled time loop: explicit Runge–Kutta steps given by a tableau, frames recorded
 in place, no Python call per step or stage."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -12,8 +13,24 @@ from .rhs import evaluate, impose, measure
 
 
 @inlined
-def advance(sc, a, b, c, state, committed, work, stages, first_step, n_steps, step, end_time, total_steps, every,
-            frames, first_frame):
+def advance(
+    sc,
+    a,
+    b,
+    c,
+    state,
+    committed,
+    work,
+    stages,
+    first_step,
+    n_steps,
+    step,
+    end_time,
+    total_steps,
+    every,
+    frames,
+    first_frame,
+):
     """Take up to n_steps steps from global step `first_step`; record a frame after every
     `every`-th step and after the last step of the run, into `frames` (scene.FrameRecord)
     from frame `first_frame` on.

@@ -23,21 +23,23 @@ two evaluations, which is also of order 2.
 History: the evaluation at x_{n+1} is the first (and only) one at the accepted state, so
 the accumulated spring angles are committed right after it, once per step.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
-from .history import commit, events_full
 from .guard import guard_tick
+from .history import commit, events_full
 from .jit import kernel
 from .rhs import evaluate
 from .stepper import conclude_step
 
 
 @kernel
-def verlet_advance(sc, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps,
-                   every, frames):
+def verlet_advance(
+    sc, state, committed, work, stages, guard, first_step, n_steps, step, end_time, total_steps, every, frames
+):
     """Take up to n_steps Verlet steps from global step `first_step`; frames as `advance`
     (from frame 0 of `frames`).
 
