@@ -1,9 +1,9 @@
 """How each kind of method runs: which compiled loop, how its arguments are assembled, what
 it carries from call to call, where its blocks may end, its time and its step counts. A
-method spec (solvers.py) names its loop class (`spec.loop`); the runner's integrator holds
+method spec (solvers.py) names its loop class (`spec.loop`, found by `of`); the runner's integrator holds
 what every method has (the state, the accumulated angles, the workspace, the stages, the
 blow-up guard) and asks its method's loop for the rest. Engine modules are imported when a
-loop runs, not here: the scenario layer imports solvers.py, which imports this.
+loop runs.
 
 Every loop's `advance(first_step, n_steps, frames)` returns (status, steps taken, frames
 recorded, element), as engine/stepper.advance, the frames recorded from frame 0 of
@@ -168,3 +168,11 @@ class AdaptiveLoop(Loop):
             n_steps = max(c.every, n_steps - (step + n_steps) % c.every)
             n_steps = min(n_steps, c.total_steps - step)
         return n_steps
+
+
+def of(spec) -> type[Loop]:
+    """The loop class a method spec (solvers.py) names."""
+    loop = globals().get(spec.loop)
+    if not (isinstance(loop, type) and issubclass(loop, Loop)):
+        raise ValueError(f"method {spec.name}: no loop class {spec.loop!r} in loops.py")
+    return loop

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import loops
 from .compile import CompiledScene, compile_scene
 from .errors import CheckpointError, Interrupted, RunError  # Interrupted: also importable from here
 from .frames import Frames, scene_sizes
@@ -86,7 +87,7 @@ class _Integrator:
             GROWTH_FLOOR * elastic_scale(compiled) + 1e-300,
             interval,
         )
-        self.loop = self.method.loop(self)
+        self.loop = loops.of(self.method)(self)
 
     def advance(self, first_step: int, n_steps: int, frames: Frames):
         return self.loop.advance(first_step, n_steps, frames.record)

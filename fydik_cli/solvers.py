@@ -7,8 +7,9 @@ checks its shapes, that it is explicit, that its rows sum to c, and every order 
 up to its stated order (the rooted trees of Butcher's theory: 1, 1, 2, 4, 9 conditions of
 orders 1 … 5); an embedded pair checks its error weights the same way.
 
-Each method carries what the others need of it: `loop`, the class that runs it
-(fydik_cli/loops.py: which compiled loop, its arguments, what it carries between calls);
+Each method carries what the others need of it: `loop`, the name of the class that runs
+it (in fydik_cli/loops.py, which finds it by that name: which compiled loop, its
+arguments, what it carries between calls);
 `adaptive`, whether its step is error-controlled; `amplification_excess` and
 `imaginary_limit`, its stability function on the damped oscillator (stability.py). Nothing
 outside this module asks what kind a method is. A method of a new kind is a spec here, a
@@ -17,8 +18,8 @@ kernel in engine/ and a loop in loops.py. `kind` names the three:
   "adaptive"  embedded pair with error control (engine/adaptive.py; loops.AdaptiveLoop)
   "verlet"    velocity Verlet (engine/verlet.py; loops.VerletLoop)
 
-Data and numpy only (loops.py imports the engine when a loop runs): the scenario layer
-imports it.
+Data and numpy only: the scenario layer imports it, so it names its loop rather than
+import it (loops.py reaches the engine).
 """
 
 from __future__ import annotations
@@ -29,8 +30,6 @@ from fractions import Fraction
 from functools import cache, cached_property
 
 import numpy as np
-
-from . import loops
 
 
 @cache
@@ -134,8 +133,8 @@ class Tableau:
         return self.b_error is not None
 
     @property
-    def loop(self) -> type[loops.Loop]:
-        return loops.AdaptiveLoop if self.adaptive else loops.ExplicitLoop
+    def loop(self) -> str:
+        return "AdaptiveLoop" if self.adaptive else "ExplicitLoop"
 
     @property
     def evaluations_per_step(self) -> int:
@@ -214,7 +213,7 @@ class Verlet:
     evaluations_per_step: int = 1
     imaginary_limit: float = 2.0
     """Undamped, stable for h omega <= 2."""
-    loop: type[loops.Loop] = loops.VerletLoop
+    loop: str = "VerletLoop"
 
     def amplification_excess(self, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
         """Spectral radius - 1 of one step on x'' = -omega^2 x - c x' (arrays broadcast)."""

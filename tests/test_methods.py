@@ -325,9 +325,9 @@ def test_every_list_of_methods_is_solvers_methods_and_each_spec_says_how_it_runs
     assert accuracy.DEFAULT_METHODS == tuple(sorted(solvers.METHODS, key=lambda m: solvers.METHODS[m].adaptive))
     assert accuracy.FIXED_METHODS == tuple(m for m, spec in solvers.METHODS.items() if not spec.adaptive)
     for name, spec in solvers.METHODS.items():
-        assert issubclass(spec.loop, loops.Loop) and spec.loop is not loops.Loop, name
+        assert issubclass(loops.of(spec), loops.Loop) and loops.of(spec) is not loops.Loop, name
         assert spec.amplification_excess(0.0, 1.0, 0.0) == pytest.approx(0.0, abs=1e-12), name  # h = 0: |R| = 1
-    assert {spec.loop for spec in solvers.METHODS.values()} == {
+    assert {loops.of(spec) for spec in solvers.METHODS.values()} == {
         loops.ExplicitLoop,
         loops.AdaptiveLoop,
         loops.VerletLoop,

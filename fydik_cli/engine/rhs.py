@@ -15,7 +15,7 @@ from numba import njit
 from .atan2 import atan2
 from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
-from .jit import internal, kernel
+from .jit import inlined, internal, kernel
 from .laws import law_energy, law_value, time_value
 
 TWO_PI = 2.0 * math.pi
@@ -394,23 +394,44 @@ def energy_rates(sc, deriv, load_power, dissipation, support_power):
     deriv[4 * n + AUX_SUPPORT_WORK] = support_power
 
 
-@kernel
+@inlined
 def measure(sc, t, state, committed, angles, frames, f):
-    """Frame f of `frames` (scene.FrameRecord): the time t, the points' state, element
-    forces, elongations, moments, rotations, history and energies of a state.
+    """Frame f of `frames` (scene.FrameRecord): the time t, the points' state, and what
+    `measure_state` computes of the state.
 
-    Fields of width zero are skipped (unrequested output); `history` gets per spring
-    damage and plastic elongation, then per rotational spring damage and plastic rotation
-    (4 blocks); `energy` gets [kinetic, elastic, dissipated, load work, support work,
-    dissipated by damage and plasticity]. History-dependent laws are evaluated from the
-    committed history, as the forces are.
+    Inlined (by numba) into the loops that record, so that the record (a tuple of arrays)
+    never reaches the function with the measuring loops: there it doubles their time
+    (LLVM then reloads the Scene's fields in the inner loops; measured on the 100x100
+    lattice, as a kernel of its own too, which LLVM merges with `measure_state`).
     """
     frames.time[f] = t
     points = frames.state[f]
     for q in range(points.size):
         points[q] = state[q]
-    spring_force, spring_elongation, moment = frames.spring_force[f], frames.spring_elongation[f], frames.moment[f]
-    rotation, history, energy = frames.rotation[f], frames.history[f], frames.energy[f]
+    measure_state(
+        sc,
+        state,
+        committed,
+        angles,
+        frames.spring_force[f],
+        frames.spring_elongation[f],
+        frames.moment[f],
+        frames.rotation[f],
+        frames.history[f],
+        frames.energy[f],
+    )
+
+
+@internal
+def measure_state(sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, history, energy):
+    """Element forces, elongations, moments, rotations, history and energies of a state.
+
+    Arrays of length zero are skipped (unrequested output); `history` gets per spring
+    damage and plastic elongation, then per rotational spring damage and plastic rotation
+    (4 blocks); `energy` gets [kinetic, elastic, dissipated, load work, support work,
+    dissipated by damage and plasticity]. History-dependent laws are evaluated from the
+    committed history, as the forces are.
+    """
     n = sc.mass.size
     ns, nr = sc.spring_i.size, sc.rot_i.size
     x, y = state[0:n], state[n : 2 * n]
