@@ -1,7 +1,8 @@
 """Force/moment laws and time functions for one element: small scalar kernels, inlined.
 
 Each law has a branch in `law_value` (F), `law_energy` (its integral) and `law_slope`
-(dF/dx for the stable-step estimate); the laws with history are evaluated by
+(dF/dx for the stable-step estimate), a plain law one in `law_tangent` too (its exact
+dF/dx, for the tangent stiffness); the laws with history are evaluated by
 engine/history.py, but have their `law_slope` here. Each time function has a branch in
 `time_value`. A code without a branch gives NaN, which a run reports as a non-finite
 state (tests/test_law_slope.py catches a law without an example first). How to add a
@@ -117,6 +118,40 @@ def law_slope(kind, pool, start, x):
     if kind == TABLE:
         return _table_slope(pool, start, x)
     return math.nan
+
+
+@inlined
+def law_tangent(kind, pool, start, x):
+    """dF/dx of a plain law (no history) at x, exactly: the derivative of the branch that
+    `law_value` evaluates at x (at a kink or a knot, the side law_value takes there). The
+    tangent stiffness (fydik_cli/tangent.py) needs this, not law_slope's stiffest branch:
+    a slack tension-only spring has tangent 0. NaN for a law with history."""
+    if kind == LINEAR:
+        return pool[start]
+    if kind == ASYMMETRIC_LINEAR:
+        return pool[start] if x > 0.0 else pool[start + 1]
+    if kind == POLYNOMIAL:
+        return law_slope(kind, pool, start, x)  # (its slope is its derivative)
+    if kind == TENSION_ONLY:
+        return pool[start] if x > pool[start + 1] else 0.0
+    if kind == COMPRESSION_ONLY:
+        return pool[start] if x < -pool[start + 1] else 0.0
+    if kind == TABLE:
+        n = int(pool[start])
+        xs, ys = start + 2, start + 2 + n
+        if pool[start + 1] != 0.0 and (x <= pool[xs] or x >= pool[xs + n - 1]):
+            return 0.0
+        seg = segment(pool, xs, n, x)
+        return (pool[ys + seg + 1] - pool[ys + seg]) / (pool[xs + seg + 1] - pool[xs + seg])
+    return math.nan
+
+
+@kernel
+def element_tangents(kinds, starts, pool, x, values, tangents):
+    """law_value and law_tangent of each plain-law element e at x[e] (NaN for a law with history)."""
+    for e in range(x.size):
+        values[e] = law_value(kinds[e], pool, starts[e], x[e])
+        tangents[e] = law_tangent(kinds[e], pool, starts[e], x[e])
 
 
 def element_slopes(kinds: np.ndarray, starts: np.ndarray, pool: np.ndarray, x: np.ndarray) -> np.ndarray:
