@@ -452,6 +452,61 @@ def validate(scenario: ScenarioArg, set_: SetOption = None):
         _warn(line)
 
 
+EigenSolver = _one_of("EigenSolver", "auto", "dense", "sparse")  # as modes._choose
+
+
+@app.command()
+def modes(
+    scenario: ScenarioArg,
+    count: Annotated[
+        Optional[int], typer.Option("--count", "-k", help="How many modes, the lowest first (default 10, or all).")
+    ] = None,
+    output: Annotated[
+        Optional[Path],
+        typer.Option("--output", "-o", help="The netCDF file to write (default: <scenario>_modes.nc or _buckling.nc)."),
+    ] = None,
+    buckling: Annotated[
+        bool, typer.Option("--buckling", help="Critical load factors of the loads (linear buckling), not vibrations.")
+    ] = False,
+    time: Annotated[
+        Optional[float], typer.Option("--time", help="With --buckling: the loads at this time (default: the end time).")
+    ] = None,
+    solver: Annotated[
+        EigenSolver,
+        typer.Option("--solver", callback=_plain, help="dense, sparse (shift-invert), or auto (by the size)."),
+    ] = "auto",
+    set_: SetOption = None,
+    quiet: QuietOption = False,
+):
+    """Natural modes (frequencies, shapes, effective masses) or, with --buckling, critical load
+    factors of a scenario, linearised about its initial state; prints a table, writes netCDF."""
+    from .compile import compile_scene
+    from .modes import buckling_modes, natural_modes, table, write
+
+    if time is not None and not buckling:
+        raise OptionError("--time applies to --buckling only (natural modes are about the initial state)")
+    loaded = _load(scenario, set_)
+    compiled = compile_scene(loaded)
+    if buckling:
+        analysis = buckling_modes(compiled, count, time, solver)
+    else:
+        analysis = natural_modes(compiled, count, solver)
+    if output is None:
+        output = Path(f"{scenario.stem}_{analysis.kind}.nc")
+    write(analysis, output, str(scenario))
+    if quiet:
+        return
+    header, rows = table(analysis)
+    widths = [max(len(text) for text in column) for column in zip(header, *rows)]
+    for line in [header, *rows]:
+        typer.echo("  ".join(text.rjust(width) for text, width in zip(line, widths)).rstrip())
+    what = f"loads at t = {analysis.time:g} s" if buckling else "the initial state"
+    typer.echo(f"{analysis.free} free degrees of freedom, {analysis.solver} eigensolver, about {what}")
+    for note in analysis.notes:
+        typer.echo(f"note: {note}")
+    _err(f"wrote {output}")
+
+
 @app.command()
 def schema(
     output: Annotated[

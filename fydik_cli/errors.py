@@ -13,6 +13,7 @@ list. The modules that raise them re-export theirs (`fydik_cli.plot.PlotError` i
     PathError           2           runfiles.check: a path a run must not use
     OptionError         2           cli, checkpoint.parse_every: an option's value, or options apart
     AccuracyError       2           accuracy.study: the options of a study
+    AnalysisError       2           modes: the scenario cannot be analysed as asked (no free dof, ...)
     RunError            1           runner: the run could not finish (`partial`, `checkpoint`)
     CheckpointError     1           checkpoint, resume: cannot resume, or cannot save a checkpoint
     Busy                1           runfiles.claim: another process holds one of the run's files
@@ -97,6 +98,13 @@ class OptionError(FydikError, ValueError):
 
 class AccuracyError(OptionError):
     """Bad options of a study (unknown method, no levels, ...)."""
+
+
+class AnalysisError(FydikError):
+    """`fydik modes` cannot answer for this scenario as asked: no free degree of freedom,
+    more modes than degrees of freedom, nothing that loads it, a mechanism."""
+
+    exit_code = 2
 
 
 # --- runs --------------------------------------------------------------------------------

@@ -1,0 +1,413 @@
+"""Linearised analyses of a scenario (`fydik modes`): natural modes and linear buckling.
+
+Both linearise the engine's conservative forces about a state (tangent.py: supports and
+prescribed variables eliminated, the free dofs only):
+
+- natural modes: K φ = ω² M φ, K the tangent stiffness, M the (diagonal) masses; the shapes
+  mass-normalised (φᵀ M φ = 1), the effective modal masses (φᵀ M r)² of a unit rigid motion
+  r in x and in y. With M diagonal the problem is the standard one of M^-1/2 K M^-1/2:
+  dense `scipy.linalg.eigh` up to DENSE_LIMIT free dofs, sparse shift-invert `eigsh` above.
+- buckling: the scenario's loads (and gravity) at time T, and its prescribed displacements
+  then, P; the linear pre-buckling solution K0 u = P about the initial state, its element
+  forces dF = k_t e·(u_j − u_i) and moments dM = k_r ∇φ·u, their geometric stiffness K_G
+  (tangent.assemble with the slopes 0), and K0 φ = −λ K_G φ: the load factors λ at which
+  the loads times λ make K0 + λ K_G singular, the smallest positive first.
+
+An unsupported structure has rigid-body modes: ω ≈ 0 (round-off), reported as such.
+A state that is not stable (a compressed structure past its buckling load) has ω² < 0:
+its `angular_frequency` is then −sqrt(−ω²) (the negative sign marks it; the magnitude is
+the rate of exponential growth).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .compile import CompiledScene
+from .engine.laws import time_value
+from .engine.rhs import evaluate
+from .errors import AnalysisError, OutputError
+from .tangent import assemble, element_response, free_dofs, mass_diagonal, rotation_derivatives, stiffness
+
+DENSE_LIMIT = 1500
+"""Free dofs up to which the eigenproblem is solved dense (measured: docs/analyses.md)."""
+DEFAULT_COUNT = 10
+"""Modes computed when no count is given (all of them in a smaller scene)."""
+RIGID = 1e-9
+"""|ω²| below RIGID times the largest diagonal stiffness per mass: a rigid-body mode."""
+
+
+@dataclass
+class Analysis:
+    """What `fydik modes` computed: the eigenvalues and shapes, and what the file records."""
+
+    kind: str
+    """"modes" or "buckling"."""
+    eigenvalues: np.ndarray
+    """ω² (rad²/s²) of each mode, or the load factor λ of each buckling mode, ascending."""
+    shapes: np.ndarray
+    """(mode, 2n): x of every point, then y (0 at eliminated dofs)."""
+    effective_mass: np.ndarray
+    """(mode, 2) in x and y (kg; NaN for buckling)."""
+    rigid: np.ndarray
+    """(mode,) bool: a rigid-body mode (ω² ≈ 0)."""
+    time: float
+    free: int
+    solver: str
+    point_ids: list[str]
+    x: np.ndarray
+    y: np.ndarray
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def angular_frequency(self) -> np.ndarray:
+        return np.sign(self.eigenvalues) * np.sqrt(np.abs(self.eigenvalues))
+
+
+def linearisation_state(compiled: CompiledScene, time: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """(state, committed rotations) of the scenario's initial state, its prescriptions
+    imposed at `time` (as the engine imposes them before any force)."""
+    sc = compiled.scene
+    n = compiled.n_points
+    state = compiled.initial_state.copy()
+    committed = compiled.initial_angles.copy()
+    evaluate(
+        sc, time, state, np.zeros_like(state), committed, np.zeros_like(committed), np.zeros(n), np.zeros(n)
+    )  # (impose: the engine's own rule)
+    return state, committed
+
+
+def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str = "auto") -> Analysis:
+    """The `count` lowest natural modes about the initial state (None: DEFAULT_COUNT, or all)."""
+    sc = compiled.scene
+    state, committed = linearisation_state(compiled)
+    free, count = _free(compiled, count)
+    K = stiffness(sc, state, committed)[free][:, free]
+    scaling = 1.0 / np.sqrt(mass_diagonal(sc)[free])
+    reduced = sp.diags(scaling) @ K @ sp.diags(scaling)
+    reduced = (0.5 * (reduced + reduced.T)).tocsc()
+    solver = _choose(solver, free.size)
+    if solver == "dense":
+        values, vectors = scipy.linalg.eigh(reduced.toarray(), subset_by_index=[0, count - 1])
+    else:
+        top = abs(reduced.diagonal()).max() or 1.0
+        values, vectors = spla.eigsh(reduced, k=count, sigma=-1e-10 * top, which="LM")
+        order = np.argsort(values)
+        values, vectors = values[order], vectors[:, order]
+    phi = vectors * scaling[:, None]  # φᵀ M φ = ψᵀ ψ = 1
+    n = compiled.n_points
+    shapes = np.zeros((count, 2 * n))
+    shapes[:, free] = phi.T
+    mass = mass_diagonal(sc)
+    participation = np.stack([shapes[:, :n] @ mass[:n], shapes[:, n:] @ mass[n:]], axis=1)
+    scale = abs(reduced.diagonal()).max() if free.size else 1.0
+    rigid = np.abs(values) <= RIGID * scale
+    notes = []
+    if rigid.any():
+        notes.append(
+            f"{int(rigid.sum())} rigid-body mode(s) (frequency ~0): the supports leave the structure free to move"
+        )
+    return Analysis(
+        "modes",
+        values,
+        _signs(shapes),
+        participation**2,
+        rigid,
+        0.0,
+        int(free.size),
+        solver,
+        compiled.point_ids,
+        state[:n].copy(),
+        state[n : 2 * n].copy(),
+        notes,
+    )
+
+
+def buckling_modes(
+    compiled: CompiledScene, count: int | None = None, time: float | None = None, solver: str = "auto"
+) -> Analysis:
+    """The `count` smallest positive critical load factors of the loads at `time` (default
+    the end time), and their buckling shapes (largest displacement component 1)."""
+    sc = compiled.scene
+    n = compiled.n_points
+    time = compiled.end_time if time is None else float(time)
+    state, committed = linearisation_state(compiled)
+    free, count = _free(compiled, count)
+    x, y = state[:n], state[n : 2 * n]
+    K_all = stiffness(sc, state, committed)
+    load = _loads(compiled, time)
+    displacement = _prescribed_displacements(compiled, state, time)
+    if not np.any(load[free]) and not np.any(displacement):
+        raise AnalysisError(f"nothing loads the structure at t = {time:g} s: no load, gravity or prescribed motion")
+    K0 = K_all[free][:, free].tocsc()
+    right = load[free] - K_all[free] @ displacement
+    try:
+        with np.errstate(all="ignore"):
+            u_free = spla.splu(K0).solve(right)
+    except RuntimeError:
+        u_free = np.full(free.size, np.nan)
+    if not np.all(np.isfinite(u_free)) or np.linalg.norm(K0 @ u_free - right) > 1e-6 * np.linalg.norm(right):
+        raise AnalysisError(
+            "the structure is a mechanism under its supports (its stiffness is singular): "
+            "it has no linear pre-buckling state to buckle from"
+        )
+    u = displacement.copy()
+    u[free] = u_free
+    _, k_t, _, k_r = element_response(sc, x, y, committed)
+    d_force = _spring_increments(sc, x, y, u, k_t)
+    d_moment = _moment_increments(sc, x, y, u, k_r)
+    zero_s, zero_r = np.zeros(sc.spring_i.size), np.zeros(sc.rot_i.size)
+    K_G = assemble(sc, x, y, d_force, zero_s, d_moment, zero_r)[free][:, free]
+    A = (-0.5 * (K_G + K_G.T)).tocsc()
+    B = (0.5 * (K0 + K0.T)).tocsc()
+    solver = _choose(solver, free.size)
+    # −K_G φ = μ K0 φ, μ = 1/λ: the largest μ are the smallest positive λ
+    try:
+        if solver == "dense":
+            mu, vectors = scipy.linalg.eigh(A.toarray(), B.toarray())
+        else:
+            mu, vectors = spla.eigsh(A, k=min(count, free.size - 1), M=B, which="LA")
+    except (np.linalg.LinAlgError, scipy.linalg.LinAlgError, RuntimeError):
+        raise AnalysisError(
+            "the structure's stiffness is not positive definite under its supports (a mechanism, or a "
+            "pre-stress past buckling): linear buckling needs a stable initial state"
+        ) from None
+    scale = np.abs(mu).max() if mu.size else 0.0
+    positive = np.flatnonzero(mu > 1e-12 * scale)
+    chosen = positive[np.argsort(-mu[positive])][:count]
+    if chosen.size == 0:
+        raise AnalysisError(f"the loads at t = {time:g} s buckle the structure at no positive load factor")
+    factors = 1.0 / mu[chosen]
+    shapes = np.zeros((chosen.size, 2 * n))
+    shapes[:, free] = vectors[:, chosen].T
+    shapes /= np.abs(shapes).max(axis=1, keepdims=True)
+    notes = []
+    if chosen.size < count:
+        notes.append(f"only {chosen.size} positive load factor(s) of the {count} asked for")
+    return Analysis(
+        "buckling",
+        factors,
+        _signs(shapes),
+        np.full((chosen.size, 2), np.nan),
+        np.zeros(chosen.size, dtype=bool),
+        time,
+        int(free.size),
+        solver,
+        compiled.point_ids,
+        x.copy(),
+        y.copy(),
+        notes,
+    )
+
+
+def _free(compiled: CompiledScene, count: int | None) -> tuple[np.ndarray, int]:
+    """The free dofs, and how many modes: `count`, or (None) DEFAULT_COUNT or all there are."""
+    free = free_dofs(compiled.scene)
+    if free.size == 0:
+        raise AnalysisError("the structure has no free degree of freedom: every point's x and y is prescribed")
+    if count is None:
+        return free, min(DEFAULT_COUNT, free.size)
+    if count < 1:
+        raise AnalysisError(f"--count must be at least 1 (got {count})")
+    if count > free.size:
+        raise AnalysisError(f"--count {count} asks for more modes than the {free.size} free degrees of freedom")
+    return free, count
+
+
+def _choose(solver: str, size: int) -> str:
+    if solver == "auto":
+        return "dense" if size <= DENSE_LIMIT else "sparse"
+    return solver
+
+
+def _signs(shapes: np.ndarray) -> np.ndarray:
+    """Each shape with its largest component positive (an eigenvector's sign is arbitrary)."""
+    if shapes.size == 0:
+        return shapes
+    largest = shapes[np.arange(shapes.shape[0]), np.abs(shapes).argmax(axis=1)]
+    return shapes * np.where(largest < 0, -1.0, 1.0)[:, None]
+
+
+def _loads(compiled: CompiledScene, time: float) -> np.ndarray:
+    """The external forces at `time` (loads and gravity), all 2n dofs."""
+    sc = compiled.scene
+    n = compiled.n_points
+    force = np.concatenate([sc.constant_fx, sc.constant_fy]).astype(float)
+    if sc.load_point.size:
+        values = np.array(
+            [time_value(sc.tf_kind[t], sc.tf_pool, sc.tf_start[t], time)[0] for t in range(sc.tf_kind.size)]
+        )
+        f = values[sc.load_tf]
+        np.add.at(force, sc.load_point, sc.load_fx * f)
+        np.add.at(force, n + sc.load_point, sc.load_fy * f)
+    return force
+
+
+def _prescribed_displacements(compiled: CompiledScene, state: np.ndarray, time: float) -> np.ndarray:
+    """Displacements of the prescribed positions from `state` to their values at `time`
+    (all 2n dofs; a prescribed velocity holds its dof where it is)."""
+    sc = compiled.scene
+    n = compiled.n_points
+    u = np.zeros(2 * n)
+    moving = np.flatnonzero((sc.presc_tf >= 0) & ~sc.presc_velocity)
+    if moving.size:
+        tf = sc.presc_tf[moving]
+        values = np.array([time_value(sc.tf_kind[t], sc.tf_pool, sc.tf_start[t], time)[0] for t in tf])
+        dof = sc.presc_axis[moving] * n + sc.presc_point[moving]
+        u[dof] = sc.presc_base[moving] + values - state[dof]
+    return u
+
+
+def _spring_increments(sc, x, y, u, k_t) -> np.ndarray:
+    n = x.size
+    i, j = sc.spring_i, sc.spring_j
+    dx, dy = x[j] - x[i], y[j] - y[i]
+    length = np.hypot(dx, dy)
+    return k_t * ((u[j] - u[i]) * dx + (u[n + j] - u[n + i]) * dy) / length
+
+
+def _moment_increments(sc, x, y, u, k_r) -> np.ndarray:
+    if sc.rot_i.size == 0:
+        return np.zeros(0)
+    n = x.size
+    i, j, k = sc.rot_i, sc.rot_j, sc.rot_k
+    grad, _ = rotation_derivatives(x, y, i, j, k)
+    local = np.stack([u[i], u[n + i], u[j], u[n + j], u[k], u[n + k]], axis=1)
+    return k_r * np.einsum("rd,rd->r", grad, local)
+
+
+# --- the file and the table ----------------------------------------------------------------
+
+
+def dataset(analysis: Analysis, source: str):
+    """The analysis as an xarray Dataset (the points as result files name them)."""
+    import xarray as xr
+
+    n = len(analysis.point_ids)
+    count = analysis.eigenvalues.size
+    modes = np.arange(1, count + 1)
+    if analysis.kind == "modes":
+        what = "natural mode"
+        shape_attrs = {"units": "kg-1/2", "long_name": "{} displacement of the mass-normalised natural mode"}
+    else:
+        what = "buckling mode"
+        shape_attrs = {"units": "1", "long_name": "{} displacement of the buckling mode (largest component 1)"}
+    variables = {
+        "point_id": (("point",), np.array(analysis.point_ids, dtype=object), {"long_name": "mass point id"}),
+        "node_x": (
+            ("point",),
+            analysis.x,
+            {"units": "m", "long_name": "x coordinate of the mass point (linearised about)"},
+        ),
+        "node_y": (
+            ("point",),
+            analysis.y,
+            {"units": "m", "long_name": "y coordinate of the mass point (linearised about)"},
+        ),
+        "mode_x": (
+            ("mode", "point"),
+            analysis.shapes[:, :n],
+            {**shape_attrs, "long_name": shape_attrs["long_name"].format("x")},
+        ),
+        "mode_y": (
+            ("mode", "point"),
+            analysis.shapes[:, n:],
+            {**shape_attrs, "long_name": shape_attrs["long_name"].format("y")},
+        ),
+    }
+    if analysis.kind == "modes":
+        omega = analysis.angular_frequency
+        variables |= {
+            "angular_frequency": (
+                ("mode",),
+                omega,
+                {"units": "rad s-1", "long_name": "angular frequency omega (negative: an unstable mode, omega^2 < 0)"},
+            ),
+            "frequency": (("mode",), omega / (2 * math.pi), {"units": "Hz", "long_name": "frequency omega / (2 pi)"}),
+            "effective_mass_x": (
+                ("mode",),
+                analysis.effective_mass[:, 0],
+                {"units": "kg", "long_name": "effective modal mass in x, (phi^T M r_x)^2"},
+            ),
+            "effective_mass_y": (
+                ("mode",),
+                analysis.effective_mass[:, 1],
+                {"units": "kg", "long_name": "effective modal mass in y, (phi^T M r_y)^2"},
+            ),
+            "rigid_body": (
+                ("mode",),
+                analysis.rigid.astype(np.int8),
+                {
+                    "long_name": "1: a rigid-body mode (frequency ~0)",
+                    "flag_values": np.array([0, 1], dtype=np.int8),
+                    "flag_meanings": "elastic rigid_body",
+                },
+            ),
+        }
+    else:
+        variables["load_factor"] = (
+            ("mode",),
+            analysis.eigenvalues,
+            {"units": "1", "long_name": "critical load factor lambda of the loads at the analysis time"},
+        )
+    ds = xr.Dataset(
+        {name: xr.Variable(dims, values, attrs) for name, (dims, values, attrs) in variables.items()},
+        coords={"mode": ("mode", modes, {"long_name": f"{what} number, lowest first"})},
+    )
+    ds.attrs = {
+        "title": f"fydik modes: {'natural modes' if analysis.kind == 'modes' else 'linear buckling'}",
+        "source": source,
+        "analysis": analysis.kind,
+        "analysis_time": analysis.time,
+        "free_dofs": analysis.free,
+        "eigen_solver": analysis.solver,
+        "Conventions": "CF-1.11",
+    }
+    return ds
+
+
+def write(analysis: Analysis, path: Path, source: str) -> None:
+    """Write the analysis to `path` (netCDF), whole or not at all (a temporary file renamed)."""
+    path = Path(path)
+    ds = dataset(analysis, source)
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
+        os.close(handle)
+        try:
+            ds.to_netcdf(temporary, engine="netcdf4")
+            os.replace(temporary, path)
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
+    except OSError as exc:
+        raise OutputError(path, exc.strerror or str(exc)) from None
+
+
+def table(analysis: Analysis) -> tuple[list[str], list[list[str]]]:
+    """(header, rows) of the printed table."""
+    if analysis.kind == "modes":
+        header = ["mode", "omega (rad/s)", "f (Hz)", "eff. mass x (kg)", "eff. mass y (kg)", ""]
+        rows = [
+            [
+                str(m + 1),
+                f"{w:.6g}",
+                f"{w / (2 * math.pi):.6g}",
+                f"{analysis.effective_mass[m, 0]:.4g}",
+                f"{analysis.effective_mass[m, 1]:.4g}",
+                "rigid body" if analysis.rigid[m] else ("unstable" if w < 0 else ""),
+            ]
+            for m, w in enumerate(analysis.angular_frequency)
+        ]
+    else:
+        header = ["mode", "load factor", ""]
+        rows = [[str(m + 1), f"{value:.8g}", ""] for m, value in enumerate(analysis.eigenvalues)]
+    return header, rows
