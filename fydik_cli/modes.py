@@ -34,12 +34,13 @@ import scipy.sparse.linalg as spla
 
 from .compile import CompiledScene
 from .engine.laws import time_value
-from .engine.rhs import evaluate
 from .errors import AnalysisError, OutputError
 from .tangent import assemble, element_response, free_dofs, mass_diagonal, rotation_derivatives, stiffness
 
-DENSE_LIMIT = 1500
-"""Free dofs up to which the eigenproblem is solved dense (measured: docs/analyses.md)."""
+DENSE_LIMIT = 200
+"""Free dofs up to which the eigenproblem is solved dense: measured on the benchmark lattice
+for 10 modes, dense eigh and shift-invert eigsh take equally long (~3 ms) at 180–260 free
+dofs; below, dense is up to 2x faster, above, sparse wins fast (40x40: 0.1 s against 10 s)."""
 DEFAULT_COUNT = 10
 """Modes computed when no count is given (all of them in a smaller scene)."""
 RIGID = 1e-9
@@ -74,16 +75,24 @@ class Analysis:
 
 
 def linearisation_state(compiled: CompiledScene, time: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """(state, committed rotations) of the scenario's initial state, its prescriptions
-    imposed at `time` (as the engine imposes them before any force)."""
+    """(state, committed rotations) of the scenario's initial state, its prescribed positions
+    imposed at `time` as the engine imposes them (engine/rhs.impose: base + f(t), or the
+    base where a support holds it; a prescribed velocity leaves the position as it is)."""
     sc = compiled.scene
     n = compiled.n_points
     state = compiled.initial_state.copy()
-    committed = compiled.initial_angles.copy()
-    evaluate(
-        sc, time, state, np.zeros_like(state), committed, np.zeros_like(committed), np.zeros(n), np.zeros(n)
-    )  # (impose: the engine's own rule)
-    return state, committed
+    position = np.flatnonzero(~sc.presc_velocity)
+    values = _time_values(sc, sc.presc_tf[position], time)
+    state[sc.presc_axis[position] * n + sc.presc_point[position]] = sc.presc_base[position] + values
+    return state, compiled.initial_angles.copy()
+
+
+def _time_values(sc, functions: np.ndarray, time: float) -> np.ndarray:
+    """f(time) of each time function index in `functions` (−1: none, 0)."""
+    values = np.zeros(sc.tf_kind.size + 1)  # the last: no time function
+    for t in np.unique(functions[functions >= 0]):
+        values[t] = time_value(sc.tf_kind[t], sc.tf_pool, sc.tf_start[t], time)[0]
+    return values[functions]
 
 
 def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str = "auto") -> Analysis:
@@ -95,7 +104,7 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
     scaling = 1.0 / np.sqrt(mass_diagonal(sc)[free])
     reduced = sp.diags(scaling) @ K @ sp.diags(scaling)
     reduced = (0.5 * (reduced + reduced.T)).tocsc()
-    solver = _choose(solver, free.size)
+    solver = _choose(solver, free.size, count)
     if solver == "dense":
         values, vectors = scipy.linalg.eigh(reduced.toarray(), subset_by_index=[0, count - 1])
     else:
@@ -169,13 +178,13 @@ def buckling_modes(
     K_G = assemble(sc, x, y, d_force, zero_s, d_moment, zero_r)[free][:, free]
     A = (-0.5 * (K_G + K_G.T)).tocsc()
     B = (0.5 * (K0 + K0.T)).tocsc()
-    solver = _choose(solver, free.size)
+    solver = _choose(solver, free.size, count)
     # −K_G φ = μ K0 φ, μ = 1/λ: the largest μ are the smallest positive λ
     try:
         if solver == "dense":
             mu, vectors = scipy.linalg.eigh(A.toarray(), B.toarray())
         else:
-            mu, vectors = spla.eigsh(A, k=min(count, free.size - 1), M=B, which="LA")
+            mu, vectors = spla.eigsh(A, k=count, M=B, which="LA")
     except (np.linalg.LinAlgError, scipy.linalg.LinAlgError, RuntimeError):
         raise AnalysisError(
             "the structure's stiffness is not positive definite under its supports (a mechanism, or a "
@@ -223,10 +232,12 @@ def _free(compiled: CompiledScene, count: int | None) -> tuple[np.ndarray, int]:
     return free, count
 
 
-def _choose(solver: str, size: int) -> str:
+def _choose(solver: str, size: int, count: int) -> str:
+    """dense or sparse: as asked, or by the size (auto); dense where eigsh cannot (it finds
+    at most size − 1 eigenpairs)."""
     if solver == "auto":
-        return "dense" if size <= DENSE_LIMIT else "sparse"
-    return solver
+        solver = "dense" if size <= DENSE_LIMIT else "sparse"
+    return "dense" if count >= size - 1 else solver
 
 
 def _signs(shapes: np.ndarray) -> np.ndarray:
@@ -243,10 +254,7 @@ def _loads(compiled: CompiledScene, time: float) -> np.ndarray:
     n = compiled.n_points
     force = np.concatenate([sc.constant_fx, sc.constant_fy]).astype(float)
     if sc.load_point.size:
-        values = np.array(
-            [time_value(sc.tf_kind[t], sc.tf_pool, sc.tf_start[t], time)[0] for t in range(sc.tf_kind.size)]
-        )
-        f = values[sc.load_tf]
+        f = _time_values(sc, sc.load_tf, time)
         np.add.at(force, sc.load_point, sc.load_fx * f)
         np.add.at(force, n + sc.load_point, sc.load_fy * f)
     return force
@@ -259,11 +267,8 @@ def _prescribed_displacements(compiled: CompiledScene, state: np.ndarray, time: 
     n = compiled.n_points
     u = np.zeros(2 * n)
     moving = np.flatnonzero((sc.presc_tf >= 0) & ~sc.presc_velocity)
-    if moving.size:
-        tf = sc.presc_tf[moving]
-        values = np.array([time_value(sc.tf_kind[t], sc.tf_pool, sc.tf_start[t], time)[0] for t in tf])
-        dof = sc.presc_axis[moving] * n + sc.presc_point[moving]
-        u[dof] = sc.presc_base[moving] + values - state[dof]
+    dof = sc.presc_axis[moving] * n + sc.presc_point[moving]
+    u[dof] = sc.presc_base[moving] + _time_values(sc, sc.presc_tf[moving], time) - state[dof]
     return u
 
 

@@ -338,3 +338,34 @@ def test_an_invalid_scenario_is_reported_with_its_place(tmp_path):
     path.write_text(yaml.safe_dump({**chain(3, True), "points": [{"id": "a", "x": 0, "y": 0, "mass": -1}]}))
     result = fydik("modes", str(path), cwd=tmp_path)
     assert result.returncode == 2 and "points[0].mass" in result.stderr, result.stderr
+
+
+def test_a_prescribed_shortening_buckles_the_column_as_its_force_does():
+    """The roller driven to x = L − δ instead of loaded: the linear pre-buckling state has the
+    axial force EA δ / L in every link (the column is statically determinate), so the load
+    factor of the shortening is P_cr L / (EA δ)."""
+    N, EA, delta = 10, 1.0e4, 1.0e-4
+    data = pinned_column(N, EA=EA)
+    data.pop("loads")
+    data["points"][-1]["prescribed"] = {"x": {"type": "ramp", "duration": 1.0, "amplitude": -delta}}
+    analysis = buckling_modes(compiled(data), 1)
+    critical = 4 * N**2 * math.sin(math.pi / (2 * N)) ** 2
+    np.testing.assert_allclose(analysis.eigenvalues, critical / (EA * delta), rtol=1e-9)
+
+
+def test_the_linearisation_state_imposes_prescriptions_as_the_engine_does():
+    from fydik_cli.engine.rhs import evaluate
+    from fydik_cli.modes import linearisation_state
+
+    data = pinned_column(4)
+    data["points"][-1]["prescribed"] = {"x": {"type": "harmonic", "frequency": 2.0, "amplitude": 0.01, "offset": 0.02}}
+    data["points"][2]["prescribed"] = {"vy": {"type": "constant", "value": 0.5}}
+    c = compiled(data)
+    for t in (0.0, 0.3):
+        state, committed = linearisation_state(c, t)
+        engine = c.initial_state.copy()
+        n = c.n_points
+        angles = np.zeros_like(committed)
+        evaluate(c.scene, t, engine, np.zeros_like(engine), committed, angles, np.zeros(n), np.zeros(n))
+        np.testing.assert_array_equal(state[: 2 * n], engine[: 2 * n])
+        assert state[n - 1] != c.initial_state[n - 1]  # the prescription moved it
