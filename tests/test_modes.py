@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -369,3 +370,19 @@ def test_the_linearisation_state_imposes_prescriptions_as_the_engine_does():
         evaluate(c.scene, t, engine, np.zeros_like(engine), committed, angles, np.zeros(n), np.zeros(n))
         np.testing.assert_array_equal(state[: 2 * n], engine[: 2 * n])
         assert state[n - 1] != c.initial_state[n - 1]  # the prescription moved it
+
+
+def test_the_example_gives_the_numbers_its_comments_quote():
+    """scenarios/cantilever_modes.yaml: the frequencies and load factors its comments quote."""
+    from fydik_cli.scenario import load_file
+
+    path = Path(__file__).resolve().parents[1] / "scenarios" / "cantilever_modes.yaml"
+    example = compile_scene(load_file(path))
+    omega = natural_modes(example, 4).angular_frequency
+    np.testing.assert_allclose(omega, [3.5086, 21.8009, 49.6602, 60.3339], atol=5e-5)
+    np.testing.assert_allclose(
+        omega[[0, 1, 3]] / np.array(EULER_BERNOULLI) ** 2 - 1,
+        [-2.1e-3, -1.06e-2, -2.2e-2],
+        atol=5e-4,
+    )
+    np.testing.assert_allclose(buckling_modes(example, 2).eigenvalues, [1.9989721, 17.916879], rtol=1e-7)
