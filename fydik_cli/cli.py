@@ -469,7 +469,14 @@ def modes(
         bool, typer.Option("--buckling", help="Critical load factors of the loads (linear buckling), not vibrations.")
     ] = False,
     time: Annotated[
-        Optional[float], typer.Option("--time", help="With --buckling: the loads at this time (default: the end time).")
+        Optional[float],
+        typer.Option(
+            "--time", help="With --buckling: the loads at this time (default: the end time); with --from: the frame."
+        ),
+    ] = None,
+    from_: Annotated[
+        Optional[Path],
+        typer.Option("--from", help="Natural modes about a frame of this result file (with --time) instead."),
     ] = None,
     solver: Annotated[
         EigenSolver,
@@ -481,16 +488,19 @@ def modes(
     """Natural modes (frequencies, shapes, effective masses) or, with --buckling, critical load
     factors of a scenario, linearised about its initial state; prints a table, writes netCDF."""
     from .compile import compile_scene
-    from .modes import buckling_modes, natural_modes, table, write
+    from .modes import buckling_modes, natural_modes, state_from_result, table, write
 
-    if time is not None and not buckling:
-        raise OptionError("--time applies to --buckling only (natural modes are about the initial state)")
+    if from_ is not None and (buckling or time is None):
+        raise OptionError("--from goes with --time (the frame), and with natural modes only (not --buckling)")
+    if time is not None and not buckling and from_ is None:
+        raise OptionError("--time applies to --buckling or --from (natural modes are about the initial state)")
     loaded = _load(scenario, set_)
     compiled = compile_scene(loaded)
     if buckling:
         analysis = buckling_modes(compiled, count, time, solver)
     else:
-        analysis = natural_modes(compiled, count, solver)
+        about = None if from_ is None else state_from_result(compiled, from_, time)
+        analysis = natural_modes(compiled, count, solver, about)
     if output is None:
         output = Path(f"{scenario.stem}_{analysis.kind}.nc")
     write(analysis, output, str(scenario))
@@ -500,7 +510,7 @@ def modes(
     widths = [max(len(text) for text in column) for column in zip(header, *rows)]
     for line in [header, *rows]:
         typer.echo("  ".join(text.rjust(width) for text, width in zip(line, widths)).rstrip())
-    what = f"loads at t = {analysis.time:g} s" if buckling else "the initial state"
+    what = f"loads at t = {analysis.time:g} s" if buckling else "the initial state" if from_ is None else "a result"
     typer.echo(f"{analysis.free} free degrees of freedom, {analysis.solver} eigensolver, about {what}")
     for note in analysis.notes:
         typer.echo(f"note: {note}")

@@ -35,7 +35,15 @@ import scipy.sparse.linalg as spla
 from .compile import CompiledScene
 from .engine.laws import time_value
 from .errors import AnalysisError, OutputError
-from .tangent import assemble, element_response, free_dofs, mass_diagonal, rotation_derivatives, stiffness
+from .tangent import (
+    assemble,
+    element_response,
+    free_dofs,
+    mass_diagonal,
+    rotation_derivatives,
+    rotations,
+    stiffness,
+)
 
 DENSE_LIMIT = 200
 """Free dofs up to which the eigenproblem is solved dense: measured on the benchmark lattice
@@ -95,10 +103,65 @@ def _time_values(sc, functions: np.ndarray, time: float) -> np.ndarray:
     return values[functions]
 
 
-def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str = "auto") -> Analysis:
-    """The `count` lowest natural modes about the initial state (None: DEFAULT_COUNT, or all)."""
+def state_from_result(
+    compiled: CompiledScene, path: Path, time: float
+) -> tuple[np.ndarray, np.ndarray, float, list[str]]:
+    """(state, committed rotations, the frame's time, notes) of the frame of a result file
+    nearest `time`: the positions it wrote, the rotations from its `rotation` (or, if it did
+    not write them, the branch nearest the initial angles). The file must be of this scene;
+    a scene with history laws is refused (the file does not hold their whole history)."""
+    import xarray as xr
+
     sc = compiled.scene
-    state, committed = linearisation_state(compiled)
+    n = compiled.n_points
+    if compiled.features.get("history_laws"):
+        raise AnalysisError(
+            "--from: the scenario has laws with history (brittle, softening, plastic), whose "
+            "state a result file does not hold whole: linearise about the initial state instead"
+        )
+    try:
+        ds = xr.open_dataset(path, decode_times=False)
+    except (OSError, ValueError) as exc:
+        raise AnalysisError(f"--from {path}: cannot read it as a result file ({exc})") from None
+    with ds:
+        missing = [name for name in ("x", "y", "point_id", "time") if name not in ds]
+        if missing:
+            raise AnalysisError(
+                f"--from {path}: the file has no {', '.join(missing)} (write output.variables: [position])"
+            )
+        if [str(v) for v in ds.point_id.values] != list(compiled.point_ids):
+            raise AnalysisError(f"--from {path}: its points are not this scenario's")
+        times = ds.time.values
+        if times.size == 0:
+            raise AnalysisError(f"--from {path}: the file has no frame")
+        spacing = float(np.diff(times).max()) if times.size > 1 else 0.0
+        if time < times[0] - 0.5 * spacing - 1e-12 or time > times[-1] + 0.5 * spacing + 1e-12:
+            raise AnalysisError(
+                f"--from {path}: --time {time:g} s is outside its frames ({times[0]:g} to {times[-1]:g} s)"
+            )
+        f = int(np.abs(times - time).argmin())
+        state = compiled.initial_state.copy()
+        state[:n], state[n : 2 * n] = ds.x.values[f], ds.y.values[f]
+        notes = [f"linearised about the frame at t = {times[f]:g} s of {path}"]
+        if sc.rot_i.size and "rotation" in ds:
+            committed = ds.rotation.values[f] + sc.rot_rest
+        else:
+            committed = compiled.initial_angles.copy()
+            if sc.rot_i.size:
+                committed = rotations(sc, state[:n], state[n : 2 * n], committed)
+                notes.append("the file has no rotation: each bend taken on the branch nearest its initial angle")
+    return state, np.asarray(committed, dtype=float), float(times[f]), notes
+
+
+def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str = "auto", about=None) -> Analysis:
+    """The `count` lowest natural modes (None: DEFAULT_COUNT, or all) about the initial state,
+    or about `about` = state_from_result(...)."""
+    sc = compiled.scene
+    if about is None:
+        state, committed = linearisation_state(compiled)
+        time, notes = 0.0, []
+    else:
+        state, committed, time, notes = about
     free, count = _free(compiled, count)
     K = stiffness(sc, state, committed)[free][:, free]
     scaling = 1.0 / np.sqrt(mass_diagonal(sc)[free])
@@ -120,7 +183,7 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
     participation = np.stack([shapes[:, :n] @ mass[:n], shapes[:, n:] @ mass[n:]], axis=1)
     scale = abs(reduced.diagonal()).max() if free.size else 1.0
     rigid = np.abs(values) <= RIGID * scale
-    notes = []
+    notes = list(notes)
     if rigid.any():
         notes.append(
             f"{int(rigid.sum())} rigid-body mode(s) (frequency ~0): the supports leave the structure free to move"
@@ -131,7 +194,7 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
         _signs(shapes),
         participation**2,
         rigid,
-        0.0,
+        time,
         int(free.size),
         solver,
         compiled.point_ids,

@@ -307,7 +307,7 @@ def test_rigid_body_modes_are_reported_not_refused(tmp_path):
         ("all fixed", ["-k", "1"], "no free degree of freedom"),
         (None, ["-k", "5"], "more modes than the 4 free degrees of freedom"),
         (None, ["-k", "0"], "at least 1"),
-        (None, ["--time", "1"], "--time applies to --buckling only"),
+        (None, ["--time", "1"], "--time applies to --buckling or --from"),
         (None, ["--buckling", "-k", "1"], "nothing loads the structure"),
     ],
 )
@@ -386,3 +386,74 @@ def test_the_example_gives_the_numbers_its_comments_quote():
         atol=5e-4,
     )
     np.testing.assert_allclose(buckling_modes(example, 2).eigenvalues, [1.9989721, 17.916879], rtol=1e-7)
+
+
+def test_a_taut_string_of_beads_has_the_tension_s_lateral_frequencies():
+    """Pre-stress through the state: n beads at spacing a between walls, the springs' rest
+    length a0 < a, so every spring carries T = k (a − a0) in the straight initial state.
+    Sideways (only the geometric stiffness T / a acts) ω_p² = 4 (T / (m a)) sin²(p π / 2(n + 1)),
+    along the chain ω_p² = 4 (k / m) sin²(p π / 2(n + 1)): together, exactly."""
+    n, k, m, a, a0 = 9, 3.0, 0.2, 0.1, 0.08
+    data = chain(n, walls=True, k=k, m=m, a=a)
+    for point in data["points"][1:-1]:
+        point.pop("fixed")
+    for spring in data["springs"]:
+        spring["rest_length"] = a0
+    analysis = natural_modes(compiled(data), 2 * n)
+    s2 = np.sin(np.arange(1, n + 1) * np.pi / (2 * (n + 1))) ** 2
+    tension = k * (a - a0)
+    expected = np.sort(np.concatenate([4 * tension / (m * a) * s2, 4 * k / m * s2]))
+    np.testing.assert_allclose(analysis.eigenvalues, expected, rtol=0, atol=64 * EPS * 4 * k / m)
+
+
+def test_modes_about_a_frame_of_a_result_are_those_of_that_state(tmp_path):
+    """--from: the modes about the deflected cantilever's last frame equal the modes of a
+    scenario declared at that frame's positions with the same rest lengths and rest angles
+    (so the same forces): the state, the rotations and the pre-stress all come from the file."""
+    import fydik_cli as api
+    from fydik_cli.modes import state_from_result
+
+    N = 6
+    data = cantilever(N, load=(0.0, -2.0))
+    data["damping"] = {"c": 8.0}
+    data["loads"][0]["time"] = {"type": "ramp", "duration": 0.5}
+    data["solver"] = {"method": "rk4", "step": 2e-3, "end_time": 1.0}
+    data["output"] = {"path": "deflected.nc", "every": 50}
+    loaded = load_text(yaml.safe_dump(data, sort_keys=False))
+    result = api.run(loaded, tmp_path / "deflected.nc")
+    c = compile_scene(loaded)
+    about = state_from_result(c, result.path, 1.0)
+    assert about[2] == pytest.approx(1.0)
+    analysis = natural_modes(c, 6, about=about)
+
+    n = c.n_points
+    state = about[0]
+    assert abs(state[2 * n - 1]) > 0.1  # the tip has deflected: a state quite unlike the initial one
+    declared = cantilever(N, load=(0.0, -2.0))
+    for q, point in enumerate(declared["points"]):
+        point["x"], point["y"] = float(state[q]), float(state[n + q])
+    for s, spring in enumerate(declared["springs"]):
+        spring["rest_length"] = float(c.scene.spring_rest[s])
+    for r, joint in enumerate(declared["rotational_springs"]):
+        joint["rest_angle"] = float(c.scene.rot_rest[r])
+        joint["correct_angle"] = True
+    direct = natural_modes(compiled(declared), 6)
+    np.testing.assert_allclose(analysis.eigenvalues, direct.eigenvalues, rtol=1e-9)
+    unloaded = natural_modes(c, 6)
+    assert abs(analysis.eigenvalues[0] / unloaded.eigenvalues[0] - 1) > 1e-3  # the state matters
+
+    done = fydik("modes", str(tmp_path / "s.yaml"), "--from", str(result.path), "--time", "1", cwd=tmp_path)
+    assert done.returncode == 2 and "s.yaml" in done.stderr  # (no such scenario)
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    done = fydik("modes", "s.yaml", "--from", "deflected.nc", "--time", "1", "-k", "2", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "frame at t = 1 s of deflected.nc" in done.stdout
+    assert float(done.stdout.splitlines()[1].split()[1]) == pytest.approx(np.sqrt(analysis.eigenvalues[0]), rel=1e-5)
+    for args, message in (
+        (["--from", "deflected.nc"], "--from goes with --time"),
+        (["--from", "deflected.nc", "--time", "1", "--buckling"], "--from goes with --time"),
+        (["--from", "deflected.nc", "--time", "7"], "outside its frames"),
+        (["--from", "s.yaml", "--time", "1"], "cannot read it"),
+    ):
+        done = fydik("modes", "s.yaml", *args, cwd=tmp_path)
+        assert done.returncode == 2 and message in done.stderr, (args, done.stderr)
