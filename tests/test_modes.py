@@ -457,3 +457,51 @@ def test_modes_about_a_frame_of_a_result_are_those_of_that_state(tmp_path):
     ):
         done = fydik("modes", "s.yaml", *args, cwd=tmp_path)
         assert done.returncode == 2 and message in done.stderr, (args, done.stderr)
+
+
+def portal(N: int, h: float = 1.0, b: float = 1.5, EI: float = 1.0, EA: float = 1.0e7) -> dict:
+    """A portal frame (the frame generator: clamped feet A, D, rigid corners B, C, N segments
+    per member) under equal vertical loads 1 N at its corners."""
+    members = [{"name": "left", "from": "A", "to": "B"}, {"name": "beam", "from": "B", "to": "C"}]
+    members.append({"name": "right", "from": "D", "to": "C"})
+    return {
+        "name": "portal",
+        "generators": [
+            {
+                "type": "frame",
+                "name": "frame",
+                "nodes": {"A": [0, 0], "B": [0, h], "C": [b, h], "D": [b, 0]},
+                "members": members,
+                "segments": N,
+                "EA": EA,
+                "EI": EI,
+                "mass_per_length": 1.0,
+                "joints": "rigid",
+                "supports": {"A": "clamped", "D": "clamped"},
+            }
+        ],
+        "loads": [{"points": ["frame.B", "frame.C"], "force": [0.0, -1.0]}],
+        "solver": {"method": "rk4", "step": 1e-4, "end_time": 1.0},
+    }
+
+
+def test_portal_frame_sway_buckling_converges_to_slope_deflection():
+    """Sway buckling of the clamped portal: each column (w = A (1 − cos k x) from its clamped
+    foot, no shear at its top in sway) is held at its top by the beam bent in double curvature,
+    6 EI_b / b, so kh solves tan(kh) = −kh (EI_c / h) / (6 EI_b / b): kh = 2.5704 for b = 1.5 h,
+    P_cr = 6.6071 EI / h² per column. Members nearly inextensible (EA h² / EI = 1e7), so the
+    chain converges to it at second order in N from below."""
+    from scipy.optimize import brentq
+
+    ratio = 1.0 / (6 * (1.0 / 1.5))
+    kh = brentq(lambda x: math.tan(x) + ratio * x, math.pi / 2 + 1e-9, math.pi - 1e-9)
+    assert kh == pytest.approx(2.5704, abs=1e-4)
+    sizes = [8, 16, 32]
+    analyses = [buckling_modes(compiled(portal(N)), 1) for N in sizes]
+    errors = np.array([a.eigenvalues[0] / kh**2 - 1 for a in analyses])
+    orders = np.log2(errors[:-1] / errors[1:])
+    assert np.all(errors < 0) and np.all(np.abs(orders - 2.0) < 0.1), (errors, orders)
+    last = analyses[-1]
+    corners = [last.point_ids.index("frame.B"), last.point_ids.index("frame.C")]
+    sway = last.shapes[0, corners]  # x of B and C: the corners move together, sideways
+    assert sway[0] == pytest.approx(sway[1], rel=1e-3) and abs(sway[0]) > 0.5
