@@ -222,16 +222,15 @@ def buckling_modes(
         raise AnalysisError(f"nothing loads the structure at t = {time:g} s: no load, gravity or prescribed motion")
     K0 = K_all[free][:, free].tocsc()
     right = load[free] - K_all[free] @ displacement
-    try:
-        with np.errstate(all="ignore"):
-            u_free = spla.splu(K0).solve(right)
-    except RuntimeError:
-        u_free = np.full(free.size, np.nan)
+    factor, negative = _symmetric_factor(K0)
+    u_free = np.full(free.size, np.nan) if factor is None else factor.solve(right)
     if not np.all(np.isfinite(u_free)) or np.linalg.norm(K0 @ u_free - right) > 1e-6 * np.linalg.norm(right):
         raise AnalysisError(
             "the structure is a mechanism under its supports (its stiffness is singular): "
             "it has no linear pre-buckling state to buckle from"
         )
+    if negative:
+        raise AnalysisError(NOT_STABLE + f" (its stiffness has {negative} negative eigenvalue(s))")
     u = displacement.copy()
     u[free] = u_free
     _, k_t, _, k_r = element_response(sc, x, y, committed)
@@ -249,10 +248,7 @@ def buckling_modes(
         else:
             mu, vectors = spla.eigsh(A, k=count, M=B, which="LA")
     except (np.linalg.LinAlgError, scipy.linalg.LinAlgError, RuntimeError):
-        raise AnalysisError(
-            "the structure's stiffness is not positive definite under its supports (a mechanism, or a "
-            "pre-stress past buckling): linear buckling needs a stable initial state"
-        ) from None
+        raise AnalysisError(NOT_STABLE) from None
     scale = np.abs(mu).max() if mu.size else 0.0
     positive = np.flatnonzero(mu > 1e-12 * scale)
     chosen = positive[np.argsort(-mu[positive])][:count]
@@ -279,6 +275,26 @@ def buckling_modes(
         y.copy(),
         notes,
     )
+
+
+NOT_STABLE = (
+    "the structure's stiffness is not positive definite under its supports (a pre-stress past "
+    "buckling, or a mechanism): linear buckling needs a stable initial state"
+)
+
+
+def _symmetric_factor(K0):
+    """(the LU factors of the symmetric K0, or None if singular; the number of its negative
+    eigenvalues, or None if unknown). Factored without off-diagonal pivots (SuperLU's
+    symmetric mode), U's diagonal is D of K0 = L D Lᵀ, whose signs are K0's inertia
+    (Sylvester); if SuperLU pivoted after all, the inertia is not known."""
+    try:
+        with np.errstate(all="ignore"):
+            factor = spla.splu(K0, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    except RuntimeError:  # exactly singular
+        return None, None
+    negative = int(np.sum(factor.U.diagonal() < 0)) if np.array_equal(factor.perm_r, factor.perm_c) else None
+    return factor, negative
 
 
 def _free(compiled: CompiledScene, count: int | None) -> tuple[np.ndarray, int]:

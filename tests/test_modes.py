@@ -505,3 +505,21 @@ def test_portal_frame_sway_buckling_converges_to_slope_deflection():
     corners = [last.point_ids.index("frame.B"), last.point_ids.index("frame.C")]
     sway = last.shapes[0, corners]  # x of B and C: the corners move together, sideways
     assert sway[0] == pytest.approx(sway[1], rel=1e-3) and abs(sway[0]) > 0.5
+
+
+@pytest.mark.parametrize("solver", ["dense", "sparse"])
+def test_a_column_pre_stressed_past_buckling_is_refused(solver):
+    """Links whose rest length is longer than their length by twice the Euler shortening
+    P_cr l / EA carry 2 P_cr in the initial state: its stiffness has a negative eigenvalue
+    (the first buckling mode), and linear buckling about it has no meaning."""
+    from fydik_cli.errors import AnalysisError
+
+    N, EA = 10, 1.0e4
+    critical = 4 * N**2 * math.sin(math.pi / (2 * N)) ** 2
+    data = pinned_column(N, EA=EA)
+    for spring in data["springs"]:
+        spring["rest_length"] = (1.0 / N) * (1 + 2 * critical / EA)
+    with pytest.raises(AnalysisError, match="1 negative eigenvalue"):
+        buckling_modes(compiled(data), 1, solver=solver)
+    prestressed = natural_modes(compiled(data), 2)
+    assert prestressed.eigenvalues[0] < 0 and prestressed.angular_frequency[0] < 0  # unstable: ω² < 0, said
