@@ -42,7 +42,6 @@ from .tangent import (
     mass_diagonal,
     rotation_derivatives,
     rotations,
-    stiffness,
 )
 
 DENSE_LIMIT = 200
@@ -163,7 +162,7 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
     else:
         state, committed, time, notes = about
     free, count = _free(compiled, count)
-    K = stiffness(sc, state, committed)[free][:, free]
+    K = _stiffness(compiled, state, committed)[0][free][:, free]
     scaling = 1.0 / np.sqrt(mass_diagonal(sc)[free])
     reduced = sp.diags(scaling) @ K @ sp.diags(scaling)
     reduced = (0.5 * (reduced + reduced.T)).tocsc()
@@ -215,7 +214,7 @@ def buckling_modes(
     state, committed = linearisation_state(compiled)
     free, count = _free(compiled, count)
     x, y = state[:n], state[n : 2 * n]
-    K_all = stiffness(sc, state, committed)
+    K_all, (_, k_t, _, k_r) = _stiffness(compiled, state, committed)
     load = _loads(compiled, time)
     displacement = _prescribed_displacements(compiled, state, time)
     if not np.any(load[free]) and not np.any(displacement):
@@ -233,7 +232,6 @@ def buckling_modes(
         raise AnalysisError(NOT_STABLE + f" (its stiffness has {negative} negative eigenvalue(s))")
     u = displacement.copy()
     u[free] = u_free
-    _, k_t, _, k_r = element_response(sc, x, y, committed)
     d_force = _spring_increments(sc, x, y, u, k_t)
     d_moment = _moment_increments(sc, x, y, u, k_r)
     zero_s, zero_r = np.zeros(sc.spring_i.size), np.zeros(sc.rot_i.size)
@@ -295,6 +293,33 @@ def _symmetric_factor(K0):
         return None, None
     negative = int(np.sum(factor.U.diagonal() < 0)) if np.array_equal(factor.perm_r, factor.perm_c) else None
     return factor, negative
+
+
+def _stiffness(compiled: CompiledScene, state: np.ndarray, committed: np.ndarray):
+    """(K, the elements' (F, k_t, M, k_r)) at the state, every number finite or an error
+    naming the first element (or point) that is not."""
+    sc = compiled.scene
+    n = compiled.n_points
+    x, y = state[:n], state[n : 2 * n]
+    bad = np.flatnonzero(~np.isfinite(state[: 2 * n]))
+    if bad.size:
+        raise AnalysisError(f"point {compiled.point_ids[bad[0] % n]} has a non-finite position in the state")
+    response = element_response(sc, x, y, committed)
+    force, k_t, moment, k_r = response
+    for values, ids, what in (
+        (force + k_t, compiled.spring_ids, "spring"),
+        (moment + k_r, compiled.rotational_ids, "rotational spring"),
+    ):
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            raise AnalysisError(
+                f"{what} {ids[bad[0]]}: its law has no finite force or tangent here (a law without a "
+                "law_tangent branch in engine/laws.py, or a degenerate element)"
+            )
+    K = assemble(sc, x, y, force, k_t, moment, k_r)
+    if not np.all(np.isfinite(K.data)):
+        raise AnalysisError("the stiffness is not finite: an element has no length (two of its points coincide)")
+    return K, response
 
 
 def _free(compiled: CompiledScene, count: int | None) -> tuple[np.ndarray, int]:

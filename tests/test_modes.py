@@ -523,3 +523,18 @@ def test_a_column_pre_stressed_past_buckling_is_refused(solver):
         buckling_modes(compiled(data), 1, solver=solver)
     prestressed = natural_modes(compiled(data), 2)
     assert prestressed.eigenvalues[0] < 0 and prestressed.angular_frequency[0] < 0  # unstable: ω² < 0, said
+
+
+def test_a_law_without_a_tangent_or_a_non_finite_state_is_an_error_not_a_crash():
+    from fydik_cli.errors import AnalysisError
+    from fydik_cli.modes import linearisation_state
+
+    c = compiled(cantilever(4))
+    state, committed = linearisation_state(c)
+    broken = state.copy()
+    broken[3] = np.nan
+    with pytest.raises(AnalysisError, match="point p2 has a non-finite position"):
+        natural_modes(c, 2, about=(broken, committed, 0.0, []))
+    c.scene.spring_law[2] = 9  # a code without a branch (as a new law without its law_tangent)
+    with pytest.raises(AnalysisError, match="spring s2: its law has no finite force or tangent"):
+        natural_modes(c, 2)
