@@ -94,6 +94,12 @@ def combine_parallel(state, stages, weights, h, out, parts):
         combine_range(state, stages, weights, h, out, lo, hi)
 
 
+# advance_parallel and guarded_advance_parallel copy stepper.advance and guard.guarded_advance
+# with the parallel right-hand side (the duplicates pairs). Kept on purpose: a loop that
+# takes its right-hand side as an argument is neither cached nor inlined by numba, a flag
+# would compile the parallel region into every serial run, and the thread launch cannot
+# run under the serial kernels' _nrt=False. A change to one loop is a change to both;
+# tests/test_parallel.py checks that the two engines agree.
 @njit(cache=True, error_model="numpy")  # not `kernel`: a caller's _nrt=False reaches its callees
 def advance_parallel(
     sc,
