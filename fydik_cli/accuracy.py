@@ -23,8 +23,8 @@ import numpy as np
 from .errors import AccuracyError, RunError
 from .solvers import METHODS
 
-FIXED_METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet")
-DEFAULT_METHODS = FIXED_METHODS + ("dopri5",)
+FIXED_METHODS = tuple(name for name, method in METHODS.items() if not method.adaptive)
+DEFAULT_METHODS = FIXED_METHODS + tuple(name for name, method in METHODS.items() if method.adaptive)
 DEFAULT_WINDOW_STEPS = 200
 FRAMES_IN_WINDOW = 20
 REFERENCE_METHOD = "rk4"
@@ -194,7 +194,7 @@ def study(
         spec = METHODS[method]
         previous = None
         for level in range(levels):
-            if spec.kind == "adaptive":
+            if spec.adaptive:
                 # the largest step is one frame interval, so the frames still fall on common times
                 rtol = DOPRI5_RTOL / DOPRI5_FACTOR**level
                 h, every = frame_interval, 1
@@ -210,7 +210,7 @@ def study(
                 previous = run
                 continue
             err_t = _errors(ds, ref, ref_frames, frame_interval)
-            if spec.kind == "adaptive":
+            if spec.adaptive:
                 steps = result.accepted + result.rejected
                 evaluations = spec.evaluations_per_step * steps + 1
                 h = window / max(1, result.accepted)
@@ -220,7 +220,7 @@ def study(
             run = Run(
                 method, level, h, rtol, steps, evaluations, result.wall_time, float(err_t[-1]), float(err_t.max())
             )
-            if previous is not None and spec.kind != "adaptive":
+            if previous is not None and not spec.adaptive:
                 run = Run(
                     **{
                         **asdict(run),

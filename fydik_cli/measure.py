@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import ELEMENT_VARIABLES, HISTORY_VARIABLES, POINT_VARIABLES
 from .scenario.metrics import GLOBAL_METRICS, POINT_METRICS, ROTATIONAL_METRICS, Metric
+from .variables import TABLE
 
 _ELEMENT_IDS = {
     **{k: "point_id" for k in POINT_METRICS},
@@ -27,9 +27,7 @@ _ELEMENT_IDS = {
 }
 _KINDS = {"point_id": "point", "spring_id": "spring", "rotational_spring_id": "rotational spring"}
 UNITS = {
-    **{name: units for name, (units, _) in POINT_VARIABLES.items()},
-    **{name: units for name, (_, units, _) in ELEMENT_VARIABLES.items()},
-    **{name: spec[1] for name, spec in HISTORY_VARIABLES.items()},
+    **{v.name: v.units for v in TABLE if v.dim is not None},
     "displacement": "m",
     "displacement_x": "m",
     "displacement_y": "m",

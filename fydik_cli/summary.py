@@ -6,10 +6,11 @@ import math
 
 from .compile import CompiledScene
 from .cost import long_run_warning
-from .runner import Frames
+from .frames import scene_sizes
 from .scenario import LoadedScenario
 from .solvers import METHODS
 from .stability import estimate
+from .variables import frame_bytes, size_text
 
 
 def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
@@ -18,9 +19,9 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
     used = [name.replace("_", " ") for name, on in compiled.features.items() if on] or ["none"]
     variables = sc.output.variables or ["all"]
     frames = compiled.n_frames
-    size = frames * Frames.bytes_per_frame(compiled) * (0.5 if sc.output.precision == "float32" else 1.0)
+    size = frames * frame_bytes(scene_sizes(compiled), sc.output.variables, sc.output.precision)
     predicted = estimate(compiled)
-    if method.kind == "adaptive":
+    if method.adaptive:
         cost = (
             f"adaptive steps of at most {compiled.step:g} s (rtol {compiled.rtol:g}, atol {compiled.atol:g}), "
             f"{method.evaluations_per_step} force evaluations per accepted step; frames every "
@@ -43,16 +44,8 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
         f"end time {compiled.end_time:g} s: {cost}",
         stable,
         f"output: {sc.output.path or sc.name + '.nc'}, {frames:,} frames (every {compiled.every} steps), "
-        f"variables: {', '.join(variables)}, about {_size(size)} uncompressed",
+        f"variables: {', '.join(variables)}, about {size_text(size)} uncompressed",
     ]
-
-
-def _size(nbytes: float) -> str:
-    for unit in ("B", "kB", "MB", "GB"):
-        if nbytes < 1000:
-            return f"{nbytes:.0f} {unit}"
-        nbytes /= 1000
-    return f"{nbytes:.0f} TB"
 
 
 def warnings(compiled: CompiledScene) -> list[str]:

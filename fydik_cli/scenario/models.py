@@ -21,6 +21,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from .. import solvers, variables
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
 from .laws import Law, LawRef
 from .metrics import Metric
@@ -28,8 +29,8 @@ from .structures import Generator, Selection, Support
 from .sweeps import Sweep
 from .timefunctions import TimeFunction
 
-METHODS = ("euler", "modified_euler", "heun", "rk4", "verlet", "dopri5")
-VARIABLES = ("position", "velocity", "spring_force", "spring_elongation", "moment", "rotation", "energy", "damage")
+METHODS = tuple(solvers.METHODS)  # one entry there is a method here
+VARIABLES = variables.groups()  # the output variable groups, from the variable table
 
 
 def _distinct_groups(groups: list[str]) -> list[str]:
