@@ -25,6 +25,7 @@ import math
 import os
 import tempfile
 from dataclasses import dataclass, field
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,7 @@ import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from . import __version__
 from .compile import CompiledScene
 from .engine.laws import time_value
 from .errors import AnalysisError, OutputError
@@ -406,7 +408,10 @@ def dataset(analysis: Analysis, source: str):
     modes = np.arange(1, count + 1)
     if analysis.kind == "modes":
         what = "natural mode"
-        shape_attrs = {"units": "kg-1/2", "long_name": "{} displacement of the mass-normalised natural mode"}
+        # (no units attribute: the shapes are in kg^-1/2, a power that udunits cannot write)
+        shape_attrs = {
+            "long_name": "{} displacement of the natural mode, mass-normalised (phi^T M phi = 1), in kg^-1/2"
+        }
     else:
         what = "buckling mode"
         shape_attrs = {"units": "1", "long_name": "{} displacement of the buckling mode (largest component 1)"}
@@ -474,6 +479,8 @@ def dataset(analysis: Analysis, source: str):
     )
     ds.attrs = {
         "title": f"fydik modes: {'natural modes' if analysis.kind == 'modes' else 'linear buckling'}",
+        "history": f"{datetime.now(UTC).isoformat(timespec='seconds')} fydik modes {source}",
+        "fydik_version": __version__,
         "source": source,
         "analysis": analysis.kind,
         "analysis_time": analysis.time,

@@ -538,3 +538,32 @@ def test_a_law_without_a_tangent_or_a_non_finite_state_is_an_error_not_a_crash()
     c.scene.spring_law[2] = 9  # a code without a branch (as a new law without its law_tangent)
     with pytest.raises(AnalysisError, match="spring s2: its law has no finite force or tangent"):
         natural_modes(c, 2)
+
+
+@pytest.mark.parametrize("buckling", [False, True], ids=["modes", "buckling"])
+def test_the_files_are_cf_compliant(tmp_path, buckling):
+    import json
+    import shutil
+
+    beside = Path(sys.executable).with_name("compliance-checker")  # the venv's, even if not activated
+    checker = str(beside) if beside.exists() else shutil.which("compliance-checker")
+    if checker is None:
+        pytest.fail("compliance-checker is not installed (pip install -e '.[test]')")
+    path = tmp_path / "column.yaml"
+    path.write_text(yaml.safe_dump(pinned_column(6), sort_keys=False))
+    done = fydik("modes", str(path), "-k", "2", "-o", "out.nc", *(["--buckling"] if buckling else []), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    done = subprocess.run(
+        [checker, "--test=cf:1.11", "--format=json", "--output=-", str(tmp_path / "out.nc")],
+        capture_output=True,
+        text=True,
+    )
+    report = json.loads(done.stdout)["cf:1.11"]
+    findings = [
+        message
+        for level in ("high", "medium", "low")
+        for check in report[f"{level}_priorities"]
+        if check["value"][0] < check["value"][1]
+        for message in check["msgs"]
+    ]
+    assert findings == []
