@@ -189,6 +189,16 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
         notes.append(
             f"{int(rigid.sum())} rigid-body mode(s) (frequency ~0): the supports leave the structure free to move"
         )
+    unstable = int(np.sum((values < 0) & ~rigid))
+    if unstable:
+        notes.append(
+            f"{unstable} unstable mode(s) (omega^2 < 0): the state is past a stability limit"
+            + (
+                "; the sparse solver finds the modes nearest zero, --solver dense all of them"
+                if solver == "sparse"
+                else ""
+            )
+        )
     return Analysis(
         "modes",
         values,

@@ -522,7 +522,8 @@ def test_a_column_pre_stressed_past_buckling_is_refused(solver):
     with pytest.raises(AnalysisError, match="1 negative eigenvalue"):
         buckling_modes(compiled(data), 1, solver=solver)
     prestressed = natural_modes(compiled(data), 2)
-    assert prestressed.eigenvalues[0] < 0 and prestressed.angular_frequency[0] < 0  # unstable: ω² < 0, said
+    assert prestressed.eigenvalues[0] < 0 and prestressed.angular_frequency[0] < 0
+    assert "1 unstable mode(s)" in prestressed.notes[0]  # unstable: ω² < 0, said
 
 
 def test_a_law_without_a_tangent_or_a_non_finite_state_is_an_error_not_a_crash():
