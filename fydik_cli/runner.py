@@ -211,173 +211,239 @@ def run(
 
 def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resume: bool, force: bool) -> RunResult:
     """`run`, once its files are checked and claimed."""
-    from .checkpoint import Checkpointer, write_failure
-    from .cost import long_run_warning
-    from .digest import Digest
-    from .engine.rhs import measure
-    from .output import NetcdfWriter, provenance
-    from .resume import checkpoint_to_resume, continue_from, discard_stale
-    from .stability import estimate, step_warning
+    one = _Run(loaded, path, progress, notice, checkpoint)
+    one.prepare(resume, force)
+    one.blocks()
+    return one.finish()
 
-    out = loaded.scenario.output
-    saved = checkpoint_to_resume(loaded, path, checkpoint, force, notice) if resume else None
-    compiled = compile_scene(loaded)
-    variables = list(out.variables or groups())
-    predicted = estimate(compiled)
-    for warning in (step_warning(compiled, predicted), long_run_warning(compiled)):
-        if warning is not None and notice is not None:
-            notice(warning)
-    threads = compiled.scene.buffer_x.shape[0]
-    if threads > 1 and notice is not None and compiled.n_points < PARALLEL_FROM_POINTS:
-        notice(
-            f"solver.threads = {threads} on {compiled.n_points} points: the parallel engine pays off from "
-            f"about {PARALLEL_FROM_POINTS:,} points (each parallel region costs tens of microseconds); "
-            "one thread is likely faster here"
-        )
-    integrator = _Integrator(compiled)
-    sc = compiled.scene
-    state, committed = integrator.state, integrator.committed
-    capacity = int(max(2, min(4096, FRAME_BUFFER_BYTES // Frames.bytes_per_frame(compiled, variables))))
-    frames = Frames(compiled, variables, capacity)
 
-    # compile (or load from numba's cache) before the clock starts: a zero-step call
-    integrator.advance(0, 0, frames)
-    attributes = provenance(loaded, compiled)
-    if math.isfinite(predicted.step):
-        attributes["solver_stable_step_estimate"] = predicted.step
-    if saved is None:
-        if checkpoint is not None:
-            discard_stale(checkpoint.path, notice)
-        _storage_notice(path, compiled, variables, out.precision, checkpoint, notice)
-        writer = NetcdfWriter(path, compiled, variables, attributes, out.precision, out.compression)
-    else:
-        writer = continue_from(integrator, saved, path, compiled, variables, attributes, out, notice)
-    started = wallclock.perf_counter()
-    step = 0 if saved is None else saved.step
-    last_frame = 0.0 if saved is None else saved.last_frame_time
-    checkpoints = (
-        Checkpointer(checkpoint, loaded, compiled, path, step, started)
-        if checkpoint is not None and checkpoint.enabled
-        else None
-    )
-    if checkpoints is None:
-        writer.digest = None  # nothing will vouch for the file: no checksums to keep
-    elif saved is None:
-        writer.digest = Digest()
-    consistent = saved is not None  # the state and the files agree: true between blocks
-    interrupts = _DeferredInterrupts()
-    try:
-        interrupts.start()
-        if saved is None:
-            # frame 0: the initial state with its prescriptions imposed
-            measure(sc, 0.0, state, committed, integrator.work[0], frames.record, 0)  # as the loops record
-            writer.append(frames.head(1))
-            writer.sync()
-            consistent = True
-        if progress is not None:
-            progress(integrator.time(step), step)
-        block = 1
-        while step < compiled.total_steps:
-            interrupts.check()  # a Ctrl-C or SIGTERM during the last block stops here
-            wanted = block if checkpoints is None else min(block, checkpoints.steps_left(step) or block)
-            n_steps = integrator.block(step, wanted, capacity)
-            consistent = False
-            tick = wallclock.perf_counter()
-            status, taken, recorded, element = integrator.advance(step, n_steps, frames)
-            elapsed = wallclock.perf_counter() - tick
-            writer.append(frames.head(recorded))
-            integrator.drain_events(writer)
-            writer.sync()  # the block's frames and events together, before a checkpoint counts them
-            step += taken
-            if is_failure(status):  # EVENTS_FULL is not: drained, go on
-                raise _failure(integrator, predicted, status, step, element)
-            if recorded:
-                last_frame = float(frames.time[recorded - 1])
-            consistent = True  # all of this block is on disk: a checkpoint now is complete
-            if (
-                checkpoints is not None
-                and step < compiled.total_steps
-                and checkpoints.due(step, wallclock.perf_counter())
-            ):
-                checkpoints.save(integrator, writer, step, last_frame)
-            if progress is not None:
-                progress(integrator.time(step), step)
-            block = int(max(1, min(taken * BLOCK_SECONDS / max(elapsed, 1e-6), 2 * taken + 1, 1 << 30)))
-        consistent = False  # the end of the run: nothing left to resume
+class _Run:
+    """One run in its three phases, `prepare`, `blocks` and `finish`. What they share lives
+    here, so that a stop's handlers see the loop's last word: the step reached, the last
+    frame's time, and whether the state and the files agree (`consistent`)."""
+
+    def __init__(self, loaded: LoadedScenario, path: Path, progress, notice, checkpoint):
+        self.loaded, self.path, self.progress, self.notice, self.checkpoint = loaded, path, progress, notice, checkpoint
+
+    def prepare(self, resume: bool, force: bool) -> None:
+        """Everything before the clock starts: compile, warn, build the integrator, its frame
+        buffer, the file (fresh or continued from the checkpoint) and the checkpointer."""
+        from .cost import long_run_warning
+        from .resume import checkpoint_to_resume
+        from .stability import estimate, step_warning
+
+        loaded, notice = self.loaded, self.notice
+        self.saved = checkpoint_to_resume(loaded, self.path, self.checkpoint, force, notice) if resume else None
+        self.compiled = compiled = compile_scene(loaded)
+        self.variables = list(loaded.scenario.output.variables or groups())
+        self.predicted = estimate(compiled)
+        for warning in (step_warning(compiled, self.predicted), long_run_warning(compiled), _threads_warning(compiled)):
+            if warning is not None and notice is not None:
+                notice(warning)
+        self.integrator = _Integrator(compiled)
+        bytes_per_frame = Frames.bytes_per_frame(compiled, self.variables)
+        self.capacity = int(max(2, min(4096, FRAME_BUFFER_BYTES // bytes_per_frame)))
+        self.frames = Frames(compiled, self.variables, self.capacity)
+        # compile (or load from numba's cache) before the clock starts: a zero-step call
+        self.integrator.advance(0, 0, self.frames)
+        self.writer = self._open_writer()
+        self.started = wallclock.perf_counter()
+        self.step = 0 if self.saved is None else self.saved.step
+        self.last_frame = 0.0 if self.saved is None else self.saved.last_frame_time
+        self.checkpoints = self._checkpointer()
+
+    def _open_writer(self):
+        """A fresh file (stale checkpoints discarded, the disk space checked), or the resumed
+        run's partial file, continued."""
+        from .output import NetcdfWriter, provenance
+        from .resume import continue_from, discard_stale
+
+        out, compiled = self.loaded.scenario.output, self.compiled
+        attributes = provenance(self.loaded, compiled)
+        if math.isfinite(self.predicted.step):
+            attributes["solver_stable_step_estimate"] = self.predicted.step
+        if self.saved is not None:
+            return continue_from(
+                self.integrator, self.saved, self.path, compiled, self.variables, attributes, out, self.notice
+            )
+        if self.checkpoint is not None:
+            discard_stale(self.checkpoint.path, self.notice)
+        _storage_notice(self.path, compiled, self.variables, out.precision, self.checkpoint, self.notice)
+        return NetcdfWriter(self.path, compiled, self.variables, attributes, out.precision, out.compression)
+
+    def _checkpointer(self):
+        """The Checkpointer (None when checkpoints are off: then no checksums are kept, as
+        nothing will vouch for the file)."""
+        from .checkpoint import Checkpointer
+        from .digest import Digest
+
+        checkpoint = self.checkpoint
+        if checkpoint is None or not checkpoint.enabled:
+            self.writer.digest = None
+            return None
+        checkpoints = Checkpointer(checkpoint, self.loaded, self.compiled, self.path, self.step, self.started)
+        if self.saved is None:
+            self.writer.digest = Digest()
+        return checkpoints
+
+    @property
+    def _last_checkpoint(self):
+        """The last checkpoint saved, to resume from after a failure (None: checkpoints off or none yet)."""
+        return self.checkpoints.saved if self.checkpoints is not None else None
+
+    def blocks(self) -> None:
+        """Run the time loop; a stop (Ctrl-C, SIGTERM, a failed block, a full disk) closes the
+        partial file with its status and raises the error that says what can be resumed."""
+        from .checkpoint import write_failure
+
+        writer = self.writer
+        self.consistent = self.saved is not None  # the state and the files agree: true between blocks
+        self.interrupts = _DeferredInterrupts()
+        try:
+            self.interrupts.start()
+            self._loop()
+        except KeyboardInterrupt as exc:
+            raise self._interrupted(exc) from None
+        except RunError as exc:  # a checkpoint that could not be saved can still be resumed from the last one
+            _count_steps(writer, self.integrator)
+            saved_last = self._last_checkpoint if isinstance(exc, CheckpointError) else None
+            raise exc.with_files(_abandon(writer, f"failed: {exc}"), saved_last) from None
+        except (OSError, RuntimeError) as exc:
+            if not _write_error(exc):
+                _abandon(writer, "failed: internal error")
+                raise
+            message = write_failure(exc, writer.partial)
+            raise RunError(
+                message, partial=_abandon(writer, f"failed: {message}"), checkpoint=self._last_checkpoint
+            ) from None
+        except BaseException:
+            _abandon(writer, "failed: internal error")
+            raise
+        finally:
+            self.interrupts.stop()
+
+    def _loop(self) -> None:
+        """Frame 0 (unless resumed), then blocks until the end time, then the end's checks."""
         from .engine.codes import ENERGY_GROWTH
         from .engine.guard import energy_exceeded
+        from .engine.rhs import measure
 
-        if energy_exceeded(sc, state, integrator.guard):  # the last steps since the last check
-            raise _failure(integrator, predicted, ENERGY_GROWTH, step, -1)
-        integrator.settle(step)
+        integrator, writer, frames = self.integrator, self.writer, self.frames
+        if self.saved is None:
+            # frame 0: the initial state with its prescriptions imposed
+            measure(
+                self.compiled.scene, 0.0, integrator.state, integrator.committed, integrator.work[0], frames.record, 0
+            )
+            writer.append(frames.head(1))
+            writer.sync()
+            self.consistent = True
+        self._report()
+        block = 1
+        while self.step < self.compiled.total_steps:
+            self.interrupts.check()  # a Ctrl-C or SIGTERM during the last block stops here
+            block = self._block(block)
+        self.consistent = False  # the end of the run: nothing left to resume
+        if energy_exceeded(self.compiled.scene, integrator.state, integrator.guard):  # the steps since the last check
+            raise _failure(integrator, self.predicted, ENERGY_GROWTH, self.step, -1)
+        integrator.settle(self.step)
         integrator.drain_events(writer)
-    except KeyboardInterrupt as exc:
-        t = integrator.time(step)
-        _count_steps(writer, integrator)
+
+    def _block(self, block: int) -> int:
+        """One block of about `block` steps, its frames and events on disk, and a checkpoint
+        when one is due; returns the next block's size (about BLOCK_SECONDS of work)."""
+        integrator, writer, checkpoints = self.integrator, self.writer, self.checkpoints
+        wanted = block if checkpoints is None else min(block, checkpoints.steps_left(self.step) or block)
+        n_steps = integrator.block(self.step, wanted, self.capacity)
+        self.consistent = False
+        tick = wallclock.perf_counter()
+        status, taken, recorded, element = integrator.advance(self.step, n_steps, self.frames)
+        elapsed = wallclock.perf_counter() - tick
+        writer.append(self.frames.head(recorded))
+        integrator.drain_events(writer)
+        writer.sync()  # the block's frames and events together, before a checkpoint counts them
+        self.step += taken
+        if is_failure(status):  # EVENTS_FULL is not: drained, go on
+            raise _failure(integrator, self.predicted, status, self.step, element)
+        if recorded:
+            self.last_frame = float(self.frames.time[recorded - 1])
+        self.consistent = True  # all of this block is on disk: a checkpoint now is complete
+        if (
+            checkpoints is not None
+            and self.step < self.compiled.total_steps
+            and checkpoints.due(self.step, wallclock.perf_counter())
+        ):
+            checkpoints.save(integrator, writer, self.step, self.last_frame)
+        self._report()
+        return int(max(1, min(taken * BLOCK_SECONDS / max(elapsed, 1e-6), 2 * taken + 1, 1 << 30)))
+
+    def _report(self) -> None:
+        """Tell the progress callback the time and step reached."""
+        if self.progress is not None:
+            self.progress(self.integrator.time(self.step), self.step)
+
+    def _interrupted(self, exc: KeyboardInterrupt) -> Interrupted:
+        """A stop by Ctrl-C or SIGTERM: a checkpoint where the state and the files agree (else
+        a note why none), the partial file closed with where it stopped."""
+        checkpoints, writer, step = self.checkpoints, self.writer, self.step
+        t = self.integrator.time(step)
+        _count_steps(writer, self.integrator)
         saved_now, note = None, None
-        if checkpoints is not None and consistent:
+        if checkpoints is not None and self.consistent:
             try:
-                saved_now = checkpoints.save(integrator, writer, step, last_frame)
+                saved_now = checkpoints.save(self.integrator, writer, step, self.last_frame)
             except RunError as failure:
                 note = str(failure)
         elif checkpoints is not None:
             note = "stopped inside a block: no checkpoint at the interruption"
-        partial = (
-            _abandon(writer, f"interrupted at t = {t:g} s (step {step} of {compiled.total_steps})") or writer.partial
+        status = f"interrupted at t = {t:g} s (step {step} of {self.compiled.total_steps})"
+        partial = _abandon(writer, status) or writer.partial
+        signum = self.interrupts.signum or getattr(exc, "signum", None)
+        return Interrupted(partial, t, saved_now or (checkpoints and checkpoints.saved), signum, note)
+
+    def finish(self) -> RunResult:
+        """Store the metrics, move the file into place, drop the checkpoint, say what ran."""
+        from .checkpoint import write_failure
+
+        writer, checkpoints, saved = self.writer, self.checkpoints, self.saved
+        _count_steps(writer, self.integrator)
+        try:
+            metrics = _store_metrics(writer, self.loaded.scenario.metrics)
+            final = writer.finish()
+        except (OSError, RuntimeError) as exc:
+            raise RunError(
+                write_failure(exc, writer.partial),
+                partial=writer.partial if writer.partial.exists() else None,
+                checkpoint=self._last_checkpoint,
+            ) from None
+        if checkpoints is not None:
+            checkpoints.discard()
+        elif saved is not None:  # resumed with checkpoints off: the one it came from is done with
+            self.checkpoint.path.unlink(missing_ok=True)
+        accepted, rejected = self.integrator.counts()
+        return RunResult(
+            final,
+            writer.frames,
+            self.step,
+            wallclock.perf_counter() - self.started,
+            self.compiled,
+            accepted,
+            rejected,
+            resumed_from=None if saved is None else (saved.time, saved.step),
+            checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else (),
+            metrics=metrics,
         )
-        raise Interrupted(
-            partial,
-            t,
-            saved_now or (checkpoints and checkpoints.saved),
-            interrupts.signum or getattr(exc, "signum", None),
-            note,
-        ) from None
-    except RunError as exc:  # a checkpoint that could not be saved can still be resumed from the last one
-        _count_steps(writer, integrator)
-        saved_last = checkpoints.saved if checkpoints is not None and isinstance(exc, CheckpointError) else None
-        raise exc.with_files(_abandon(writer, f"failed: {exc}"), saved_last) from None
-    except (OSError, RuntimeError) as exc:
-        if not _write_error(exc):
-            _abandon(writer, "failed: internal error")
-            raise
-        message = write_failure(exc, writer.partial)
-        raise RunError(
-            message,
-            partial=_abandon(writer, f"failed: {message}"),
-            checkpoint=checkpoints.saved if checkpoints is not None else None,
-        ) from None
-    except BaseException:
-        _abandon(writer, "failed: internal error")
-        raise
-    finally:
-        interrupts.stop()
-    _count_steps(writer, integrator)
-    try:
-        metrics = _store_metrics(writer, loaded.scenario.metrics)
-        final = writer.finish()
-    except (OSError, RuntimeError) as exc:
-        raise RunError(
-            write_failure(exc, writer.partial),
-            partial=writer.partial if writer.partial.exists() else None,
-            checkpoint=checkpoints.saved if checkpoints is not None else None,
-        ) from None
-    if checkpoints is not None:
-        checkpoints.discard()
-    elif saved is not None:  # resumed with checkpoints off: the one it came from is done with
-        checkpoint.path.unlink(missing_ok=True)
-    accepted, rejected = integrator.counts()
-    return RunResult(
-        final,
-        writer.frames,
-        step,
-        wallclock.perf_counter() - started,
-        compiled,
-        accepted,
-        rejected,
-        resumed_from=None if saved is None else (saved.time, saved.step),
-        checkpoint_seconds=tuple(checkpoints.write_seconds) if checkpoints is not None else (),
-        metrics=metrics,
-    )
+
+
+def _threads_warning(compiled: CompiledScene) -> str | None:
+    """The notice that a parallel run is too small to gain from its threads (None: it is not)."""
+    threads = compiled.scene.buffer_x.shape[0]
+    if threads > 1 and compiled.n_points < PARALLEL_FROM_POINTS:
+        return (
+            f"solver.threads = {threads} on {compiled.n_points} points: the parallel engine pays off from "
+            f"about {PARALLEL_FROM_POINTS:,} points (each parallel region costs tens of microseconds); "
+            "one thread is likely faster here"
+        )
+    return None
 
 
 def _store_metrics(writer, metrics) -> dict[str, float | None]:
