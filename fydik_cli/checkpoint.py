@@ -38,6 +38,7 @@ import numpy as np
 
 from . import __version__
 from .errors import CheckpointError, OptionError
+from .variables import size_text
 
 FORMAT = 2
 """2: with the checksums of the partial output, and a checksum of every attribute."""
@@ -117,7 +118,7 @@ def write_failure(exc: BaseException, path: Path) -> str:
     free = _free_bytes(path)
     full = getattr(exc, "errno", None) in (errno.ENOSPC, errno.EDQUOT) or (free is not None and free < DISK_FULL_BYTES)
     if full:
-        left = f"; {_size(free)} free" if free is not None else ""
+        left = f"; {size_text(free)} free" if free is not None else ""
         return f"no space left on device writing {path} (the disk is full{left}): free some space"
     reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc) or type(exc).__name__
     return f"cannot write {path}: {reason}"
@@ -128,14 +129,6 @@ def _free_bytes(path: Path) -> int | None:
         return shutil.disk_usage(Path(path).parent).free
     except OSError:
         return None
-
-
-def _size(n: float) -> str:
-    for unit in ("bytes", "kB", "MB", "GB", "TB"):
-        if n < 1000 or unit == "TB":
-            return f"{n:.0f} {unit}" if unit == "bytes" else f"{n:.3g} {unit}"
-        n /= 1000
-    return f"{n:.3g} TB"
 
 
 # --- what the run is: the scenario's fingerprint --------------------------------------

@@ -313,7 +313,9 @@ def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
         else:
             from rich.console import Console
 
-            with _progress(Console(stderr=True), solver.end_time) as update:
+            from .progress import run_progress
+
+            with run_progress(solver.end_time, Console(stderr=True)) as update:
                 result = run_scenario(loaded, output, progress=update, **options)
     if not quiet:
         done = result.steps - (result.resumed_from[1] if result.resumed_from else 0)
@@ -399,42 +401,6 @@ def _checkpoint_line(path) -> str:
     found = peek(path)
     where = f" (t = {found[1]:g} s, step {found[0]:,} of {found[2]:,})" if found else ""
     return f"the checkpoint{where} is in {path}"
-
-
-def _progress(console, end_time: float):
-    from contextlib import contextmanager
-
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-
-    @contextmanager
-    def context():
-        columns = (
-            TextColumn("[bold]t[/] = {task.fields[t]:.4g} / {task.fields[end]:.4g} s"),
-            BarColumn(),
-            TextColumn("{task.percentage:>5.1f}%"),
-            TextColumn("{task.fields[rate]} steps/s"),
-            TimeElapsedColumn(),
-            TextColumn("ETA"),
-            TimeRemainingColumn(),
-        )
-        with Progress(*columns, console=console, transient=False, refresh_per_second=4) as progress:
-            task = progress.add_task("run", total=end_time, t=0.0, end=end_time, rate="compiling")
-            import time
-
-            start = None
-            first = 0
-
-            def update(t: float, step: int):
-                nonlocal start, first
-                if start is None:  # the first call comes once the engine is compiled (or resumed)
-                    start, first = time.perf_counter(), step
-                elapsed = time.perf_counter() - start
-                rate = f"{(step - first) / elapsed:,.0f}" if elapsed > 0 else "-"
-                progress.update(task, completed=t, t=t, rate=rate)
-
-            yield update
-
-    return context()
 
 
 @app.command()

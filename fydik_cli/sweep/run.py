@@ -24,7 +24,7 @@ from ..runfiles import remove_unless_claimed
 from .cases import Plan, PlannedCase
 from .lock import FolderBusy, FolderLock
 from .manifest import CaseRecord, ManifestWriter, manifest_name, read_manifest
-from .snapshot import FORMAT, differences, read_snapshot, refusal, same_cases, save_snapshot
+from .snapshot import FORMAT, plan_differences, read_snapshot, refusal, same_cases, save_snapshot
 from .worker import CaseTask, warm
 
 
@@ -138,13 +138,7 @@ def claim(folder: Path, plan: Plan, replan: bool = False, lock: FolderLock | Non
     if snapshot is None:
         raise SweepError(f"the plan of the sweep in {folder} ({folder / 'sweep.json'}) vanished while it was written")
     if same_cases(snapshot, plan):
-        current = differences(
-            snapshot,
-            plan.template.text,
-            plan.template.overrides,
-            plan.sweep.model_dump(mode="json", exclude_defaults=True) if plan.sweep_from == "options" else None,
-            plan.tables,
-        )
+        current = plan_differences(snapshot, plan)
         if current or snapshot["format"] != FORMAT:
             save_snapshot(folder, plan, replace=True)  # the same cases: the inputs as they are now
             return (

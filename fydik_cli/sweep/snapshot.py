@@ -163,6 +163,12 @@ def differences(snapshot: dict, text: str, overrides, sweep: dict | None, tables
     return found
 
 
+def plan_differences(snapshot: dict, plan: Plan) -> list[str]:
+    """As `differences`, between a snapshot and the inputs of a plan."""
+    sweep = plan.sweep.model_dump(mode="json", exclude_defaults=True) if plan.sweep_from == "options" else None
+    return differences(snapshot, plan.template.text, plan.template.overrides, sweep, plan.tables)
+
+
 def input_differences(snapshot: dict, scenario: Path, text: str, overrides, sweep: dict | None) -> list[str]:
     """As `differences`, the tables read again from their files now."""
     if "text" not in snapshot:
@@ -189,13 +195,7 @@ def _shown(overrides) -> str:
 
 def refusal(folder: Path, snapshot: dict, plan: Plan, doing: str = "running this one") -> PlanChanged:
     """The error of a plan whose cases differ from the folder's: what changed, how many cases."""
-    changed = differences(
-        snapshot,
-        plan.template.text,
-        plan.template.overrides,
-        plan.sweep.model_dump(mode="json", exclude_defaults=True) if plan.sweep_from == "options" else None,
-        plan.tables,
-    )
+    changed = plan_differences(snapshot, plan)
     before = {c["id"] for c in snapshot["cases"]}
     now = {c.id for c in plan.cases}
     lines = [
