@@ -363,3 +363,93 @@ def plot(result: Study, path: str | Path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+# --- what `fydik accuracy` prints: text of a study, printed by the command line ------------
+
+TABLE_COLUMNS = (
+    "method",
+    "h (s)",
+    "rtol",
+    "steps",
+    "evals",
+    "wall (s)",
+    "err end (m)",
+    "err max (m)",
+    "p end",
+    "p max",
+    "full (s)",
+)
+
+
+def heading(result: Study, scenario) -> str:
+    """What the study compared: its window, its levels and its reference run."""
+    return (
+        f"{scenario}: {len(result.runs)} runs over the first {result.window:g} s of {result.full_end_time:g} s "
+        f"(h0 = {result.scenario_step:g} s, {result.levels} levels halving h); errors against a reference "
+        f"{result.reference_method} run with h = {result.reference_step:.4g} s = smallest h / "
+        f"{result.scenario_step / 2 ** (result.levels - 1) / result.reference_step:g} "
+        f"({result.reference_steps} steps), compared at {result.frames} common frame times "
+        f"every {result.frame_interval:g} s"
+    )
+
+
+def table_rows(result: Study, blew_up: str = "blew up") -> list[tuple[str, ...]]:
+    """The cells of the table under TABLE_COLUMNS, a row per run (a failed one: `blew_up`)."""
+
+    def number(v, fmt):
+        return "-" if v is None or v != v else format(v, fmt)
+
+    rows = []
+    for row in result.rows():
+        first = (row["method"], f"{row['step']:.4g}", number(row["rtol"], "g"))
+        if row["failure"] is not None:
+            rows.append((*first, "-", "-", "-", blew_up, blew_up, "-", "-", "-"))
+            continue
+        rows.append(
+            (
+                *first,
+                str(row["steps"]),
+                str(row["evaluations"]),
+                f"{row['wall_time']:.3g}",
+                f"{row['error_end']:.3g}",
+                f"{row['error_max']:.3g}",
+                number(row["order_end"], ".2f"),
+                number(row["order_max"], ".2f"),
+                f"{row['full_run_time']:.3g}",
+            )
+        )
+    return rows
+
+
+def legend(result: Study) -> str:
+    """What the table's columns mean, and the measured cost of one evaluation."""
+    return (
+        "err end: max over points at the end of the window; err max: also max over the frame times; "
+        "p: observed order, log2 of the error ratio to the level before ('-': first level, dopri5, or at "
+        "round-off); evals: force evaluations; full: the predicted run time of the full scenario, its "
+        f"force evaluations × {result.cost_per_evaluation * 1e6:.3g} µs, the cost of one evaluation measured "
+        f"on the reference run ({result.reference_evaluations:,} evaluations in "
+        f"{result.reference_wall_time:.3g} s)"
+    )
+
+
+def choice_text(result: Study, target: float) -> str:
+    """Which method and step reach `target` most cheaply and what the full run should cost
+    (or that none reached it, and how to get closer)."""
+    choice = choose(result, target)
+    if choice.run is None:
+        best = min(result.runs, key=lambda r: r.error_max)
+        return (
+            f"target {target:g} m: no run reached it (the smallest error is {best.error_max:.3g} m, "
+            f"{best.method} with h = {best.step:.4g} s): add --levels or lower solver.step"
+        )
+    r = choice.run
+    how = f"rtol = {r.rtol:g}" if r.rtol is not None else f"h = {r.step:.4g} s"
+    return (
+        f"target {target:g} m: cheapest is {r.method} with {how} (error {r.error_max:.3g} m, "
+        f"{r.evaluations:,} {COST} in the window); the full scenario ({result.full_end_time:g} s, "
+        f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
+        f"about {choice.full_run_time:.3g} s. Chosen by the count of {COST}, not by wall time: "
+        "the wall times of short runs are mostly noise"
+    )

@@ -572,93 +572,16 @@ def accuracy(
     out = Console()
     if not out.is_terminal:
         out = Console(width=160)
-    out.print(
-        f"{scenario}: {len(study.runs)} runs over the first {study.window:g} s of {study.full_end_time:g} s "
-        f"(h0 = {study.scenario_step:g} s, {study.levels} levels halving h); errors against a reference "
-        f"{study.reference_method} run with h = {study.reference_step:.4g} s = smallest h / "
-        f"{study.scenario_step / 2 ** (study.levels - 1) / study.reference_step:g} "
-        f"({study.reference_steps} steps), compared at {study.frames} common frame times "
-        f"every {study.frame_interval:g} s",
-        highlight=False,
-    )
+    out.print(acc.heading(study, scenario), highlight=False)
     table = Table(title=f"accuracy of {name}")
-    for column in (
-        "method",
-        "h (s)",
-        "rtol",
-        "steps",
-        "evals",
-        "wall (s)",
-        "err end (m)",
-        "err max (m)",
-        "p end",
-        "p max",
-        "full (s)",
-    ):
+    for column in acc.TABLE_COLUMNS:
         table.add_column(column, justify="left" if column == "method" else "right", no_wrap=True)
-
-    def number(v, fmt):
-        return "-" if v is None or v != v else format(v, fmt)
-
-    for row in study.rows():
-        if row["failure"] is not None:
-            table.add_row(
-                row["method"],
-                f"{row['step']:.4g}",
-                number(row["rtol"], "g"),
-                "-",
-                "-",
-                "-",
-                "[red]blew up[/]",
-                "[red]blew up[/]",
-                "-",
-                "-",
-                "-",
-            )
-            continue
-        table.add_row(
-            row["method"],
-            f"{row['step']:.4g}",
-            number(row["rtol"], "g"),
-            str(row["steps"]),
-            str(row["evaluations"]),
-            f"{row['wall_time']:.3g}",
-            f"{row['error_end']:.3g}",
-            f"{row['error_max']:.3g}",
-            number(row["order_end"], ".2f"),
-            number(row["order_max"], ".2f"),
-            f"{row['full_run_time']:.3g}",
-        )
+    for cells in acc.table_rows(study, blew_up="[red]blew up[/]"):
+        table.add_row(*cells)
     out.print(table)
-    out.print(
-        "err end: max over points at the end of the window; err max: also max over the frame times; "
-        "p: observed order, log2 of the error ratio to the level before ('-': first level, dopri5, or at "
-        "round-off); evals: force evaluations; full: the predicted run time of the full scenario, its "
-        f"force evaluations × {study.cost_per_evaluation * 1e6:.3g} µs, the cost of one evaluation measured "
-        f"on the reference run ({study.reference_evaluations:,} evaluations in "
-        f"{study.reference_wall_time:.3g} s)",
-        highlight=False,
-    )
+    out.print(acc.legend(study), highlight=False)
     if target is not None:
-        choice = acc.choose(study, target)
-        if choice.run is None:
-            best = min(study.runs, key=lambda r: r.error_max)
-            out.print(
-                f"target {target:g} m: no run reached it (the smallest error is {best.error_max:.3g} m, "
-                f"{best.method} with h = {best.step:.4g} s): add --levels or lower solver.step",
-                highlight=False,
-            )
-        else:
-            r = choice.run
-            how = f"rtol = {r.rtol:g}" if r.rtol is not None else f"h = {r.step:.4g} s"
-            out.print(
-                f"target {target:g} m: cheapest is {r.method} with {how} (error {r.error_max:.3g} m, "
-                f"{r.evaluations:,} {acc.COST} in the window); the full scenario ({study.full_end_time:g} s, "
-                f"about {choice.full_steps:,} steps, {choice.full_evaluations:,} evaluations) should take "
-                f"about {choice.full_run_time:.3g} s. Chosen by the count of {acc.COST}, not by wall time: "
-                "the wall times of short runs are mostly noise",
-                highlight=False,
-            )
+        out.print(acc.choice_text(study, target), highlight=False)
     csv_path = csv_ or Path(f"{name}-accuracy.csv")
     with _writing(csv_path):
         csv_path = acc.write_csv(study, csv_path)
@@ -785,11 +708,10 @@ def sweep(
     with `fydik collect FOLDER` (into <name>-sweep.nc).
     """
     from .errors import SweepError
-    from .sweep import from_options, make_executor, run_sweep, select
-    from .sweep.cases import calibrate
+    from .sweep import from_options, make_executor, run_sweep
     from .sweep.executors import default_workers
-    from .sweep.report import failure_line, failures, plan_lines, summary_rows
-    from .sweep.snapshot import plan_in, read_snapshot, refusal, same_cases
+    from .sweep.report import plan_report
+    from .sweep.snapshot import plan_in
 
     declared = from_options(grid or (), zip_ or (), sample or (), samples, seed, sampling, cases)
     shard_pair = _shard(shard)
@@ -800,16 +722,14 @@ def sweep(
     folder = output or Path(f"{base.scenario.name}-sweep")
     the_plan, changed = plan_in(folder, scenario, set_ or [], declared, base)
     if plan:
-        selection = select(the_plan, folder, shard_pair, retry_failed, force) if folder.is_dir() else None
-        snapshot = read_snapshot(folder) if changed else None
-        rate = calibrate(the_plan)
         why = default_workers()[1] if workers is None and dask is None and scheduler is None else None
-        for line in plan_lines(the_plan, selection, rate, executor.workers, shard_pair, list_, why):
+        report = plan_report(the_plan, folder, changed, shard_pair, retry_failed, force, executor.workers, list_, why)
+        for line in report.lines:
             typer.echo(line)
-        if snapshot is not None and not same_cases(snapshot, the_plan):
-            _warn(str(refusal(folder, snapshot, the_plan, doing="a run of this plan")))
-        elif snapshot is not None:
-            _err("note: the inputs changed since the folder's plan, but none of its cases did")
+        if report.warning is not None:
+            _warn(report.warning)
+        if report.note is not None:
+            _err(report.note)
         return
     from rich.console import Console
 
@@ -830,27 +750,35 @@ def sweep(
         else:
             with events:
                 outcome = run_sweep(the_plan, folder, executor, events=events, **options)
+    _show_outcome(outcome, console, the_plan.name, folder, quiet)
+    if not outcome.complete:
+        raise typer.Exit(1)
+
+
+def _show_outcome(outcome, console, name: str, folder: Path, quiet: bool):
+    """What `fydik sweep` prints after the run: its notes, then its failed cases (quiet) or
+    a summary table, the first failures and how to collect the results."""
+    from .sweep.report import failure_line, failures, summary_rows
+
     for note in outcome.notes:
         _err(f"note: {note}")
     if quiet:
         for record in failures(outcome):
             _err(failure_line(record))
-    else:
-        from rich.table import Table
+        return
+    from rich.table import Table
 
-        table = Table(title=f"sweep {the_plan.name} → {folder}", show_header=False)
-        for what, value in summary_rows(outcome):
-            table.add_row(what, value)
-        console.print(table)
-        bad = failures(outcome)
-        for record in bad[:20]:
-            console.print(f"  {failure_line(record)}", markup=False, highlight=False)
-        if len(bad) > 20:
-            console.print(f"  ... and {len(bad) - 20} more (see the manifest)")
-        if outcome.complete:
-            console.print(f"collect: fydik collect {folder} -o {the_plan.name}-sweep.nc", highlight=False)
-    if not outcome.complete:
-        raise typer.Exit(1)
+    table = Table(title=f"sweep {name} → {folder}", show_header=False)
+    for what, value in summary_rows(outcome):
+        table.add_row(what, value)
+    console.print(table)
+    bad = failures(outcome)
+    for record in bad[:20]:
+        console.print(f"  {failure_line(record)}", markup=False, highlight=False)
+    if len(bad) > 20:
+        console.print(f"  ... and {len(bad) - 20} more (see the manifest)")
+    if outcome.complete:
+        console.print(f"collect: fydik collect {folder} -o {name}-sweep.nc", highlight=False)
 
 
 def _shard(text: str | None):

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from pathlib import Path
+
 from ..errors import InvalidCases
 from ..variables import size_text
 from .cases import Plan
@@ -11,6 +14,44 @@ from .run import Outcome, Selection
 
 MAX_LISTED = 20
 """Invalid or failed cases listed one by one; the rest are counted."""
+
+
+@dataclass(frozen=True)
+class PlanReport:
+    """What `fydik sweep --plan` shows: the plan's lines, and a warning or a note when the
+    folder was planned from other inputs."""
+
+    lines: list[str]
+    warning: str | None = None
+    note: str | None = None
+
+
+def plan_report(
+    plan: Plan,
+    folder: Path,
+    changed: list[str],
+    shard: tuple[int, int] | None,
+    retry_failed: bool,
+    force: bool,
+    workers: int,
+    every_case: bool = False,
+    workers_why: str | None = None,
+) -> PlanReport:
+    """The plan with what is left to run in `folder`, its run time from a short calibration
+    run, and how it stands against the folder's own plan (`changed`: what differs)."""
+    from .cases import calibrate
+    from .run import select
+    from .snapshot import read_snapshot, refusal, same_cases
+
+    selection = select(plan, folder, shard, retry_failed, force) if folder.is_dir() else None
+    snapshot = read_snapshot(folder) if changed else None
+    rate = calibrate(plan)
+    lines = plan_lines(plan, selection, rate, workers, shard, every_case, workers_why)
+    if snapshot is not None and not same_cases(snapshot, plan):
+        return PlanReport(lines, warning=str(refusal(folder, snapshot, plan, doing="a run of this plan")))
+    if snapshot is not None:
+        return PlanReport(lines, note="note: the inputs changed since the folder's plan, but none of its cases did")
+    return PlanReport(lines)
 
 
 def plan_lines(
