@@ -1094,6 +1094,7 @@ def animate(
     ds = _open_result(result)
     target = output or result.with_suffix(".gif")
     with _stopping(lambda signum: f"interrupted; {target} holds the frames drawn so far"), _writing(target), ds:
+        # the drawing options plot passes to plot_result too: the options one type each, two calls
         movie = Movie(
             one_case(ds, case, str(result)),
             target,

@@ -18,6 +18,7 @@ from pathlib import Path
 import netCDF4
 import numpy as np
 import pytest
+from scenes import chain
 from typer.testing import CliRunner
 
 import fydik_cli as fydik
@@ -28,23 +29,7 @@ from fydik_cli.runner import Interrupted, _Integrator, run
 
 # A damped, loaded, bent chain: ~1 s of wall time for 20,000 steps with a checkpoint
 # every 200 steps (each costs a few ms, most of it fsync).
-CHAIN = """
-name: chain
-points:
-  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
-  - {id: b, x: 1, y: 0, mass: 1}
-  - {id: c, x: 2, y: 0, mass: 1, velocity: [0, 0.5], damping: {c: 0.1}}
-springs:
-  - {id: ab, points: [a, b], function: {type: linear, k: 100}}
-  - {id: bc, points: [b, c], function: {type: linear, k: 100}}
-rotational_springs:
-  - {springs: [ab, bc], function: {type: linear, k: 5}}
-loads:
-  - {point: c, force: [0, -1], time: {type: harmonic, frequency: 1}}
-gravity: [0, -1]
-solver: {method: rk4, step: 1.0e-3, end_time: 20}
-output: {every: 20}
-"""
+CHAIN = chain("20")
 EVERY = "200"
 TRIALS = {
     "SIGKILL": ["rk4", "verlet", "dopri5"],

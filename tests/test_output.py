@@ -13,6 +13,7 @@ import netCDF4
 import numpy as np
 import pytest
 import xarray as xr
+from scenes import chain
 
 import fydik_cli as fydik
 from fydik_cli import checkpoint as ck
@@ -20,23 +21,7 @@ from fydik_cli.errors import RunError
 from fydik_cli.output import partial_path
 from fydik_cli.runner import Interrupted, run
 
-CHAIN = """
-name: chain
-points:
-  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
-  - {id: b, x: 1, y: 0, mass: 1}
-  - {id: c, x: 2, y: 0, mass: 1, velocity: [0, 0.5], damping: {c: 0.1}}
-springs:
-  - {id: ab, points: [a, b], function: {type: linear, k: 100}}
-  - {id: bc, points: [b, c], function: {type: linear, k: 100}}
-rotational_springs:
-  - {springs: [ab, bc], function: {type: linear, k: 5}}
-loads:
-  - {point: c, force: [0, -1], time: {type: harmonic, frequency: 1}}
-gravity: [0, -1]
-solver: {method: rk4, step: 1.0e-3, end_time: 0.2}
-output: {every: 20}
-"""
+CHAIN = chain("0.2")
 SPRINGS_ONLY = """
 name: springs_only
 points:

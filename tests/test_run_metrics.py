@@ -12,6 +12,7 @@ from pathlib import Path
 import netCDF4
 import numpy as np
 import pytest
+from scenes import chain
 
 import fydik_cli as fydik
 from fydik_cli import checkpoint as ck
@@ -19,21 +20,9 @@ from fydik_cli.measure import compute
 from fydik_cli.runner import Interrupted, run
 from fydik_cli.scenario.metrics import RESERVED
 
-SCENE = """
-name: chain
-points:
-  - {id: a, x: 0, y: 0, mass: 1, fixed: [x, y]}
-  - {id: b, x: 1, y: 0, mass: 1}
-  - {id: c, x: 2, y: 0, mass: 1, velocity: [0, 0.5], damping: {c: 0.1}}
-springs:
-  - {id: ab, points: [a, b], function: {type: linear, k: 100}}
-  - {id: bc, points: [b, c], function: {type: linear, k: 100}}
-rotational_springs:
-  - {springs: [ab, bc], function: {type: linear, k: 5}}
-gravity: [0, -1]
-solver: {method: rk4, step: 1.0e-3, end_time: 2}
-output: {every: 20}
-metrics:
+SCENE = (
+    chain("2", loaded=False)
+    + """metrics:
   - {name: tip_final, variable: y, at: c, reduce: final}
   - {name: tip_initial_speed, variable: speed, at: c, reduce: initial}
   - {name: peak_force, variable: spring_force, reduce: max_abs}
@@ -42,6 +31,7 @@ metrics:
   - {name: never, variable: y, at: c, reduce: first_time_above, threshold: 100}
   - {name: worst_damage, variable: spring_damage, reduce: max}
 """
+)
 
 
 def expected(ds) -> dict[str, float]:

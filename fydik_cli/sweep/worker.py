@@ -23,7 +23,8 @@ _WARMED: set[str] = set()
 
 @dataclass(frozen=True)
 class CaseTask:
-    """What a worker needs to run one case (small: sent per case)."""
+    """What a worker needs to run one case (small: sent per case). The fields it shares with
+    cases.PlannedCase are copied, not the case: the plan's cost figures stay home."""
 
     index: int
     id: str
