@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .scenario.metrics import GLOBAL_METRICS, POINT_METRICS, ROTATIONAL_METRICS, Metric
+from .scenario.words import listing
 from .variables import TABLE
 
 _ELEMENT_IDS = {
@@ -65,6 +66,11 @@ def units(metric: Metric) -> str:
 def describe(metric: Metric) -> str:
     """'max_abs of spring_force over all springs', 'final y at point p3', … (a long_name)."""
     ids = _ELEMENT_IDS.get(metric.variable)
+    level = f" {metric.threshold:g} {UNITS[metric.variable]}" if metric.threshold is not None else ""
+    if metric.sum:
+        chosen = metric.elements()
+        over = f"all {_KINDS[ids]}s" if chosen is None else f"{_KINDS[ids]}s {listing(chosen, 3)}"
+        return f"{metric.reduce}{level} of the sum of {metric.variable} over {over}"
     where = (
         ""
         if ids is None
@@ -72,7 +78,6 @@ def describe(metric: Metric) -> str:
         if metric.at is not None
         else f" over all {_KINDS[ids]}s"
     )
-    level = f" {metric.threshold:g} {UNITS[metric.variable]}" if metric.threshold is not None else ""
     return f"{metric.reduce}{level} of {metric.variable}{where}"
 
 
@@ -117,15 +122,18 @@ class _Reader:
                 return self.var("kinetic_energy") + self.var("elastic_energy")
             return self.var(v)
         frames = self.ds.dimensions["time"].size
-        if metric.at is not None:
+        if metric.at is not None and not metric.sum:
             return self.values(v, slice(None), self.index(_ELEMENT_IDS[v], metric.at))
+        if metric.at is not None:  # a sum over the elements named
+            columns = sorted({self.index(_ELEMENT_IDS[v], a) for a in metric.elements()})
+            return self.values(v, slice(None), columns).sum(axis=1)
         elements = self.ds.dimensions[self.ds[_ELEMENT_IDS[v]].dimensions[0]].size
         rows = max(1, BLOCK_VALUES // max(1, elements))
+        per_frame = (
+            (lambda values: values.sum(axis=1)) if metric.sum else (lambda values: _extreme(metric.reduce, values))
+        )
         return np.concatenate(
-            [
-                _extreme(metric.reduce, self.values(v, slice(a, min(a + rows, frames)), slice(None)))
-                for a in range(0, frames, rows)
-            ]
+            [per_frame(self.values(v, slice(a, min(a + rows, frames)), slice(None))) for a in range(0, frames, rows)]
             or [np.zeros(0)]
         )
 

@@ -79,7 +79,7 @@ class _Integrator:
             self.state.size, compiled.n_points, self.committed.size, self.method.stages
         )
         energy = Frames(compiled, ("energy",), 1).record
-        measure(sc, 0.0, self.state, self.committed, self.work[0].copy(), energy, 0)
+        measure(sc, 0.0, self.state, self.committed, *(w.copy() for w in self.work[:3]), energy, 0)
         interval = max(1, CHECK_EVALUATIONS // self.method.evaluations_per_step)
         self.guard = new_guard(
             energy.energy[0, 0] + energy.energy[0, 1],
@@ -270,7 +270,7 @@ def _run(loaded: LoadedScenario, path: Path, progress, notice, checkpoint, resum
         interrupts.start()
         if saved is None:
             # frame 0: the initial state with its prescriptions imposed
-            measure(sc, 0.0, state, committed, integrator.work[0], frames.record, 0)  # as the loops record
+            measure(sc, 0.0, state, committed, *integrator.work[:3], frames.record, 0)  # as the loops record
             writer.append(frames.head(1))
             writer.sync()
             consistent = True
@@ -533,7 +533,7 @@ class FailureFacts:
         frames = Frames(self._compiled, ("spring_force",), 1).record
         force = frames.spring_force[0]
         with np.errstate(all="ignore"):
-            measure(sc, 0.0, integrator.state, integrator.committed, integrator.work[0], frames, 0)
+            measure(sc, 0.0, integrator.state, integrator.committed, *integrator.work[:3], frames, 0)
             magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
         s = int(np.argmax(magnitude))
         if magnitude[s] < 0:

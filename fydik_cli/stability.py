@@ -338,7 +338,18 @@ def highest_frequency(compiled: CompiledScene) -> float:
     state = imposed_initial_state(compiled)
     x, y = state[:n], state[n : 2 * n]
     frames = Frames(compiled, ("spring_force", "spring_elongation", "moment", "rotation"), 1).record
-    measure(sc, 0.0, state, compiled.initial_angles.copy(), np.zeros(compiled.initial_angles.size), frames, 0)
+    unused = np.zeros(0)  # reactions' workspace: none asked for
+    measure(
+        sc,
+        0.0,
+        state,
+        compiled.initial_angles.copy(),
+        np.zeros(compiled.initial_angles.size),
+        unused,
+        unused,
+        frames,
+        0,
+    )
     force, elongation = frames.spring_force[0], frames.spring_elongation[0]
     moment, rotation = frames.moment[0], frames.rotation[0]
     rows = _GershgorinRows(sc.mass, free_dofs(compiled))

@@ -119,6 +119,23 @@ TABLE: tuple[Variable, ...] = (
         "damage",
         "rotational_history",
     ),
+    # the supports' forces (engine/rhs.reactions): zero on an axis nothing prescribes
+    Variable(
+        "reaction_x",
+        "reaction",
+        "point",
+        "N",
+        "x force of the supports and prescribed motions on mass point",
+        "reaction",
+    ),
+    Variable(
+        "reaction_y",
+        "reaction",
+        "point",
+        "N",
+        "y force of the supports and prescribed motions on mass point",
+        "reaction",
+    ),
 )
 """Every output variable. The order is the files' order within a group, and each field's layout."""
 

@@ -46,3 +46,6 @@ solver: {method: rk4, step: 2.0e-4, end_time: 1.0}
 output: {path: simply_supported.nc, every: 50}
 metrics:
   - {name: midspan, variable: displacement_y, at: {near: [L / 2, 0]}, reduce: final}
+  # the supports' reactions (output group `reaction`): w L / 2 = 29.62 N each, w L in all
+  - {name: left_support, variable: reaction_y, at: beam.start, reduce: final}
+  - {name: support_total, variable: reaction_y, reduce: final, sum: true}

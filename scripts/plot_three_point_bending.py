@@ -3,8 +3,8 @@
     fydik run scenarios/studies/three_point_bending.yaml              # writes three_point_bending.nc (~30 s)
     python scripts/plot_three_point_bending.py three_point_bending.nc [-o docs/pictures/three_point_bending.png]
 
-The load P is the reaction of the prescribed (loaded) points: the sum of the spring forces
-acting on them from the rest of the structure (the lattice has no rotational springs).
+The load P is the force of the press: minus the sum of the reactions (output group
+`reaction`) of the prescribed (loaded) points.
 """
 
 from __future__ import annotations
@@ -19,27 +19,13 @@ import fydik_cli as fydik
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def reaction(ds, points: np.ndarray) -> np.ndarray:
-    """(frames, 2): the force the springs exert on the group `points` from outside it."""
-    ends = ds.spring_points.values
-    inside = np.isin(ends, points)
-    crossing = np.flatnonzero(inside[:, 0] ^ inside[:, 1])
-    i, j = ends[crossing, 0], ends[crossing, 1]
-    x, y = ds.x.values, ds.y.values
-    dx, dy = x[:, j] - x[:, i], y[:, j] - y[:, i]
-    length = np.hypot(dx, dy)
-    force = ds.spring_force.values[:, crossing] / length  # tension pulls i towards j
-    sign = np.where(inside[crossing, 0], 1.0, -1.0)  # on the group's end of each spring
-    return np.stack([(sign * force * dx).sum(axis=1), (sign * force * dy).sum(axis=1)], axis=1)
-
-
 def load_deflection(ds):
     """(deflection (m), load (N), loaded point indices) of the top-middle prescribed points."""
     x0, y0 = ds.node_x.values, ds.node_y.values
     top = np.flatnonzero(np.isclose(y0, y0.max()))
     middle = top[np.argsort(np.abs(x0[top] - 0.5 * (x0.min() + x0.max())))[:3]]
     deflection = -(ds.y.values[:, middle[0]] - y0[middle[0]])
-    load = reaction(ds, middle)[:, 1]  # the beam pushes back up on the loaded points
+    load = -ds.reaction_y.values[:, middle].sum(axis=1)  # the press pushes the loaded points down
     return deflection, load, middle
 
 

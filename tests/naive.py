@@ -217,7 +217,8 @@ def rhs(sc, t, state, committed):
     Returns a dict: `state` (with the prescriptions imposed), `deriv` (same layout;
     last three: dissipation rate, load power, support power), `force` (n×2 resultants),
     `scale` (per point: the sum of the magnitudes of every force that acts on it, the
-    natural yardstick for round-off) and `aux_scale` (the same for the three rates).
+    natural yardstick for round-off), `aux_scale` (the same for the three rates) and
+    `reaction` (2×n: the supports' force on each point, x then y; 0 on a free axis).
     """
     n = len(sc.mass)
     s = impose(sc, t, state)
@@ -294,6 +295,7 @@ def rhs(sc, t, state, committed):
     deriv[2 * n : 3 * n] = force[:, 0] / sc.mass
     deriv[3 * n : 4 * n] = force[:, 1] / sc.mass
     support_power = support_scale = 0.0
+    reaction_field = np.zeros((2, n))
     for p in range(len(sc.presc_point)):
         f, f1, f2 = _tf(sc, int(sc.presc_tf[p]), t)
         i, axis = int(sc.presc_point[p]), int(sc.presc_axis[p])
@@ -305,13 +307,21 @@ def rhs(sc, t, state, committed):
         deriv[(2 + axis) * n + i] = accel
         # the support supplies whatever force makes m·a come out: m·a − (applied force)
         reaction = sc.mass[i] * accel - force[i, axis]
+        reaction_field[axis, i] = reaction
         support_power += reaction * velocity
         support_scale += (abs(sc.mass[i] * accel) + scale[i]) * abs(velocity)
     deriv[4 * n + codes.AUX_DISSIPATED] = dissipation
     deriv[4 * n + codes.AUX_LOAD_WORK] = load_power
     deriv[4 * n + codes.AUX_SUPPORT_WORK] = support_power
     aux_scale = np.array([dissipation_scale, load_scale, support_scale])
-    return {"state": s, "deriv": deriv, "force": force, "scale": scale, "aux_scale": aux_scale}
+    return {
+        "state": s,
+        "deriv": deriv,
+        "force": force,
+        "scale": scale,
+        "aux_scale": aux_scale,
+        "reaction": reaction_field,
+    }
 
 
 def energies(sc, state, committed):

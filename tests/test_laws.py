@@ -91,7 +91,7 @@ def measured(compiled, state, committed=None):
     sc = compiled.scene
     committed = compiled.initial_angles if committed is None else committed
     frames = new_frames(1, moment=sc.rot_i.size, rotation=sc.rot_i.size, energy=len(codes.ENERGIES))
-    measure(sc, 0.0, state, committed.copy(), np.zeros(sc.rot_i.size), frames, 0)
+    measure(sc, 0.0, state, committed.copy(), np.zeros(sc.rot_i.size), np.zeros(0), np.zeros(0), frames, 0)
     return frames.rotation[0], frames.moment[0], frames.energy[0]
 
 

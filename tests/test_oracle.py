@@ -241,13 +241,36 @@ def test_energies_match_naive(network):
     for _ in range(SAMPLES):
         _, state, committed = random_sample(compiled, rng)
         frames = new_frames(1, energy=len(codes.ENERGIES))
-        measure(sc, 0.0, state, committed, np.zeros(sc.rot_i.size), frames, 0)
+        measure(sc, 0.0, state, committed, np.zeros(sc.rot_i.size), np.zeros(0), np.zeros(0), frames, 0)
         energy = frames.energy[0]
         kinetic, elastic, scale = naive.energies(sc, state, committed)
         assert energy[0] == pytest.approx(kinetic, rel=1e-13)
         assert abs(energy[1] - elastic) <= 1e-12 * scale
         np.testing.assert_array_equal(energy[2:5], state[4 * n : 4 * n + 3])
         assert energy[5] == 0.0  # no history-dependent law: nothing dissipated by damage
+
+
+def test_reactions_match_naive(network):
+    """measure()'s reactions: on a prescribed axis m·a_prescribed − (every other force,
+    damping included), 0 on a free one; so m·a = internal + external + reaction. Tolerance:
+    the sum of the force magnitudes on a point (naive's `scale`) times a few ulps, as for
+    the forces themselves."""
+    data, compiled = network
+    sc = compiled.scene
+    n = compiled.n_points
+    rng = np.random.default_rng(11)
+    for _ in range(SAMPLES):
+        t, state, committed = random_sample(compiled, rng)
+        frames = new_frames(1, reaction=2 * n)
+        fx, fy = np.zeros(n), np.zeros(n)
+        measure(sc, t, state.copy(), committed, np.zeros(sc.rot_i.size), fx, fy, frames, 0)
+        expected = naive.rhs(sc, t, state, committed)
+        scale = expected["scale"] + np.abs(sc.mass * np.abs(expected["deriv"][2 * n : 4 * n]).reshape(2, n)).max(0)
+        got = frames.reaction[0].reshape(2, n)
+        assert np.all(np.abs(got - expected["reaction"]) <= 1e-12 * (scale + 1e-300))
+        prescribed = np.zeros((2, n), bool)
+        prescribed[sc.presc_axis, sc.presc_point] = True
+        assert prescribed.any() and np.all(got[~prescribed] == 0.0)
 
 
 def test_state_after_impose_is_consistent(network):

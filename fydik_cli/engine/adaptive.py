@@ -165,7 +165,7 @@ def adaptive_advance(
                     return STEP_TOO_SMALL, covered, recorded, -1
         covered = j
         if index % every == 0 or index == total_steps:
-            measure(sc, t, state, committed, angles, frames, recorded)
+            measure(sc, t, state, committed, angles, fx, fy, frames, recorded)
             recorded += 1
             if events_full(sc) and j < n_steps:  # the runner drains the events (at a frame time)
                 control[C_STEP] = h

@@ -143,7 +143,9 @@ def advance_parallel(
         if status != OK:
             return DEGENERATE_SPRING, m, frame - first_frame, status - 1
         combine_parallel(state, stages, b, h, state, sc.buffer_x.shape[0])
-        finite, frame = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames, frame)
+        finite, frame = conclude_step(
+            sc, state, committed, angles, fx, fy, t + h, index + 1, total_steps, every, frames, frame
+        )
         if not finite:
             return NON_FINITE, m + 1, frame - first_frame, -1
         if events_full(sc):

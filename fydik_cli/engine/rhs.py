@@ -269,6 +269,16 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
     receives the current ones (the stepper commits them once per accepted step);
     `fx`, `fy` are workspace. Returns OK or 1 + index of a degenerate spring (codes.py).
     """
+    status, load_power, dissipation = forces(sc, t, state, committed, angles, fx, fy)
+    point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation)
+    return status
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def forces(sc, t, state, committed, angles, fx, fy):
+    """fx, fy = every force on the points but linear damping (applied with the
+    accelerations), after imposing the prescriptions; returns (status as `evaluate`'s,
+    load power, power dissipated by nonlinear damping)."""
     n = sc.mass.size
     x, y = state[0:n], state[n : 2 * n]
     load_power, dissipation = point_forces(sc, t, state, fx, fy)
@@ -278,8 +288,30 @@ def evaluate(sc, t, state, deriv, committed, angles, fx, fy):
     add_linear_bend_forces(sc, x, y, committed, angles, fx, fy)
     add_bend_forces(sc, x, y, committed, angles, fx, fy)
     add_history_bend_forces(sc, x, y, committed, angles, fx, fy)
-    point_derivatives(sc, t, state, deriv, fx, fy, load_power, dissipation)
-    return status
+    return status, load_power, dissipation
+
+
+@internal
+def reactions(sc, t, state, committed, angles, fx, fy, reaction):
+    """reaction = the forces the supports and prescribed motions exert on the points
+    (x of every point, then y): on a prescribed axis what its prescribed acceleration
+    needs beyond every other force, m a - (F - c m v), as `prescribed_derivatives`
+    integrates its work; 0 on a free axis. `angles`, `fx`, `fy` are workspace (the
+    loops measure after they commit)."""
+    forces(sc, t, state, committed, angles, fx, fy)
+    n = sc.mass.size
+    for q in range(2 * n):
+        reaction[q] = 0.0
+    cm = sc.linear_damp_cm
+    for p in range(sc.presc_point.size):
+        tf = sc.presc_tf[p]
+        i, axis = sc.presc_point[p], sc.presc_axis[p]
+        applied = (fx[i] if axis == 0 else fy[i]) - (cm[i] * state[(2 + axis) * n + i] if cm.size else 0.0)
+        accel = 0.0
+        if tf >= 0:
+            _, f1, f2 = time_value(sc.tf_kind[tf], sc.tf_pool, sc.tf_start[tf], t)
+            accel = f1 if sc.presc_velocity[p] else f2
+        reaction[axis * n + i] = sc.mass[i] * accel - applied
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -395,8 +427,9 @@ def energy_rates(sc, deriv, load_power, dissipation, support_power):
 
 
 @inlined
-def measure(sc, t, state, committed, angles, frames, f):
-    """Frame f of `frames` (scene.FrameRecord): the time t, the points' state, and what
+def measure(sc, t, state, committed, angles, fx, fy, frames, f):
+    """Frame f of `frames` (scene.FrameRecord): the time t, the points' state, the
+    reactions (`reactions`: `angles`, `fx` and `fy` are its workspace) and what
     `measure_state` computes of the state.
 
     Inlined (by numba) into the loops that record, so that the record (a tuple of arrays)
@@ -408,6 +441,8 @@ def measure(sc, t, state, committed, angles, frames, f):
     points = frames.state[f]
     for q in range(points.size):
         points[q] = state[q]
+    if frames.reaction.shape[1] > 0:
+        reactions(sc, t, state, committed, angles, fx, fy, frames.reaction[f])
     measure_state(
         sc,
         state,

@@ -121,6 +121,8 @@ FRAME_FIELDS = (
     "rotation",
     "history",
     "energy",
+    # reaction = the supports' forces: x of every point, then y (2n)
+    "reaction",
 )
 
 FrameRecord = namedtuple("FrameRecord", FRAME_FIELDS)

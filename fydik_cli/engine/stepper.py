@@ -54,7 +54,9 @@ def advance(
         if status != OK:
             return DEGENERATE_SPRING, m, frame - first_frame, status - 1
         combine(state, stages, b, h, state)
-        finite, frame = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames, frame)
+        finite, frame = conclude_step(
+            sc, state, committed, angles, fx, fy, t + h, index + 1, total_steps, every, frames, frame
+        )
         if not finite:
             return NON_FINITE, m + 1, frame - first_frame, -1
         if events_full(sc):
@@ -63,7 +65,7 @@ def advance(
 
 
 @inlined
-def conclude_step(sc, state, committed, angles, t, done, total_steps, every, frames, frame):
+def conclude_step(sc, state, committed, angles, fx, fy, t, done, total_steps, every, frames, frame):
     """After a step to time t (`done` steps in all): impose the prescribed values, check
     the state is finite, and record frame `frame` when one is due. Returns (finite, the
     next frame)."""
@@ -71,7 +73,7 @@ def conclude_step(sc, state, committed, angles, t, done, total_steps, every, fra
     if not all_finite(state):
         return False, frame
     if done % every == 0 or done == total_steps:
-        measure(sc, t, state, committed, angles, frames, frame)
+        measure(sc, t, state, committed, angles, fx, fy, frames, frame)
         frame += 1
     return True, frame
 

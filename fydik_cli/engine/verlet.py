@@ -78,7 +78,9 @@ def verlet_advance(
             state[2 * n + q] += half * deriv[2 * n + q]
         for q in range(4 * n, size):
             state[q] += half * (trial[q] + deriv[q])
-        finite, frame = conclude_step(sc, state, committed, angles, t + h, index + 1, total_steps, every, frames, frame)
+        finite, frame = conclude_step(
+            sc, state, committed, angles, fx, fy, t + h, index + 1, total_steps, every, frames, frame
+        )
         if not finite:
             return NON_FINITE, m + 1, frame, -1
         if guard_tick(sc, state, guard, 1) != OK:

@@ -28,7 +28,7 @@ from .laws import Law
 from .metrics import POINT_METRICS
 from .models import Load
 from .problems import Validated, pydantic_problems
-from .selections import PointIndex, Selector, one_point, plain_number
+from .selections import PointIndex, Selector, one_point, plain_number, some_points
 from .structures import GENERATOR_TYPES, Continuum, Support
 from .tables import Tables, id_strings
 from .timefunctions import TimeFunction
@@ -487,7 +487,8 @@ def _point_references(lists: dict[str, list], selector: Selector, context: dict)
     for n, entry in enumerate(lists["metrics"]):
         variable = entry.get("variable") if isinstance(entry, dict) else None
         if isinstance(variable, str) and variable in POINT_METRICS and "at" in entry:
-            pid, problem = one_point(entry["at"], selector, ("metrics", n, "at"), context)
+            resolve = some_points if entry.get("sum") is True else one_point  # a sum takes many points
+            pid, problem = resolve(entry["at"], selector, ("metrics", n, "at"), context)
             if problem:
                 problems.append(problem)
             elif pid != entry["at"]:

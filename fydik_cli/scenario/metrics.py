@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Literal, Optional
 
-from pydantic import StrictStr, model_validator
+from pydantic import StrictBool, StrictStr, model_validator
 
 from ..errors import Problem
 from .base import Num, StrictModel
@@ -27,6 +27,8 @@ POINT_METRICS = {
     "vx": "velocity",
     "vy": "velocity",
     "speed": "velocity",
+    "reaction_x": "reaction",
+    "reaction_y": "reaction",
 }
 SPRING_METRICS = {"spring_force": "spring_force", "spring_elongation": "spring_elongation", "spring_damage": "damage"}
 ROTATIONAL_METRICS = {"moment": "moment", "rotation": "rotation"}
@@ -110,6 +112,8 @@ RESERVED = {
     "point_support",
     "load_fx",
     "load_fy",
+    "reaction_x",
+    "reaction_y",
 }
 """Names of the variables and dimensions of a run's file and of the collected dataset: a
 metric is a variable of both (named as the metric), so it cannot take one of these."""
@@ -119,7 +123,8 @@ class Metric(StrictModel):
     """One summary number of a run: `reduce` applied to `variable` (at `at`) over the frames.
 
     Point variables: x, y (m), displacement (distance from the initial position, m),
-    displacement_x, displacement_y (m), vx, vy, speed (m/s). Spring variables: spring_force
+    displacement_x, displacement_y (m), vx, vy, speed (m/s), reaction_x, reaction_y (the
+    force of the supports and prescribed motions on the point, N). Spring variables: spring_force
     (N), spring_elongation (m), spring_damage (history-dependent laws; 1 = broken);
     rotational springs: moment (N·m), rotation (rad). Global: kinetic_energy,
     elastic_energy, total_energy (kinetic + elastic), damping_dissipation,
@@ -145,6 +150,11 @@ class Metric(StrictModel):
     at which the value is above/below `threshold`, s)."""
     threshold: Optional[Num] = None
     """The level for first_time_above and first_time_below."""
+    sum: StrictBool = False
+    """Reduce the sum of `variable` over the elements, frame by frame: over the points of
+    `at` (for a point variable any selection: a support's points, a region), a list of
+    spring or rotational spring ids, or all of them when `at` is omitted. The resultant of
+    reaction_y over a support's points is the support's vertical reaction."""
 
     @model_validator(mode="after")
     def _consistent(self):
@@ -161,14 +171,24 @@ class Metric(StrictModel):
             raise ValueError(f"threshold is only for first_time_above and first_time_below, not '{self.reduce}'")
         if self.variable in GLOBAL_METRICS and self.at is not None:
             raise ValueError(f"'{self.variable}' is a global quantity: leave out 'at'")
-        if self.at is not None and not isinstance(self.at, str):  # point selections are resolved by the loader
+        if self.variable in GLOBAL_METRICS and self.sum:
+            raise ValueError(f"'{self.variable}' is a global quantity: there is nothing to sum")
+        many = self.sum and isinstance(self.at, list) and all(isinstance(a, str) for a in self.at)
+        if self.at is not None and not isinstance(self.at, str) and not many:  # selections: resolved by the loader
             kind = "spring" if self.variable in SPRING_METRICS else "rotational spring"
             raise ValueError(
-                f"'{self.variable}' is measured at a {kind}: 'at' takes its id (a selection chooses points)"
+                f"'{self.variable}' is measured at a {kind}: 'at' takes its id (a selection chooses points;"
+                " with sum: true, a list of ids)"
             )
-        if self.variable not in GLOBAL_METRICS and self.at is None and self.reduce in NEEDS_ELEMENT:
+        if self.variable not in GLOBAL_METRICS and self.at is None and self.reduce in NEEDS_ELEMENT and not self.sum:
             raise ValueError(f"reduce '{self.reduce}' of '{self.variable}' needs 'at' (which element)")
         return self
+
+    def elements(self) -> Optional[list[str]]:
+        """The ids `at` names (one, or a sum's list); None: all (or a global variable)."""
+        if self.at is None:
+            return None
+        return list(self.at) if isinstance(self.at, list) else [self.at]
 
 
 def metric_problems(scenario, point_ids, spring_ids, rotational_ids) -> list[Problem]:
@@ -192,8 +212,9 @@ def metric_problems(scenario, point_ids, spring_ids, rotational_ids) -> list[Pro
         seen.setdefault(metric.name, n)
         for table, ids, kind in kinds:
             if metric.variable in table:
-                if metric.at is not None and metric.at not in ids:
-                    problems.append(Problem(("metrics", n, "at"), f"unknown {kind} '{metric.at}'"))
+                unknown = [a for a in metric.elements() or () if a not in ids]
+                if unknown:
+                    problems.append(Problem(("metrics", n, "at"), f"unknown {kind} '{unknown[0]}'"))
                 elif metric.at is None and not ids:
                     problems.append(Problem(("metrics", n, "variable"), f"the scenario has no {kind}s"))
         group = GROUP_OF[metric.variable]

@@ -305,7 +305,8 @@ class Output(StrictModel):
     """Variables to write (each group once); default all. The initial positions and connectivity are always written.
     'damage' writes the damage and plastic deformation of the elements with history-dependent
     laws (with the event list, always written when there are such elements); 'energy'
-    includes the energy they dissipate."""
+    includes the energy they dissipate; 'reaction' the force of the supports and prescribed
+    motions on each point (reaction_x, reaction_y)."""
     precision: Literal["float64", "float32"] = "float64"
     """Floating-point type of the time histories in the file."""
     compression: StrictInt = Field(default=0, ge=0, le=9)

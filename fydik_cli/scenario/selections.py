@@ -123,6 +123,21 @@ def _within(value: float, bounds) -> bool:
     return lo - tol <= value <= hi + tol
 
 
+def some_points(ref, selector: Selector, path: tuple, context: dict) -> tuple[object, Optional[Problem]]:
+    """The point ids of a selection (a point id, a name, a list, a region or {near: ...}),
+    as a list; the selection as it is with a problem where it selects none or is invalid."""
+    try:
+        selection = SELECTION.validate_python(ref, context=context)
+        ids = selector.select(selection)
+    except ValidationError as exc:
+        return ref, Problem(path, exc.errors(include_url=False)[0]["msg"])
+    except ValueError as exc:
+        return ref, Problem(path, str(exc))
+    if not ids:
+        return ref, Problem(path, "the selection holds no point")
+    return ids, None
+
+
 def one_point(ref, selector: Selector, path: tuple, context: dict) -> tuple[object, Optional[Problem]]:
     """A point id as it is, or the point of a selection that selects exactly one point."""
     hint = " (a load takes a selection as `points:`)" if path[0] == "loads" else ""

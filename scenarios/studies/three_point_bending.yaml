@@ -24,7 +24,7 @@
 # + damping + material dissipation = work of the supports) closes to the integration error.
 #
 # What to look at (scripts/plot_three_point_bending.py draws it, docs/pictures/):
-# the load P (the reaction of the loaded points) against the deflection: linear, a peak of
+# the load P (minus the summed reaction_y of the loaded points) against the deflection: linear, a peak of
 # 2.2 kN at 72 um, a softening branch down to 0.39 kN at 294 um; spring_damage at the end
 # shows the crack path from the notch tip upwards; material_dissipation, 0.26 J by then,
 # against G_f t (D - a0) = 0.35 J for a crack across the whole ligament. The energy balance
@@ -70,4 +70,7 @@ supports:
     prescribed: {vy: {type: ramp, start: 0, duration: t1, amplitude: -rate}}
 damping: {c: c}
 solver: {method: rk4, step: 1.25e-6, end_time: duration}
-output: {path: three_point_bending.nc, every: 400, variables: [position, velocity, spring_force, damage, energy]}
+output: {path: three_point_bending.nc, every: 400, variables: [position, velocity, spring_force, damage, energy, reaction]}
+metrics:
+  # the press's peak force P: the reactions on the loaded points push down (negative)
+  - {name: peak_press, variable: reaction_y, at: {region: {x: [L / 2 - 1.01 * a, L / 2 + 1.01 * a], y: [D, D]}, of: beam}, reduce: min, sum: true}
