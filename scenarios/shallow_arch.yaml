@@ -6,7 +6,7 @@
 # The arch is one `arc` generator (docs/generators.md): N chords, k = EA/l, kr = EI/l_trib,
 # pinned ends; its crown point arch.10 is driven down by 2.4 h over T, slowly against its
 # first period (~0.6 s) and with light damping, so the run follows the equilibrium path.
-# The load P on the crown is dW/du, the work of the drive per unit of its displacement.
+# The load P on the crown is the drive's force on it, -reaction_y (output group reaction).
 #
 # Under load control a shallow arch cannot pass its limit point: P rises (stiffness
 # falling as the arch flattens), peaks at the limit load, and the arch then snaps through
@@ -16,7 +16,7 @@
 # inverted, stretched. Measured (N = 20, h/r = 5 with r = sqrt(EI/EA) the radius of
 # gyration): the limit load 6.35 N at a crown displacement of 0.57 h; a kink near 0.8 h
 # where the path leaves the symmetric shape for an asymmetric one (the arch snaps
-# asymmetrically); P = 0 at 1.40 h, a minimum of -2.06 N at 1.69 h, P = 0 again at
+# asymmetrically); P = 0 at 1.40 h, a minimum of -2.07 N at 1.69 h, P = 0 again at
 # 1.87 h, then the stretched inverted arch stiffens.
 #
 # What to look at: P against the crown displacement (scripts/plot_arch.py draws it,
@@ -51,4 +51,4 @@ generators:
 supports:
   - {at: arch.10, prescribed: {y: {type: ramp, start: 0, duration: T, amplitude: -2.4 * h}}}
 solver: {method: rk4, step: 4.0e-4, end_time: T}
-output: {path: shallow_arch.nc, every: 200, variables: [position, velocity, energy]}
+output: {path: shallow_arch.nc, every: 200, variables: [position, velocity, energy, reaction]}

@@ -3,9 +3,8 @@
     fydik run scenarios/shallow_arch.yaml
     python scripts/plot_arch.py shallow_arch.nc [-o docs/pictures/shallow_arch.png]
 
-The load on the crown is P = dW/du: the derivative of the drive's work (support_work)
-with respect to the crown's displacement (the run is slow and lightly damped, so inertia
-and damping take a negligible part of it).
+The load on the crown is P = -reaction_y there: the drive's force on the crown, downwards
+(the run is slow and lightly damped, so inertia and damping take a negligible part of it).
 """
 
 from __future__ import annotations
@@ -25,7 +24,7 @@ def crown_path(ds, crown: str = "arch.10"):
     ids = [str(v) for v in ds.point_id.values]
     c = ids.index(crown)
     u = -(ds.y.values[:, c] - ds.node_y.values[c])
-    return u, np.gradient(ds.support_work.values, u), c
+    return u, -ds.reaction_y.values[:, c], c
 
 
 def main():
