@@ -14,7 +14,7 @@
 # lies between: past the peak the load falls, turns negative (the arch pulls the crown
 # down: negative stiffness, the unstable branch), and rises again once the arch hangs
 # inverted, stretched. Measured (N = 20, h/r = 5 with r = sqrt(EI/EA) the radius of
-# gyration): the limit load 6.35 N at a crown displacement of 0.57 h; a kink near 0.8 h
+# gyration): the limit load 6.35 N at a crown displacement of 0.58 h; a kink near 0.8 h
 # where the path leaves the symmetric shape for an asymmetric one (the arch snaps
 # asymmetrically); P = 0 at 1.40 h, a minimum of -2.07 N at 1.69 h, P = 0 again at
 # 1.87 h, then the stretched inverted arch stiffens.
