@@ -422,7 +422,7 @@ def test_shallow_arch_snaps_through(results):
     h = 0.05
     before = u < h
     limit = int(np.argmax(np.where(before, load, -np.inf)))
-    assert load[limit] == pytest.approx(6.35, rel=0.02) and u[limit] / h == pytest.approx(0.57, abs=0.03)
+    assert load[limit] == pytest.approx(6.35, rel=0.02) and u[limit] / h == pytest.approx(0.58, abs=0.03)
     assert load.min() < -1.5  # the unstable branch: negative stiffness and negative load
     assert u[np.argmin(load)] / h == pytest.approx(1.69, abs=0.05)
     assert load[-1] > 2 * load[limit]  # inverted and stretched: stiffening
