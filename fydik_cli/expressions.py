@@ -159,3 +159,92 @@ def _eval(node: ast.AST, parameters: Mapping[str, float]) -> float:
     if isinstance(node, ast.UnaryOp):
         return _UNARY[type(node.op)](_eval(node.operand, parameters))
     return float(FUNCTIONS[node.func.id](*(_eval(a, parameters) for a in node.args)))
+
+
+# --- functions of time, for the engine ------------------------------------------------------
+
+OPERATIONS = (
+    "constant",
+    "t",
+    "add",
+    "sub",
+    "mul",
+    "div",
+    "pow",
+    "neg",
+    "sqrt",
+    "sin",
+    "cos",
+    "tan",
+    "asin",
+    "acos",
+    "atan",
+    "atan2",
+    "exp",
+    "log",
+    "abs",
+    "min",
+    "max",
+)
+"""The operations of a postfix program (`program`), by their index: engine/codes.py numbers
+them the same way (a test compares), engine/laws.expression_value runs them."""
+_CODE = {name: float(i) for i, name in enumerate(OPERATIONS)}
+_BINARY_NAMES = {ast.Add: "add", ast.Sub: "sub", ast.Mult: "mul", ast.Div: "div", ast.Pow: "pow"}
+_ARITY = {name: 1 for name in FUNCTIONS} | {"atan2": 2, "min": -1, "max": -1}  # -1: two or more
+TIME = "t"
+
+
+def program(text: str, parameters: Mapping[str, float]) -> tuple[list[float], int]:
+    """A function of time t as a postfix program: [operation, operand] pairs (flattened)
+    and the stack depth it needs. Parameters are bound and every part without t is
+    folded into one constant (evaluated as `evaluate` does, with its checks), so the
+    engine runs only what depends on t. Raises ExpressionError with the reason."""
+    if TIME in parameters:
+        raise ExpressionError(f"'{TIME}' is the time in a function of time: rename the parameter '{TIME}'")
+    tree = _checked(text)
+    code: list[float] = []
+    try:
+        depth = _emit(tree.body, parameters, code, 0)
+    except ExpressionError as exc:
+        if str(exc).startswith("unknown name") and str(exc).endswith(")"):
+            raise ExpressionError(f"{str(exc)[:-1]}; and {TIME}, the time)") from None
+        raise
+    return code, depth
+
+
+def _has_time(node: ast.AST) -> bool:
+    return any(isinstance(n, ast.Name) and n.id == TIME for n in ast.walk(node))
+
+
+def _emit(node: ast.AST, parameters: Mapping[str, float], code: list[float], height: int) -> int:
+    """Append the program of `node` to `code` (the stack `height` deep before it); returns
+    the greatest height it reaches."""
+    if not _has_time(node):
+        code += [_CODE["constant"], evaluate(ast.unparse(node), parameters)]
+        return height + 1
+    if isinstance(node, ast.Name):  # t itself
+        code += [_CODE["t"], 0.0]
+        return height + 1
+    if isinstance(node, ast.UnaryOp):
+        top = _emit(node.operand, parameters, code, height)
+        if isinstance(node.op, ast.USub):
+            code += [_CODE["neg"], 0.0]
+        return top
+    if isinstance(node, ast.BinOp):
+        top = _emit(node.left, parameters, code, height)
+        top = max(top, _emit(node.right, parameters, code, height + 1))
+        code += [_CODE[_BINARY_NAMES[type(node.op)]], 0.0]
+        return top
+    name, args = node.func.id, node.args  # a call (checked by _check)
+    arity = _ARITY[name]
+    if (arity == -1 and len(args) < 2) or (arity > 0 and len(args) != arity):
+        wanted = "two or more arguments" if arity == -1 else f"{arity} argument" + ("s" if arity > 1 else "")
+        raise ExpressionError(f"{name}() takes {wanted}, got {len(args)} in '{ast.unparse(node)}'")
+    top = _emit(args[0], parameters, code, height)
+    for k, arg in enumerate(args[1:]):
+        top = max(top, _emit(arg, parameters, code, height + 1))
+        if name in ("min", "max") or k == 0:
+            code += [_CODE[name], 0.0]
+    if len(args) == 1:
+        code += [_CODE[name], 0.0]
+    return top

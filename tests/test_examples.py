@@ -29,6 +29,7 @@ EXPECTED = {
     "shallow_arch",
     "double_pendulum",
     "simply_supported",
+    "base_excitation",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6

@@ -16,6 +16,10 @@ starting at its offset, in the order its model's `pool_values()` gives them
   T_RAMP            [start, duration, amplitude]
   T_HARMONIC        [omega, amplitude, phase, offset]
   T_TABLE           [n, t0 … t(n-1), v0 … v(n-1)]
+  T_EXPRESSION      [n, depth, (operation, operand) × n, workspace 3 × depth]
+                    (a postfix program over t: fydik_cli/expressions.program; its
+                    workspace is the stack of (f, f', f''), written as it runs: time
+                    functions are evaluated serially, parallel.py included)
 """
 
 LINEAR, ASYMMETRIC_LINEAR, POLYNOMIAL, TABLE, TENSION_ONLY, COMPRESSION_ONLY = 0, 1, 2, 3, 4, 5
@@ -23,7 +27,7 @@ LINEAR, ASYMMETRIC_LINEAR, POLYNOMIAL, TABLE, TENSION_ONLY, COMPRESSION_ONLY = 0
 HISTORY = 10
 BRITTLE, SOFTENING, PLASTIC = 10, 11, 12
 N_SLOTS = 4  # history slots per element: [s0, s1, active, broken]
-T_CONSTANT, T_RAMP, T_HARMONIC, T_TABLE = 0, 1, 2, 3
+T_CONSTANT, T_RAMP, T_HARMONIC, T_TABLE, T_EXPRESSION = 0, 1, 2, 3, 4
 NO_TIME_FUNCTION = -1  # f(t) = 0: a fixed value
 
 LAW_CODES = {
@@ -38,8 +42,62 @@ LAW_CODES = {
     "plastic": PLASTIC,
 }
 """The code of each force law, by its model's `type` (the compiler's only table of laws)."""
-TIME_FUNCTION_CODES = {"constant": T_CONSTANT, "ramp": T_RAMP, "harmonic": T_HARMONIC, "table": T_TABLE}
+TIME_FUNCTION_CODES = {
+    "constant": T_CONSTANT,
+    "ramp": T_RAMP,
+    "harmonic": T_HARMONIC,
+    "table": T_TABLE,
+    "expression": T_EXPRESSION,
+}
 """The code of each time function, by its model's `type`."""
+
+# The operations of an expression's program, by index (as fydik_cli/expressions.OPERATIONS).
+EXPRESSION_OPERATIONS = (
+    "constant",
+    "t",
+    "add",
+    "sub",
+    "mul",
+    "div",
+    "pow",
+    "neg",
+    "sqrt",
+    "sin",
+    "cos",
+    "tan",
+    "asin",
+    "acos",
+    "atan",
+    "atan2",
+    "exp",
+    "log",
+    "abs",
+    "min",
+    "max",
+)
+(
+    OP_CONSTANT,
+    OP_T,
+    OP_ADD,
+    OP_SUB,
+    OP_MUL,
+    OP_DIV,
+    OP_POW,
+    OP_NEG,
+    OP_SQRT,
+    OP_SIN,
+    OP_COS,
+    OP_TAN,
+    OP_ASIN,
+    OP_ACOS,
+    OP_ATAN,
+    OP_ATAN2,
+    OP_EXP,
+    OP_LOG,
+    OP_ABS,
+    OP_MIN,
+    OP_MAX,
+) = range(len(EXPRESSION_OPERATIONS))
 
 # The flat state: x[0:n], y[n:2n], vx[2n:3n], vy[3n:4n], then the energy integrals.
 AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK = 0, 1, 2

@@ -20,10 +20,31 @@ from .codes import (
     COMPRESSION_ONLY,
     LINEAR,
     NO_TIME_FUNCTION,
+    OP_ACOS,
+    OP_ADD,
+    OP_ASIN,
+    OP_ATAN,
+    OP_ATAN2,
+    OP_CONSTANT,
+    OP_COS,
+    OP_DIV,
+    OP_EXP,
+    OP_LOG,
+    OP_MAX,
+    OP_MIN,
+    OP_MUL,
+    OP_NEG,
+    OP_POW,
+    OP_SIN,
+    OP_SQRT,
+    OP_SUB,
+    OP_T,
+    OP_TAN,
     PLASTIC,
     POLYNOMIAL,
     SOFTENING,
     T_CONSTANT,
+    T_EXPRESSION,
     T_HARMONIC,
     T_RAMP,
     T_TABLE,
@@ -263,4 +284,92 @@ def time_value(kind, pool, start, t):
         seg = segment(pool, ts, n, t)
         slope = (pool[vs + seg + 1] - pool[vs + seg]) / (pool[ts + seg + 1] - pool[ts + seg])
         return pool[vs + seg] + slope * (t - pool[ts + seg]), slope, 0.0
+    if kind == T_EXPRESSION:
+        return expression_value(pool, start, t)
     return math.nan, math.nan, math.nan
+
+
+@kernel
+def expression_value(pool, start, t):
+    """(f, f', f'') of an expression's postfix program (codes.py: T_EXPRESSION) at t, exact:
+    every value on the stack is carried with its first and second derivatives in t (the
+    rules of differentiation applied operation by operation, truncated Taylor arithmetic),
+    so a prescribed displacement's velocity and acceleration are the expression's own."""
+    n = int(pool[start])
+    stack = start + 2 + 2 * n  # slot k: pool[stack + 3k : stack + 3k + 3] = (f, f', f'')
+    top = stack - 3  # the slot on top (none yet)
+    for q in range(n):
+        op, operand = int(pool[start + 2 + 2 * q]), pool[start + 3 + 2 * q]
+        if op == OP_CONSTANT or op == OP_T:
+            top += 3
+            pool[top], pool[top + 1], pool[top + 2] = (operand, 0.0, 0.0) if op == OP_CONSTANT else (t, 1.0, 0.0)
+            continue
+        u, u1, u2 = pool[top], pool[top + 1], pool[top + 2]
+        if op >= OP_NEG and op != OP_ATAN2 and op != OP_MIN and op != OP_MAX:  # a function of one value
+            if op == OP_NEG:
+                f, d, dd = -u, -1.0, 0.0
+            elif op == OP_SQRT:
+                f = math.sqrt(u)
+                d = 0.5 / f
+                dd = -0.5 * d / u
+            elif op == OP_SIN:
+                f, d, dd = math.sin(u), math.cos(u), -math.sin(u)
+            elif op == OP_COS:
+                f, d, dd = math.cos(u), -math.sin(u), -math.cos(u)
+            elif op == OP_TAN:
+                f = math.tan(u)
+                d = 1.0 + f * f
+                dd = 2.0 * f * d
+            elif op == OP_ASIN:
+                f, d = math.asin(u), 1.0 / math.sqrt(1.0 - u * u)
+                dd = u * d * d * d
+            elif op == OP_ACOS:
+                f, d = math.acos(u), -1.0 / math.sqrt(1.0 - u * u)
+                dd = u * d * d * d
+            elif op == OP_ATAN:
+                f, d = math.atan(u), 1.0 / (1.0 + u * u)
+                dd = -2.0 * u * d * d
+            elif op == OP_EXP:
+                f = math.exp(u)
+                d, dd = f, f
+            elif op == OP_LOG:
+                f, d = math.log(u), 1.0 / u
+                dd = -d * d
+            else:  # OP_ABS
+                f, d, dd = abs(u), (1.0 if u > 0.0 else -1.0 if u < 0.0 else 0.0), 0.0
+            pool[top], pool[top + 1], pool[top + 2] = f, d * u1, dd * u1 * u1 + d * u2
+            continue
+        a, a1, a2 = pool[top - 3], pool[top - 2], pool[top - 1]  # the left operand; u is the right
+        if op == OP_ADD:
+            f, f1, f2 = a + u, a1 + u1, a2 + u2
+        elif op == OP_SUB:
+            f, f1, f2 = a - u, a1 - u1, a2 - u2
+        elif op == OP_MUL:
+            f, f1, f2 = a * u, a1 * u + a * u1, a2 * u + 2.0 * a1 * u1 + a * u2
+        elif op == OP_DIV:
+            f = a / u
+            f1 = (a1 - f * u1) / u
+            f2 = (a2 - 2.0 * f1 * u1 - f * u2) / u
+        elif op == OP_POW:
+            if u1 == 0.0 and u2 == 0.0:  # a constant exponent: the power rule (a < 0 allowed)
+                f = a**u
+                d = u * a ** (u - 1.0)
+                dd = u * (u - 1.0) * a ** (u - 2.0)
+                f1, f2 = d * a1, dd * a1 * a1 + d * a2
+            else:  # a^u = exp(u log a), a > 0
+                w, w1 = u * math.log(a), u1 * math.log(a) + u * a1 / a
+                w2 = u2 * math.log(a) + 2.0 * u1 * a1 / a + u * (a2 / a - a1 * a1 / (a * a))
+                f = math.exp(w)
+                f1, f2 = f * w1, f * (w2 + w1 * w1)
+        elif op == OP_ATAN2:  # atan2(a, u): a is y, u is x
+            r = a * a + u * u
+            num = u * a1 - a * u1
+            f, f1 = math.atan2(a, u), num / r
+            f2 = (u * a2 - a * u2) / r - num * (2.0 * a * a1 + 2.0 * u * u1) / (r * r)
+        elif op == OP_MIN:
+            f, f1, f2 = (a, a1, a2) if a <= u else (u, u1, u2)
+        else:  # OP_MAX
+            f, f1, f2 = (a, a1, a2) if a >= u else (u, u1, u2)
+        top -= 3
+        pool[top], pool[top + 1], pool[top + 2] = f, f1, f2
+    return pool[top], pool[top + 1], pool[top + 2]

@@ -10,8 +10,10 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal, Union, get_args
 
-from pydantic import Field, model_validator
+from pydantic import BeforeValidator, Field, PrivateAttr, StrictStr, ValidationInfo, model_validator
+from pydantic_core import PydanticCustomError
 
+from ..expressions import ExpressionError, program
 from .base import Num, Positive, StrictModel
 
 
@@ -83,7 +85,33 @@ class TimeTable(TimeFunctionModel):
         return [len(self.times), *self.times, *self.values]
 
 
-TIME_FUNCTIONS: tuple[type[TimeFunctionModel], ...] = (Constant, Ramp, Harmonic, TimeTable)
+class Expression(TimeFunctionModel):
+    """f(t) = an expression in the time t over the parameters, e.g. "1 - cos(2 * pi * t / T)"
+    (the arithmetic and functions of the parameters' expressions, with t the time in s).
+    A string where a time function belongs is this function. Its first and second
+    derivatives (the velocity and acceleration of a prescribed displacement) are exact,
+    differentiated with the expression, not by finite differences."""
+
+    type: Literal["expression"]
+    expression: StrictStr
+    """The expression in t."""
+    _program: tuple[list[float], int] = PrivateAttr()
+
+    @model_validator(mode="after")
+    def _compile(self, info: ValidationInfo):
+        try:
+            code, depth = program(self.expression, (info.context or {}).get("parameters", {}))
+        except ExpressionError as exc:
+            raise PydanticCustomError("expression", "{reason}", {"reason": str(exc)}) from None
+        self._program = (code, depth)
+        return self
+
+    def pool_values(self) -> list[float]:
+        code, depth = self._program
+        return [len(code) // 2, depth, *code, *[0.0] * (3 * depth)]  # the engine's workspace last
+
+
+TIME_FUNCTIONS: tuple[type[TimeFunctionModel], ...] = (Constant, Ramp, Harmonic, TimeTable, Expression)
 """Every time function, in the order of the reference and the schema: the one list of them."""
 
 
@@ -92,5 +120,18 @@ def time_function_tags() -> set[str]:
     return {get_args(model.model_fields["type"].annotation)[0] for model in TIME_FUNCTIONS}
 
 
-TimeFunction = Annotated[Union[TIME_FUNCTIONS], Field(discriminator="type")]
-"""A function of time, chosen by its `type`."""
+def _text_is_expression(value):
+    return {"type": "expression", "expression": value} if isinstance(value, str) else value
+
+
+class _OrText:
+    """The JSON Schema of a time function: its models, or the text of an expression."""
+
+    def __get_pydantic_json_schema__(self, core_schema, handler):
+        return {"anyOf": [handler(core_schema), {"type": "string", "description": "an expression in t"}]}
+
+
+TimeFunction = Annotated[
+    Union[TIME_FUNCTIONS], Field(discriminator="type"), BeforeValidator(_text_is_expression), _OrText()
+]
+"""A function of time, chosen by its `type`, or an expression in t as text."""
