@@ -2,7 +2,7 @@
 # expect: functions.f (line 8): unknown type 'linaer' (expected one of 'linear', 'asymmetric_linear', 'polynomial', 'table', 'tension_only', 'compression_only', 'brittle', 'softening', 'plastic')
 # expect: functions.g (line 9): missing required key 'type' (one of the law or function types)
 # expect: springs[0].function (line 14): unknown type 'springy' (expected one of 'linear', 'asymmetric_linear', 'polynomial', 'table', 'tension_only', 'compression_only', 'brittle', 'softening', 'plastic')
-# expect: loads[0].time (line 16): unknown type 'sine' (expected one of 'constant', 'ramp', 'harmonic', 'table')
+# expect: loads[0].time (line 16): unknown type 'sine' (expected one of 'constant', 'ramp', 'harmonic', 'table', 'expression')
 name: t
 functions:
   f: {type: linaer, k: 1}
