@@ -102,54 +102,51 @@ def _resume(scenario: Path, target: Path, *extra: str):
     )
 
 
+SIGNAL_AT = """
+import os, signal, sys
+from fydik_cli import output
+
+when, name, phase = float(os.environ["FYDIK_TEST_AT"]), os.environ["FYDIK_TEST_SIGNAL"], os.environ["FYDIK_TEST_PHASE"]
+original, sent = output.NetcdfWriter.append, []
+
+def append(self, frames):  # the block that reaches `when`: signalled before or after it is written
+    due = not sent and frames.time.size > 0 and frames.time[-1] >= when
+    if due and phase == "before":
+        sent.append(os.kill(os.getpid(), getattr(signal, name)))
+    original(self, frames)
+    if due and phase == "after":
+        sent.append(os.kill(os.getpid(), getattr(signal, name)))
+
+output.NetcdfWriter.append = append
+from fydik_cli.cli import app
+app(sys.argv[1:], prog_name="fydik")
+"""
+
+
 @pytest.mark.parametrize("signame", list(TRIALS))
 def test_stop_at_a_random_point_and_resume_bit_for_bit(tmp_path, references, signame):
-    """Start `fydik run` in a process, stop it with the signal at a random moment after the
-    first checkpoint, resume it (--resume), and compare with an uninterrupted run."""
+    """Start `fydik run` in a process, stop it with the signal at a random point after the
+    first checkpoint, resume it (--resume), and compare with an uninterrupted run. The point
+    is a random simulated time: the process signals itself as it writes the block of frames
+    that reaches it (just before or just after writing it), so where it stops does not depend
+    on the machine's speed, and it never finishes first."""
     rng = random.Random(f"{SEED}-{signame}")
     outcomes = OUTCOMES.setdefault(signame, [])
+    first_checkpoint, end = int(EVERY) * 1.0e-3, 20.0  # the chain: step 1e-3 s, end_time 20 s
     for trial, method in enumerate(TRIALS[signame]):
         folder = tmp_path / f"trial{trial}"
         folder.mkdir()
         scenario, target = _scenario(folder, method), folder / "chain.nc"
         reference = references(method)
         partial, saved = partial_path(target), ck.default_path(target)
-        window = 1.0
-        for _attempt in range(4):  # a run that finished before the signal is no trial: again, sooner
-            process = subprocess.Popen(
-                [
-                    sys.executable,
-                    "-m",
-                    "fydik_cli",
-                    "run",
-                    str(scenario),
-                    "-o",
-                    str(target),
-                    "-q",
-                    "--checkpoint-every",
-                    EVERY,
-                ],
-                stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE,
-                text=True,
-            )
-            deadline = time.monotonic() + 120
-            while not saved.exists() and process.poll() is None and time.monotonic() < deadline:
-                time.sleep(0.005)
-            delay = rng.uniform(0.0, window)
-            time.sleep(delay)
-            if process.poll() is None:
-                process.send_signal(getattr(signal, signame))
-            out, err = process.communicate(timeout=60)
-            if process.returncode != 0 and not target.exists():  # stopped by the signal before the end
-                break
-            # finished before the signal (or the signal came after the output was complete)
-            for path in (target, partial, saved):
-                path.unlink(missing_ok=True)
-            window /= 3
-        else:
-            pytest.fail(f"{method}: the run always finished before the signal")
-        where = f"{signame} trial {trial} ({method}, {delay:.3f} s after the first checkpoint, seed {SEED})"
+        when, phase = rng.uniform(2 * first_checkpoint, 0.95 * end), rng.choice(["before", "after"])
+        env = dict(os.environ, FYDIK_TEST_AT=repr(when), FYDIK_TEST_SIGNAL=signame, FYDIK_TEST_PHASE=phase)
+        command = ["run", str(scenario), "-o", str(target), "-q", "--checkpoint-every", EVERY]
+        process = subprocess.run(
+            [sys.executable, "-c", SIGNAL_AT, *command], capture_output=True, text=True, env=env, timeout=300
+        )
+        err = process.stderr
+        where = f"{signame} trial {trial} ({method}, {phase} the block reaching t = {when:.3f} s, seed {SEED})"
         assert not target.exists() and partial.exists() and saved.exists(), where
         if signame == "SIGKILL":
             assert process.returncode == -signal.SIGKILL, where
