@@ -23,8 +23,10 @@ import numpy as np
 from .errors import AccuracyError, RunError
 from .solvers import METHODS
 
-FIXED_METHODS = tuple(name for name, method in METHODS.items() if not method.adaptive)
-DEFAULT_METHODS = FIXED_METHODS + tuple(name for name, method in METHODS.items() if method.adaptive)
+INTEGRATORS = tuple(name for name, method in METHODS.items() if method.dynamic)
+"""The methods that integrate the motion in time (not `static`): the ones a study compares."""
+FIXED_METHODS = tuple(name for name in INTEGRATORS if not METHODS[name].adaptive)
+DEFAULT_METHODS = FIXED_METHODS + tuple(name for name in INTEGRATORS if METHODS[name].adaptive)
 DEFAULT_WINDOW_STEPS = 200
 FRAMES_IN_WINDOW = 20
 REFERENCE_METHOD = "rk4"
@@ -144,9 +146,9 @@ def study(
     from .scenario import load_file
 
     methods = list(methods or DEFAULT_METHODS)
-    unknown = [m for m in methods if m not in METHODS]
+    unknown = [m for m in methods if m not in INTEGRATORS]
     if unknown:
-        raise AccuracyError(f"unknown method {', '.join(unknown)}; choose from {', '.join(METHODS)}")
+        raise AccuracyError(f"unknown method {', '.join(unknown)}; choose from {', '.join(INTEGRATORS)}")
     if levels < 1:
         raise AccuracyError("--levels must be at least 1")
     if refine < 2:

@@ -554,12 +554,12 @@ def expand(
 
 
 def _complete_methods(incomplete: str) -> list[str]:
-    """Shell completion of a comma-separated list of methods, from the registry."""
-    from .solvers import METHODS
+    """Shell completion of a comma-separated list of methods, from the registry (the methods that integrate in time)."""
+    from .accuracy import INTEGRATORS
 
     done, comma, last = incomplete.rpartition(",")
     chosen = set(done.split(",")) if comma else set()
-    return [done + comma + name for name in METHODS if name.startswith(last) and name not in chosen]
+    return [done + comma + name for name in INTEGRATORS if name.startswith(last) and name not in chosen]
 
 
 @app.command()

@@ -46,6 +46,9 @@ class CompiledScene:
     rtol: float = 1.0e-6
     """dopri5's tolerances (unused by the fixed-step methods)."""
     atol: float = 1.0e-9
+    tolerance: float = 1.0e-9
+    """static: the relative unbalance of an equilibrium; max_iterations its Newton iterations per step."""
+    max_iterations: int = 50
     load_force: np.ndarray | None = None
     """(points, 2): the force vectors of the scenario's loads summed per point, a time-dependent
     load at its nominal force (f = 1), gravity left out: what the output records of loads
@@ -354,5 +357,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         features,
         rtol=solver.rtol,
         atol=solver.atol,
+        tolerance=solver.tolerance,
+        max_iterations=solver.max_iterations,
         load_force=load_force,
     )

@@ -17,6 +17,7 @@ list. The modules that raise them re-export theirs (`fydik_cli.plot.PlotError` i
     RunError            1           runner: the run could not finish (`partial`, `checkpoint`)
     CheckpointError     1           checkpoint, resume: cannot resume, or cannot save a checkpoint
     Busy                1           runfiles.claim: another process holds one of the run's files
+    NoEquilibrium       1           static: a step of a static analysis found no equilibrium (`partial`)
     Stopped             130, 128+N  cli: Ctrl-C, or signal N, stopped a command
     Interrupted         130, 128+N  runner: ... stopped a run in its time loop (`partial`, `checkpoint`)
     SweepError          2           sweep/: a sweep cannot run as declared
@@ -135,6 +136,12 @@ class CheckpointError(RunError):
 
 class Busy(RunError):
     """Another process holds one of the run's files (runfiles.claim)."""
+
+
+class NoEquilibrium(RunError):
+    """A step of a static analysis (`solver.method: static`) did not converge: no
+    equilibrium was found from the previous one (a load beyond a limit point, a mechanism,
+    too large a step). The frames before it are kept in the partial file."""
 
 
 class Stopped(FydikError):

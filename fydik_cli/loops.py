@@ -170,6 +170,90 @@ class AdaptiveLoop(Loop):
         return n_steps
 
 
+class StaticLoop(Loop):
+    """The static analysis (static.py): each step the equilibrium at its time, from the
+    previous one, by Newton–Raphson; the history committed once per converged step
+    (engine/stepper.settle), frames recorded through engine/rhs.measure as the compiled
+    loops record them, velocities zero. The work of the loads and the supports is
+    integrated along the path of equilibria by the trapezoidal rule (exact for forces
+    linear in the step; otherwise an O(h²) approximation: docs/analyses.md).
+
+    A step that does not converge leaves the state at the last equilibrium and ends the
+    call there with what it recorded (the runner writes those frames); the next call
+    raises errors.NoEquilibrium, so the partial file holds every frame before it."""
+
+    def __init__(self, run):
+        from .static import Equilibrium
+
+        super().__init__(run)
+        c = run.compiled
+        self.solver = Equilibrium(c, c.tolerance, c.max_iterations)
+        self.failure = None
+        self.iterations: list[int] = []
+        """Newton iterations of each recorded frame of the last call (0 for frame 0)."""
+
+    def _work_forces(self, t):
+        """(applied forces, every force) at the current state and time t: what the trapezoidal
+        work integrals take at each end of a step."""
+        run = self.run
+        total, _ = self.solver.forces(t, run.state, run.committed, run.work)
+        return self.solver.applied(t, run.state.copy()), total
+
+    def advance(self, first_step, n_steps, frames):
+        from .engine.codes import AUX_LOAD_WORK, AUX_SUPPORT_WORK, EVENTS_FULL, OK
+        from .engine.history import events_full
+        from .engine.rhs import measure
+        from .engine.stepper import settle
+
+        if self.failure is not None:
+            raise self.failure
+        run, c = self.run, self.run.compiled
+        sc, n, state = c.scene, c.n_points, run.state
+        held = np.setdiff1d(np.arange(2 * n), self.solver.free)
+        angles, fx, fy, _ = run.work
+        self.iterations = []
+        recorded = 0
+        if n_steps == 0:
+            return OK, 0, 0, -1
+        applied, total = self._work_forces(self.time(first_step))
+        for m in range(n_steps):
+            done = first_step + m + 1
+            t = self.time(done)
+            start = state.copy()
+            outcome = self.solver.solve(t, state, run.committed, run.work)
+            if not outcome.converged:
+                state[...] = start
+                self.failure = self._no_equilibrium(done, t, outcome)
+                return OK, m, recorded, -1
+            settle(sc, t, state, run.stages[0], run.committed, run.work)
+            new_applied, new_total = self._work_forces(t)
+            moved = state[: 2 * n] - start[: 2 * n]
+            state[4 * n + AUX_LOAD_WORK] += 0.5 * float((applied + new_applied) @ moved)
+            state[4 * n + AUX_SUPPORT_WORK] -= 0.5 * float((total[held] + new_total[held]) @ moved[held])
+            applied, total = new_applied, new_total
+            if done % c.every == 0 or done == c.total_steps:
+                measure(sc, t, state, run.committed, angles, fx, fy, frames, recorded)
+                state[2 * n : 4 * n] = 0.0  # measure imposed the prescriptions' rates
+                self.iterations.append(outcome.iterations)
+                recorded += 1
+            if events_full(sc):
+                return EVENTS_FULL, m + 1, recorded, -1
+        return OK, n_steps, recorded, -1
+
+    def _no_equilibrium(self, step, t, outcome):
+        from .errors import NoEquilibrium
+
+        c = self.run.compiled
+        point, axis = c.point_ids[outcome.dof % c.n_points], "xy"[outcome.dof // c.n_points]
+        return NoEquilibrium(
+            f"static analysis: no equilibrium at t = {t:g} s (step {step} of {c.total_steps}): {outcome.reason}; "
+            f"the largest unbalanced force is {outcome.residual:.3g} N, on {axis} of point '{point}', after "
+            f"{outcome.iterations} Newton iterations (converged means <= {c.tolerance:g} x {outcome.scale:.3g} N); "
+            "the frames before it are kept. Take smaller load steps (solver.step), or, past a limit point of "
+            "the load (where the structure carries no more), prescribe the displacement instead of the load"
+        )
+
+
 def of(spec) -> type[Loop]:
     """The loop class a method spec (solvers.py) names."""
     loop = globals().get(spec.loop)

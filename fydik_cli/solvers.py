@@ -9,7 +9,8 @@ orders 1 … 5); an embedded pair checks its error weights the same way.
 
 Each method carries what the others need of it: `loop`, the name of the class that runs
 it (in fydik_cli/loops.py, which finds it by that name: which compiled loop, its
-arguments, what it carries between calls);
+arguments, what it carries between calls); `dynamic`, whether it integrates the motion
+(the static analysis does not: the accuracy study leaves it out);
 `adaptive`, whether its step is error-controlled; `amplification_excess` and
 `imaginary_limit`, its stability function on the damped oscillator (stability.py). Nothing
 outside this module asks what kind a method is. A method of a new kind is a spec here, a
@@ -17,6 +18,7 @@ kernel in engine/ and a loop in loops.py. `kind` names the three:
   "explicit"  fixed step, tableau (engine/stepper.py: `advance`; loops.ExplicitLoop)
   "adaptive"  embedded pair with error control (engine/adaptive.py; loops.AdaptiveLoop)
   "verlet"    velocity Verlet (engine/verlet.py; loops.VerletLoop)
+  "static"    equilibria along the load path (static.py, Newton on tangent.py; loops.StaticLoop)
 
 Data and numpy only: the scenario layer imports it, so it names its loop rather than
 import it (loops.py reaches the engine).
@@ -127,6 +129,11 @@ class Tableau:
         return "adaptive" if self.b_error is not None else "explicit"
 
     @property
+    def dynamic(self) -> bool:
+        """It integrates the motion in time (the static analysis does not)."""
+        return True
+
+    @property
     def adaptive(self) -> bool:
         """Error-controlled steps (an embedded pair): solver.step is the largest step, the
         tolerances set the others."""
@@ -214,11 +221,37 @@ class Verlet:
     imaginary_limit: float = 2.0
     """Undamped, stable for h omega <= 2."""
     loop: str = "VerletLoop"
+    dynamic: bool = True
 
     def amplification_excess(self, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
         """Spectral radius - 1 of one step on x'' = -omega^2 x - c x' (arrays broadcast)."""
         h, omega, c = np.broadcast_arrays(np.asarray(h, float), np.asarray(omega, float), np.asarray(c, float))
         return np.abs(np.linalg.eigvals(verlet_matrix(h, omega, c))).max(axis=-1) - 1.0
+
+
+@dataclass(frozen=True)
+class Static:
+    """Static analysis (fydik_cli/static.py): each step is an equilibrium under the loads
+    and prescriptions of its time, by Newton–Raphson on the tangent stiffness from the
+    previous step's equilibrium. Nothing oscillates, so no step is unstable: its
+    amplification excess is 0 at every step (the stable-step estimate is then unbounded and
+    warns of nothing), and it is no time integration (`dynamic`: the accuracy study leaves
+    it out)."""
+
+    name: str = "static"
+    order: int = 0
+    description: str = "static equilibria along the load path (Newton–Raphson with a line search)"
+    kind: str = "static"
+    adaptive: bool = False
+    stages: int = 1
+    evaluations_per_step: int = 1
+    imaginary_limit: float = math.inf
+    loop: str = "StaticLoop"
+    dynamic: bool = False
+
+    def amplification_excess(self, h: np.ndarray, omega: np.ndarray, c: np.ndarray) -> np.ndarray:
+        """0 everywhere: an equilibrium has no motion to amplify."""
+        return np.zeros(np.broadcast(np.asarray(h), np.asarray(omega), np.asarray(c)).shape)
 
 
 def verlet_matrix(h, omega, c) -> np.ndarray:
@@ -283,6 +316,7 @@ METHODS: dict[str, object] = {
         ),
         Verlet(),
         _dormand_prince(),
+        Static(),
     )
 }
-"""Every method by name: a Tableau (explicit or adaptive) or the Verlet stepper."""
+"""Every method by name: a Tableau (explicit or adaptive), the Verlet stepper, or the static analysis."""

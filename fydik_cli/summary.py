@@ -31,7 +31,13 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
         evaluations = compiled.total_steps * method.evaluations_per_step
         cost = f"{compiled.total_steps:,} steps, {evaluations:,} force evaluations"
     stable = f"stability: {predicted.describe()}"
-    if not predicted.adaptive and compiled.step > predicted.step:
+    if not method.dynamic:
+        cost = (
+            f"{compiled.total_steps:,} load steps, each an equilibrium by Newton–Raphson (unbalance <= "
+            f"{compiled.tolerance:g} of the largest force, at most {compiled.max_iterations} iterations)"
+        )
+        stable = "stability: no time step limit (static equilibria, no dynamics)"
+    elif not predicted.adaptive and compiled.step > predicted.step:
         stable += f" -- the step {compiled.step:g} s EXCEEDS it"
     elif not predicted.adaptive and math.isfinite(predicted.step):
         stable += f"; the step is {compiled.step / predicted.step:.2g} of it"

@@ -345,7 +345,7 @@ def test_choices_reach_the_command_as_plain_values():
 
 
 def test_accuracy_methods_are_listed_and_completed_one_after_another():
-    from fydik_cli.solvers import METHODS
+    from fydik_cli.accuracy import INTEGRATORS as METHODS  # every method but static
 
     fydik = [sys.executable, "-m", "fydik_cli"]
     help_text = _squeezed(subprocess.run(fydik + ["accuracy", "--help"], capture_output=True, text=True).stdout)

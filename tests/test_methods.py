@@ -322,8 +322,10 @@ def test_every_list_of_methods_is_solvers_methods_and_each_spec_says_how_it_runs
     from fydik_cli.scenario import models
 
     assert models.METHODS == tuple(solvers.METHODS)
-    assert accuracy.DEFAULT_METHODS == tuple(sorted(solvers.METHODS, key=lambda m: solvers.METHODS[m].adaptive))
-    assert accuracy.FIXED_METHODS == tuple(m for m, spec in solvers.METHODS.items() if not spec.adaptive)
+    integrators = [m for m, spec in solvers.METHODS.items() if spec.dynamic]
+    assert accuracy.INTEGRATORS == tuple(integrators) and "static" not in integrators
+    assert accuracy.DEFAULT_METHODS == tuple(sorted(integrators, key=lambda m: solvers.METHODS[m].adaptive))
+    assert accuracy.FIXED_METHODS == tuple(m for m in integrators if not solvers.METHODS[m].adaptive)
     for name, spec in solvers.METHODS.items():
         assert issubclass(loops.of(spec), loops.Loop) and loops.of(spec) is not loops.Loop, name
         assert spec.amplification_excess(0.0, 1.0, 0.0) == pytest.approx(0.0, abs=1e-12), name  # h = 0: |R| = 1
@@ -331,4 +333,5 @@ def test_every_list_of_methods_is_solvers_methods_and_each_spec_says_how_it_runs
         loops.ExplicitLoop,
         loops.AdaptiveLoop,
         loops.VerletLoop,
+        loops.StaticLoop,
     }

@@ -264,7 +264,10 @@ class Solver(StrictModel):
     method: Literal[METHODS] = "rk4"
     """euler (order 1), modified_euler (explicit midpoint, 2), heun (explicit trapezoid, 2),
     rk4 (4), verlet (velocity Verlet, 2, one force evaluation per step, symplectic when
-    undamped), dopri5 (Dormand–Prince 5(4), adaptive step controlled by rtol and atol)."""
+    undamped), dopri5 (Dormand–Prince 5(4), adaptive step controlled by rtol and atol),
+    static (no dynamics: at every step the equilibrium under that time's loads and
+    prescribed motions, reached from the previous step's by Newton–Raphson;
+    docs/analyses.md)."""
     step: Positive
     """Time step h (s). For dopri5 the initial and the largest step; the frames are still at
     multiples of it (output.every steps of h), which dopri5 steps onto exactly."""
@@ -274,6 +277,12 @@ class Solver(StrictModel):
     """dopri5 only: relative tolerance of the local error of positions and velocities."""
     atol: Positive = 1.0e-9
     """dopri5 only: absolute tolerance of the local error (m for positions, m/s for velocities)."""
+    tolerance: Positive = 1.0e-9
+    """static only: an equilibrium is reached when the largest unbalanced force on a free
+    degree of freedom is at most tolerance times the largest applied or internal force."""
+    max_iterations: StrictInt = Field(default=50, ge=1)
+    """static only: Newton iterations allowed per step; a step that has not converged by
+    then stops the run (the frames so far are kept)."""
     threads: StrictInt = Field(default=1, ge=1, le=1024)
     """Threads for the force evaluation (the opt-in parallel engine) of the explicit
     Runge–Kutta methods; verlet and dopri5 run on one thread. Worth it from about 10^5
