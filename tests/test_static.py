@@ -1,0 +1,190 @@
+"""The static analysis (`solver: {method: static}`, fydik_cli/static.py) against references
+independent of the engine: the discrete hanging chain solved by shooting on its two
+support forces, the discrete cantilever chain's own equilibrium (test_verification's
+Newton solution of the joint moment balance) and the elastica it converges to, and the
+statics of the whole structure (the supports carry the loads and weights). Tolerances are
+argued from the convergence criterion where they are set.
+
+Every equilibrium is converged to `solver.tolerance` = 1e-9 of the largest force F (the
+default): an unbalance r <= 1e-9 F moves a point by at most r / k_min, k_min the least
+stiffness of the structure about the equilibrium.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from scipy.optimize import fsolve
+
+sys.path.insert(0, str(Path(__file__).parent))
+from test_verification import (  # noqa: E402
+    chain_tip_equilibrium,
+    elastica_text,
+    elastica_tip,
+    observed_order,
+    point_index,
+    simulate,
+)
+
+TOLERANCE = 1e-9
+
+
+# --- the hanging chain ---------------------------------------------------------------
+
+N_LINKS, SPAN, SAG0, K, MASS, G = 8, 1.0, 0.3, 200.0, 0.05, 9.81
+
+
+def hanging_chain_text(method: str = "static") -> str:
+    """N links of linear springs between two held points, starting on a sine arc (the rest
+    lengths are the arc's link lengths), under gravity."""
+    lines = ["name: hanging_chain", "points:"]
+    for i in range(N_LINKS + 1):
+        x, y = SPAN * i / N_LINKS, -SAG0 * math.sin(math.pi * i / N_LINKS)
+        fixed = ", fixed: [x, y]" if i in (0, N_LINKS) else ""
+        lines.append(f"  - {{id: p{i}, x: {x!r}, y: {y!r}, mass: {MASS}{fixed}}}")
+    lines.append("springs:")
+    for i in range(N_LINKS):
+        lines.append(f"  - {{id: s{i}, points: [p{i}, p{i + 1}], function: {{type: linear, k: {K}}}}}")
+    lines.append(f"gravity: [0, {-G}]")
+    lines.append(f"solver: {{method: {method}, step: 0.5, end_time: 1}}")
+    lines.append("output: {every: 1}")
+    return "\n".join(lines) + "\n"
+
+
+def hanging_chain_reference():
+    """The discrete chain's equilibrium, independent of the engine: link i carries the
+    tension vector (H, v_i), v_(i+1) = v_i + m g (each interior point's weight), and so
+    the length l0_i + |T_i| / k; shooting on the left support's force (H, v_0) until the
+    last point lands on the right support. Returns (x, y, tensions)."""
+    i = np.arange(N_LINKS + 1)
+    x0, y0 = SPAN * i / N_LINKS, -SAG0 * np.sin(np.pi * i / N_LINKS)
+    rest = np.hypot(np.diff(x0), np.diff(y0))
+
+    def shape(unknowns):
+        h, v0 = unknowns
+        v = v0 + MASS * G * np.arange(N_LINKS)
+        tension = np.hypot(h, v)
+        length = rest + tension / K
+        x = np.concatenate([[0.0], np.cumsum(length * h / tension)])
+        y = np.concatenate([[0.0], np.cumsum(length * v / tension)])
+        return x, y, tension
+
+    def miss(unknowns):
+        x, y, _ = shape(unknowns)
+        return [x[-1] - SPAN, y[-1]]
+
+    weight = MASS * G * (N_LINKS - 1)
+    solution, info, ok, message = fsolve(miss, [weight, -weight / 2], xtol=1e-14, full_output=True)
+    assert ok == 1, message
+    return shape(solution)
+
+
+def test_hanging_chain_is_the_discrete_catenary():
+    ds = simulate(hanging_chain_text())
+    x, y, tension = hanging_chain_reference()
+    # every link's tension from statics; k_min about the equilibrium is at least the
+    # chain's transverse stiffness ~ H / l ~ 1 N/m here, and F ~ 1 N: 1e-9 m, with margin 10
+    assert ds.x.values[-1] == pytest.approx(x, abs=1e-8)
+    assert ds.y.values[-1] == pytest.approx(y, abs=1e-8)
+    assert ds.spring_force.values[-1] == pytest.approx(tension, abs=1e-8 * K)
+    assert np.all(ds.vx.values == 0) and np.all(ds.vy.values == 0)
+    assert np.all(ds.kinetic_energy.values == 0) and np.all(ds.damping_dissipation.values == 0)
+
+
+def test_supports_carry_the_weights_at_every_frame():
+    """Σ reactions + Σ weights = 0 at every frame after the first (the initial state is not
+    an equilibrium), to the convergence criterion: the unbalance on each free dof is at
+    most 1e-9 F, and the sum over the 2 (N - 1) free dofs at most that many times it."""
+    ds = simulate(hanging_chain_text())
+    scale = float(np.abs(ds.spring_force.values[1:]).max())
+    bound = 2 * (N_LINKS - 1) * TOLERANCE * scale
+    weights = MASS * G * (N_LINKS + 1)
+    assert np.abs(ds.reaction_x.values[1:].sum(axis=1)).max() <= bound
+    assert np.abs(ds.reaction_y.values[1:].sum(axis=1) - weights).max() <= bound
+
+
+# --- the large-deflection cantilever --------------------------------------------------
+
+STATIC = ["solver.method=static", "solver.step=0.1", "solver.end_time=1", "output.every=1"]
+"""The elastica scene's load ramps over 1 s: ten load steps to the full load."""
+
+
+def static_cantilever(N: int, alpha: float):
+    return simulate(elastica_text(N), [f"parameters.load_parameter={alpha}", *STATIC])
+
+
+@pytest.mark.parametrize("alpha", [1.0, 2.0, 5.0])
+def test_cantilever_is_the_discrete_chains_equilibrium(alpha):
+    """Against the chain's joint moment balance solved by Newton in test_verification: the
+    unbalance is <= 1e-9 of the largest force (the couples M / l ~ alpha N) and k_min ~
+    EI / L^3 = 1 (N/m), so the tip is within ~1e-9 alpha N; 1e-7 leaves margin."""
+    N = 8
+    ds = static_cantilever(N, alpha)
+    tip = point_index(ds, f"p{N}")
+    chain_x, chain_y = chain_tip_equilibrium(N, alpha, "half_segment_joint", 1000.0)
+    assert (ds.x.values[-1, tip], ds.y.values[-1, tip]) == pytest.approx((chain_x, chain_y), abs=1e-7)
+    # and the load is carried: Σ reaction_y = P at the full load
+    assert float(ds.reaction_y.values[-1].sum()) == pytest.approx(alpha, rel=1e-7)
+
+
+@pytest.mark.parametrize("alpha", [1.0, 2.0, 5.0])
+def test_cantilever_converges_to_the_elastica_at_second_order(alpha):
+    """Bisshopp & Drucker's elastica (Quart. Appl. Math. 3 (1945) 272; tabulated by
+    Mattiasson 1981: for P L^2 / EI = 1, 0.30172 L down and 0.05643 L in), recomputed
+    by test_verification's shooting for the extensible links (EA = 1000) that the chain
+    converges to: the tip's relative errors at N = 4, 8, 16 fall at second order (the
+    clamp's half-segment joint; within 0.15 of 2, as test_verification's dynamic version)."""
+    vertical, horizontal, _ = elastica_tip(alpha, 1000.0)
+    sizes = [4, 8, 16]
+    errors = []
+    for N in sizes:
+        ds = static_cantilever(N, alpha)
+        tip = point_index(ds, f"p{N}")
+        errors.append((-ds.y.values[-1, tip] / vertical - 1, (1 - ds.x.values[-1, tip]) / horizontal - 1))
+    errors = np.array(errors)
+    for column in range(2):
+        assert observed_order(1 / np.array(sizes), errors[:, column]) == pytest.approx(2.0, abs=0.15), errors
+
+
+# --- a step without an equilibrium ------------------------------------------------------
+
+PLASTIC_BAR = """
+name: plastic_bar
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: end, x: 1, y: 0, mass: 1, fixed: [y]}
+springs:
+  - {id: bar, points: [wall, end], function: {type: plastic, k: 100, yield_force: 1}}
+loads:
+  - {point: end, force: [2, 0], time: {type: ramp, duration: 1}}
+solver: {method: static, step: 0.1, end_time: 1}
+output: {every: 1}
+"""
+
+
+def test_a_load_beyond_the_limit_stops_the_run_with_the_step_and_the_unbalance(tmp_path):
+    """A perfectly plastic bar carries at most its yield force 1 N: under load control the
+    sixth step (t = 0.6 s, 1.2 N) has no equilibrium. Exit 1,
+    the message names the time, the unbalance and the point, and the five frames before it
+    (and the initial state) are in the partial file."""
+    scenario = tmp_path / "bar.yaml"
+    scenario.write_text(PLASTIC_BAR)
+    out = tmp_path / "bar.nc"
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "run", str(scenario), "-o", str(out)], capture_output=True, text=True
+    )
+    assert done.returncode == 1, done.stderr
+    assert "no equilibrium at t = 0.6 s (step 6 of 10)" in done.stderr
+    assert "on x of point 'end'" in done.stderr
+    assert "largest unbalanced force is 0.2 N" in done.stderr
+    assert "Traceback" not in done.stderr and not out.exists()
+    partial = xr.load_dataset(tmp_path / "bar.partial.nc", decode_times=False)
+    assert partial.time.values == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
+    # below the yield force the bar is elastic: x = 1 + P / k
+    assert partial.x.values[:, 1] == pytest.approx(1 + 2 * partial.time.values / 100, abs=1e-12)
