@@ -8,6 +8,7 @@ a variant through the same override mechanism as `fydik run --set`.
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +31,7 @@ EXPECTED = {
     "double_pendulum",
     "simply_supported",
     "base_excitation",
+    "static_cantilever",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
@@ -214,6 +216,22 @@ def test_cantilever_large_load_deflects_less_than_linear():
     tip_y, tip_x = ds.y.values[-1, -1], ds.x.values[-1, -1]
     assert 0.5 * linear < -tip_y < 0.95 * linear
     assert tip_x < 1.0 - 0.01
+
+
+def test_static_cantilever_is_the_chains_large_deflection_equilibrium(results):
+    """The numbers its comments quote: the tip at the full load P L^2 / EI = 1 is the
+    discrete chain's equilibrium (its joint moment balance solved by Newton in
+    tests/test_verification.py), to the convergence criterion (unbalance <= 1e-9 of the
+    largest force ~ P N = 1e3 N, least stiffness ~ EI / L^3 = 100 N/m: 1e-8 m)."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_verification import chain_tip_equilibrium
+
+    _, ds = results["static_cantilever"]
+    chain_x, chain_y = chain_tip_equilibrium(10, 1.0, "half_segment_joint", 1.0e5, EI=100.0)
+    assert (ds.x.values[-1, -1], ds.y.values[-1, -1]) == pytest.approx((chain_x, chain_y), abs=1e-8)
+    assert (round(ds.y.values[-1, -1], 5), round(ds.x.values[-1, -1], 5)) == (-0.30333, 0.94350)
+    assert np.all(ds.kinetic_energy.values == 0)
+    assert np.all(np.diff(ds.y.values[:, -1]) < 0)  # the tip goes down at every load step
 
 
 def chain_euler_load(EI, L, N):
