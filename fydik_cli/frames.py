@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from . import variables
 from .compile import CompiledScene
+from .solvers import METHODS
 from .engine.scene import FrameRecord, new_frames
 
 
@@ -18,6 +19,7 @@ def scene_sizes(compiled: CompiledScene) -> dict[str, int]:
         len(compiled.rotational_ids),
         sc.spring_history.shape[0],
         sc.rot_history.shape[0],
+        static=not METHODS[compiled.method].dynamic,
     )
 
 

@@ -174,7 +174,9 @@ class StaticLoop(Loop):
     """The static analysis (static.py): each step the equilibrium at its time, from the
     previous one, by Newton–Raphson; the history committed once per converged step
     (engine/stepper.settle), frames recorded through engine/rhs.measure as the compiled
-    loops record them, velocities zero. The work of the loads and the supports is
+    loops record them, velocities zero, with the step's Newton iterations and the tangent's
+    negative eigenvalues (the `static` group: frame 0's are filled by the zero-step call the
+    runner makes before the run, which the runner's measurement of frame 0 leaves alone). The work of the loads and the supports is
     integrated along the path of equilibria by the trapezoidal rule (exact for forces
     linear in the step; otherwise an O(h²) approximation: docs/analyses.md).
 
@@ -189,8 +191,6 @@ class StaticLoop(Loop):
         c = run.compiled
         self.solver = Equilibrium(c, c.tolerance, c.max_iterations)
         self.failure = None
-        self.iterations: list[int] = []
-        """Newton iterations of each recorded frame of the last call (0 for frame 0)."""
 
     def _work_forces(self, t):
         """(applied forces, every force) at the current state and time t: what the trapezoidal
@@ -211,9 +211,10 @@ class StaticLoop(Loop):
         sc, n, state = c.scene, c.n_points, run.state
         held = np.setdiff1d(np.arange(2 * n), self.solver.free)
         angles, fx, fy, _ = run.work
-        self.iterations = []
         recorded = 0
         if n_steps == 0:
+            if first_step == 0 and frames.static.shape[1]:  # the call before the run: frame 0's counts
+                frames.static[0, 0], frames.static[0, 1] = 0, self.solver.unstable_modes(state, run.committed)
             return OK, 0, 0, -1
         applied, total = self._work_forces(self.time(first_step))
         for m in range(n_steps):
@@ -234,7 +235,9 @@ class StaticLoop(Loop):
             if done % c.every == 0 or done == c.total_steps:
                 measure(sc, t, state, run.committed, angles, fx, fy, frames, recorded)
                 state[2 * n : 4 * n] = 0.0  # measure imposed the prescriptions' rates
-                self.iterations.append(outcome.iterations)
+                if frames.static.shape[1]:
+                    frames.static[recorded, 0] = outcome.iterations
+                    frames.static[recorded, 1] = self.solver.unstable_modes(state, run.committed)
                 recorded += 1
             if events_full(sc):
                 return EVENTS_FULL, m + 1, recorded, -1

@@ -7,8 +7,9 @@ The unbalanced force R(x) = F(x) on the free dofs is the engine's own force eval
 enters), so an equilibrium here is one of the forces a dynamic run integrates. K = −dF/dx
 on the free dofs; a Newton step solves K Δx = R (scipy's sparse direct solver) and is
 shortened by halving until the Euclidean norm of R decreases (Armijo's sufficient
-decrease): far from an equilibrium, where the full step overshoots, the line search keeps
-the iteration descending. Where K is singular or its step finds no decrease, the tangent
+decrease) or the energy along it is near its least (`_line_search`): far from an
+equilibrium, where the full step overshoots, the line search keeps the iteration
+descending. Where K is singular or its step finds no decrease, the tangent
 is shifted (`SHIFTS`, Levenberg–Marquardt) until a step does.
 
 Converged when max |R| over the free dofs <= tolerance × the force scale: the largest
@@ -36,6 +37,7 @@ straight has no transverse stiffness): a Levenberg–Marquardt shift, which turn
 towards the forces' direction and shortens it until one lowers the unbalance."""
 LINE_SEARCH_HALVINGS = 30
 SUFFICIENT_DECREASE = 1e-4
+SLOPE_DECREASE = 0.5
 
 
 @dataclass
@@ -133,25 +135,53 @@ class Equilibrium:
             total, status = self.forces(t, state, committed, work)
 
     def _line_search(self, t, state, committed, work, step, norm) -> bool:
-        """Move the state along `step`, halving it until the unbalance's norm falls below
-        (1 − 1e-4 α) `norm`; True when it did (the state moved), False (the state as it was)."""
+        """Move the state along `step`, halving it until the step is acceptable: the
+        unbalance's norm falls below (1 − 1e-4 α) `norm` (Armijo), or the work of the
+        unbalance along the step, s(α) = Δx · R(x + α Δx), is at most half its value at
+        α = 0 in magnitude (the energy along the step is near its least: Crisfield's line
+        search). The second lets a full Newton step through that leaves a large force in a
+        stiff direction it barely moves (an axial spring ~1e4 times stiffer than the
+        bending: the norm alone halved those steps, 11 iterations a step instead of 4).
+        True when it moved the state, False (the state as it was) when no halving is."""
         n, free = self.n, self.free
         start = state[: 2 * n].copy()
+        total, _ = self.forces(t, state, committed, work)
+        slope = abs(float(step @ total[free]))
         alpha = 1.0
         for _ in range(LINE_SEARCH_HALVINGS):
             state[: 2 * n] = start
             state[free] += alpha * step
             total, status = self.forces(t, state, committed, work)
             trial = total[free]
-            if (
-                status == 0
-                and np.all(np.isfinite(trial))
-                and np.linalg.norm(trial) <= (1.0 - SUFFICIENT_DECREASE * alpha) * norm
-            ):
-                return True
+            if status == 0 and np.all(np.isfinite(trial)):
+                if np.linalg.norm(trial) <= (1.0 - SUFFICIENT_DECREASE * alpha) * norm:
+                    return True
+                if abs(float(step @ trial)) <= SLOPE_DECREASE * slope:
+                    return True
             alpha *= 0.5
         state[: 2 * n] = start
         return False
+
+    def unstable_modes(self, state: np.ndarray, committed: np.ndarray) -> int:
+        """The number of negative eigenvalues of the tangent on the free dofs at `state`
+        (Sylvester's inertia of K = L D Lᵀ: the signs of D, from SuperLU's symmetric mode,
+        as `fydik modes --buckling` counts them); -1 where it is not known (K singular, or
+        SuperLU pivoted off the diagonal after all)."""
+        n = self.n
+        k = stiffness(self.compiled.scene, state[: 2 * n], committed)[self.free][:, self.free].tocsc()
+        if k.shape[0] == 0:
+            return 0
+        try:
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                factor = spla.splu(
+                    k, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
+                )
+        except RuntimeError:  # exactly singular
+            return -1
+        if not np.array_equal(factor.perm_r, factor.perm_c):
+            return -1
+        return int(np.sum(factor.U.diagonal() < 0))
 
     def _failed(self, iterations, residual, total, t, state, reason) -> Outcome:
         finite = np.where(np.isfinite(residual), np.abs(residual), np.inf)

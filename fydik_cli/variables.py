@@ -136,6 +136,27 @@ TABLE: tuple[Variable, ...] = (
         "y force of the supports and prescribed motions on mass point",
         "reaction",
     ),
+    # the static analysis (loops.StaticLoop): one of each per frame, in static runs only
+    Variable(
+        "static_iterations",
+        "static",
+        None,
+        "1",
+        "Newton iterations of the static step (0: the initial state)",
+        "static",
+        "static",
+        stored_at_precision=False,
+    ),
+    Variable(
+        "unstable_modes",
+        "static",
+        None,
+        "1",
+        "negative eigenvalues of the tangent stiffness on the free dofs at the equilibrium (-1: not known)",
+        "static",
+        "static",
+        stored_at_precision=False,
+    ),
 )
 """Every output variable. The order is the files' order within a group, and each field's layout."""
 
@@ -160,10 +181,13 @@ def sizes(
     rotational_springs: int,
     spring_history: int | None = None,
     rotational_history: int | None = None,
+    static: bool = False,
 ) -> dict[str, int]:
     """The sizes the table refers to. The elements with history-dependent laws default to
-    all of them (as a plan that knows no laws counts them: an upper bound)."""
+    all of them (as a plan that knows no laws counts them: an upper bound); `static`: a
+    static analysis (its per-frame counts)."""
     return {
+        "static": int(static),
         "point": points,
         "spring": springs,
         "rotational_spring": rotational_springs,

@@ -188,3 +188,49 @@ def test_a_load_beyond_the_limit_stops_the_run_with_the_step_and_the_unbalance(t
     assert partial.time.values == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
     # below the yield force the bar is elastic: x = 1 + P / k
     assert partial.x.values[:, 1] == pytest.approx(1 + 2 * partial.time.values / 100, abs=1e-12)
+
+
+# --- the per-frame counts: iterations and unstable modes ------------------------------
+
+
+def column_text(N: int = 10, EI: float = 1.0, EA: float = 1.0e4, L: float = 1.0) -> str:
+    """A perfect pinned column: N links (EA / l), joints EI / l, pinned at p0, on a roller at
+    pN, under an axial end load ramped to 1.3 times the chain's critical load (the
+    rigid-link chain's 4 EI / l^2 sin^2(pi / 2N); the links' shortening changes it by
+    ~P / EA ~ 1e-3), sampled at 0.5, 0.9, 1.1 and 1.3 of it."""
+    l = L / N
+    critical = 4 * EI / l**2 * math.sin(math.pi / (2 * N)) ** 2
+    lines = ["name: column", "points:"]
+    for i in range(N + 1):
+        fixed = ", fixed: [x, y]" if i == 0 else (", fixed: [y]" if i == N else "")
+        lines.append(f"  - {{id: p{i}, x: {i * l!r}, y: 0.0, mass: 1.0{fixed}}}")
+    lines.append("springs:")
+    lines += [
+        f"  - {{id: s{i}, points: [p{i}, p{i + 1}], function: {{type: linear, k: {EA / l!r}}}}}" for i in range(N)
+    ]
+    lines.append("rotational_springs:")
+    lines += [f"  - {{springs: [s{i}, s{i + 1}], function: {{type: linear, k: {EI / l!r}}}}}" for i in range(N - 1)]
+    lines.append("loads:")
+    fractions = [0.0, 0.5, 0.9, 1.1, 1.3]
+    table = f"{{type: table, times: [0, 1, 2, 3, 4], values: {[f / 1.3 for f in fractions]}}}"
+    lines.append(f"  - {{point: p{N}, force: [{-1.3 * critical!r}, 0.0], time: {table}}}")
+    lines.append("solver: {method: static, step: 1.0, end_time: 4.0}")
+    lines.append("output: {every: 1}")
+    return "\n".join(lines) + "\n"
+
+
+def test_unstable_modes_count_the_tangents_negative_eigenvalues_along_the_path():
+    """The perfect column stays straight (nothing breaks its symmetry), a stable
+    equilibrium below the critical load and an unstable one, with one negative eigenvalue
+    (the first buckling mode), above it; the second mode's load is ~4 times the first."""
+    ds = simulate(column_text())
+    assert list(ds.unstable_modes.values) == [0, 0, 0, 1, 1]
+    assert np.abs(ds.y.values).max() < 1e-12  # straight
+    iterations = ds.static_iterations.values
+    assert iterations[0] == 0 and np.all((iterations[1:] >= 1) & (iterations[1:] <= 50))
+
+
+def test_the_static_group_is_written_by_static_runs_only():
+    dynamic = simulate(hanging_chain_text("rk4").replace("step: 0.5", "step: 0.01"))
+    assert "static_iterations" not in dynamic and "unstable_modes" not in dynamic
+    assert "static_iterations" in simulate(hanging_chain_text())

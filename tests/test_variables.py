@@ -29,6 +29,7 @@ SCENES = {
         PLASTIC_CHAIN,
         ["output.variables=[moment, position, damage, energy]", "output.precision=float32", "output.compression=4"],
     ),
+    "a static analysis": (CHAIN, ["solver.method=static"]),
     "no elements": (POINTS_ONLY, ["solver.method=verlet"]),
     "no elements, element groups asked": (POINTS_ONLY, ["output.variables=[spring_force, rotation, velocity]"]),
 }

@@ -123,6 +123,9 @@ FRAME_FIELDS = (
     "energy",
     # reaction = the supports' forces: x of every point, then y (2n)
     "reaction",
+    # static = Newton iterations and negative tangent eigenvalues of a static step (2), written
+    # by fydik_cli/loops.StaticLoop (the compiled loops never touch it)
+    "static",
 )
 
 FrameRecord = namedtuple("FrameRecord", FRAME_FIELDS)

@@ -229,8 +229,9 @@ def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...],
     counts = len(topology.point_ids), len(topology.spring_ids), len(topology.rotational_ids)
     total_steps, every = schedule(sc.solver, sc.output)
     frames = frame_count(total_steps, every)
-    per_frame = frame_bytes(sizes(*counts), sc.output.variables, sc.output.precision)
-    stages = getattr(METHODS.get(sc.solver.method), "stages", 4)
+    spec = METHODS.get(sc.solver.method)
+    per_frame = frame_bytes(sizes(*counts, static=not spec.dynamic), sc.output.variables, sc.output.precision)
+    stages = getattr(spec, "stages", 4)
     return PlannedCase(
         index, values, cid, overrides, frames, int(frames * per_frame), total_steps * stages * sum(counts)
     )
