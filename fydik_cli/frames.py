@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from . import variables
 from .compile import CompiledScene
-from .solvers import METHODS
 from .engine.scene import FrameRecord, new_frames
+from .solvers import METHODS
 
 
 def scene_sizes(compiled: CompiledScene) -> dict[str, int]:

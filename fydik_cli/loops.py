@@ -176,9 +176,10 @@ class StaticLoop(Loop):
     (engine/stepper.settle), frames recorded through engine/rhs.measure as the compiled
     loops record them, velocities zero, with the step's Newton iterations and the tangent's
     negative eigenvalues (the `static` group: frame 0's are filled by the zero-step call the
-    runner makes before the run, which the runner's measurement of frame 0 leaves alone). The work of the loads and the supports is
-    integrated along the path of equilibria by the trapezoidal rule (exact for forces
-    linear in the step; otherwise an O(h²) approximation: docs/analyses.md).
+    runner makes before the run, which the runner's measurement of frame 0 leaves alone).
+    The work of the loads and the supports is integrated along the path of equilibria by
+    the trapezoidal rule (exact for forces linear in the step; otherwise an O(h²)
+    approximation: docs/analyses.md).
 
     A step that does not converge leaves the state at the last equilibrium and ends the
     call there with what it recorded (the runner writes those frames); the next call

@@ -14,7 +14,8 @@ is shifted (`SHIFTS`, Levenberg–Marquardt) until a step does.
 
 Converged when max |R| over the free dofs <= tolerance × the force scale: the largest
 applied force (loads and gravity) or internal force (every other force on any dof,
-supports' included), whichever is larger (a floor of 1e-300 for a scene with no force).
+supports' included), whichever is larger, now or at an earlier converged step (a floor of
+1e-300 for a scene with no force).
 Laws with history are evaluated from their committed history throughout (as the engine
 does between commits); the caller commits once the step has converged.
 """
@@ -27,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from .tangent import free_dofs, stiffness
+from .tangent import assemble, element_response, free_dofs, rotations
 
 TINY = 1e-300
 SHIFTS = (0.0, 1e-8, 1e-6, 1e-4, 1e-2, 1.0)
@@ -64,6 +65,8 @@ class Equilibrium:
         self.free = free_dofs(sc)
         self.deriv = np.zeros(compiled.initial_state.size)
         self.applied_x, self.applied_y = np.zeros(self.n), np.zeros(self.n)
+        self.peak = 0.0
+        """The largest force scale of a converged step so far (`scale`)."""
 
     def forces(self, t: float, state: np.ndarray, committed: np.ndarray, work) -> tuple[np.ndarray, int]:
         """(every force on the 2n dofs at the state, the engine's status). Prescriptions imposed
@@ -86,8 +89,12 @@ class Equilibrium:
         return np.concatenate([self.applied_x, self.applied_y])
 
     def scale(self, t: float, state: np.ndarray, total: np.ndarray) -> float:
+        """The force the unbalance is measured against: the largest applied or internal
+        force now or at any converged step before (`peak`: a structure unloaded to zero
+        carries nothing, and its unbalance is then the round-off of the forces it had)."""
         applied = self.applied(t, state.copy())
-        return max(float(np.abs(applied).max(initial=0.0)), float(np.abs(total - applied).max(initial=0.0)), TINY)
+        now = max(float(np.abs(applied).max(initial=0.0)), float(np.abs(total - applied).max(initial=0.0)))
+        return max(now, self.peak, TINY)
 
     def solve(self, t: float, state: np.ndarray, committed: np.ndarray, work) -> Outcome:
         """Iterate from `state` to the equilibrium at time t (in place); the Outcome says how it ended."""
@@ -104,6 +111,7 @@ class Equilibrium:
             worst = int(np.argmax(np.abs(residual))) if residual.size else 0
             largest = float(np.abs(residual[worst])) if residual.size else 0.0
             if largest <= self.tolerance * scale:
+                self.peak = scale
                 return Outcome(True, iterations, largest, scale, int(free[worst]) if free.size else -1)
             if iterations >= self.max_iterations:
                 return Outcome(
@@ -114,7 +122,7 @@ class Equilibrium:
                     int(free[worst]),
                     f"not converged in {self.max_iterations} iterations (solver.max_iterations)",
                 )
-            k = stiffness(self.compiled.scene, state[: 2 * n], committed)[free][:, free].tocsc()
+            k = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[free][:, free].tocsc()
             iterations += 1
             norm = float(np.linalg.norm(residual))
             for shift in SHIFTS:
@@ -168,7 +176,7 @@ class Equilibrium:
         as `fydik modes --buckling` counts them); -1 where it is not known (K singular, or
         SuperLU pivoted off the diagonal after all)."""
         n = self.n
-        k = stiffness(self.compiled.scene, state[: 2 * n], committed)[self.free][:, self.free].tocsc()
+        k = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[self.free][:, self.free].tocsc()
         if k.shape[0] == 0:
             return 0
         try:
@@ -210,3 +218,51 @@ def _solve(k, residual: np.ndarray, shift: float) -> np.ndarray | None:
         except RuntimeError:  # an exactly singular factor
             return None
     return step if np.all(np.isfinite(step)) else None
+
+
+def consistent_stiffness(sc, positions: np.ndarray, committed: np.ndarray):
+    """tangent.stiffness with the elements of history-dependent laws linearised as the
+    engine evaluates them between commits (the return mapping from the committed history,
+    engine/history.response): their force is that response and their slope its central
+    difference, so a yielding element contributes k H / (k + H) and a softening one its
+    falling envelope — the consistent tangent that keeps Newton quadratic on those branches
+    (tangent.py's unloading stiffness, right for a vibration, makes it crawl there: a
+    contraction of k / (k + H) an iteration, ~115 iterations to 1e-9 for H = k / 5)."""
+    n = sc.mass.size
+    x, y = positions[:n], positions[n : 2 * n]
+    force, k_t, moment, k_r = element_response(sc, x, y, committed)
+    if sc.hist_spring[0].size:
+        elongation = np.hypot(x[sc.spring_j] - x[sc.spring_i], y[sc.spring_j] - y[sc.spring_i]) - sc.spring_rest
+        _history_responses(
+            sc,
+            sc.spring_law,
+            sc.spring_start,
+            elongation,
+            sc.hist_spring[0],
+            sc.spring_history,
+            force,
+            k_t,
+            sc.spring_rest,
+        )
+    if sc.hist_rot[0].size:
+        rotation = rotations(sc, x, y, committed) - sc.rot_rest
+        _history_responses(sc, sc.rot_law, sc.rot_start, rotation, sc.hist_rot[0], sc.rot_history, moment, k_r, None)
+    return assemble(sc, x, y, force, k_t, moment, k_r)
+
+
+def _history_responses(sc, kinds, starts, u, elements, history, values, slopes, lengths) -> None:
+    """The engine's response and its central-difference slope for each live history element
+    (in place in `values`, `slopes`); a broken one keeps tangent.py's zeros."""
+    from .engine.history import BROKEN, S0, S1, response
+
+    pool = sc.law_pool
+    for q, e in enumerate(elements):
+        if history[q, 0, BROKEN] != 0.0:
+            continue
+        kind, start, s0, s1 = int(kinds[e]), int(starts[e]), history[q, 0, S0], history[q, 0, S1]
+        reference = 1e-3 * (lengths[e] if lengths is not None else 1.0)
+        delta = 1e-7 * max(abs(u[e]), reference)
+        values[e] = response(kind, pool, start, u[e], s0, s1)[0]
+        above = response(kind, pool, start, u[e] + delta, s0, s1)[0]
+        below = response(kind, pool, start, u[e] - delta, s0, s1)[0]
+        slopes[e] = (above - below) / (2.0 * delta)

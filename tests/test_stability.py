@@ -185,7 +185,8 @@ def oscillator_run(method: str, ratio: float, damping: float = 0.0, steps: int =
 
 
 @pytest.mark.parametrize(
-    "method, damping", [("rk4", 0.0), ("verlet", 0.0), ("dopri5", 0.0)] + [(m, 2.0) for m in METHODS if METHODS[m].dynamic]
+    "method, damping",
+    [("rk4", 0.0), ("verlet", 0.0), ("dopri5", 0.0)] + [(m, 2.0) for m in METHODS if METHODS[m].dynamic],
 )
 def test_the_oscillator_is_stable_below_the_prediction_and_blows_up_above(method, damping):
     """For the oscillator the bound is exact (omega = 2 pi), so the prediction is the

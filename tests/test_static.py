@@ -186,8 +186,9 @@ def test_a_load_beyond_the_limit_stops_the_run_with_the_step_and_the_unbalance(t
     assert "Traceback" not in done.stderr and not out.exists()
     partial = xr.load_dataset(tmp_path / "bar.partial.nc", decode_times=False)
     assert partial.time.values == pytest.approx([0.0, 0.1, 0.2, 0.3, 0.4, 0.5])
-    # below the yield force the bar is elastic: x = 1 + P / k
-    assert partial.x.values[:, 1] == pytest.approx(1 + 2 * partial.time.values / 100, abs=1e-12)
+    # below the yield force the bar is elastic: x = 1 + P / k, to the criterion's unbalance
+    # 1e-9 x 1 N over k = 100 N/m: 1e-11 m (twice that: the scale is at most 2 N)
+    assert partial.x.values[:, 1] == pytest.approx(1 + 2 * partial.time.values / 100, abs=2e-11)
 
 
 # --- the per-frame counts: iterations and unstable modes ------------------------------
@@ -234,3 +235,40 @@ def test_the_static_group_is_written_by_static_runs_only():
     dynamic = simulate(hanging_chain_text("rk4").replace("step: 0.5", "step: 0.01"))
     assert "static_iterations" not in dynamic and "unstable_modes" not in dynamic
     assert "static_iterations" in simulate(hanging_chain_text())
+
+
+# --- history along the path ---------------------------------------------------------------
+
+HARDENING_BAR = """
+name: hardening_bar
+points:
+  - {id: wall, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: end, x: 1, y: 0, mass: 1, fixed: [y]}
+springs:
+  - {id: bar, points: [wall, end], function: {type: plastic, k: 100, yield_force: 1, hardening: 20}}
+loads:
+  - {point: end, force: [2, 0], time: {type: table, times: [0, 1, 2], values: [0, 1, 0]}}
+solver: {method: static, step: 0.1, end_time: 2}
+output: {every: 1}
+"""
+
+
+def test_plasticity_follows_the_load_path_and_converges_quadratically():
+    """A bar with linear hardening (k = 100, F_y = 1, H = 20) loaded to 2 N and unloaded:
+    loading, u = P / k below F_y and P / k + (P - F_y) / H above it (the plastic
+    elongation alpha = (P - F_y) / H); unloading from 2 N is elastic from the plastic
+    elongation 0.05 m, which remains at zero load; the dissipated work is
+    F_y alpha + H alpha^2 / 2. Committed once per step, the history follows the path;
+    the consistent tangent k H / (k + H) makes each plastic step converge in a few
+    iterations (the unloading tangent k needs ~115 to 1e-9). Unbalance <= 1e-9 x 2 N over
+    a stiffness >= k H / (k + H) = 16.7 N/m: 1.2e-10 m."""
+    ds = simulate(HARDENING_BAR)
+    t = ds.time.values
+    load = 2 * np.where(t <= 1, t, 2 - t)
+    alpha = np.maximum(0.0, (np.maximum.accumulate(load) - 1) / 20)
+    expected = 1 + load / 100 + alpha
+    assert ds.x.values[:, 1] == pytest.approx(expected, abs=1e-9)
+    assert ds.spring_plastic_elongation.values[-1, 0] == pytest.approx(0.05, abs=1e-9)
+    a = 0.05
+    assert ds.material_dissipation.values[-1] == pytest.approx(1 * a + 20 * a**2 / 2, rel=1e-8)
+    assert ds.static_iterations.values.max() <= 4
