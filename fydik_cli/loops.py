@@ -193,6 +193,9 @@ class StaticLoop(Loop):
         self.solver = Equilibrium(c, c.tolerance, c.max_iterations)
         self.failure = None
 
+    def carried(self):
+        return {"static_peak": self.solver.peak}
+
     def _work_forces(self, t):
         """(applied forces, every force) at the current state and time t: what the trapezoidal
         work integrals take at each end of a step."""

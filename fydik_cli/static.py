@@ -65,8 +65,9 @@ class Equilibrium:
         self.free = free_dofs(sc)
         self.deriv = np.zeros(compiled.initial_state.size)
         self.applied_x, self.applied_y = np.zeros(self.n), np.zeros(self.n)
-        self.peak = 0.0
-        """The largest force scale of a converged step so far (`scale`)."""
+        self.peak = np.zeros(1)
+        """[the largest force scale of a converged step so far] (`scale`; an array: a
+        checkpoint carries it)."""
 
     def forces(self, t: float, state: np.ndarray, committed: np.ndarray, work) -> tuple[np.ndarray, int]:
         """(every force on the 2n dofs at the state, the engine's status). Prescriptions imposed
@@ -94,7 +95,7 @@ class Equilibrium:
         carries nothing, and its unbalance is then the round-off of the forces it had)."""
         applied = self.applied(t, state.copy())
         now = max(float(np.abs(applied).max(initial=0.0)), float(np.abs(total - applied).max(initial=0.0)))
-        return max(now, self.peak, TINY)
+        return max(now, float(self.peak[0]), TINY)
 
     def solve(self, t: float, state: np.ndarray, committed: np.ndarray, work) -> Outcome:
         """Iterate from `state` to the equilibrium at time t (in place); the Outcome says how it ended."""
@@ -111,7 +112,7 @@ class Equilibrium:
             worst = int(np.argmax(np.abs(residual))) if residual.size else 0
             largest = float(np.abs(residual[worst])) if residual.size else 0.0
             if largest <= self.tolerance * scale:
-                self.peak = scale
+                self.peak[0] = scale
                 return Outcome(True, iterations, largest, scale, int(free[worst]) if free.size else -1)
             if iterations >= self.max_iterations:
                 return Outcome(

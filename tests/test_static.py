@@ -272,3 +272,38 @@ def test_plasticity_follows_the_load_path_and_converges_quadratically():
     a = 0.05
     assert ds.material_dissipation.values[-1] == pytest.approx(1 * a + 20 * a**2 / 2, rel=1e-8)
     assert ds.static_iterations.values.max() <= 4
+
+
+def test_load_work_is_the_elastic_energy_of_a_linear_bar():
+    """The work of the loads is integrated over each step by the trapezoidal rule, exact
+    when the force is linear in the displacement over the step: for a linear bar
+    (k = 100 N/m) under a ramped end load, load work = elastic energy = k u^2 / 2 at every
+    frame, and the held wall does no work. (For a nonlinear path the balance holds only to
+    O(step^2): docs/analyses.md; not tested here, as it is not exact.) Displacements within
+    1e-9 x 2 N / k = 2e-11 m: energies within P x 2e-11 = 4e-11 J."""
+    ds = simulate(PLASTIC_BAR.replace("yield_force: 1", "yield_force: 100").replace("end_time: 1", "end_time: 0.5"))
+    u = ds.x.values[:, 1] - 1
+    assert ds.elastic_energy.values == pytest.approx(100 * u**2 / 2, abs=1e-10)
+    assert ds.load_work.values == pytest.approx(ds.elastic_energy.values, abs=1e-10)
+    assert np.all(ds.support_work.values == 0)
+
+
+def test_a_static_run_stopped_and_resumed_is_the_uninterrupted_one_bit_for_bit(tmp_path):
+    """The hardening bar stopped after step 7 (plastic by then) and resumed from its
+    checkpoint: the same file as a run without a stop (the state, the committed history
+    and the force scale of the path are what a static run carries)."""
+    from test_checkpoint import _same, _stop_after
+
+    import fydik_cli as fydik
+    from fydik_cli import checkpoint as ck
+    from fydik_cli.errors import Interrupted
+
+    loaded = fydik.load_text(HARDENING_BAR)
+    reference = fydik.run(loaded, tmp_path / "reference.nc").path
+    target = tmp_path / "bar.nc"
+    settings = ck.settings(loaded.scenario.output, target, "1")
+    with pytest.raises(Interrupted):
+        fydik.run(loaded, target, progress=_stop_after(7), checkpoint=settings)
+    assert "static_peak" in ck.read(settings.path).arrays
+    fydik.run(loaded, target, checkpoint=settings, resume=True)
+    _same(target, reference)
