@@ -32,6 +32,7 @@ EXPECTED = {
     "simply_supported",
     "base_excitation",
     "static_cantilever",
+    "static_arch",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
@@ -232,6 +233,28 @@ def test_static_cantilever_is_the_chains_large_deflection_equilibrium(results):
     assert (round(ds.y.values[-1, -1], 5), round(ds.x.values[-1, -1], 5)) == (-0.30333, 0.94350)
     assert np.all(ds.kinetic_energy.values == 0)
     assert np.all(np.diff(ds.y.values[:, -1]) < 0)  # the tip goes down at every load step
+
+
+def test_static_arch_traces_the_symmetric_path_past_the_limit_point(results):
+    """The numbers its comments quote. The path is sampled every 0.0048 h of the crown's
+    displacement: the limit load (where dP/dd = 0) is then within P'' (0.0048 h)^2 ~ 1e-4 N
+    of the sampled maximum, and each crossing within one sample."""
+    _, ds = results["static_arch"]
+    h = 0.05
+    crown = list(ds.point_id.values).index("arch.10")
+    d = -(ds.y.values[:, crown] - ds.y.values[0, crown]) / h
+    P = -ds.reaction_y.values[:, crown]
+    before = d < 1.0
+    peak = int(np.argmax(np.where(before, P, -np.inf)))
+    assert P[peak] == pytest.approx(6.344, abs=1e-3) and d[peak] == pytest.approx(0.57, abs=0.01)
+    assert P[peak] == pytest.approx(6.35, rel=2e-3)  # the dynamic shallow_arch.yaml's
+    y = ds.y.values[:, :21]
+    assert np.abs(y - y[:, ::-1]).max() < 1e-9  # symmetric throughout
+    crossings = d[1:-1][np.diff(np.sign(P[1:])) != 0]
+    assert crossings == pytest.approx([1.32, 1.88], abs=0.006)
+    unstable = ds.unstable_modes.values
+    assert np.all(unstable[d < 0.585] == 0) and np.all(unstable[(d > 0.6) & (d < 1.68)] == 1)
+    assert np.all(unstable[d > 1.695] == 0)
 
 
 def chain_euler_load(EI, L, N):
