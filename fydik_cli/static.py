@@ -125,13 +125,13 @@ class Equilibrium:
                 )
             k = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[free][:, free].tocsc()
             iterations += 1
-            norm = float(np.linalg.norm(residual))
             for shift in SHIFTS:
                 step = _solve(k, residual, shift)
-                if step is not None and self._line_search(t, state, committed, work, step, norm):
+                moved = None if step is None else self._line_search(t, state, committed, work, step, residual)
+                if moved is not None:
+                    total, status = moved
                     break
             else:
-                total, status = self.forces(t, state, committed, work)
                 return Outcome(
                     False,
                     iterations,
@@ -141,9 +141,8 @@ class Equilibrium:
                     "no Newton step, even on a shifted tangent, lowers the unbalance (past a limit point "
                     "of the load, a mechanism, or too large a step)",
                 )
-            total, status = self.forces(t, state, committed, work)
 
-    def _line_search(self, t, state, committed, work, step, norm) -> bool:
+    def _line_search(self, t, state, committed, work, step, residual):
         """Move the state along `step`, halving it until the step is acceptable: the
         unbalance's norm falls below (1 − 1e-4 α) `norm` (Armijo), or the work of the
         unbalance along the step, s(α) = Δx · R(x + α Δx), is at most half its value at
@@ -151,11 +150,12 @@ class Equilibrium:
         search). The second lets a full Newton step through that leaves a large force in a
         stiff direction it barely moves (an axial spring ~1e4 times stiffer than the
         bending: the norm alone halved those steps, 11 iterations a step instead of 4).
-        True when it moved the state, False (the state as it was) when no halving is."""
+        (the forces, the status) at the state it moved to, or None (the state as it was)
+        when no halving is acceptable."""
         n, free = self.n, self.free
         start = state[: 2 * n].copy()
-        total, _ = self.forces(t, state, committed, work)
-        slope = abs(float(step @ total[free]))
+        norm = float(np.linalg.norm(residual))
+        slope = abs(float(step @ residual))
         alpha = 1.0
         for _ in range(LINE_SEARCH_HALVINGS):
             state[: 2 * n] = start
@@ -164,12 +164,12 @@ class Equilibrium:
             trial = total[free]
             if status == 0 and np.all(np.isfinite(trial)):
                 if np.linalg.norm(trial) <= (1.0 - SUFFICIENT_DECREASE * alpha) * norm:
-                    return True
+                    return total, status
                 if abs(float(step @ trial)) <= SLOPE_DECREASE * slope:
-                    return True
+                    return total, status
             alpha *= 0.5
         state[: 2 * n] = start
-        return False
+        return None
 
     def unstable_modes(self, state: np.ndarray, committed: np.ndarray) -> int:
         """The number of negative eigenvalues of the tangent on the free dofs at `state`
