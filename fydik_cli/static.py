@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from .tangent import assemble, element_response, free_dofs, rotations
+from .tangent import assemble, element_response, free_dofs, rotations, stiffness
 
 TINY = 1e-300
 SHIFTS = (0.0, 1e-8, 1e-6, 1e-4, 1e-2, 1.0)
@@ -39,6 +39,8 @@ towards the forces' direction and shortens it until one lowers the unbalance."""
 LINE_SEARCH_HALVINGS = 30
 SUFFICIENT_DECREASE = 1e-4
 SLOPE_DECREASE = 0.5
+RELAXATION_STEPS = 20_000
+"""Dynamic relaxation's budget of force evaluations, when Newton finds no step."""
 
 
 @dataclass
@@ -132,14 +134,21 @@ class Equilibrium:
                     total, status = moved
                     break
             else:
+                start = state.copy()
+                relaxed = self.relax(t, state, committed, work)
+                if relaxed.converged:
+                    relaxed.iterations += iterations
+                    return relaxed
+                state[...] = start
                 return Outcome(
                     False,
                     iterations,
                     largest,
                     scale,
                     int(free[worst]),
-                    "no Newton step, even on a shifted tangent, lowers the unbalance (past a limit point "
-                    "of the load, a mechanism, or too large a step)",
+                    "no Newton step, even on a shifted tangent, lowers the unbalance, nor did dynamic "
+                    f"relaxation reach an equilibrium in {RELAXATION_STEPS:,} steps (past a limit point of the "
+                    "load, a mechanism, or too large a step)",
                 )
 
     def _line_search(self, t, state, committed, work, step, residual):
@@ -170,6 +179,59 @@ class Equilibrium:
             alpha *= 0.5
         state[: 2 * n] = start
         return None
+
+    def relax(self, t: float, state: np.ndarray, committed: np.ndarray, work, steps: int = RELAXATION_STEPS):
+        """Dynamic relaxation with kinetic damping (Barnes), the fallback where Newton finds
+        no step: x'' = R(x) / M with fictitious masses, the same for x and y of a point,
+        twice the larger of its two rows' Σ_j |K_ij| (Gershgorin: the leapfrog at a unit
+        step is stable below four times that, and the factor two and the sharing leave
+        room for the elements to turn and stretch between resets), every velocity zeroed at
+        each peak of the kinetic energy (the state stepped back there), the masses renewed
+        from the tangent at each reset. Moves downhill in energy, so it finds a stable
+        equilibrium where one is within reach (the new branch of a snap-through under load
+        control). Changes the state in place; the Outcome counts its force evaluations as
+        iterations."""
+        free = self.free
+        velocity = np.zeros(free.size)
+        total, status = self.forces(t, state, committed, work)
+        masses = self._relaxation_masses(state, committed)
+        kinetic = 0.0
+        for evaluation in range(1, steps + 1):
+            residual = total[free]
+            if status != 0 or not np.all(np.isfinite(residual)):
+                break
+            scale = self.scale(t, state, total)
+            worst = int(np.argmax(np.abs(residual))) if residual.size else 0
+            if residual.size == 0 or abs(residual[worst]) <= self.tolerance * scale:
+                self.peak[0] = scale
+                largest = float(abs(residual[worst])) if residual.size else 0.0
+                return Outcome(True, evaluation, largest, scale, int(free[worst]) if free.size else -1)
+            with np.errstate(all="ignore"):
+                velocity += residual / masses
+                now = float(masses @ velocity**2)
+            if not np.isfinite(now):
+                break
+            if now < kinetic:  # past the peak: back to where it was, at rest
+                state[free] -= velocity - residual / masses
+                velocity[:] = 0.0
+                kinetic = 0.0
+                masses = self._relaxation_masses(state, committed)
+            else:
+                kinetic = now
+                state[free] += velocity
+            total, status = self.forces(t, state, committed, work)
+        finite = np.where(np.isfinite(total[free]), np.abs(total[free]), np.inf)
+        worst = int(np.argmax(finite)) if finite.size else 0
+        return Outcome(False, steps, float(finite[worst]) if finite.size else 0.0, TINY, int(free[worst]))
+
+    def _relaxation_masses(self, state, committed) -> np.ndarray:
+        """From tangent.py's stiffness (a yielding element's elastic k: never softer than the
+        consistent tangent, so the step stays stable where that one vanishes)."""
+        n = self.n
+        rows = np.asarray(abs(stiffness(self.compiled.scene, state[: 2 * n], committed)).sum(axis=1)).ravel()
+        per_point = 2.0 * np.maximum(rows[:n], rows[n:])  # as the elements turn, x and y trade stiffness
+        masses = np.concatenate([per_point, per_point])[self.free]
+        return np.maximum(masses, max(float(masses.max(initial=0.0)), TINY) * 1e-12)
 
     def unstable_modes(self, state: np.ndarray, committed: np.ndarray) -> int:
         """The number of negative eigenvalues of the tangent on the free dofs at `state`

@@ -22,6 +22,8 @@ import pytest
 import xarray as xr
 from scipy.optimize import fsolve
 
+import fydik_cli as fydik
+
 sys.path.insert(0, str(Path(__file__).parent))
 from test_verification import (  # noqa: E402
     chain_tip_equilibrium,
@@ -294,7 +296,6 @@ def test_a_static_run_stopped_and_resumed_is_the_uninterrupted_one_bit_for_bit(t
     and the force scale of the path are what a static run carries)."""
     from test_checkpoint import _same, _stop_after
 
-    import fydik_cli as fydik
     from fydik_cli import checkpoint as ck
     from fydik_cli.errors import Interrupted
 
@@ -307,3 +308,23 @@ def test_a_static_run_stopped_and_resumed_is_the_uninterrupted_one_bit_for_bit(t
     assert "static_peak" in ck.read(settings.path).arrays
     fydik.run(loaded, target, checkpoint=settings, resume=True)
     _same(target, reference)
+
+
+def test_dynamic_relaxation_finds_the_catenary_from_the_straight_chain():
+    """The fallback where Newton finds no step, on its own: from the chain pulled straight
+    between its supports (no transverse stiffness at all: a singular tangent), kinetic
+    damping reaches the discrete catenary of the shooting reference, to the criterion's
+    1e-8 m (as the Newton run above)."""
+    from fydik_cli.compile import compile_scene
+    from fydik_cli.runner import _Integrator
+    from fydik_cli.static import Equilibrium
+
+    compiled = compile_scene(fydik.load_text(hanging_chain_text()))
+    integrator = _Integrator(compiled)
+    state, n = integrator.state, compiled.n_points
+    x, y, _ = hanging_chain_reference()
+    state[n : 2 * n] = np.linspace(0.0, 0.0, n)  # straight: every point on the line of the supports
+    solver = Equilibrium(compiled, TOLERANCE, 50)
+    outcome = solver.relax(0.5, state, integrator.committed, integrator.work)
+    assert outcome.converged, outcome
+    assert state[:n] == pytest.approx(x, abs=1e-8) and state[n : 2 * n] == pytest.approx(y, abs=1e-8)
