@@ -325,8 +325,9 @@ def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
             _err(
                 f"resumed from t = {t0:g} s (step {step0:,} of {result.steps:,}) with the checkpoint {checkpoint.path}"
             )
+        wrote = f"wrote {result.path}" if result.path is not None else "wrote no file (output.file: false)"
         _err(
-            f"wrote {result.path}: {result.frames} frames, {done} steps of {solver.method} "
+            f"{wrote}: {result.frames} frames, {done} steps of {solver.method} "
             f"in {result.wall_time:.2f} s ({rate:,.0f} steps/s)"
         )
         if result.accepted is not None:

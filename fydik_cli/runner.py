@@ -38,7 +38,8 @@ CHECK_EVALUATIONS = 32
 
 @dataclass(frozen=True)
 class RunResult:
-    path: Path
+    path: Path | None
+    """The result file (None: output.file is false, only the metrics were kept)."""
     frames: int
     steps: int
     wall_time: float
@@ -195,6 +196,10 @@ def run(
     from .output import output_path, partial_path, rebuild_path
     from .runfiles import check, claim
 
+    if not loaded.scenario.output.file:  # the metrics only, nothing written (memory.py)
+        if resume:
+            raise CheckpointError("output.file is false: the run writes nothing, so there is nothing to resume")
+        return _run(loaded, None, progress, notice, None, False, False)
     path = output_path(loaded, output)
     if resume and checkpoint is None:
         checkpoint = checkpoint_settings(loaded.scenario.output, path)
@@ -266,6 +271,10 @@ class _Run:
             return continue_from(
                 self.integrator, self.saved, self.path, compiled, self.variables, attributes, out, self.notice
             )
+        if self.path is None:
+            from .memory import MemoryWriter
+
+            return MemoryWriter(compiled, self.variables)
         if self.checkpoint is not None:
             discard_stale(self.checkpoint.path, self.notice)
         _storage_notice(self.path, compiled, self.variables, out.precision, self.checkpoint, self.notice)

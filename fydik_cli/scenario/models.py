@@ -307,6 +307,10 @@ class Output(StrictModel):
     laws (with the event list, always written when there are such elements); 'energy'
     includes the energy they dissipate; 'reaction' the force of the supports and prescribed
     motions on each point (reaction_x, reaction_y)."""
+    file: StrictBool = True
+    """false: write no result file and keep only the metrics (printed by `fydik run`; a
+    sweep keeps them in its manifest and `collect` gathers them): for big sweeps of small
+    cases, where a file per case costs more than the integration. Nothing to resume."""
     precision: Literal["float64", "float32"] = "float64"
     """Floating-point type of the time histories in the file."""
     compression: StrictInt = Field(default=0, ge=0, le=9)

@@ -77,8 +77,11 @@ def collect(folder: str | Path, output: str | Path, summaries_only: bool = False
         cases = [_Case(r.index, r.case, r.parameters, r) for r in sorted(records.values(), key=lambda r: r.index)]
     else:
         raise SweepError(f"{folder} holds no sweep (no sweep.json, no manifest)")
-    done = [c for c in cases if c.status == "done" and (folder / c.record.file).is_file()]
+    finished = [c for c in cases if c.status == "done"]
+    done = [c for c in finished if c.record.file is not None and (folder / c.record.file).is_file()]
     reason = "asked for summaries only" if summaries_only else None
+    if finished and all(c.record.file is None for c in finished) and reason is None:
+        reason = "the cases kept their metrics only (output.file: false)"
     if not done and reason is None:
         reason = "no case has finished"
     network = False

@@ -82,6 +82,7 @@ def select(
     plan: Plan, folder: Path, shard: tuple[int, int] | None = None, retry_failed: bool = False, force: bool = False
 ) -> Selection:
     cases = plan.shard(*shard) if shard is not None else plan.cases
+    plan_metrics = [m.name for m in plan.metrics]
     existing = read_manifest(folder) if Path(folder).is_dir() else {}
     selection = Selection([])
     for case in cases:
@@ -90,6 +91,8 @@ def select(
             selection.to_run.append(case)
         elif record.status == "done" and record.file and (Path(folder) / record.file).is_file():
             selection.done.append(record)
+        elif record.status == "done" and record.file is None and set(plan_metrics) <= set(record.metrics):
+            selection.done.append(record)  # output.file false: its metrics are all it has, and all it needs
         elif record.status == "failed" and not retry_failed:
             selection.failed.append(record)
         else:

@@ -87,9 +87,11 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
                 os.replace(exc.partial, folder / f"{task.id}.partial.nc")
         else:
             record.metrics = dict(result.metrics)  # computed by the run, as it stored them in its file
-            os.replace(result.path, folder / f"{task.id}.nc")
             (folder / f"{task.id}.partial.nc").unlink(missing_ok=True)
-            record.status, record.file = "done", f"{task.id}.nc"
+            record.status = "done"
+            if result.path is not None:  # else output.file is false: the metrics are the result
+                os.replace(result.path, folder / f"{task.id}.nc")
+                record.file = f"{task.id}.nc"
             record.compute_time, record.steps, record.frames = result.wall_time, result.steps, result.frames
     except Interrupted as exc:
         _remove(own)
