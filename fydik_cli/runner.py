@@ -11,6 +11,7 @@ import math
 import time as wallclock
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -230,21 +231,31 @@ class _Run:
     def __init__(self, loaded: LoadedScenario, path: Path, progress, notice, checkpoint):
         self.loaded, self.path, self.progress, self.notice, self.checkpoint = loaded, path, progress, notice, checkpoint
 
+    @cached_property
+    def predicted(self):
+        """The stable-step estimate (stability.estimate), made when something asks: a notice,
+        the file's attribute, a failure's advice. A run that writes no file and tells no one
+        (a sweep's metrics-only case) never pays for it."""
+        from .stability import estimate
+
+        return estimate(self.compiled)
+
     def prepare(self, resume: bool, force: bool) -> None:
         """Everything before the clock starts: compile, warn, build the integrator, its frame
         buffer, the file (fresh or continued from the checkpoint) and the checkpointer."""
         from .cost import long_run_warning
         from .resume import checkpoint_to_resume
-        from .stability import estimate, step_warning
+        from .stability import step_warning
 
         loaded, notice = self.loaded, self.notice
         self.saved = checkpoint_to_resume(loaded, self.path, self.checkpoint, force, notice) if resume else None
         self.compiled = compiled = compile_scene(loaded)
         self.variables = list(loaded.scenario.output.variables or groups())
-        self.predicted = estimate(compiled)
-        for warning in (step_warning(compiled, self.predicted), long_run_warning(compiled), _threads_warning(compiled)):
-            if warning is not None and notice is not None:
-                notice(warning)
+        if notice is not None:
+            warnings = (step_warning(compiled, self.predicted), long_run_warning(compiled), _threads_warning(compiled))
+            for warning in warnings:
+                if warning is not None:
+                    notice(warning)
         self.integrator = _Integrator(compiled)
         bytes_per_frame = Frames.bytes_per_frame(compiled, self.variables)
         self.capacity = int(max(2, min(4096, FRAME_BUFFER_BYTES // bytes_per_frame)))
@@ -264,6 +275,10 @@ class _Run:
         from .resume import continue_from, discard_stale
 
         out, compiled = self.loaded.scenario.output, self.compiled
+        if self.path is None:
+            from .memory import MemoryWriter
+
+            return MemoryWriter(compiled, self.variables)
         attributes = provenance(self.loaded, compiled)
         if math.isfinite(self.predicted.step):
             attributes["solver_stable_step_estimate"] = self.predicted.step
@@ -271,10 +286,6 @@ class _Run:
             return continue_from(
                 self.integrator, self.saved, self.path, compiled, self.variables, attributes, out, self.notice
             )
-        if self.path is None:
-            from .memory import MemoryWriter
-
-            return MemoryWriter(compiled, self.variables)
         if self.checkpoint is not None:
             discard_stale(self.checkpoint.path, self.notice)
         _storage_notice(self.path, compiled, self.variables, out.precision, self.checkpoint, self.notice)
