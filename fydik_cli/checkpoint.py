@@ -45,9 +45,11 @@ FORMAT = 2
 SUFFIX = ".checkpoint.nc"
 DEFAULT_SECONDS = 30.0
 _HASH_SALT = b"fydik-checkpoint-1\n"
-_EXCLUDE = {"output": {"path"}, "sweep": True, "metrics": True}
+_EXCLUDE = {"output": {"path", "file"}, "sweep": True, "metrics": True}
 """Left out of the scenario hash: where the output goes, and what only `fydik sweep` reads
-(`output.checkpoint` is never dumped: its field is excluded in the model)."""
+(`output.checkpoint` is never dumped: its field is excluded in the model). `output.file`
+too: a run with a checkpoint writes its file (it is true), and the checkpoints written
+before the key existed resume still."""
 _SECTION_TEXT_LIMIT = 4096
 """Sections whose JSON is longer are stored as a hash (and a length), not as text."""
 DISK_FULL_BYTES = 1 << 20

@@ -784,14 +784,15 @@ def test_a_one_point_selection_of_several_points_is_an_error_naming_them():
     ) == [
         "loads[0].point (line 5): 2 points are equally near [1, 0] (b.2, b.3); one point belongs here "
         "(a load takes a selection as `points:`)",
-        "metrics[0].at (line 6): the region selects 2 points (b.1, b.2); one point belongs here",
+        "metrics[0].at (line 6): the region selects 2 points (b.1, b.2); one point belongs here (or sum them: "
+        "`sum: true`)",
     ]
     # where a selection of several points belongs, near still takes the first of a tie
     assert by_id(load(odd + "supports: [{at: {near: [L / 2, 0]}, fixed: [x]}]\n").scenario.points)["b.2"].fixed == ["x"]
     (line,) = problems(MIDSPAN + "metrics: [{name: s, variable: spring_force, at: {near: [0, 0]}, reduce: max}]\n")
     assert (
         line == "metrics[0] (line 5): 'spring_force' is measured at a spring: 'at' takes its id (a selection "
-        "chooses points)"
+        "chooses points; with sum: true, a list of ids)"
     )
 
 

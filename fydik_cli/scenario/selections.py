@@ -140,7 +140,9 @@ def some_points(ref, selector: Selector, path: tuple, context: dict) -> tuple[ob
 
 def one_point(ref, selector: Selector, path: tuple, context: dict) -> tuple[object, Optional[Problem]]:
     """A point id as it is, or the point of a selection that selects exactly one point."""
-    hint = " (a load takes a selection as `points:`)" if path[0] == "loads" else ""
+    hint = {"loads": " (a load takes a selection as `points:`)", "metrics": " (or sum them: `sum: true`)"}.get(
+        path[0], ""
+    )
     if isinstance(ref, (str, int)) and not isinstance(ref, bool):
         name = str(ref)
         if name in selector.points.index or name not in selector.selections:

@@ -96,6 +96,9 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
     except Interrupted as exc:
         _remove(own)
         raise (SignalInterrupt(exc.signum) if exc.signum else KeyboardInterrupt()) from None
+    except KeyboardInterrupt:  # a Ctrl-C or SIGTERM outside the time loop (preparing, finishing)
+        _remove(own)
+        raise
     except Exception as exc:  # noqa: BLE001 - reported in the record, the sweep goes on
         record.status, record.error = "error", f"{type(exc).__name__}: {exc}"
         _remove(own)

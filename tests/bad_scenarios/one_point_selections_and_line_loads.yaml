@@ -2,7 +2,7 @@
 # expect: loads[0].point (line 15): 2 points are equally near [1, 0] (beam1.2, beam1.3); one point belongs here (a load takes a selection as `points:`)
 # expect: loads[1].beam (line 16): unknown beam 'beam2' (did you mean 'beam1'?) (lines that take a line_load: beam1)
 # expect: loads[2].beam (line 17): 'block' is a lattice: a line_load acts along a beam, polyline, arc, ring or frame (or a frame member)
-# expect: metrics[0].at (line 19): the region selects 3 points (beam1.1, beam1.2, beam1.3); one point belongs here
+# expect: metrics[0].at (line 19): the region selects 3 points (beam1.1, beam1.2, beam1.3); one point belongs here (or sum them: `sum: true`)
 name: t
 parameters: {L: 2.0, N: 5}
 generators:
