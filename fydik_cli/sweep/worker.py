@@ -87,13 +87,18 @@ def run_case(template: Template, task: CaseTask) -> CaseRecord:
                 os.replace(exc.partial, folder / f"{task.id}.partial.nc")
         else:
             record.metrics = dict(result.metrics)  # computed by the run, as it stored them in its file
-            os.replace(result.path, folder / f"{task.id}.nc")
             (folder / f"{task.id}.partial.nc").unlink(missing_ok=True)
-            record.status, record.file = "done", f"{task.id}.nc"
+            record.status = "done"
+            if result.path is not None:  # else output.file is false: the metrics are the result
+                os.replace(result.path, folder / f"{task.id}.nc")
+                record.file = f"{task.id}.nc"
             record.compute_time, record.steps, record.frames = result.wall_time, result.steps, result.frames
     except Interrupted as exc:
         _remove(own)
         raise (SignalInterrupt(exc.signum) if exc.signum else KeyboardInterrupt()) from None
+    except KeyboardInterrupt:  # a Ctrl-C or SIGTERM outside the time loop (preparing, finishing)
+        _remove(own)
+        raise
     except Exception as exc:  # noqa: BLE001 - reported in the record, the sweep goes on
         record.status, record.error = "error", f"{type(exc).__name__}: {exc}"
         _remove(own)
