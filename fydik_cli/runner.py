@@ -11,6 +11,7 @@ import math
 import time as wallclock
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +39,8 @@ CHECK_EVALUATIONS = 32
 
 @dataclass(frozen=True)
 class RunResult:
-    path: Path
+    path: Path | None
+    """The result file (None: output.file is false, only the metrics were kept)."""
     frames: int
     steps: int
     wall_time: float
@@ -195,6 +197,10 @@ def run(
     from .output import output_path, partial_path, rebuild_path
     from .runfiles import check, claim
 
+    if not loaded.scenario.output.file:  # the metrics only, nothing written (memory.py)
+        if resume:
+            raise CheckpointError("output.file is false: the run writes nothing, so there is nothing to resume")
+        return _run(loaded, None, progress, notice, None, False, False)
     path = output_path(loaded, output)
     if resume and checkpoint is None:
         checkpoint = checkpoint_settings(loaded.scenario.output, path)
@@ -225,21 +231,31 @@ class _Run:
     def __init__(self, loaded: LoadedScenario, path: Path, progress, notice, checkpoint):
         self.loaded, self.path, self.progress, self.notice, self.checkpoint = loaded, path, progress, notice, checkpoint
 
+    @cached_property
+    def predicted(self):
+        """The stable-step estimate (stability.estimate), made when something asks: a notice,
+        the file's attribute, a failure's advice. A run that writes no file and tells no one
+        (a sweep's metrics-only case) never pays for it."""
+        from .stability import estimate
+
+        return estimate(self.compiled)
+
     def prepare(self, resume: bool, force: bool) -> None:
         """Everything before the clock starts: compile, warn, build the integrator, its frame
         buffer, the file (fresh or continued from the checkpoint) and the checkpointer."""
         from .cost import long_run_warning
         from .resume import checkpoint_to_resume
-        from .stability import estimate, step_warning
+        from .stability import step_warning
 
         loaded, notice = self.loaded, self.notice
         self.saved = checkpoint_to_resume(loaded, self.path, self.checkpoint, force, notice) if resume else None
         self.compiled = compiled = compile_scene(loaded)
         self.variables = list(loaded.scenario.output.variables or groups())
-        self.predicted = estimate(compiled)
-        for warning in (step_warning(compiled, self.predicted), long_run_warning(compiled), _threads_warning(compiled)):
-            if warning is not None and notice is not None:
-                notice(warning)
+        if notice is not None:
+            warnings = (step_warning(compiled, self.predicted), long_run_warning(compiled), _threads_warning(compiled))
+            for warning in warnings:
+                if warning is not None:
+                    notice(warning)
         self.integrator = _Integrator(compiled)
         bytes_per_frame = Frames.bytes_per_frame(compiled, self.variables)
         self.capacity = int(max(2, min(4096, FRAME_BUFFER_BYTES // bytes_per_frame)))
@@ -259,6 +275,10 @@ class _Run:
         from .resume import continue_from, discard_stale
 
         out, compiled = self.loaded.scenario.output, self.compiled
+        if self.path is None:
+            from .memory import MemoryWriter
+
+            return MemoryWriter(compiled, self.variables)
         attributes = provenance(self.loaded, compiled)
         if math.isfinite(self.predicted.step):
             attributes["solver_stable_step_estimate"] = self.predicted.step
