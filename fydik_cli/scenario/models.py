@@ -315,7 +315,9 @@ class Output(StrictModel):
     'damage' writes the damage and plastic deformation of the elements with history-dependent
     laws (with the event list, always written when there are such elements); 'energy'
     includes the energy they dissipate; 'reaction' the force of the supports and prescribed
-    motions on each point (reaction_x, reaction_y)."""
+    motions on each point (reaction_x, reaction_y); 'static' (static analyses only) the Newton
+    iterations of each frame's step and the tangent's negative eigenvalues there
+    (static_iterations, unstable_modes)."""
     file: StrictBool = True
     """false: write no result file and keep only the metrics (printed by `fydik run`; a
     sweep keeps them in its manifest and `collect` gathers them): for big sweeps of small
