@@ -328,3 +328,35 @@ def test_dynamic_relaxation_finds_the_catenary_from_the_straight_chain():
     outcome = solver.relax(0.5, state, integrator.committed, integrator.work)
     assert outcome.converged, outcome
     assert state[:n] == pytest.approx(x, abs=1e-8) and state[n : 2 * n] == pytest.approx(y, abs=1e-8)
+
+
+# --- what the command line says -------------------------------------------------------------
+
+
+def test_validate_describes_a_static_run_and_run_warns_of_no_step(tmp_path):
+    """The stable-step estimate does not apply: `fydik validate` says so and names the
+    load steps and the criterion; `fydik run` prints no step warning even for a step far
+    above any explicit method's limit (k = 1e6 N/m on 1 kg: omega = 1e3 rad/s, step 0.1 s)."""
+    scenario = tmp_path / "bar.yaml"
+    scenario.write_text(PLASTIC_BAR.replace("k: 100, yield_force: 1", "k: 1.0e6, yield_force: 1.0e6"))
+    fydik_cli = [sys.executable, "-m", "fydik_cli"]
+    validate = subprocess.run([*fydik_cli, "validate", str(scenario)], capture_output=True, text=True)
+    assert validate.returncode == 0, validate.stderr
+    assert "10 load steps, each an equilibrium by Newton–Raphson" in validate.stdout
+    assert "stability: no time step limit (static equilibria, no dynamics)" in validate.stdout
+    done = subprocess.run(
+        [*fydik_cli, "run", str(scenario), "-o", str(tmp_path / "bar.nc")], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert "stable" not in done.stderr + done.stdout and "warning" not in (done.stderr + done.stdout).lower()
+
+
+def test_the_accuracy_study_refuses_the_static_method(tmp_path):
+    scenario = tmp_path / "bar.yaml"
+    scenario.write_text(PLASTIC_BAR)
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "accuracy", str(scenario), "--methods", "rk4,static"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2 and "unknown method static" in done.stderr + done.stdout
