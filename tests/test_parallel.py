@@ -192,7 +192,11 @@ def test_parallel_loop_copies_are_the_serial_loops_but_for_the_right_hand_side()
             text = text.replace(old, new)
         return args, text
 
-    to_parallel = (("evaluate(", "evaluate_parallel("), ("advance(", "advance_parallel("))
+    to_parallel = (
+        ("evaluate_here(", "evaluate_parallel("),
+        ("evaluate(", "evaluate_parallel("),
+        ("advance(", "advance_parallel("),
+    )
     combine = ("combine(state, stages, a[s], h, stage_state)", "combine(state, stages, b, h, state)")
     serial_args, serial_text = body(stepper.advance, to_parallel)
     for call in combine:

@@ -135,11 +135,14 @@ def advance_parallel(
         index = first_step + m
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
-        status = evaluate_parallel(sc, t, state, stages[0], committed, angles, fx, fy)
-        commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
-        for s in range(1, n_stages):
-            combine_parallel(state, stages, a[s], h, stage_state, sc.buffer_x.shape[0])
-            status = max(status, evaluate_parallel(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
+        status = OK
+        for s in range(n_stages):
+            if s > 0:
+                combine_parallel(state, stages, a[s], h, stage_state, sc.buffer_x.shape[0])
+            at = state if s == 0 else stage_state
+            status = max(status, evaluate_parallel(sc, t + c[s] * h, at, stages[s], committed, angles, fx, fy))
+            if s == 0:
+                commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
         if status != OK:
             return DEGENERATE_SPRING, m, frame - first_frame, status - 1
         combine_parallel(state, stages, b, h, state, sc.buffer_x.shape[0])

@@ -11,6 +11,10 @@ from .history import commit, events_full
 from .jit import inlined, internal, kernel
 from .rhs import evaluate, impose, measure
 
+evaluate_here = inlined(evaluate.py_func)
+"""rhs.evaluate inlined into the explicit loop (its one call site there): a call passes the
+Scene's ~60 arrays by value, ~0.4 µs, which is most of a step of a scene of a few points."""
+
 
 @inlined
 def advance(
@@ -46,11 +50,14 @@ def advance(
         index = first_step + m
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
-        status = evaluate(sc, t, state, stages[0], committed, angles, fx, fy)
-        commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
-        for s in range(1, n_stages):
-            combine(state, stages, a[s], h, stage_state)
-            status = max(status, evaluate(sc, t + c[s] * h, stage_state, stages[s], committed, angles, fx, fy))
+        status = OK
+        for s in range(n_stages):  # one call site: the right-hand side is inlined here once
+            if s > 0:
+                combine(state, stages, a[s], h, stage_state)
+            at = state if s == 0 else stage_state
+            status = max(status, evaluate_here(sc, t + c[s] * h, at, stages[s], committed, angles, fx, fy))
+            if s == 0:
+                commit(sc, committed, angles, t)  # the accepted state's history: commit once per step
         if status != OK:
             return DEGENERATE_SPRING, m, frame - first_frame, status - 1
         combine(state, stages, b, h, state)
