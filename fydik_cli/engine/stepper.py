@@ -13,7 +13,7 @@ from .rhs import evaluate, impose, measure
 
 evaluate_here = inlined(evaluate.py_func)
 """rhs.evaluate inlined into the explicit loop (its one call site there): a call passes the
-Scene's ~60 arrays by value, a few hundred ns: most of a step of a scene of a few points)."""
+Scene's ~60 arrays by value, a few hundred ns: most of a step of a scene of a few points."""
 
 
 @inlined
