@@ -51,7 +51,9 @@ TIME_FUNCTION_CODES = {
 }
 """The code of each time function, by its model's `type`."""
 
-# The operations of an expression's program, by index (as fydik_cli/expressions.OPERATIONS).
+# The operations of an expression's program, by index: a copy of fydik_cli/expressions.OPERATIONS
+# on purpose (the engine imports nothing of the package); tests/test_time_expressions.py checks
+# that the two lists are the same.
 EXPRESSION_OPERATIONS = (
     "constant",
     "t",
