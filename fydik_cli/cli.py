@@ -1098,12 +1098,25 @@ def plot(
     case: CaseOption = None,
 ):
     """Draw a result: the structure at chosen times (springs coloured by force, elongation,
-    damage or moment), time histories and the energy balance, into one PNG."""
+    damage or moment), time histories and the energy balance, into one PNG; or the lowest
+    mode shapes of a `fydik modes` file."""
     _pictures()
-    from .plot import one_case, plot_result
+    from .plot import is_modes_file, one_case, plot_modes, plot_result
 
     ds = _open_result(result)
     target = output or result.with_suffix(".png")
+    if is_modes_file(ds):  # `fydik modes` wrote it: the lowest mode shapes
+        timed = {"--time": time_, "--history": history, "--energy": energy, "--events": events, "--case": case}
+        given = [name for name, value in timed.items() if value]
+        if given:
+            ds.close()
+            verb = "does" if len(given) == 1 else "do"
+            raise PlotError(f"{result} holds mode shapes, not a time history: {', '.join(given)} {verb} not apply")
+        with _writing(target), ds:
+            plot_modes(ds, scale=scale, dpi=dpi).savefig(target)
+        if not quiet:
+            _err(f"wrote {target}")
+        return
     with _writing(target), ds:
         figure = plot_result(
             one_case(ds, case, str(result)),

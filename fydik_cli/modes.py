@@ -77,6 +77,8 @@ class Analysis:
     x: np.ndarray
     y: np.ndarray
     notes: list[str] = field(default_factory=list)
+    springs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
+    """(spring, 2): the points of each spring, by index (to draw the shapes)."""
 
     @property
     def angular_frequency(self) -> np.ndarray:
@@ -212,6 +214,7 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
         state[:n].copy(),
         state[n : 2 * n].copy(),
         notes,
+        _springs(compiled),
     )
 
 
@@ -284,7 +287,12 @@ def buckling_modes(
         x.copy(),
         y.copy(),
         notes,
+        _springs(compiled),
     )
+
+
+def _springs(compiled: CompiledScene) -> np.ndarray:
+    return np.stack([compiled.scene.spring_i, compiled.scene.spring_j], axis=1).astype(np.int64)
 
 
 NOT_STABLE = (
@@ -448,6 +456,12 @@ def dataset(analysis: Analysis, source: str):
             {**shape_attrs, "long_name": shape_attrs["long_name"].format("y")},
         ),
     }
+    if analysis.springs.size:
+        variables["spring_points"] = (
+            ("spring", "two"),
+            analysis.springs,
+            {"long_name": "indices (0-based) along point of the two points of each spring"},
+        )
     if analysis.kind == "modes":
         omega = analysis.angular_frequency
         variables |= {

@@ -789,3 +789,50 @@ def plot_result(
         if not structure:
             fig.suptitle(ds.attrs.get("title", "") or "result", fontsize=11)
     return fig
+
+
+MODE_PANELS = 6
+"""Mode shapes drawn by `plot_modes`: the lowest ones."""
+
+
+def is_modes_file(ds) -> bool:
+    """A file of `fydik modes` (natural or buckling modes), not a time history."""
+    return ds.attrs.get("analysis") in ("modes", "buckling") and "mode_x" in ds
+
+
+def plot_modes(ds, scale: float = 1.0, count: int = MODE_PANELS, dpi: int = 100) -> Figure:
+    """The lowest mode shapes of a `fydik modes` file, a panel each: the structure as it was
+    linearised (grey) and displaced along the mode, scaled so that its largest displacement
+    is a tenth of the structure's size (times `scale`), titled by its frequency or load factor."""
+    x0, y0 = ds.node_x.values, ds.node_y.values
+    size = max(float(np.ptp(x0)), float(np.ptp(y0)), 1e-300)
+    springs = ds.spring_points.values if "spring_points" in ds else np.zeros((0, 2), dtype=int)
+    shown = min(count, ds.sizes["mode"])
+    nrows, ncols = _grid(shown)
+    figure = Figure(figsize=(4.2 * ncols, 3.4 * nrows), dpi=dpi, layout="constrained")
+    buckling = ds.attrs["analysis"] == "buckling"
+    for k in range(shown):
+        ax = figure.add_subplot(nrows, ncols, k + 1)
+        ux, uy = ds.mode_x.values[k], ds.mode_y.values[k]
+        largest = float(np.max(np.hypot(ux, uy))) or 1.0
+        factor = scale * 0.1 * size / largest
+        for xs, ys, style in ((x0, y0, {"color": "0.75", "lw": 1.0}), (x0 + factor * ux, y0 + factor * uy, {})):
+            if springs.size:
+                segments = np.stack(
+                    [np.c_[xs[springs[:, 0]], ys[springs[:, 0]]], np.c_[xs[springs[:, 1]], ys[springs[:, 1]]]], 1
+                )
+                ax.add_collection(
+                    LineCollection(segments, colors=style.get("color", "C0"), linewidths=style.get("lw", 1.6))
+                )
+            ax.plot(xs, ys, "o", ms=2.5, color=style.get("color", "C0"))
+        if buckling:
+            title = f"mode {int(ds.mode.values[k])}: load factor {float(ds.load_factor.values[k]):.5g}"
+        else:
+            title = f"mode {int(ds.mode.values[k])}: {float(ds.frequency.values[k]):.5g} Hz"
+        ax.set_title(title, fontsize=10)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.autoscale_view()
+    kind = "buckling modes" if buckling else "natural modes"
+    source = str(ds.attrs.get("source", "the scenario")).replace("\\", "/").rsplit("/", 1)[-1]
+    figure.suptitle(f"{kind} of {source} (shapes scaled for display)", fontsize=11)
+    return figure

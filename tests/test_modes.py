@@ -270,7 +270,7 @@ def test_modes_command_prints_the_table_and_writes_the_file(tmp_path):
     np.testing.assert_allclose(printed, expected.angular_frequency, rtol=1e-5)
     assert "wrote out.nc" in result.stderr
     with xr.open_dataset(tmp_path / "out.nc") as ds:
-        assert ds.sizes == {"mode": 4, "point": 10}
+        assert ds.sizes == {"mode": 4, "point": 10, "spring": 9, "two": 2}  # spring_points: to draw the shapes
         np.testing.assert_allclose(ds.angular_frequency, expected.angular_frequency, rtol=1e-12)
         np.testing.assert_allclose(ds.frequency, expected.angular_frequency / (2 * np.pi), rtol=1e-12)
         assert ds.angular_frequency.units == "rad s-1" and ds.frequency.units == "Hz"
@@ -568,3 +568,39 @@ def test_the_files_are_cf_compliant(tmp_path, buckling):
         for message in check["msgs"]
     ]
     assert findings == []
+
+
+def test_fydik_plot_draws_the_mode_shapes_of_a_modes_file(tmp_path):
+    """`fydik plot modes.nc`: a PNG of the lowest shapes (one panel each, titled by frequency
+    or load factor); the options of a time history are refused, naming them."""
+    import matplotlib.image
+
+    scenario = Path(__file__).resolve().parents[1] / "scenarios" / "cantilever_modes.yaml"
+    for extra, name in (([], "modes"), (["--buckling"], "buckling")):
+        target = tmp_path / f"{name}.nc"
+        done = subprocess.run(
+            [sys.executable, "-m", "fydik_cli", "modes", str(scenario), "-o", str(target), "-q", *extra],
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert done.returncode == 0, done.stderr
+        picture = tmp_path / f"{name}.png"
+        done = subprocess.run(
+            [sys.executable, "-m", "fydik_cli", "plot", str(target), "-o", str(picture)],
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert done.returncode == 0 and f"wrote {picture}" in done.stderr, done.stderr
+        image = matplotlib.image.imread(picture)
+        assert image.shape[0] > 500 and image.shape[1] > 1000  # 2 x 3 panels
+        assert (image[..., :3].std(axis=(0, 1)) > 0.01).all()  # something drawn, not a blank page
+    refused = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "plot", str(tmp_path / "modes.nc"), "--time", "1", "--energy"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert refused.returncode == 2 and "--time, --energy do not apply" in refused.stderr, refused.stderr
+    assert "Traceback" not in refused.stderr
