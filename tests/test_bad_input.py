@@ -425,7 +425,7 @@ SET_CASES = [
         ["solver.method=rk5"],
         [
             "solver.method (line 8): input should be 'euler', 'modified_euler', 'heun', "
-            "'rk4', 'verlet' or 'dopri5', got 'rk5'"
+            "'rk4', 'verlet', 'dopri5' or 'static', got 'rk5'"
         ],
     ),
     (["parameters.k=k"], ["parameters.k (line 2): circular definition among: k"]),

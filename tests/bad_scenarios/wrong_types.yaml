@@ -5,7 +5,7 @@
 # expect: points[0].fixed (line 11): input should be a valid list, got 'x'
 # expect: points[1].id (line 12): an id must be a name or an integer, got ['b']
 # expect: points[1].velocity (line 12): list should have at most 2 items after validation, not 3
-# expect: solver.method (line 13): input should be 'euler', 'modified_euler', 'heun', 'rk4', 'verlet' or 'dopri5', got 3
+# expect: solver.method (line 13): input should be 'euler', 'modified_euler', 'heun', 'rk4', 'verlet', 'dopri5' or 'static', got 3
 name: 5
 points:
   - {id: a, x: 0, y: [1], mass: {v: 1}, fixed: x}
