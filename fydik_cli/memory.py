@@ -59,6 +59,7 @@ class MemoryWriter:
         self.blocks: list[tuple[np.ndarray, dict[str, np.ndarray]]] = []
         self.frames = 0
         self.digest = None
+        self._dataset: MemoryDataset | None = None
 
     def append(self, frames) -> None:
         """Keep a block of frames (copies: the runner reuses its buffer)."""
@@ -71,6 +72,7 @@ class MemoryWriter:
             values[v.name] = block[:, start:stop].copy() if v.dim is not None else block[:, start].copy()
         self.blocks.append((frames.time.copy(), values))
         self.frames += frames.time.size
+        self._dataset = None
 
     def append_events(self, *args, **kwargs) -> None:
         """Events have no metric: not kept."""
@@ -80,7 +82,13 @@ class MemoryWriter:
 
     @property
     def ds(self) -> MemoryDataset:
-        """The frames so far as the dataset measure.compute_in reads."""
+        """The frames so far as the dataset measure.compute_in reads (built once per block
+        appended: the runner asks for it more than once at the end)."""
+        if self._dataset is None:
+            self._dataset = self._build()
+        return self._dataset
+
+    def _build(self) -> MemoryDataset:
         c = self.compiled
         dims = {"point": c.n_points, "spring": len(c.spring_ids), "rotational_spring": len(c.rotational_ids)}
         time = np.concatenate([t for t, _ in self.blocks]) if self.blocks else np.zeros(0)
