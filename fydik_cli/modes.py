@@ -236,7 +236,7 @@ def buckling_modes(
         raise AnalysisError(f"nothing loads the structure at t = {time:g} s: no load, gravity or prescribed motion")
     K0 = K_all[free][:, free].tocsc()
     right = load[free] - K_all[free] @ displacement
-    factor, negative = _symmetric_factor(K0)
+    factor, negative = symmetric_factor(K0)
     u_free = np.full(free.size, np.nan) if factor is None else factor.solve(right)
     if not np.all(np.isfinite(u_free)) or np.linalg.norm(K0 @ u_free - right) > 1e-6 * np.linalg.norm(right):
         raise AnalysisError(
@@ -301,7 +301,7 @@ NOT_STABLE = (
 )
 
 
-def _symmetric_factor(K0):
+def symmetric_factor(K0):
     """(the LU factors of the symmetric K0, or None if singular; the number of its negative
     eigenvalues, or None if unknown). Factored without off-diagonal pivots (SuperLU's
     symmetric mode), U's diagonal is D of K0 = L D Lᵀ, whose signs are K0's inertia

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse.linalg as spla
 
+from .modes import symmetric_factor
 from .tangent import assemble, element_response, free_dofs, rotations, stiffness
 
 TINY = 1e-300
@@ -242,17 +243,10 @@ class Equilibrium:
         k = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[self.free][:, self.free].tocsc()
         if k.shape[0] == 0:
             return 0
-        try:
-            with np.errstate(all="ignore"), warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                factor = spla.splu(
-                    k, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}
-                )
-        except RuntimeError:  # exactly singular
-            return -1
-        if not np.array_equal(factor.perm_r, factor.perm_c):
-            return -1
-        return int(np.sum(factor.U.diagonal() < 0))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            _, negative = symmetric_factor(k)
+        return -1 if negative is None else negative
 
     def _failed(self, iterations, residual, total, t, state, reason) -> Outcome:
         finite = np.where(np.isfinite(residual), np.abs(residual), np.inf)
