@@ -50,6 +50,9 @@ _EXCLUDE = {"output": {"path", "file"}, "sweep": True, "metrics": True}
 (`output.checkpoint` is never dumped: its field is excluded in the model). `output.file`
 too: a run with a checkpoint writes its file (it is true), and the checkpoints written
 before the key existed resume still."""
+_ABSENT_WHEN_NONE = {"initial_state"}
+"""Keys added after checkpoints existed: left out of the hash when not given, so that the
+checkpoints of scenarios without them resume still."""
 _SECTION_TEXT_LIMIT = 4096
 """Sections whose JSON is longer are stored as a hash (and a length), not as text."""
 DISK_FULL_BYTES = 1 << 20
@@ -151,6 +154,8 @@ def fingerprint(loaded) -> tuple[str, dict[str, dict]]:
     for key in type(scenario).model_fields:
         if key in _EXCLUDE and _EXCLUDE[key] is True:
             continue
+        if key in _ABSENT_WHEN_NONE and getattr(scenario, key) is None:
+            continue
         exclude = {key: _EXCLUDE[key]} if key in _EXCLUDE else None
         piece = scenario.model_dump_json(include={key}, exclude=exclude)
         entry: dict = {}
@@ -166,6 +171,12 @@ def fingerprint(loaded) -> tuple[str, dict[str, dict]]:
         sections[key] = entry
     # the structure as resolved: table files and generators are not in the scenario's text
     sections["structure"] = {"sha256": loaded.topology.digest()}
+    start = loaded.start
+    if start is not None:  # a staged start: the file it was read from, by path and content
+        sections["initial_state_file"] = {
+            "value": {"path": str(start.path), "sha256": start.sha256, "frame": start.frame},
+            "sha256": hashlib.sha256(f"{start.path}\n{start.sha256}\n{start.frame}".encode()).hexdigest(),
+        }
     text = json.dumps({key: entry["sha256"] for key, entry in sections.items()}, sort_keys=True)
     result = hashlib.sha256(_HASH_SALT + text.encode()).hexdigest(), sections
     try:

@@ -100,6 +100,94 @@ def _encode_time(fn, pool: _Pool) -> tuple[int, int]:
     return codes.TIME_FUNCTION_CODES[fn.type], pool.add(fn.pool_values())
 
 
+def rotation_angles(x, y, spring_i, spring_j, rotational) -> np.ndarray:
+    """The rotation phi of each rotational spring in the geometry (x, y), as MODEL.md defines
+    it: spring angles in [0, 2π), + π when a spring is declared towards i or from k."""
+    spring_angle = np.mod(np.arctan2(y[spring_j] - y[spring_i], x[spring_j] - x[spring_i]), TWO_PI)
+    return (spring_angle[rotational.spring2] + math.pi * rotational.flip2) - (
+        spring_angle[rotational.spring1] + math.pi * rotational.flip1
+    )
+
+
+def start_rotations(start, spring_i, spring_j, rotational) -> np.ndarray:
+    """The accumulated rotations of a staged start: the angle of the earlier run's initial
+    geometry (as this scenario reckons it) plus the rotation since (docs/stages.md)."""
+    if start.rotation_change is None:
+        return np.zeros(0)
+    return rotation_angles(start.node_x, start.node_y, spring_i, spring_j, rotational) + start.rotation_change
+
+
+def start_history(start, scene: Scene) -> None:
+    """The element history of a staged start, into the scene's history arrays (committed and
+    trial alike): an element of damage 1 is broken (and out of the live list, as the kernels
+    drop it); a softening element's largest elongation is the one its damage implies; a
+    plastic element's plastic and accumulated plastic deformation are the file's. Whether
+    an element's history was growing is not in a file: it starts as not growing (so a yield
+    that goes on is recorded again as a yield event at the stage's first step)."""
+    for history, index, slot, read, kinds, starts in (
+        (scene.spring_history, scene.hist_spring, 0, start.spring_history, scene.spring_law, scene.spring_start),
+        (scene.rot_history, scene.hist_rot, 1, start.rotational_history, scene.rot_law, scene.rot_start),
+    ):
+        if not history.shape[0]:
+            continue
+        live, dead = [], []
+        for q, element in enumerate(index[0]):
+            kind, at = int(kinds[element]), int(starts[element])
+            slots = history[q, 0]
+            d, p, accumulated = (float(v) for v in read[:, element])
+            if d >= 1.0:
+                slots[:] = 0.0
+                slots[3] = 1.0
+                slots[0] = (
+                    broken_limit(scene.law_pool, at)
+                    if kind == codes.BRITTLE
+                    else largest_elongation(scene.law_pool, at, 1.0)
+                )
+                dead.append(q)
+                continue
+            if kind == codes.SOFTENING and d > 0.0:
+                slots[0] = largest_elongation(scene.law_pool, at, d)
+            elif kind == codes.PLASTIC:
+                slots[0], slots[1] = p, accumulated
+            live.append(q)
+            history[q, 1] = slots
+        for q in dead:
+            history[q, 1] = history[q, 0]
+        index[1] = np.array(live + dead, dtype=index.dtype)
+        scene.hist_counts[slot] = len(live)
+
+
+def broken_limit(pool: np.ndarray, start: int) -> float:
+    """The limit a broken brittle element broke at, which only its dissipated energy k·l²/2
+    uses: a result file does not say which side it broke on, so the tension limit, or the
+    compression limit when tension is unlimited."""
+    tension = float(pool[start + 1])
+    return tension if math.isfinite(tension) else float(pool[start + 2])
+
+
+def largest_elongation(pool: np.ndarray, start: int, damage: float) -> float:
+    """The largest driving elongation kappa of a softening law that gives this damage:
+    d = 1 − F_env(kappa)/(k·kappa), F_env linear to zero at u_f, or exponential
+    (engine/history.py); solved exactly for the linear envelope, by Newton's method (on
+    log, monotone) for the exponential one. Damage 1: the end of the envelope."""
+    k, limit, shape, width = (float(v) for v in pool[start : start + 4])
+    strength = k * limit
+    if shape == 0.0:  # (1 − d)·k·kappa = S·(u_f − kappa)/(u_f − limit)
+        slope = strength / (width - limit)
+        return slope * width / ((1.0 - damage) * k + slope) if damage < 1.0 else width
+    if damage >= 1.0:
+        return limit - width * math.log(codes.EXHAUSTED)
+    # (1 − d)·k·kappa = S·exp(−(kappa − limit)/w): g(kappa) = log((1 − d)·k·kappa/S) + (kappa − limit)/w = 0
+    kappa = limit
+    for _ in range(100):
+        g = math.log((1.0 - damage) * k * kappa / strength) + (kappa - limit) / width
+        step = g / (1.0 / kappa + 1.0 / width)
+        kappa = max(kappa - step, 0.5 * kappa)
+        if abs(step) <= 1e-16 * kappa:
+            break
+    return kappa
+
+
 def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> CompiledScene:
     """`threads` > 1 (default: solver.threads) gives the scene force buffers for the
     parallel engine (engine/parallel.py)."""
@@ -113,6 +201,11 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
 
     mass, x0, y0 = (np.array(values, dtype=FLOAT) for values in (points.mass, points.x, points.y))
     vx0, vy0 = np.array(points.vx, dtype=FLOAT), np.array(points.vy, dtype=FLOAT)
+    start = loaded.start  # a staged analysis: the earlier result's state (scenario/stages.py)
+    if start is not None:  # the state and its prescriptions' bases; rest lengths and angles from the declared geometry
+        x_start, y_start, vx0, vy0 = start.x, start.y, start.vx, start.vy
+    else:
+        x_start, y_start = x0, y0
 
     # time functions, shared by loads and prescriptions
     tf_pool, tf_kind, tf_start = _Pool(), [], []
@@ -176,7 +269,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
             column.append(value)
 
     initial_velocity = (vx0, vy0)
-    initial_position = (x0, y0)
+    initial_position = (x_start, y_start)
     for i, motion in points.prescribed.items():  # the few points with prescribed motions, in order
         fixed = {var for var, held in zip(("x", "y", "vx", "vy"), points.fixed[i]) if held}
         for axis, (pos, vel) in enumerate((("x", "vx"), ("y", "vy"))):
@@ -229,10 +322,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
 
     # rotational springs: the initial rotation as MODEL.md defines it (spring angles in
     # [0, 2π), + π when a spring is declared towards i or from k), and the correct-angle rule
-    spring_angle = np.mod(np.arctan2(y0[spring_j] - y0[spring_i], x0[spring_j] - x0[spring_i]), TWO_PI)
-    initial_angles = (spring_angle[rotational.spring2] + math.pi * rotational.flip2) - (
-        spring_angle[rotational.spring1] + math.pi * rotational.flip1
-    )
+    initial_angles = rotation_angles(x0, y0, spring_i, spring_j, rotational)
     rot_rest = np.where(np.isnan(rotational.rest_angle), initial_angles, rotational.rest_angle)
     turn = rotational.correct_angle & (np.abs(initial_angles - rot_rest) > math.pi)
     rot_rest[turn] += TWO_PI * np.round((initial_angles[turn] - rot_rest[turn]) / TWO_PI)
@@ -327,7 +417,11 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         buffer_y=np.zeros((threads, n) if threads > 1 else (1, 0)),
     )
 
-    state = np.concatenate([x0, y0, vx0, vy0, np.zeros(codes.N_AUX)])
+    state = np.concatenate([x_start, y_start, vx0, vy0, np.zeros(codes.N_AUX)])
+    start_angles = initial_angles
+    if start is not None:
+        start_angles = start_rotations(start, spring_i, spring_j, rotational)
+        start_history(start, scene)
     solver = sc.solver
     total_steps, every = schedule(solver, sc.output)
     features = {
@@ -345,7 +439,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     return CompiledScene(
         scene,
         state,
-        floats(initial_angles),
+        floats(start_angles),
         topo.point_ids,
         topo.spring_ids,
         topo.rotational_ids,

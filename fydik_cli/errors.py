@@ -11,6 +11,11 @@ list. The modules that raise them re-export theirs (`fydik_cli.plot.PlotError` i
     FydikError          1           the base: never shown as a traceback
     ScenarioError       2           scenario/: an invalid scenario, each problem with its YAML place
     PathError           2           runfiles.check: a path a run must not use
+    InitialStateError   2           scenario.stages: initial_state cannot be read (the base of the four below)
+    NoInitialFile       2           scenario.stages: initial_state.from names no file
+    NotAResult          2           scenario.stages: initial_state.from is not a fydik result file
+    TopologyMismatch    2           scenario.stages: the file's points, springs or rotational springs differ
+    MissingVariable     2           scenario.stages: the file lacks a variable the start needs
     OptionError         2           cli, checkpoint.parse_every: an option's value, or options apart
     AccuracyError       2           accuracy.study: the options of a study
     AnalysisError       2           modes: the scenario cannot be analysed as asked (no free dof, ...)
@@ -81,6 +86,27 @@ class ScenarioError(FydikError):
         self.problems = list(problems)
         self.source = source
         super().__init__("\n".join(str(p) for p in self.problems))
+
+
+class InitialStateError(ScenarioError):
+    """`initial_state` cannot give this scenario its start (docs/stages.md): a problem at
+    initial_state.from or .time, with its line."""
+
+
+class NoInitialFile(InitialStateError):
+    """initial_state.from names no readable file."""
+
+
+class NotAResult(InitialStateError):
+    """initial_state.from is not a fydik result file (or has no frame at the time asked)."""
+
+
+class TopologyMismatch(InitialStateError):
+    """The result file's points, springs or rotational springs are not the scenario's."""
+
+
+class MissingVariable(InitialStateError):
+    """The result file lacks a variable the start needs (its output group was not written)."""
 
 
 class PathError(FydikError):

@@ -616,4 +616,18 @@ def provenance(loaded, compiled: CompiledScene) -> dict:
         "solver_end_time": compiled.end_time,
         "solver_steps": compiled.total_steps,
         "output_every": compiled.every,
+        **_start_attributes(loaded.start),
+    }
+
+
+def _start_attributes(start) -> dict:
+    """Where a staged analysis started (docs/stages.md): its time is the stage's, from 0;
+    the earlier run's time of the start is fydik_initial_state_time."""
+    if start is None:
+        return {}
+    return {
+        "fydik_initial_state": str(start.path),
+        "fydik_initial_state_sha256": start.sha256,
+        "fydik_initial_state_time": start.time,
+        "fydik_initial_state_frame": np.int64(start.frame),
     }

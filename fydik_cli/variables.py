@@ -108,6 +108,14 @@ TABLE: tuple[Variable, ...] = (
         "damage",
         "spring_history",
     ),
+    _spring(
+        "spring_accumulated_plastic_elongation",
+        "m",
+        "accumulated plastic elongation of translational spring (the sum of |plastic flow|: drives hardening)",
+        "history",
+        "damage",
+        "spring_history",
+    ),
     _rotational(
         "rotational_damage", "1", "damage of rotational spring (1 = broken)", "history", "damage", "rotational_history"
     ),
@@ -115,6 +123,14 @@ TABLE: tuple[Variable, ...] = (
         "rotational_plastic_rotation",
         "rad",
         "plastic rotation of rotational spring",
+        "history",
+        "damage",
+        "rotational_history",
+    ),
+    _rotational(
+        "rotational_accumulated_plastic_rotation",
+        "rad",
+        "accumulated plastic rotation of rotational spring (the sum of |plastic flow|: drives hardening)",
         "history",
         "damage",
         "rotational_history",

@@ -223,6 +223,7 @@ SCENARIO_LAYERS = [
     # models' default), `fydik expand`'s YAML
     [
         "tables",
+        "stages",
         "builders",
         "builders.built",
         "builders.chains",

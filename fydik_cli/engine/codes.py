@@ -27,6 +27,9 @@ LINEAR, ASYMMETRIC_LINEAR, POLYNOMIAL, TABLE, TENSION_ONLY, COMPRESSION_ONLY = 0
 HISTORY = 10
 BRITTLE, SOFTENING, PLASTIC = 10, 11, 12
 N_SLOTS = 4  # history slots per element: [s0, s1, active, broken]
+EXHAUSTED = 1e-6
+"""Exponential softening never reaches zero: the element breaks when its envelope has
+fallen to this fraction of its strength (engine/history.py)."""
 T_CONSTANT, T_RAMP, T_HARMONIC, T_TABLE, T_EXPRESSION = 0, 1, 2, 3, 4
 NO_TIME_FUNCTION = -1  # f(t) = 0: a fixed value
 

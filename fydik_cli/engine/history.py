@@ -32,16 +32,13 @@ import math
 import numpy as np
 from numba import njit
 
-from .codes import BRITTLE, N_SLOTS, PLASTIC, SOFTENING
+from .codes import BRITTLE, EXHAUSTED, N_SLOTS, PLASTIC, SOFTENING  # EXHAUSTED: what is left is released as dissipated
 from .jit import internal, kernel
 
 S0, S1, ACTIVE, BROKEN = range(N_SLOTS)
 YIELD, BREAK, UNLOAD = 1, 2, 3
 """Event kinds (netCDF flag values)."""
 SPRING_ELEMENT, ROTATIONAL_ELEMENT = 0, 1
-EXHAUSTED = 1e-6
-"""Exponential softening never reaches zero: the element breaks when its envelope has
-fallen to this fraction of its strength (what is left is released as dissipated)."""
 
 
 @internal

@@ -530,7 +530,7 @@ def measure_state(sc, state, committed, angles, spring_force, spring_elongation,
                 phi,
                 sc.rot_history[q, 0],
                 history,
-                2 * ns + r,
+                3 * ns + r,
                 nr,
                 want_energy,
             )
@@ -552,8 +552,9 @@ def measure_state(sc, state, committed, angles, spring_force, spring_elongation,
 
 @internal
 def history_measure(kind, pool, start, x, committed, history, column, stride, want_energy):
-    """One history element in `measure`: (force, stored, dissipated) at x, and its damage
-    and plastic deformation into history[column] and history[column + stride]."""
+    """One history element in `measure`: (force, stored, dissipated) at x, and its damage,
+    plastic deformation and accumulated plastic deformation into history[column],
+    history[column + stride] and history[column + 2·stride]."""
     if committed[BROKEN] != 0.0:
         force, s0, s1, broken = 0.0, committed[S0], committed[S1], 1.0
     else:
@@ -561,6 +562,7 @@ def history_measure(kind, pool, start, x, committed, history, column, stride, wa
     if history.size > 0:
         history[column] = damage(kind, pool, start, s0, broken)
         history[column + stride] = s0 if kind == PLASTIC else 0.0
+        history[column + 2 * stride] = s1 if kind == PLASTIC else 0.0
     if not want_energy:
         return force, 0.0, 0.0
     return (

@@ -112,8 +112,8 @@ FRAME_FIELDS = (
     # (capacity, width) each: what `rhs.measure` records of a state, side by side in a field;
     # a width of 0 records nothing (an unrequested output). The layout of each field is
     # fydik_cli/variables.py's table: state = x, y, vx, vy of the points (4n); history =
-    # spring damage, spring plastic elongation, rotational damage, rotational plastic
-    # rotation (2 ns + 2 nr); energy = the ENERGIES of codes.py (6)
+    # spring damage, plastic and accumulated plastic elongation, rotational damage, plastic
+    # and accumulated plastic rotation (3 ns + 3 nr); energy = the ENERGIES of codes.py (6)
     "state",
     "spring_force",
     "spring_elongation",

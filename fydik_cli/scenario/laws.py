@@ -271,6 +271,9 @@ def law_tags() -> set[str]:
     return {get_args(model.model_fields["type"].annotation)[0] for model in LAWS}
 
 
+HISTORY_TYPES = ("brittle", "softening", "plastic")
+"""The laws with history (engine codes from codes.HISTORY on: tests/test_stages.py checks)."""
+
 Law = Annotated[Union[LAWS], Field(discriminator="type")]
 """A force or moment law, chosen by its `type`."""
 

@@ -12,13 +12,14 @@ from pathlib import Path
 import yaml
 from pydantic import ValidationError
 
-from ..errors import Problem, ScenarioError
+from ..errors import InitialStateError, Problem, ScenarioError
 from .expand import expand_with_tables
 from .models import Scenario
 from .overrides import apply_override, apply_overrides  # noqa: F401 (apply_override: still importable from here)
 from .parameters import resolve_parameters
 from .paths import parse_path  # noqa: F401 (still importable from here)
 from .problems import pydantic_problems, with_lines
+from .stages import StartState, read_start
 from .tables import read_tables
 from .topology import Topology, resolve
 from .words import did_you_mean  # noqa: F401 (still importable from here)
@@ -35,13 +36,15 @@ class LoadedScenario:
     text: str
     overrides: tuple[str, ...] = ()
     path: Path | None = None
+    start: StartState | None = None
+    """The state `initial_state` names, read from its file (scenario/stages.py); None without."""
 
 
 def load_file(path: str | Path, overrides: list[str] | tuple[str, ...] = ()) -> LoadedScenario:
     path = Path(path)
     text = read_scenario(path)
     loaded = _load(parse(text), overrides, path.parent)
-    return LoadedScenario(loaded.scenario, loaded.topology, loaded.parameters, text, tuple(overrides), path)
+    return replace(loaded, text=text, overrides=tuple(overrides), path=path)
 
 
 def read_scenario(path: Path) -> str:
@@ -201,7 +204,11 @@ def _load(source: Source, overrides: list[str] | tuple[str, ...], folder: Path |
     topology, problems = resolve(scenario, tables)
     if problems:
         raise ScenarioError(with_lines(problems, source))
-    return LoadedScenario(scenario, topology, parameters, text, tuple(overrides))
+    try:
+        start = read_start(scenario, topology, folder)
+    except InitialStateError as exc:
+        raise type(exc)(with_lines(exc.problems, source)) from None
+    return LoadedScenario(scenario, topology, parameters, text, tuple(overrides), start=start)
 
 
 MAX_VALIDATION_ERRORS = 1000

@@ -339,6 +339,20 @@ class Output(StrictModel):
         return self
 
 
+class InitialState(StrictModel):
+    """Where a staged analysis starts (docs/stages.md): the state of an earlier result file
+    instead of the declared positions and velocities. The topology must be the file's (the
+    same points, springs and rotational springs, in order); rest lengths and rest angles
+    stay this scenario's. The stage's time starts at 0."""
+
+    from_: StrictStr = Field(alias="from")
+    """The result file (.nc of `fydik run`); a relative path is relative to the scenario
+    file's folder."""
+    time: Union[Literal["last"], Num] = "last"
+    """The frame to start from: 'last', or a time T (s) of the file that is a frame's time
+    (to a millionth of the frame interval)."""
+
+
 REQUIRED_UNLESS = {"points": "generators"}
 """Scenario keys that may be left out when another key is given (generators make points)."""
 
@@ -399,6 +413,9 @@ class Scenario(StrictModel):
     """Default damping of every point that does not give its own."""
     solver: Solver
     """Integration method, step and end time."""
+    initial_state: Optional[InitialState] = None
+    """Start from a state of an earlier result file: {from: FILE, time: last | T}
+    (positions, velocities, accumulated rotations and element history; docs/stages.md)."""
     output: Output = Output()
     """What to write, where and how often."""
     metrics: list[Metric] = []

@@ -40,6 +40,7 @@ def format_models() -> list[type[BaseModel]]:
         models.Solver,
         models.Output,
         models.Checkpoint,
+        models.InitialState,
         *laws.LAWS,
         *timefunctions.TIME_FUNCTIONS,
         metrics.Metric,
