@@ -8,9 +8,12 @@ differ by the rounding of the times, |δh|/h ≤ 2·ε·T2/h ≈ 4e-13 here (ε 
 0.2 s, h = 1e-4 s); with the reconstructed accumulated rotations (a few ulps) that is all
 that differs. A relative step error δ shifts an oscillation of frequency ω by a phase of
 at most δ·ω·t ≈ 4e-13 · 6e3 s⁻¹ · 0.1 s ≈ 3e-10 (ω: the stiffest axial mode, sqrt(4k/m)):
-the tolerance 1e-9 of each variable's largest magnitude is that bound with a margin of 3
-(measured: about 1e-12). A wrong start (a rotation off by its rest angle, a broken spring
-restored) differs by 1e-3 or more.
+the tolerance 1e-9 of each variable's largest magnitude (of the largest speed for vx and
+vy) is that bound with a margin of 3. Measured: 3e-15 (x, y), 1e-11 (vx, vy), 5e-11 (the
+spring forces: the elongation of a stiff spring cancels most digits of its points'
+positions), 1e-13 (moments, rotations), 2e-14 (plastic elongation), 0 (damage). A wrong
+start differs by far more: with the accumulated plastic elongation taken as the plastic
+elongation's size (a result file without it), x differs by 5e-5 of its scale.
 """
 
 from __future__ import annotations
@@ -114,7 +117,7 @@ def test_two_stages_are_one_run(staged, shape):
     np.testing.assert_allclose(one.time.values[after] - 0.1, second.time.values, rtol=0, atol=1e-12)
     for name in COMPARED:
         reference = one[name].values[after]
-        scale = np.abs(one[name].values).max()
+        scale = np.abs(one[["vx", "vy"] if name in ("vx", "vy") else [name]].to_array().values).max()
         assert scale > 0, name
         assert np.abs(second[name].values - reference).max() <= TOLERANCE * scale, name
     # the history did something in stage 1 (else the comparison proves little)
