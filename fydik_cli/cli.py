@@ -1247,13 +1247,32 @@ def _viewed_case(path: Path, case: str | None) -> int | None:
         return int(one_case(ds, case or str(int(ds["case"].values[0])), str(path))["case"])
 
 
+def _is_modes(path: Path) -> bool:
+    from .plot import is_modes_file
+
+    with _open_result(path) as ds:
+        return is_modes_file(ds)
+
+
+def _viewed_mode(path: Path, case: str | None) -> int | None:
+    """The mode number --case names in a file of fydik modes (None: the first)."""
+    if case is None:
+        return None
+    with _open_result(path) as ds:
+        modes = [int(m) for m in ds["mode"].values]
+    if not case.isdigit() or int(case) not in modes:
+        raise OptionError(f"--case {case}: {path} holds modes {modes[0]} to {modes[-1]}: give a mode number")
+    return int(case)
+
+
 @app.command()
 def view(
     result: Annotated[
         Path,
         typer.Argument(
             help="Result file (netCDF, written by fydik run), a partial file to "
-            "follow (--follow), or a collected sweep (fydik collect).",
+            "follow (--follow), a collected sweep (fydik collect), or a file of fydik modes (each "
+            "mode shape animated; --case chooses the mode by its number).",
             show_default=False,
         ),
     ],
@@ -1292,7 +1311,8 @@ def view(
     """Look at a result in the web browser: the structure over time (springs coloured by
     force, elongation or damage, rotational springs by moment), time histories of any
     element by clicking it, the energy balance; a running simulation with --follow; a
-    collected sweep case by case. Serves on 127.0.0.1 until Ctrl-C (docs/viewer.md)."""
+    collected sweep case by case; the mode shapes of a fydik modes file, animated. Serves
+    on 127.0.0.1 until Ctrl-C (docs/viewer.md)."""
     _viewer_parts()
     if follow:
         from .view.source import final_path, reading_without_locks
@@ -1306,12 +1326,19 @@ def view(
         if result.exists() and result.is_dir():
             raise OptionError(f"cannot follow {result}: it is a folder")
         chosen = None
+        modes = False
     else:
-        chosen = _viewed_case(result, case)
+        modes = _is_modes(result)
+        chosen = _viewed_mode(result, case) if modes else _viewed_case(result, case)
     from .view.source import FileSource, SourceError
 
     try:
-        source = FileSource(result, follow=follow, case=chosen)
+        if modes:
+            from .view.modeshapes import ModeSource
+
+            source = ModeSource(result, case=chosen)
+        else:
+            source = FileSource(result, follow=follow, case=chosen)
         if html is not None:
             from .view.standalone import write_html
 

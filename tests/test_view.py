@@ -702,3 +702,81 @@ def test_ctrl_c_stops_the_viewer_cleanly(results):
     with viewer(results["lattice"], "-q") as url:
         assert get(url + "api/meta")["title"] == "lattice"
     # (the context manager checked: exit code 130, no traceback)
+
+
+# --- the mode shapes of a fydik modes file ---------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def modes_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("modes") / "modes.nc"
+    done = run_cli("modes", SCENARIOS / "cantilever_modes.yaml", "-k", "4", "-o", path)
+    assert done.returncode == 0, done.stderr
+    return path
+
+
+def test_a_mode_is_animated_over_one_period_at_the_stated_amplitude(modes_file):
+    from fydik_cli.view.modeshapes import AMPLITUDE, FRAMES, ModeSource
+
+    source = ModeSource(modes_file)
+    with xr.open_dataset(modes_file) as ds:
+        x0, y0 = ds["node_x"].values, ds["node_y"].values
+        size = max(np.ptp(x0), np.ptp(y0))
+        for mode in (1, 3):
+            shape = source.dataset(mode)
+            t = shape["time"].values
+            assert t.size == FRAMES and t[0] == 0
+            period = 2 * np.pi / float(ds["angular_frequency"].sel(mode=mode))
+            assert t[-1] + t[1] == pytest.approx(period, rel=1e-12)  # one cycle, the closing frame left out
+            ux, uy = shape["x"].values - x0, shape["y"].values - y0
+            moved = np.hypot(ux, uy).max(axis=1)
+            assert moved[0] == 0 and moved.max() == pytest.approx(AMPLITUDE * size, rel=1e-12)
+            # the frames are the mode's shape: proportional to mode_x, mode_y, by sin(2 pi t / T)
+            quarter = FRAMES // 4
+            phi = np.concatenate([ds["mode_x"].sel(mode=mode).values, ds["mode_y"].sel(mode=mode).values])
+            u = np.concatenate([ux[quarter], uy[quarter]])
+            assert np.allclose(u / np.abs(u).max(), phi / np.abs(phi).max(), atol=1e-12)
+            # the colour is the elongation to first order: (length at a small amplitude - rest) / amplitude
+            springs = ds["spring_points"].values
+            i, j = springs[:, 0], springs[:, 1]
+            eps = 1e-7
+            dx, dy = x0[j] - x0[i], y0[j] - y0[i]
+            dux, duy = ux[quarter][j] - ux[quarter][i], uy[quarter][j] - uy[quarter][i]
+            length = [np.hypot(dx + s * dux, dy + s * duy) for s in (0.0, eps)]
+            measured = (length[1] - length[0]) / eps
+            assert np.allclose(shape["spring_elongation"].values[quarter], measured, atol=1e-6 * AMPLITUDE * size)
+
+
+def test_view_serves_the_modes_as_cases(modes_file):
+    with xr.open_dataset(modes_file) as ds:
+        hertz = ds["frequency"].values
+    with viewer(modes_file, "--case", "2", "-q") as url:
+        meta = get(url + "api/meta?case=2")
+        assert meta["title"] == f"natural mode 2: {hertz[1]:.6g} Hz"
+        assert meta["default_color"] == "elongation" and meta["frames"] == 48
+        summary = get(url + "api/sweep?case=2")
+        assert summary["cases"] == [1, 2, 3, 4] and summary["swept"]["mode"]["values"] == [1, 2, 3, 4]
+        assert summary["numbers"]["frequency"]["values"] == pytest.approx(hertz.tolist())
+    done = run_cli("view", modes_file, "--case", "9", "--no-browser")
+    assert done.returncode == 2 and "modes 1 to 4" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_the_page_animates_a_mode_and_its_picker_chooses_another(browser, modes_file, artifacts):
+    with viewer(modes_file) as url, page_of(browser, url) as page:
+        page.wait_for_function("document.querySelectorAll('#case-pickers select').length === 1")
+        assert page.evaluate("fydik.meta.title").startswith("natural mode 1:")
+        slide = "s => { const e = document.getElementById('slider'); e.value = s; e.dispatchEvent(new Event('input')) }"
+        page.evaluate(slide, 12)
+        page.wait_for_function("fydik.drawnFrame === 12")
+        first = canvas_pixels(page, artifacts, "mode1-quarter")
+        page.evaluate(slide, 36)
+        page.wait_for_function("fydik.drawnFrame === 36")
+        opposite = canvas_pixels(page, artifacts, "mode1-three-quarters")
+        assert (np.abs(first - opposite).sum(axis=2) > 60).sum() > 200  # the shape swings to the other side
+        page.select_option("#case-pickers select[data-coordinate='mode']", "3")
+        page.wait_for_function("fydik.case === 3 && fydik.ready && fydik.drawn > 0")
+        assert page.evaluate("fydik.meta.title").startswith("natural mode 3:")
+        page.evaluate(slide, 12)
+        page.wait_for_function("fydik.drawnFrame === 12")
+        third = canvas_pixels(page, artifacts, "mode3-quarter")
+        assert (np.abs(first - third).sum(axis=2) > 60).sum() > 200  # another shape

@@ -133,7 +133,7 @@ def describe(ds, state, light: bool = False) -> dict:
     if light:
         return growing
     marked = support_points(ds)
-    default = plot.default_color(ds)
+    default = ds.attrs.get("fydik_view_color") or plot.default_color(ds)  # (set by view/modeshapes.py)
     has_energy = all(name in ds.variables for name in plot.ENERGY_REQUIRED)
     return {
         "title": str(ds.attrs.get("title", "") or "result"),
