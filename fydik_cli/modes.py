@@ -37,6 +37,7 @@ from . import __version__
 from .compile import CompiledScene
 from .engine.laws import time_value
 from .errors import AnalysisError, OutputError
+from .output import SUPPORT_FLAGS, support_flags
 from .tangent import (
     assemble,
     element_response,
@@ -79,6 +80,8 @@ class Analysis:
     notes: list[str] = field(default_factory=list)
     springs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), dtype=np.int64))
     """(spring, 2): the points of each spring, by index (to draw the shapes)."""
+    support: np.ndarray | None = None
+    """(point,): how each point is held, as a result's `point_support` (output.SUPPORT_FLAGS)."""
 
     @property
     def angular_frequency(self) -> np.ndarray:
@@ -215,6 +218,7 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
         state[n : 2 * n].copy(),
         notes,
         _springs(compiled),
+        support_flags(compiled),
     )
 
 
@@ -288,6 +292,7 @@ def buckling_modes(
         y.copy(),
         notes,
         _springs(compiled),
+        support_flags(compiled),
     )
 
 
@@ -461,6 +466,16 @@ def dataset(analysis: Analysis, source: str):
             ("spring", "two"),
             analysis.springs,
             {"long_name": "indices (0-based) along point of the two points of each spring"},
+        )
+    if analysis.support is not None:
+        variables["point_support"] = (
+            ("point",),
+            analysis.support,
+            {
+                "long_name": "how the mass point is supported (0: free)",
+                "flag_masks": np.array(list(SUPPORT_FLAGS), "i1"),
+                "flag_meanings": " ".join(SUPPORT_FLAGS.values()),
+            },
         )
     if analysis.kind == "modes":
         omega = analysis.angular_frequency

@@ -754,6 +754,7 @@ def test_view_serves_the_modes_as_cases(modes_file):
         meta = get(url + "api/meta?case=2")
         assert meta["title"] == f"natural mode 2: {hertz[1]:.6g} Hz"
         assert meta["default_color"] == "elongation" and meta["frames"] == 48
+        assert meta["supports"] == {"fixed": [0, 1]}  # the clamp: the beam's first two points held
         summary = get(url + "api/sweep?case=2")
         assert summary["cases"] == [1, 2, 3, 4] and summary["swept"]["mode"]["values"] == [1, 2, 3, 4]
         assert summary["numbers"]["frequency"]["values"] == pytest.approx(hertz.tolist())

@@ -121,8 +121,9 @@ class ModeSource:
             "x": (("time", "point"), x0 + wave * ux, {"units": "m", "long_name": "x of the mass point"}),
             "y": (("time", "point"), y0 + wave * uy, {"units": "m", "long_name": "y of the mass point"}),
         }
-        for name in ("point_id", "node_x", "node_y"):
-            variables[name] = (ds[name].dims, ds[name].values, dict(ds[name].attrs))
+        for name in ("point_id", "node_x", "node_y", "point_support"):
+            if name in ds.variables:
+                variables[name] = (ds[name].dims, ds[name].values, dict(ds[name].attrs))
         if "spring_points" in ds.variables:
             springs = np.asarray(ds["spring_points"].values, dtype=np.int64)
             i, j = springs[:, 0], springs[:, 1]
