@@ -115,6 +115,12 @@ def _main(
     """Simulate 2D structures as discrete dynamical systems (FyDiK2D)."""
 
 
+COMPILING = (
+    "compiling the engine once (the first run after installing or updating fydik: from a quarter of a "
+    "minute on a quiet machine to a few minutes on a busy one; later runs load it from the cache)"
+)
+
+
 def _err(message: str):
     typer.echo(message, err=True)
 
@@ -308,6 +314,11 @@ def _run_and_report(loaded, output, quiet: bool, options: dict, checkpoint):
         )
 
     with _terminate_as_interrupt(), _stopping(outside), _writing():
+        if not quiet:
+            from .engine import compiled_before
+
+            if not compiled_before():
+                _err(COMPILING)
         if quiet:
             result = run_scenario(loaded, output, **options)
         else:

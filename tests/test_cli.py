@@ -392,3 +392,41 @@ def test_collect_writes_by_default_the_file_that_sweep_suggests(made, tmp_path):
     assert f"wrote {hint[4]}:" in done.stderr
     with xr.open_dataset(tmp_path / hint[4], decode_times=False) as ds:
         assert ds.sizes["case"] == 2
+
+
+def test_the_first_run_says_it_compiles_and_ctrl_c_then_stops_it_cleanly(tmp_path, oscillator_text):
+    """An empty numba cache (the first run after installing or updating): `fydik run` says it
+    compiles before it starts; Ctrl-C while it compiles stops it with exit code 130. (Stopped
+    as soon as it says so: the compilation itself is not paid here.)"""
+    import signal
+
+    from fydik_cli.cli import COMPILING
+
+    (tmp_path / "osc.yaml").write_text(oscillator_text)
+    env = {**os.environ, "FYDIK_NUMBA_BASE": str(tmp_path / "empty-cache")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "fydik_cli", "run", "osc.yaml"],
+        cwd=tmp_path,
+        env=env,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    first = proc.stderr.readline()
+    proc.send_signal(signal.SIGINT)
+    rest = proc.stderr.read()
+    assert proc.wait(timeout=600) == 130, first + rest
+    assert first.strip() == COMPILING
+    assert "Traceback" not in rest and "interrupted" in rest
+    assert not (tmp_path / "osc.nc").exists()
+
+
+def test_a_run_with_the_engine_in_the_cache_does_not_say_it_compiles(tmp_path, oscillator_text):
+    from fydik_cli.cli import COMPILING
+
+    (tmp_path / "osc.yaml").write_text(oscillator_text)
+    for _ in range(2):  # the first may compile (a fresh machine's first run of the suite); the second loads
+        done = subprocess.run(
+            [sys.executable, "-m", "fydik_cli", "run", "osc.yaml"], cwd=tmp_path, capture_output=True, text=True
+        )
+        assert done.returncode == 0, done.stderr
+    assert COMPILING not in done.stderr

@@ -27,6 +27,15 @@ def _cache_dir() -> str:
 
 
 _CACHE_DIR = _cache_dir()
+
+
+def compiled_before() -> bool:
+    """Whether numba's cache holds any kernel of this engine: False on the first run after
+    installing or updating fydik (the cache folder is named after the engine's sources), when
+    every kernel a run uses is compiled (~15 s on a quiet machine), not loaded (~1 s)."""
+    return any(Path(_CACHE_DIR).rglob("*.nbi"))
+
+
 # OpenMP's own wait policy (spin a while, then sleep) for the parallel engine: forcing
 # PASSIVE made every parallel region cost 60–75 µs of thread wake-up (the 100×100 lattice
 # ran at half the serial speed). Sweep workers, one process per core, set PASSIVE
