@@ -109,12 +109,15 @@ def rotation_angles(x, y, spring_i, spring_j, rotational) -> np.ndarray:
     )
 
 
-def start_rotations(start, spring_i, spring_j, rotational) -> np.ndarray:
-    """The accumulated rotations of a staged start: the angle of the earlier run's initial
-    geometry (as this scenario reckons it) plus the rotation since (docs/stages.md)."""
-    if start.rotation_change is None:
+def start_rotations(start, spring_i, spring_j, rotational, rest: np.ndarray) -> np.ndarray:
+    """The accumulated rotations of a staged start: the angle of the frame's geometry (exact
+    but for whole turns), in the turn nearest to this scenario's rest angle plus the file's
+    rotation from its rest angle (exact when the rest angles are the stages' same, as the
+    file holds no rest angle; docs/stages.md)."""
+    if start.rotation is None:
         return np.zeros(0)
-    return rotation_angles(start.node_x, start.node_y, spring_i, spring_j, rotational) + start.rotation_change
+    angle = rotation_angles(start.x, start.y, spring_i, spring_j, rotational)
+    return angle + TWO_PI * np.round((rest + start.rotation - angle) / TWO_PI)
 
 
 def start_history(start, scene: Scene) -> None:
@@ -420,7 +423,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     state = np.concatenate([x_start, y_start, vx0, vy0, np.zeros(codes.N_AUX)])
     start_angles = initial_angles
     if start is not None:
-        start_angles = start_rotations(start, spring_i, spring_j, rotational)
+        start_angles = start_rotations(start, spring_i, spring_j, rotational, rot_rest)
         start_history(start, scene)
     solver = sc.solver
     total_steps, every = schedule(solver, sc.output)

@@ -105,22 +105,29 @@ def staged(tmp_path_factory):
         extra = f"initial_state: {{from: first_{shape}.nc}}\n"
         second = run_in(folder, chain(folder, f"second_{shape}", 0.1, extra, shape=shape))
         out[shape] = one, first, second
+    # three stages: the third starts from a file whose initial geometry is already deformed
+    half = run_in(folder, chain(folder, "half", 0.05, "initial_state: {from: first_linear.nc}\n"))
+    third = run_in(folder, chain(folder, "third", 0.05, "initial_state: {from: half.nc}\n"))
+    out["three"] = out["linear"][0], half, third
     return folder, out
 
 
-@pytest.mark.parametrize("shape", ["linear", "exponential"])
+@pytest.mark.parametrize("shape", ["linear", "exponential", "three"])
 def test_two_stages_are_one_run(staged, shape):
+    """(`three`: the stages 0–0.1, 0.1–0.15 and 0.15–0.2 s: the last starts from a file whose
+    own start is deformed, so its joints' angles are reckoned from a bent geometry.)"""
     _, out = staged
     one, first, second = out[shape]
-    after = one.time.values >= 0.1 - 1e-12
-    assert after.sum() == second.time.size == 101
-    np.testing.assert_allclose(one.time.values[after] - 0.1, second.time.values, rtol=0, atol=1e-12)
+    start = 0.15 if shape == "three" else 0.1
+    after = one.time.values >= start - 1e-12
+    assert after.sum() == second.time.size == (51 if shape == "three" else 101)
+    np.testing.assert_allclose(one.time.values[after] - start, second.time.values, rtol=0, atol=1e-12)
     for name in COMPARED:
         reference = one[name].values[after]
         scale = np.abs(one[["vx", "vy"] if name in ("vx", "vy") else [name]].to_array().values).max()
         assert scale > 0, name
         assert np.abs(second[name].values - reference).max() <= TOLERANCE * scale, name
-    # the history did something in stage 1 (else the comparison proves little)
+    # the history did something before the last stage (else the comparison proves little)
     damage = first.spring_damage.values[-1]
     assert damage[4] == 1.0 and 0.0 < damage[5] < 1.0
     assert first.spring_plastic_elongation.values[-1, 6] != 0.0

@@ -4,8 +4,8 @@ scenario's topology (docs/stages.md).
 
 What a result file holds of a state: positions and velocities (the `position` and
 `velocity` groups, exact in a float64 file), the rotation of each rotational spring from
-its rest angle (`rotation`: the accumulated rotation is recovered as its change since the
-file's first frame, added to the angle of the file's initial geometry), and the damage and
+its rest angle (`rotation`: the accumulated rotation is the angle of the frame's geometry
+in the turn that rotation implies, compile.start_rotations), and the damage and
 plastic deformation of the elements with history-dependent laws (`damage`). Everything is
 read here, once, when the scenario is loaded, so that a bad file is reported with the
 scenario's other problems and before any output is opened; compile.py makes the engine's
@@ -44,11 +44,8 @@ class StartState:
     y: np.ndarray
     vx: np.ndarray
     vy: np.ndarray
-    node_x: np.ndarray
-    """The earlier run's initial positions: the geometry its rotations count from."""
-    node_y: np.ndarray
-    rotation_change: np.ndarray | None
-    """Rotation of each rotational spring since the earlier run's start (None: no rotational springs)."""
+    rotation: np.ndarray | None
+    """Rotation of each rotational spring from the earlier run's rest angle (None: no rotational springs)."""
     spring_history: np.ndarray | None
     """(3, springs): damage, plastic and accumulated plastic elongation (None: no spring has a
     history-dependent law; the accumulated one zero when no spring is plastic)."""
@@ -129,7 +126,7 @@ def _read(ds, path: Path, digest: str, wanted, scenario, topology) -> StartState
     x, y, vx, vy = at("x", "position"), at("y", "position"), at("vx", "velocity"), at("vy", "velocity")
     rotation = None
     if topology.rotational.i.size:
-        rotation = at("rotation", "rotation") - np.asarray(ds.variables["rotation"][0], dtype=float)
+        rotation = at("rotation", "rotation")
     spring_laws, rotational_laws = _history_laws(scenario, topology)
     spring_history = rotational_history = None
     if spring_laws:
@@ -153,8 +150,6 @@ def _read(ds, path: Path, digest: str, wanted, scenario, topology) -> StartState
         y,
         vx,
         vy,
-        np.asarray(ds.variables["node_x"][:], dtype=float),
-        np.asarray(ds.variables["node_y"][:], dtype=float),
         rotation,
         spring_history,
         rotational_history,
