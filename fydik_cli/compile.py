@@ -16,6 +16,7 @@ from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario, timeline
 from .scenario.models import Gravity, Scenario
+from .scenario.pressures import chosen_springs
 
 INT = np.int64
 INDEX = np.uint32
@@ -100,6 +101,24 @@ def _encode_time(fn, pool: _Pool) -> tuple[int, int]:
     return codes.TIME_FUNCTION_CODES[fn.type], pool.add(fn.pool_values())
 
 
+def pressure_arrays(sc: Scenario, topo, time_function) -> dict[str, np.ndarray]:
+    """The Scene's pressure fields (engine/scene.py) of the scenario's pressure loads, in order;
+    `time_function` registers a time function and returns its index."""
+    ends, values, tfs = [], [], []
+    for pressure in sc.pressures:
+        chosen = chosen_springs(pressure.springs, topo.spring_ids)
+        ends.extend(chosen)
+        values.extend([pressure.p if pressure.side == "left" else -pressure.p] * len(chosen))
+        tf = codes.NO_TIME_FUNCTION if pressure.time is None else time_function(pressure.time)
+        tfs.extend([tf] * len(chosen))
+    springs = np.array(ends, dtype=INT)
+    return {
+        "pressure_point": np.stack([topo.springs.i[springs], topo.springs.j[springs]]).astype(INT),
+        "pressure_p": np.array(values, dtype=FLOAT),
+        "pressure_tf": np.array(tfs, dtype=INT),
+    }
+
+
 def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> CompiledScene:
     """`threads` > 1 (default: solver.threads) gives the scene force buffers for the
     parallel engine (engine/parallel.py)."""
@@ -157,6 +176,8 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         tf = time_function(gravity.time)
         for k, values in enumerate((np.arange(n), mass * gx, mass * gy, np.full(n, tf))):
             loads[k] = np.concatenate([values.astype(loads[k].dtype), loads[k]])
+
+    pressure = pressure_arrays(sc, topo, time_function)
 
     # damping: linear damping (c2 = c3 = 0) as c·m per point, applied in the acceleration
     # pass; only the points with nonlinear damping are listed and visited
@@ -323,6 +344,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         rot_history=np.zeros((hist_rot.size, 2, codes.N_SLOTS)),
         hist_counts=ints([hist_spring.size, hist_rot.size, 0]),
         events=np.zeros((events, 4)),
+        **pressure,
         buffer_x=np.zeros((threads, n) if threads > 1 else (1, 0)),
         buffer_y=np.zeros((threads, n) if threads > 1 else (1, 0)),
     )
@@ -341,6 +363,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         "rotational_springs": bool(rotational.i.size),
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),
+        "pressures": bool(pressure["pressure_p"].size),
     }
     return CompiledScene(
         scene,

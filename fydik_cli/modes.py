@@ -344,6 +344,11 @@ def _stiffness(compiled: CompiledScene, state: np.ndarray, committed: np.ndarray
 
 def _free(compiled: CompiledScene, count: int | None) -> tuple[np.ndarray, int]:
     """The free dofs, and how many modes: `count`, or (None) DEFAULT_COUNT or all there are."""
+    if compiled.features.get("pressures"):
+        raise AnalysisError(
+            "the scenario has pressure loads: their follower stiffness is not in the tangent, so "
+            "modes would leave it out; remove `pressures` for the modes of the structure alone"
+        )
     free = free_dofs(compiled.scene)
     if free.size == 0:
         raise AnalysisError("the structure has no free degree of freedom: every point's x and y is prescribed")

@@ -217,7 +217,7 @@ SCENARIO_LAYERS = [
     # the structures: generator, selection and support models
     ["structures", "selections"],
     ["sweeps"],
-    ["metrics", "models"],
+    ["metrics", "pressures", "models"],
     # what is done with a validated model: table files, the builders and the expansion,
     # cross-references, --set overrides (a list the file leaves at its default is the
     # models' default), `fydik expand`'s YAML

@@ -33,6 +33,7 @@ EXPECTED = {
     "base_excitation",
     "static_cantilever",
     "static_arch",
+    "pressure_ring",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
@@ -346,6 +347,18 @@ def test_ring_without_correct_angle_becomes_a_figure_eight():
     assert turning_number(x[0], y[0]) == pytest.approx(1.0)
     assert turning_number(x[-1], y[-1]) == pytest.approx(0.0, abs=1e-9)
     assert float(ds.kinetic_energy[-1]) < 1e-2 * float(ds.elastic_energy[0])  # has settled
+
+
+def test_pressure_ring_settles_at_the_exact_tension_of_the_inflated_ring(results):
+    """T = p R' cos(pi/N), R' = k l0 / (2 k sin(pi/N) - p cos(pi/N)) (the file's comments)."""
+    _, ds = results["pressure_ring"]
+    N, R, EA, p = 12, 1.0, 50.0, 2.0
+    s, c = math.sin(math.pi / N), math.cos(math.pi / N)
+    l0 = 2 * R * s
+    k = EA / l0
+    deformed = k * l0 / (2 * k * s - p * c)
+    assert np.allclose(ds.spring_force.values[-1], p * deformed * c, rtol=1e-9)
+    assert np.allclose(np.hypot(ds.x.values[-1], ds.y.values[-1]), deformed, rtol=1e-9)
 
 
 def test_lattice_energy_symmetry_and_decay(results):

@@ -15,6 +15,7 @@ from numba import njit, prange
 from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
 from .guard import G_COUNTER, G_INTERVAL, guard_tick
 from .history import commit, events_full
+from .pressure import add_pressure_forces
 from .rhs import (
     accelerations,
     add_bend_forces,
@@ -65,6 +66,7 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
         add_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_history_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
     load_power, dissipation = add_point_forces(sc, t, state, fx, fy)
+    load_power += add_pressure_forces(sc, t, state, fx, fy)
     for c in prange(parts):
         lo, hi = part(n, c, parts)
         for i in range(lo, hi):

@@ -17,6 +17,7 @@ from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK,
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .jit import inlined, internal, kernel
 from .laws import law_energy, law_value, time_value
+from .pressure import add_pressure_forces
 
 TWO_PI = 2.0 * math.pi
 INV_TWO_PI = 1.0 / TWO_PI
@@ -282,6 +283,7 @@ def forces(sc, t, state, committed, angles, fx, fy):
     n = sc.mass.size
     x, y = state[0:n], state[n : 2 * n]
     load_power, dissipation = point_forces(sc, t, state, fx, fy)
+    load_power += add_pressure_forces(sc, t, state, fx, fy)
     status = add_linear_spring_forces(sc, x, y, fx, fy)
     status = max(status, add_spring_forces(sc, x, y, fx, fy))
     status = max(status, add_history_spring_forces(sc, x, y, fx, fy))

@@ -92,6 +92,12 @@ SCENE_FIELDS = (
     "rot_history",
     "hist_counts",
     "events",
+    # pressure loads (engine/pressure.py; size 0 when none): pressure_point (2, m) = the points
+    # i, j of each loaded spring, pressure_p its p (signed by the side), pressure_tf its time
+    # function (-1: constant)
+    "pressure_point",
+    "pressure_p",
+    "pressure_tf",
     # workspace of the parallel engine: one force buffer per thread (shape (1, 0) when serial)
     "buffer_x",
     "buffer_y",

@@ -25,6 +25,7 @@ from .. import solvers, variables
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
 from .laws import Law, LawRef
 from .metrics import Metric
+from .pressures import Pressure
 from .structures import Generator, Selection, Support
 from .sweeps import Sweep
 from .timefunctions import TimeFunction
@@ -386,6 +387,9 @@ class Scenario(StrictModel):
     `{table: FILE, function: ...}` stands for those of a table file."""
     loads: list[Load] = []
     """Point forces, constant or scaled by a function of time."""
+    pressures: list[Pressure] = []
+    """Follower pressures on the sides of springs: {springs: [ids] or a generator's name, p: value,
+    time: <time function>, side: left | right} (docs/loads.md)."""
     supports: list[Support] = []
     """Supports of selected points: {at: <point id or selection>, fixed: [x, y], prescribed:
     {...}}, added to the points' own `fixed` and `prescribed`."""

@@ -13,7 +13,7 @@ from annotated_types import MaxLen, MinLen
 from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
-from . import laws, metrics, models, structures, sweeps, timefunctions
+from . import laws, metrics, models, pressures, structures, sweeps, timefunctions
 from .base import TypeName
 
 HEADER = """# Scenario format reference
@@ -36,6 +36,7 @@ def format_models() -> list[type[BaseModel]]:
         models.SpringsFromTable,
         models.RotationalSpringsFromTable,
         models.Load,
+        *pressures.PRESSURE_MODELS,
         models.Gravity,
         models.Solver,
         models.Output,

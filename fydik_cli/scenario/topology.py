@@ -23,6 +23,7 @@ from . import timeline
 from .base import STATE_VARIABLES
 from .metrics import metric_problems
 from .models import PointsFromTable, RotationalSpringsFromTable, Scenario, SpringsFromTable
+from .pressures import pressure_problems
 from .tables import PointState, TableFile, Tables, factorize, id_strings, row_problem
 
 
@@ -446,6 +447,8 @@ class _Resolver:
             self.add(path, message)
         if scenario.metrics:
             self.problems.extend(metric_problems(scenario, self.lookup.index, springs.ids, rotational.ids))
+        if scenario.pressures:
+            self.problems.extend(pressure_problems(scenario, springs.ids))
         topology = Topology(
             self.point_ids,
             springs.ids,
