@@ -16,7 +16,7 @@ from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario, timeline
 from .scenario.models import Gravity, Scenario
-from .scenario.pressures import chosen_springs
+from .scenario.pressures import chain_points, chosen_springs, enclosed_area
 
 INT = np.int64
 INDEX = np.uint32
@@ -112,10 +112,21 @@ def pressure_arrays(sc: Scenario, topo, time_function) -> dict[str, np.ndarray]:
         tf = codes.NO_TIME_FUNCTION if pressure.time is None else time_function(pressure.time)
         tfs.extend([tf] * len(chosen))
     springs = np.array(ends, dtype=INT)
+    x, y = np.asarray(topo.points.x, dtype=FLOAT), np.asarray(topo.points.y, dtype=FLOAT)
+    gas_point, gas_start, gas_param = [], [0], []
+    for gas in sc.gas:
+        points = chain_points(chosen_springs(gas.springs, topo.spring_ids), topo.springs.i, topo.springs.j)
+        area = enclosed_area(points, x, y)
+        gas_point.extend(points)
+        gas_start.append(len(gas_point))
+        gas_param.append([gas.p0, abs(area), gas.gamma, 1.0 if area > 0 else -1.0])
     return {
         "pressure_point": np.stack([topo.springs.i[springs], topo.springs.j[springs]]).astype(INT),
         "pressure_p": np.array(values, dtype=FLOAT),
         "pressure_tf": np.array(tfs, dtype=INT),
+        "gas_point": np.array(gas_point, dtype=INT),
+        "gas_start": np.array(gas_start, dtype=INT),
+        "gas_param": np.array(gas_param, dtype=FLOAT).reshape(-1, 4),
     }
 
 
@@ -363,7 +374,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         "rotational_springs": bool(rotational.i.size),
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),
-        "pressures": bool(pressure["pressure_p"].size),
+        "pressures": bool(pressure["pressure_p"].size or pressure["gas_param"].size),
     }
     return CompiledScene(
         scene,

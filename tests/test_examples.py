@@ -34,6 +34,7 @@ EXPECTED = {
     "static_cantilever",
     "static_arch",
     "pressure_ring",
+    "gas_cell",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
@@ -359,6 +360,20 @@ def test_pressure_ring_settles_at_the_exact_tension_of_the_inflated_ring(results
     deformed = k * l0 / (2 * k * s - p * c)
     assert np.allclose(ds.spring_force.values[-1], p * deformed * c, rtol=1e-9)
     assert np.allclose(np.hypot(ds.x.values[-1], ds.y.values[-1]), deformed, rtol=1e-9)
+
+
+def test_gas_cell_piston_force_follows_p_a_gamma(results):
+    """Sum of the piston's reactions = m (a0 + a1) - (p w - T_left - T_right), p = p0 (A0/A)^1.4."""
+    _, ds = results["gas_cell"]
+    ids, springs = list(ds.point_id.values), list(ds.spring_id.values)
+    top = [ids.index("t0"), ids.index("t1")]
+    height = ds.y.values[:, top[0]]
+    pressure = (1.0 / height) ** 1.4
+    sides = ds.spring_force.values[:, [springs.index("left"), springs.index("right")]].sum(axis=1)
+    accel = -0.25 * math.pi**2 * np.cos(math.pi * ds.time.values)
+    expected = 2 * accel - (2.0 * pressure - sides)
+    assert np.allclose(ds.reaction_y.values[:, top].sum(axis=1), expected, rtol=1e-12, atol=1e-12)
+    assert pressure[-1] == pytest.approx(2**1.4)
 
 
 def test_lattice_energy_symmetry_and_decay(results):

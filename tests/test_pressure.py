@@ -116,3 +116,114 @@ def test_static_and_modes_refuse_pressures(tmp_path):
     done = fydik_cli("modes", "ring.yaml", cwd=tmp_path)
     assert done.returncode == 2, done.stderr
     assert "pressure loads" in done.stderr and "Traceback" not in done.stderr
+
+
+# --- gas cells ----------------------------------------------------------------------------
+
+PISTON = """
+name: piston
+parameters: {w: 2.0, h: 1.0, p0: 1.0, gamma: 1.4, stroke: 0.5}
+functions:
+  wall: {type: linear, k: 1.0}
+points:
+  - {id: b0, x: 0, y: 0, mass: 1, fixed: [x, y]}
+  - {id: b1, x: w, y: 0, mass: 1, fixed: [x, y]}
+  - {id: t1, x: w, y: h, mass: 1, fixed: [x], prescribed: {y: "-stroke * (1 - cos(pi * t)) / 2"}}
+  - {id: t0, x: 0, y: h, mass: 1, fixed: [x], prescribed: {y: "-stroke * (1 - cos(pi * t)) / 2"}}
+springs:
+  - {id: bottom, points: [b0, b1], function: wall}
+  - {id: right, points: [b1, t1], function: wall}
+  - {id: top, points: [t1, t0], function: wall}
+  - {id: left, points: [t0, b0], function: wall}
+gas:
+  - {springs: [bottom, right, top, left], p0: p0, gamma: gamma}
+solver: {step: 0.01, end_time: 1.0}
+output: {every: 5}
+"""
+
+
+@pytest.mark.parametrize("order", [["bottom", "right", "top", "left"], ["left", "top", "right", "bottom"]])
+def test_a_piston_compresses_the_gas_as_p_v_gamma(order):
+    """The piston (the top points, prescribed smoothly from rest to rest) squeezes the cell: the
+    force it needs is the gas's p w, p = p0 (A0 / A)^gamma with A = w (h + u), less the side
+    springs' pull (their tensions T pull the top down), plus the points' m a; in either sense
+    round the cell."""
+    ds = simulate(PISTON.replace("[bottom, right, top, left]", f"[{', '.join(order)}]"))
+    ids = list(ds.point_id.values)
+    top = [ids.index("t0"), ids.index("t1")]
+    height = ds.y.values[:, top[0]]
+    assert height[-1] == pytest.approx(0.5)
+    pressure = 1.0 * (1.0 / height) ** 1.4
+    springs = list(ds.spring_id.values)
+    sides = ds.spring_force.values[:, springs.index("left")] + ds.spring_force.values[:, springs.index("right")]
+    accel = -0.5 * math.pi**2 / 2 * np.cos(math.pi * ds.time.values)
+    expected = 2 * accel - (pressure * 2.0 - sides)
+    assert np.allclose(ds.reaction_y.values[:, top].sum(axis=1), expected, rtol=1e-12, atol=1e-12)
+    assert pressure[-1] * 2.0 > 5.0 > np.abs(sides).max()  # p = 2^1.4 p0 at the end: the gas dominates
+    # the supports' work is what the gas and the springs stored: the balance closes
+    residual = ds.kinetic_energy.values + ds.elastic_energy.values - ds.load_work.values - ds.support_work.values
+    assert np.abs(residual - residual[0]).max() < 1e-8 * np.abs(ds.load_work.values).max()  # rk4, h = 0.01
+    gas_work = 1.0 * 2.0**1.4 * ((2.0 * height) ** -0.4 - 2.0**-0.4) / 0.4  # -∫ p dA from A0 = 2
+    assert np.allclose(ds.load_work.values, -gas_work, rtol=1e-6, atol=1e-12)
+
+
+def gas_ring(p0: float, gamma: float, damping: float, end_time: float) -> str:
+    return f"""
+name: balloon
+parameters: {{N: 10, R: 1.0, EA: 20.0}}
+generators:
+  - {{type: ring, name: cell, centre: [0, 0], radius: R, segments: N, EA: EA, EI: 0, mass_per_length: 1}}
+gas:
+  - {{springs: cell, p0: {p0}, gamma: {gamma}}}
+damping: {{c: {damping}}}
+solver: {{step: 0.005, end_time: {end_time}}}
+output: {{every: 10}}
+"""
+
+
+def test_a_gas_cell_settles_where_its_pressure_balances_the_ring():
+    """T = p R' cos(pi/N) with p = p0 (A0/A)^gamma, A = N R'^2 sin(2 pi/N) / 2 the N-gon's area:
+    solved for R' by bisection, against the settled run."""
+    N, R, EA, p0, gamma = 10, 1.0, 20.0, 1.0, 1.4
+    s, c = math.sin(math.pi / N), math.cos(math.pi / N)
+    l0, area = 2 * R * s, 0.5 * N * R * R * math.sin(2 * math.pi / N)
+    k = EA / l0
+
+    def unbalance(r):
+        p = p0 * (area / (0.5 * N * r * r * math.sin(2 * math.pi / N))) ** gamma
+        return k * (2 * r * s - l0) - p * r * c
+
+    lo, hi = R, 2 * R
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if unbalance(mid) > 0 else (mid, hi)
+    ds = simulate(gas_ring(p0, gamma, 2.0, 40.0))
+    radius = np.hypot(ds.x.values[-1], ds.y.values[-1])
+    assert lo > 1.01 * R
+    assert np.allclose(radius, lo, rtol=1e-9)
+    assert np.allclose(ds.spring_force.values[-1], k * (2 * lo * s - l0), rtol=1e-8)
+
+
+def test_the_energy_balance_of_a_gas_cell_in_free_vibration():
+    """Undamped: the gas's work ∫ p dA (in load_work) is −(its stored energy change), read off
+    the area of each frame, and kinetic + elastic − load_work stays at 0."""
+    ds = simulate(gas_ring(1.0, 1.4, 0.0, 3.0))
+    x, y = ds.x.values, ds.y.values
+    area = 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y, axis=1)
+    gas_work = 1.0 * area[0] ** 1.4 * (area**-0.4 - area[0] ** -0.4) / -0.4
+    assert np.ptp(area) > 0.1 * area[0]  # it breathes
+    assert np.allclose(ds.load_work.values, gas_work, rtol=1e-7, atol=1e-9 * gas_work.max())
+    balance = ds.kinetic_energy.values + ds.elastic_energy.values - ds.load_work.values
+    assert np.abs(balance).max() < 1e-7 * gas_work.max()
+
+
+def test_a_gas_in_an_open_chain_is_refused(tmp_path):
+    text = PISTON.replace("[bottom, right, top, left]", "[bottom, right, top]")
+    (tmp_path / "open.yaml").write_text(text)
+    done = fydik_cli("validate", "open.yaml", cwd=tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert "gas[0].springs (line 17): the chain does not close" in done.stderr
+    (tmp_path / "gap.yaml").write_text(PISTON.replace("[bottom, right, top, left]", "[bottom, top, right, left]"))
+    done = fydik_cli("validate", "gap.yaml", cwd=tmp_path)
+    assert done.returncode == 2
+    assert "gas[0].springs (line 17): the chain is open: spring 1 shares no point with spring 0" in done.stderr

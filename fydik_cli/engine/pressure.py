@@ -2,7 +2,8 @@
 
 A pressure p on a spring i → j of vector d = (dx, dy) is the force p·l along the normal
 (dy, −dx)/l (d turned clockwise), p·(dy, −dx)/2 on each of the two points: no square root.
-Its power Σ F·v is returned to the load-power sum, so the energy balance closes.
+A gas cell (a closed chain of points) has p = p0 (A0 / A)^gamma and pushes with p ∂A/∂x.
+Their power Σ F·v is returned to the load-power sum, so the energy balance closes.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ def add_pressure_forces(sc, t, state, fx, fy):
     """Add the pressure loads to fx, fy (after the prescriptions are imposed); returns their power."""
     power = 0.0
     count = sc.pressure_p.size
-    if count == 0:
+    if count == 0 and sc.gas_param.shape[0] == 0:
         return power
     n = sc.mass.size
     x, y, vx, vy = state[0:n], state[n : 2 * n], state[2 * n : 3 * n], state[3 * n : 4 * n]
@@ -34,4 +35,31 @@ def add_pressure_forces(sc, t, state, fx, fy):
         fx[j] += hx
         fy[j] += hy
         power += hx * (vx[i] + vx[j]) + hy * (vy[i] + vy[j])
+    for c in range(sc.gas_param.shape[0]):
+        power += add_gas_forces(sc, c, x, y, vx, vy, fx, fy)
+    return power
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def add_gas_forces(sc, c, x, y, vx, vy, fx, fy):
+    """Gas cell c: the enclosed area A by the shoelace formula over its points (in order round
+    the cell, `sense` = ±1 making A0 > 0), p = p0 (A0 / A)^gamma, and the force p ∂A/∂x on
+    each point; returns its power p dA/dt. A collapsed cell (A <= 0) has an infinite or
+    undefined pressure: the state becomes non-finite and the run stops saying so."""
+    points = sc.gas_point
+    lo, hi = sc.gas_start[c], sc.gas_start[c + 1]
+    p0, area0, gamma, sense = sc.gas_param[c, 0], sc.gas_param[c, 1], sc.gas_param[c, 2], sc.gas_param[c, 3]
+    twice = 0.0
+    for q in range(lo, hi):
+        i, j = points[q], points[q + 1 if q + 1 < hi else lo]
+        twice += x[i] * y[j] - x[j] * y[i]
+    area = 0.5 * sense * twice
+    half_p = 0.5 * sense * p0 * (area0 / area) ** gamma
+    power = 0.0
+    for q in range(lo, hi):
+        before, i, after = points[q - 1 if q > lo else hi - 1], points[q], points[q + 1 if q + 1 < hi else lo]
+        gx, gy = half_p * (y[after] - y[before]), half_p * (x[before] - x[after])
+        fx[i] += gx
+        fy[i] += gy
+        power += gx * vx[i] + gy * vy[i]
     return power

@@ -25,7 +25,7 @@ from .. import solvers, variables
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
 from .laws import Law, LawRef
 from .metrics import Metric
-from .pressures import Pressure
+from .pressures import Gas, Pressure
 from .structures import Generator, Selection, Support
 from .sweeps import Sweep
 from .timefunctions import TimeFunction
@@ -390,6 +390,9 @@ class Scenario(StrictModel):
     pressures: list[Pressure] = []
     """Follower pressures on the sides of springs: {springs: [ids] or a generator's name, p: value,
     time: <time function>, side: left | right} (docs/loads.md)."""
+    gas: list[Gas] = []
+    """Gas cells: {springs: a closed chain, p0: initial pressure, gamma: exponent}, p A^gamma
+    = const with A the enclosed area (docs/loads.md)."""
     supports: list[Support] = []
     """Supports of selected points: {at: <point id or selection>, fixed: [x, y], prescribed:
     {...}}, added to the points' own `fixed` and `prescribed`."""

@@ -9,7 +9,7 @@ from typing import Literal, Optional, Union
 from pydantic import StrictStr
 
 from ..errors import Problem
-from .base import Id, Num, StrictModel
+from .base import Id, Num, Positive, StrictModel
 from .timefunctions import TimeFunction
 
 SpringChoice = Union[list[Id], StrictStr]
@@ -37,7 +37,22 @@ class Pressure(StrictModel):
     the default) or 'right' (the other way)."""
 
 
-PRESSURE_MODELS = (Pressure,)
+class Gas(StrictModel):
+    """A gas enclosed by a closed chain of springs (a cell, a balloon): its pressure follows
+    the enclosed area A (the volume per unit thickness) as p = p0 (A0 / A)^gamma, A0 the
+    initial area, and pushes outwards on the chain: the force p ∂A/∂x on each point."""
+
+    springs: SpringChoice
+    """The chain, in order round the cell: a list of spring ids, or a name (a generator's
+    springs, e.g. a ring's). Each spring shares a point with the next, the last with the
+    first; either direction of each spring and either sense round the cell."""
+    p0: Positive
+    """Initial pressure per unit thickness (N/m) at the initial area A0."""
+    gamma: Positive
+    """Exponent of p A^gamma = const: 1 isothermal, 1.4 adiabatic air."""
+
+
+PRESSURE_MODELS = (Pressure, Gas)
 """The models of the pressure loads, in the order of docs/scenario-format.md."""
 
 
@@ -58,9 +73,55 @@ def chosen_springs(choice: SpringChoice, spring_ids) -> list[int]:
     return found
 
 
-def pressure_problems(scenario, spring_ids) -> list[Problem]:
-    """The spring choices of the pressure loads that name no spring."""
+def chain_points(chosen: list[int], ends_i, ends_j) -> list[int]:
+    """The points of a closed chain of springs (indices `chosen` into ends_i, ends_j) in the
+    order round it, the first spring's point i first; raises ValueError saying where it
+    does not close."""
+    if len(chosen) < 3:
+        raise ValueError(f"a closed chain needs at least 3 springs, got {len(chosen)}")
+    first = chosen[0]
+    order = [int(ends_i[first]), int(ends_j[first])]
+    for k, s in enumerate(chosen[1:], start=1):
+        a, b = int(ends_i[s]), int(ends_j[s])
+        if order[-1] == a:
+            order.append(b)
+        elif order[-1] == b:
+            order.append(a)
+        elif k == 1 and order[0] in (a, b):  # the first spring runs the other way
+            order.reverse()
+            order.append(b if order[-1] == a else a)
+        else:
+            raise ValueError(f"the chain is open: spring {k} shares no point with spring {k - 1}")
+    if order[-1] != order[0]:
+        raise ValueError("the chain does not close: its last spring does not end where its first begins")
+    points = order[:-1]
+    if len(set(points)) < len(points):
+        raise ValueError("the chain passes through a point twice: give one simple closed loop")
+    return points
+
+
+def enclosed_area(points: list[int], x, y) -> float:
+    """The signed area the points enclose in their order (shoelace; > 0 counter-clockwise)."""
+    following = points[1:] + points[:1]
+    return 0.5 * sum(float(x[a]) * float(y[b]) - float(x[b]) * float(y[a]) for a, b in zip(points, following))
+
+
+def pressure_problems(scenario, spring_ids, ends_i, ends_j, x, y) -> list[Problem]:
+    """The spring choices of the pressure loads that name no spring, the gas cells whose
+    springs make no closed chain or enclose no area (x, y: the points' initial positions)."""
     problems = []
+    for n, gas in enumerate(scenario.gas):
+        try:
+            points = chain_points(chosen_springs(gas.springs, spring_ids), ends_i, ends_j)
+        except ValueError as exc:
+            problems.append(Problem(("gas", n, "springs"), str(exc)))
+            continue
+        if min(points) < 0:
+            continue  # a spring with an unknown point, reported with the springs
+        area = enclosed_area(points, x, y)
+        size = max(float(max(abs(x[p]) for p in points)), float(max(abs(y[p]) for p in points)), 1e-300)
+        if not abs(area) > 1e-12 * size * size:
+            problems.append(Problem(("gas", n, "springs"), "the chain encloses no area: the gas has no volume"))
     for n, pressure in enumerate(scenario.pressures):
         try:
             chosen = chosen_springs(pressure.springs, spring_ids)
@@ -69,7 +130,7 @@ def pressure_problems(scenario, spring_ids) -> list[Problem]:
             continue
         if not chosen:
             problems.append(Problem(("pressures", n, "springs"), "the list names no spring"))
-    if scenario.pressures and scenario.solver.method == "static":
+    if (scenario.pressures or scenario.gas) and scenario.solver.method == "static":
         problems.append(
             Problem(
                 ("solver", "method"),

@@ -447,8 +447,10 @@ class _Resolver:
             self.add(path, message)
         if scenario.metrics:
             self.problems.extend(metric_problems(scenario, self.lookup.index, springs.ids, rotational.ids))
-        if scenario.pressures:
-            self.problems.extend(pressure_problems(scenario, springs.ids))
+        if scenario.pressures or scenario.gas:
+            self.problems.extend(
+                pressure_problems(scenario, springs.ids, springs.i, springs.j, self.points.x, self.points.y)
+            )
         topology = Topology(
             self.point_ids,
             springs.ids,
