@@ -16,7 +16,7 @@ from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario, timeline
 from .scenario.models import Gravity, Scenario
-from .scenario.pressures import chain_points, chosen_springs, enclosed_area
+from .scenario.pressures import chain_points, chosen_springs, enclosed_area, fluid_gravity
 
 INT = np.int64
 INDEX = np.uint32
@@ -120,6 +120,13 @@ def pressure_arrays(sc: Scenario, topo, time_function) -> dict[str, np.ndarray]:
         gas_point.extend(points)
         gas_start.append(len(gas_point))
         gas_param.append([gas.p0, abs(area), gas.gamma, 1.0 if area > 0 else -1.0])
+    wetted, fluid_param = [], []
+    for fluid in sc.fluid:
+        chosen = chosen_springs(fluid.springs, topo.spring_ids)
+        weight = fluid.density * fluid_gravity(sc, fluid) * (1.0 if fluid.side == "left" else -1.0)
+        wetted.extend(chosen)
+        fluid_param.extend([[weight, fluid.level]] * len(chosen))
+    wetted = np.array(wetted, dtype=INT)
     return {
         "pressure_point": np.stack([topo.springs.i[springs], topo.springs.j[springs]]).astype(INT),
         "pressure_p": np.array(values, dtype=FLOAT),
@@ -127,6 +134,8 @@ def pressure_arrays(sc: Scenario, topo, time_function) -> dict[str, np.ndarray]:
         "gas_point": np.array(gas_point, dtype=INT),
         "gas_start": np.array(gas_start, dtype=INT),
         "gas_param": np.array(gas_param, dtype=FLOAT).reshape(-1, 4),
+        "fluid_point": np.stack([topo.springs.i[wetted], topo.springs.j[wetted]]).astype(INT),
+        "fluid_param": np.array(fluid_param, dtype=FLOAT).reshape(-1, 2),
     }
 
 
@@ -374,7 +383,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         "rotational_springs": bool(rotational.i.size),
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),
-        "pressures": bool(pressure["pressure_p"].size or pressure["gas_param"].size),
+        "pressures": bool(pressure["pressure_p"].size or pressure["gas_param"].size or pressure["fluid_param"].size),
     }
     return CompiledScene(
         scene,

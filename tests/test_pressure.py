@@ -227,3 +227,72 @@ def test_a_gas_in_an_open_chain_is_refused(tmp_path):
     done = fydik_cli("validate", "gap.yaml", cwd=tmp_path)
     assert done.returncode == 2
     assert "gas[0].springs (line 17): the chain is open: spring 1 shares no point with spring 0" in done.stderr
+
+
+# --- fluid --------------------------------------------------------------------------------
+
+
+def wall(segments: int, level: float, extra: str = "", gravity: str = "[0, -9.81]") -> str:
+    """A held vertical wall of height 1.5 m, bottom to top, with water on its left (x < 0)."""
+    return f"""
+name: dam
+gravity: {gravity}
+generators:
+  - {{type: beam, name: wall, start: [0, 0], end: [0, 1.5], segments: {segments}, EA: 1.0e6, EI: 1.0e3,
+     mass_per_length: 10}}
+supports:
+  - {{at: wall, fixed: [x, y]}}
+fluid:
+  - {{springs: wall, density: 1000, level: {level}{extra}}}
+solver: {{step: 0.01, end_time: 0.02}}
+output: {{every: 1}}
+"""
+
+
+@pytest.mark.parametrize("segments, level", [(4, 1.0), (7, 1.2), (3, 1.5), (5, 0.25)])
+def test_a_held_wall_carries_the_hydrostatic_resultant_at_a_third_of_the_depth(segments, level):
+    """The supports hold the consistent nodal loads: their resultant is rho g h² / 2 and it acts
+    h / 3 above the bottom, exactly for any mesh (the partly wetted spring included: the nodal
+    loads integrate the linear pressure exactly, its force and its moment). Gravity is in the
+    reactions too (m g down): x only here."""
+    ds = simulate(wall(segments, level))
+    reaction = ds.reaction_x.values[-1]
+    resultant = -reaction.sum()
+    assert resultant == pytest.approx(1000 * 9.81 * level**2 / 2, rel=1e-12)
+    assert float(-(reaction * ds.y.values[-1]).sum() / resultant) == pytest.approx(level / 3, rel=1e-12)
+    dry = ds.y.values[-1] > level + 1.5 / segments + 1e-12  # points whose springs are both above the level
+    assert np.all(reaction[dry] == 0.0)
+
+
+def test_the_fluids_g_and_side():
+    """g given instead of the gravity's; side: right with the wall drawn top to bottom is the
+    same water on the left of x = 0, pushing towards +x."""
+    given = simulate(wall(4, 1.0, ", g: 2.0", gravity="[0, 0]"))
+    assert -given.reaction_x.values[-1].sum() == pytest.approx(1000 * 2.0 * 0.5, rel=1e-12)
+    other = simulate(wall(4, 1.0, ", side: right"))
+    assert -other.reaction_x.values[-1].sum() == pytest.approx(-1000 * 9.81 * 0.5, rel=1e-12)
+
+
+def test_a_fluid_without_gravity_or_g_is_refused(tmp_path):
+    (tmp_path / "dry.yaml").write_text(wall(4, 1.0, gravity="[0, 0]"))
+    done = fydik_cli("validate", "dry.yaml", cwd=tmp_path)
+    assert done.returncode == 2
+    assert "fluid[0] (line 10): the scenario's gravity does not point down" in done.stderr
+
+
+def test_the_energy_balance_closes_for_a_flexible_wall_under_water():
+    """A cantilever wall (clamped at the bottom by the beam's supports) loaded suddenly by
+    water up to 2/3 of its height, undamped: the fluid's work is in load_work."""
+    text = (
+        wall(6, 1.0)
+        .replace("supports:\n  - {at: wall, fixed: [x, y]}\n", "")
+        .replace("mass_per_length: 10}", "mass_per_length: 10, supports: {start: clamped}}")
+    )
+    text = text.replace("EA: 1.0e6, EI: 1.0e3", "EA: 1.0e6, EI: 2.0e3").replace("end_time: 0.02", "end_time: 0.5")
+    residuals = []
+    for step in (1e-4, 5e-5):
+        ds = simulate(text, [f"solver.step={step}", "output.every=50", "gravity=[0, 0]", "fluid[0].g=9.81"])
+        assert ds.x.values[:, -1].max() > 0.01  # the wall swings
+        balance = ds.kinetic_energy.values + ds.elastic_energy.values - ds.load_work.values - ds.support_work.values
+        residuals.append(np.abs(balance - balance[0]).max() / np.abs(ds.load_work.values).max())
+    assert residuals[-1] < 1e-8, residuals

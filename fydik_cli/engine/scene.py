@@ -96,13 +96,17 @@ SCENE_FIELDS = (
     # i, j of each loaded spring, pressure_p its p (signed by the side), pressure_tf its time
     # function (-1: constant); gas cells (n_cells): gas_point = their points in order round each
     # cell, cell c's from gas_start[c] to gas_start[c + 1], gas_param (n_cells, 4) = p0, A0,
-    # gamma, sense (±1: the sign that makes the shoelace area of the points positive)
+    # gamma, sense (±1: the sign that makes the shoelace area of the points positive); fluid:
+    # fluid_point (2, n_wetted) = points i, j of each wetted spring, fluid_param (n_wetted, 2) =
+    # rho g (signed by the side), level
     "pressure_point",
     "pressure_p",
     "pressure_tf",
     "gas_point",
     "gas_start",
     "gas_param",
+    "fluid_point",
+    "fluid_param",
     # workspace of the parallel engine: one force buffer per thread (shape (1, 0) when serial)
     "buffer_x",
     "buffer_y",

@@ -25,7 +25,7 @@ from .. import solvers, variables
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
 from .laws import Law, LawRef
 from .metrics import Metric
-from .pressures import Gas, Pressure
+from .pressures import Fluid, Gas, Pressure
 from .structures import Generator, Selection, Support
 from .sweeps import Sweep
 from .timefunctions import TimeFunction
@@ -393,6 +393,9 @@ class Scenario(StrictModel):
     gas: list[Gas] = []
     """Gas cells: {springs: a closed chain, p0: initial pressure, gamma: exponent}, p A^gamma
     = const with A the enclosed area (docs/loads.md)."""
+    fluid: list[Fluid] = []
+    """Hydrostatic pressure of a liquid: {springs: ..., density: rho, level: y of the surface, g:
+    default the gravity}, rho g (level − y) on the wetted part of each spring (docs/loads.md)."""
     supports: list[Support] = []
     """Supports of selected points: {at: <point id or selection>, fixed: [x, y], prescribed:
     {...}}, added to the points' own `fixed` and `prescribed`."""

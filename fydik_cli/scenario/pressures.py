@@ -52,7 +52,27 @@ class Gas(StrictModel):
     """Exponent of p A^gamma = const: 1 isothermal, 1.4 adiabatic air."""
 
 
-PRESSURE_MODELS = (Pressure, Gas)
+class Fluid(StrictModel):
+    """A liquid at rest up to a level: the hydrostatic pressure rho g (level − y), where
+    positive, on the wetted part of each listed spring only (a tank wall, a dam, a body at its
+    waterline). Along a spring the pressure varies linearly; each point gets its consistent
+    share (the exact integral of the pressure times the point's linear shape function),
+    partially wetted springs included. The normal and `side` are those of `pressures`."""
+
+    springs: SpringChoice
+    """The wetted structure: a list of spring ids, or a name (a spring id or a generator's name)."""
+    density: Positive
+    """Density rho of the liquid (kg/m³); the force is per unit thickness (N/m of spring)."""
+    level: Num
+    """y of the free surface (m): the depth below it is level − y."""
+    g: Optional[Positive] = None
+    """Gravitational acceleration (m/s²); default: −gy of the scenario's `gravity` (its
+    acceleration where it has a time function, which does not scale the fluid)."""
+    side: Side = "left"
+    """The side of point1 → point2 the liquid is on: 'left' (it pushes towards the right) or 'right'."""
+
+
+PRESSURE_MODELS = (Pressure, Gas, Fluid)
 """The models of the pressure loads, in the order of docs/scenario-format.md."""
 
 
@@ -106,6 +126,14 @@ def enclosed_area(points: list[int], x, y) -> float:
     return 0.5 * sum(float(x[a]) * float(y[b]) - float(x[b]) * float(y[a]) for a, b in zip(points, following))
 
 
+def fluid_gravity(scenario, fluid: Fluid) -> float:
+    """The fluid's g: its own, else −gy of the scenario's gravity (its acceleration at f = 1)."""
+    if fluid.g is not None:
+        return fluid.g
+    gravity = scenario.gravity
+    return -float((gravity if isinstance(gravity, list) else gravity.acceleration)[1])
+
+
 def pressure_problems(scenario, spring_ids, ends_i, ends_j, x, y) -> list[Problem]:
     """The spring choices of the pressure loads that name no spring, the gas cells whose
     springs make no closed chain or enclose no area (x, y: the points' initial positions)."""
@@ -130,7 +158,19 @@ def pressure_problems(scenario, spring_ids, ends_i, ends_j, x, y) -> list[Proble
             continue
         if not chosen:
             problems.append(Problem(("pressures", n, "springs"), "the list names no spring"))
-    if (scenario.pressures or scenario.gas) and scenario.solver.method == "static":
+    for n, fluid in enumerate(scenario.fluid):
+        try:
+            chosen_springs(fluid.springs, spring_ids)
+        except ValueError as exc:
+            problems.append(Problem(("fluid", n, "springs"), str(exc)))
+        if fluid.g is None and fluid_gravity(scenario, fluid) <= 0:
+            problems.append(
+                Problem(
+                    ("fluid", n),
+                    "the scenario's gravity does not point down (gy < 0): give the fluid's `g`",
+                )
+            )
+    if (scenario.pressures or scenario.gas or scenario.fluid) and scenario.solver.method == "static":
         problems.append(
             Problem(
                 ("solver", "method"),

@@ -447,7 +447,7 @@ class _Resolver:
             self.add(path, message)
         if scenario.metrics:
             self.problems.extend(metric_problems(scenario, self.lookup.index, springs.ids, rotational.ids))
-        if scenario.pressures or scenario.gas:
+        if scenario.pressures or scenario.gas or scenario.fluid:
             self.problems.extend(
                 pressure_problems(scenario, springs.ids, springs.i, springs.j, self.points.x, self.points.y)
             )
