@@ -35,6 +35,9 @@ and the method limits are taken in units of powers of two (exact, so the same nu
 unscaled, but nothing overflows or underflows on the way); only an element stiffness or a rate that is itself beyond the
 floats at the initial state gives "no step is stable".
 
+Pressure loads (docs/loads.md) add their load stiffness at the initial state
+(`add_pressure_stiffness`): ~p against k = EA / l, it matters for soft membranes and gas cells.
+
 Everything here is at the initial state: stiffening laws, large rotations or growing
 tension raise the frequencies later, so keep a margin.
 """
@@ -280,17 +283,8 @@ class _GershgorinRows:
     def add(self, points: np.ndarray, matrices: np.ndarray) -> None:
         """points (E, P): the element's points; matrices (E, 2P, 2P): its stiffness over
         (x, y) of each point in turn; only free columns b count."""
-        largest = float(np.abs(matrices).max(initial=0.0))
-        if not math.isfinite(largest):  # inf or NaN: a force or stiffness overflowed
-            self.unbounded = True
+        if not self._units(float(np.abs(matrices).max(initial=0.0))):
             return
-        if largest == 0.0:
-            return
-        exponent = math.frexp(largest)[1]
-        if self.exponent is None or exponent > self.exponent:
-            if self.exponent is not None:
-                self.rows = np.ldexp(self.rows, self.exponent - exponent)
-            self.exponent = exponent
         matrices = np.ldexp(matrices, -self.exponent)
         dof_point = np.repeat(points, 2, axis=1)  # (E, 2P)
         dof_axis = np.tile([0, 1], points.shape[1])[None, :].repeat(points.shape[0], axis=0)
@@ -302,6 +296,35 @@ class _GershgorinRows:
         value = diagonal + off.sum(axis=2) - np.abs(diagonal) * column_free
         flat = self.rows.reshape(-1)
         flat += np.bincount((2 * dof_point + dof_axis).ravel(), weights=value.ravel(), minlength=flat.size)
+
+    def _units(self, largest: float) -> bool:
+        """Make 2^exponent at least `largest` (rescaling the rows); False if there is nothing
+        to add (0) or it overflowed (then the bound is infinite)."""
+        if not math.isfinite(largest):  # inf or NaN: a force or stiffness overflowed
+            self.unbounded = True
+            return False
+        if largest == 0.0:
+            return False
+        exponent = math.frexp(largest)[1]
+        if self.exponent is None or exponent > self.exponent:
+            if self.exponent is not None:
+                self.rows = np.ldexp(self.rows, self.exponent - exponent)
+            self.exponent = exponent
+        return True
+
+    def add_rank_one(self, points: np.ndarray, vector: np.ndarray, scale: float) -> None:
+        """The stiffness scale · v v^T over (x, y) of `points` in turn (a gas cell's, dense over
+        its points), its row sums computed without the matrix: row a gets
+        scale (u_a² + |u_a| (Σ_free |u_b| − |u_a| [a free])), u = M^-1/2 v."""
+        if not self._units(abs(scale) * float(np.abs(vector).max(initial=0.0)) ** 2):
+            return
+        dof_point, dof_axis = np.repeat(points, 2), np.tile([0, 1], points.size)
+        u = np.abs(vector) * self.inv_root[dof_point]
+        free = self.free[dof_point, dof_axis]
+        total = float(u[free].sum())
+        value = np.ldexp(abs(scale) * (u * u + u * (total - u * free)), -self.exponent)
+        flat = self.rows.reshape(-1)
+        np.add.at(flat, 2 * dof_point + dof_axis, value)
 
     def omega(self) -> float:
         """sqrt of the largest row over the free DOFs (rad/s); inf beyond the float range."""
@@ -388,7 +411,36 @@ def highest_frequency(compiled: CompiledScene) -> float:
         )
         rows.add(np.stack([ri, rj, rk], axis=1), k)
 
+    add_pressure_stiffness(rows, sc, x, y)
     return rows.omega()
+
+
+def add_pressure_stiffness(rows: _GershgorinRows, sc, x: np.ndarray, y: np.ndarray) -> None:
+    """The load stiffness −∂F/∂x of the pressure loads at the initial state (docs/loads.md):
+    a pressure p on a spring has the entries ±p/2 (F = p (dy, −dx) / 2 on each point); a
+    fluid the same with its consistent shares of the depth, plus the change of the depth
+    with y (rho g per unit of y); a gas cell p ∂²A (±p/2 between neighbours) and the rank-one
+    (gamma p / A) ∇A ∇A^T of its pressure changing with its area. Of the order of p against
+    the springs' k = EA / l: it matters for a soft membrane (p l / EA not small)."""
+    turn = np.array([[0.0, 1.0, 0.0, -1.0], [-1.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, -1.0], [-1.0, 0.0, 1.0, 0.0]])
+    if sc.pressure_p.size:
+        half = np.abs(sc.pressure_p) / 2
+        rows.add(sc.pressure_point.T, half[:, None, None] * turn)
+    if sc.fluid_param.shape[0]:
+        i, j = sc.fluid_point
+        weight, level = np.abs(sc.fluid_param[:, 0]), sc.fluid_param[:, 1]
+        depth = np.maximum(level[:, None] - np.stack([y[i], y[j]], axis=1), 0.0)
+        length = np.hypot(x[j] - x[i], y[j] - y[i])
+        # the largest share of a depth (1/2 of the sum of both) plus rho g l (the depth's change)
+        scale = weight * (depth.sum(axis=1) / 2 + length)
+        rows.add(sc.fluid_point.T, scale[:, None, None] * np.abs(turn + np.eye(4)))
+    for c in range(sc.gas_param.shape[0]):
+        p0, area0, gamma, sense = sc.gas_param[c]
+        points = sc.gas_point[sc.gas_start[c] : sc.gas_start[c + 1]]
+        after, before = np.roll(points, -1), np.roll(points, 1)
+        gradient = 0.5 * sense * np.stack([y[after] - y[before], x[before] - x[after]], axis=1).ravel()
+        rows.add(np.stack([points, after], axis=1), p0 / 2 * np.abs(turn))
+        rows.add_rank_one(points, gradient, gamma * p0 / area0)
 
 
 def damping_rates(compiled: CompiledScene) -> tuple[float, float]:

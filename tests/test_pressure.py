@@ -296,3 +296,40 @@ def test_the_energy_balance_closes_for_a_flexible_wall_under_water():
         balance = ds.kinetic_energy.values + ds.elastic_energy.values - ds.load_work.values - ds.support_work.values
         residuals.append(np.abs(balance - balance[0]).max() / np.abs(ds.load_work.values).max())
     assert residuals[-1] < 1e-8, residuals
+
+
+# --- the stable-step estimate -------------------------------------------------------------
+
+
+def test_the_stable_step_estimate_bounds_a_soft_balloons_gas_stiffness():
+    """A balloon of nearly slack membrane (EA tiny) is held by its gas alone: its highest
+    frequency is the gas's, ω² of K = −p ∂²A + (gamma p / A) ∇A ∇A^T (computed here with numpy,
+    dense). The estimate bounds it; without the gas term it would not (the springs' bound is
+    far below it)."""
+    from fydik_cli.compile import compile_scene
+    from fydik_cli.stability import highest_frequency
+
+    text = gas_ring(50.0, 1.4, 0.0, 1.0).replace("EA: 20.0", "EA: 1.0e-3")
+    compiled = compile_scene(fydik.load_text(text))
+    sc = compiled.scene
+    n = compiled.n_points
+    x, y = compiled.initial_state[:n], compiled.initial_state[n : 2 * n]
+    after, before = np.roll(np.arange(n), -1), np.roll(np.arange(n), 1)
+    gradient = 0.5 * np.stack([y[after] - y[before], x[before] - x[after]], axis=1).ravel()
+    area = 0.5 * np.sum(x * y[after] - x[after] * y)
+    hessian = np.zeros((2 * n, 2 * n))
+    for k in range(n):  # A = ½ Σ (x_k y_k+1 − x_k+1 y_k)
+        hessian[2 * k, 2 * after[k] + 1] += 0.5
+        hessian[2 * after[k] + 1, 2 * k] += 0.5
+        hessian[2 * k + 1, 2 * after[k]] -= 0.5
+        hessian[2 * after[k], 2 * k + 1] -= 0.5
+    stiffness = -50.0 * hessian + 1.4 * 50.0 / area * np.outer(gradient, gradient)
+    inv_root = 1.0 / np.sqrt(np.repeat(sc.mass, 2))
+    omega = math.sqrt(np.linalg.eigvalsh(inv_root[:, None] * stiffness * inv_root[None, :]).max())
+    bound = highest_frequency(compiled)
+    assert bound >= omega
+    assert bound < 3 * omega  # and not wildly above
+    without = highest_frequency(
+        compile_scene(fydik.load_text(text.split("gas:")[0] + "solver:" + text.split("solver:")[1]))
+    )
+    assert without < 0.1 * omega
