@@ -333,3 +333,14 @@ def test_the_stable_step_estimate_bounds_a_soft_balloons_gas_stiffness():
         compile_scene(fydik.load_text(text.split("gas:")[0] + "solver:" + text.split("solver:")[1]))
     )
     assert without < 0.1 * omega
+
+
+@pytest.mark.parametrize("overrides", [["solver.method=verlet"], ["solver.method=dopri5"], ["solver.threads=2"]])
+def test_every_engine_sees_the_pressure_loads(overrides):
+    """verlet, dopri5 and the parallel engine settle the pressurised ring (and a gas cell
+    inside it) where rk4 does."""
+    text = ring(8, 2.0) + "gas:\n  - {springs: ring1, p0: 0.5, gamma: 1.0}\n"
+    reference = simulate(text)
+    ds = simulate(text, overrides)
+    assert np.allclose(ds.spring_force.values[-1], reference.spring_force.values[-1], rtol=1e-7)
+    assert reference.spring_force.values[-1].min() > exact_tension(8, 2.0)  # the gas adds to the pressure
