@@ -16,6 +16,7 @@ from .engine import codes
 from .engine.scene import Scene
 from .scenario import LoadedScenario, timeline
 from .scenario.models import Gravity, Scenario
+from .scenario.pressures import chain_points, chosen_springs, enclosed_area, fluid_gravity
 
 INT = np.int64
 INDEX = np.uint32
@@ -191,6 +192,44 @@ def largest_elongation(pool: np.ndarray, start: int, damage: float) -> float:
     return kappa
 
 
+def pressure_arrays(sc: Scenario, topo, time_function) -> dict[str, np.ndarray]:
+    """The Scene's pressure fields (engine/scene.py) of the scenario's pressure loads, in order;
+    `time_function` registers a time function and returns its index."""
+    ends, values, tfs = [], [], []
+    for pressure in sc.pressures:
+        chosen = chosen_springs(pressure.springs, topo.spring_ids)
+        ends.extend(chosen)
+        values.extend([pressure.p if pressure.side == "left" else -pressure.p] * len(chosen))
+        tf = codes.NO_TIME_FUNCTION if pressure.time is None else time_function(pressure.time)
+        tfs.extend([tf] * len(chosen))
+    springs = np.array(ends, dtype=INT)
+    x, y = np.asarray(topo.points.x, dtype=FLOAT), np.asarray(topo.points.y, dtype=FLOAT)
+    gas_point, gas_start, gas_param = [], [0], []
+    for gas in sc.gas:
+        points = chain_points(chosen_springs(gas.springs, topo.spring_ids), topo.springs.i, topo.springs.j)
+        area = enclosed_area(points, x, y)
+        gas_point.extend(points)
+        gas_start.append(len(gas_point))
+        gas_param.append([gas.p0, abs(area), gas.gamma, 1.0 if area > 0 else -1.0])
+    wetted, fluid_param = [], []
+    for fluid in sc.fluid:
+        chosen = chosen_springs(fluid.springs, topo.spring_ids)
+        weight = fluid.density * fluid_gravity(sc, fluid) * (1.0 if fluid.side == "left" else -1.0)
+        wetted.extend(chosen)
+        fluid_param.extend([[weight, fluid.level]] * len(chosen))
+    wetted = np.array(wetted, dtype=INT)
+    return {
+        "pressure_point": np.stack([topo.springs.i[springs], topo.springs.j[springs]]).astype(INT),
+        "pressure_p": np.array(values, dtype=FLOAT),
+        "pressure_tf": np.array(tfs, dtype=INT),
+        "gas_point": np.array(gas_point, dtype=INT),
+        "gas_start": np.array(gas_start, dtype=INT),
+        "gas_param": np.array(gas_param, dtype=FLOAT).reshape(-1, 4),
+        "fluid_point": np.stack([topo.springs.i[wetted], topo.springs.j[wetted]]).astype(INT),
+        "fluid_param": np.array(fluid_param, dtype=FLOAT).reshape(-1, 2),
+    }
+
+
 def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> CompiledScene:
     """`threads` > 1 (default: solver.threads) gives the scene force buffers for the
     parallel engine (engine/parallel.py)."""
@@ -253,6 +292,8 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         tf = time_function(gravity.time)
         for k, values in enumerate((np.arange(n), mass * gx, mass * gy, np.full(n, tf))):
             loads[k] = np.concatenate([values.astype(loads[k].dtype), loads[k]])
+
+    pressure = pressure_arrays(sc, topo, time_function)
 
     # damping: linear damping (c2 = c3 = 0) as c·m per point, applied in the acceleration
     # pass; only the points with nonlinear damping are listed and visited
@@ -416,6 +457,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         rot_history=np.zeros((hist_rot.size, 2, codes.N_SLOTS)),
         hist_counts=ints([hist_spring.size, hist_rot.size, 0]),
         events=np.zeros((events, 4)),
+        **pressure,
         buffer_x=np.zeros((threads, n) if threads > 1 else (1, 0)),
         buffer_y=np.zeros((threads, n) if threads > 1 else (1, 0)),
     )
@@ -438,6 +480,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         "rotational_springs": bool(rotational.i.size),
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),
+        "pressures": bool(pressure["pressure_p"].size or pressure["gas_param"].size or pressure["fluid_param"].size),
     }
     return CompiledScene(
         scene,
