@@ -49,6 +49,9 @@ class CompiledScene:
     tolerance: float = 1.0e-9
     """static: the relative unbalance of an equilibrium; max_iterations its Newton iterations per step."""
     max_iterations: int = 50
+    control: str = "time"
+    """static: 'time' (each step's time) or 'arc_length' (solver.arc_length, continuation.py)."""
+    arc_length: object = None
     load_force: np.ndarray | None = None
     """(points, 2): the force vectors of the scenario's loads summed per point, a time-dependent
     load at its nominal force (f = 1), gravity left out: what the output records of loads
@@ -359,5 +362,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         atol=solver.atol,
         tolerance=solver.tolerance,
         max_iterations=solver.max_iterations,
+        control=solver.control,
+        arc_length=solver.arc_length,
         load_force=load_force,
     )

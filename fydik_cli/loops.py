@@ -12,6 +12,8 @@ recorded, element), as engine/stepper.advance, the frames recorded from frame 0 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -186,15 +188,40 @@ class StaticLoop(Loop):
     raises errors.NoEquilibrium, so the partial file holds every frame before it."""
 
     def __init__(self, run):
+        from .continuation import Continuation
         from .static import Equilibrium
 
         super().__init__(run)
         c = run.compiled
-        self.solver = Equilibrium(c, c.tolerance, c.max_iterations)
+        if c.control == "arc_length":
+            self.solver = Continuation(c, c.tolerance, c.max_iterations)
+            if self.solver.no_load():
+                from .errors import Problem, ScenarioError
+
+                raise ScenarioError(
+                    [
+                        Problem(
+                            ("solver", "control"),
+                            "arc_length scales the change of the loads from t = 0 to end_time, and no load or "
+                            "gravity on a free point changes over it: nothing to follow",
+                        )
+                    ]
+                )
+        else:
+            self.solver = Equilibrium(c, c.tolerance, c.max_iterations)
         self.failure = None
 
     def carried(self):
+        if self.run.compiled.control == "arc_length":
+            return {
+                "static_peak": self.solver.peak,
+                "arc_length": self.solver.numbers,
+                "arc_previous": self.solver.previous,
+            }
         return {"static_peak": self.solver.peak}
+
+    def _load_factor(self) -> float:
+        return self.solver.load_factor if self.run.compiled.control == "arc_length" else math.nan
 
     def _work_forces(self, t):
         """(applied forces, every force) at the current state and time t: what the trapezoidal
@@ -219,6 +246,7 @@ class StaticLoop(Loop):
         if n_steps == 0:
             if first_step == 0 and frames.static.shape[1]:  # the call before the run: frame 0's counts
                 frames.static[0, 0], frames.static[0, 1] = 0, self.solver.unstable_modes(state, run.committed)
+                frames.static[0, 2] = self._load_factor()
             return OK, 0, 0, -1
         applied, total = self._work_forces(self.time(first_step))
         for m in range(n_steps):
@@ -239,9 +267,12 @@ class StaticLoop(Loop):
             if done % c.every == 0 or done == c.total_steps:
                 measure(sc, t, state, run.committed, angles, fx, fy, frames, recorded)
                 state[2 * n : 4 * n] = 0.0  # measure imposed the prescriptions' rates
+                if c.control == "arc_length" and frames.reaction.shape[1]:  # the loads at λ, not at the time
+                    frames.reaction[recorded, held] = -new_total[held]
                 if frames.static.shape[1]:
                     frames.static[recorded, 0] = outcome.iterations
                     frames.static[recorded, 1] = self.solver.unstable_modes(state, run.committed)
+                    frames.static[recorded, 2] = self._load_factor()
                 recorded += 1
             if events_full(sc):
                 return EVENTS_FULL, m + 1, recorded, -1

@@ -129,7 +129,7 @@ class Equilibrium:
             k = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[free][:, free].tocsc()
             iterations += 1
             for shift in SHIFTS:
-                step = _solve(k, residual, shift)
+                step = linear_solve(k, residual, shift)
                 moved = None if step is None else self._line_search(t, state, committed, work, step, residual)
                 if moved is not None:
                     total, status = moved
@@ -261,7 +261,7 @@ class Equilibrium:
         )
 
 
-def _solve(k, residual: np.ndarray, shift: float) -> np.ndarray | None:
+def linear_solve(k, residual: np.ndarray, shift: float) -> np.ndarray | None:
     """(K + shift · max diag(K) · I)⁻¹ R, or None where that is singular (or not finite)."""
     import scipy.sparse as sp
 

@@ -32,8 +32,9 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
         cost = f"{compiled.total_steps:,} steps, {evaluations:,} force evaluations"
     stable = f"stability: {predicted.describe()}"
     if not method.dynamic:
+        steps = "arc-length increments" if compiled.control == "arc_length" else "load steps"
         cost = (
-            f"{compiled.total_steps:,} load steps, each an equilibrium by Newton–Raphson (unbalance <= "
+            f"{compiled.total_steps:,} {steps}, each an equilibrium by Newton–Raphson (unbalance <= "
             f"{compiled.tolerance:g} of the largest force, at most {compiled.max_iterations} iterations)"
         )
         stable = "stability: no time step limit (static equilibria, no dynamics)"

@@ -157,6 +157,17 @@ TABLE: tuple[Variable, ...] = (
         "static",
         stored_at_precision=False,
     ),
+    Variable(
+        "load_factor",
+        "static",
+        None,
+        "1",
+        "load factor of the arc-length continuation: the loads at t = 0 plus it times their change to the end "
+        "time (NaN under control: time)",
+        "static",
+        "static",
+        stored_at_precision=False,
+    ),
 )
 """Every output variable. The order is the files' order within a group, and each field's layout."""
 

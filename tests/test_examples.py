@@ -33,6 +33,7 @@ EXPECTED = {
     "base_excitation",
     "static_cantilever",
     "static_arch",
+    "static_snap_through",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6

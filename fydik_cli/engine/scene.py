@@ -123,7 +123,7 @@ FRAME_FIELDS = (
     "energy",
     # reaction = the supports' forces: x of every point, then y (2n)
     "reaction",
-    # static = Newton iterations and negative tangent eigenvalues of a static step (2), written
+    # static = Newton iterations, negative tangent eigenvalues and load factor of a static step (3), written
     # by fydik_cli/loops.StaticLoop (the compiled loops never touch it)
     "static",
 )

@@ -258,6 +258,21 @@ def _vector_or_gravity(value) -> str:
     return "gravity-with-time" if isinstance(value, (dict, Gravity)) else "gravity-vector"
 
 
+class ArcLength(StrictModel):
+    """The arc-length continuation of a static analysis (`solver.control: arc_length`,
+    docs/analyses.md): each step one increment of Crisfield's cylindrical arc length, the
+    norm of the free degrees of freedom's displacement over the increment."""
+
+    length: Optional[Positive] = None
+    """The first increment's arc length (m); default: the displacement the first load step
+    (solver.step / solver.end_time of the load factor) makes along the initial tangent."""
+    iterations: StrictInt = Field(default=4, ge=1)
+    """The Newton iterations an increment aims at: the next arc length is this one times
+    sqrt(iterations / iterations taken), at most twice it and at most max_length."""
+    max_length: Optional[Positive] = None
+    """The largest arc length of an increment (m); default: 10 times the first."""
+
+
 class Solver(StrictModel):
     """Time integration: an explicit method with a fixed step, or the adaptive dopri5."""
 
@@ -283,10 +298,28 @@ class Solver(StrictModel):
     max_iterations: StrictInt = Field(default=50, ge=1)
     """static only: Newton iterations allowed per step; a step that has not converged by
     then stops the run (the frames so far are kept)."""
+    control: Literal["time", "arc_length"] = "time"
+    """static only: 'time' solves each step's equilibrium under the loads and prescribed
+    motions at its time (load or displacement control, as the time functions say);
+    'arc_length' follows the equilibrium path of proportional loads through its limit
+    points (snap-through): the loads are those at t = 0 plus the load factor λ times their
+    change up to end_time, λ found with the displacements (each step an increment of
+    `arc_length`; the file's time counts the increments and `load_factor` holds λ).
+    Prescribed motions are refused there (hold points with `fixed`)."""
+    arc_length: Optional[ArcLength] = None
+    """control: arc_length only: its increments (default: `{}`, the defaults of each key)."""
     threads: StrictInt = Field(default=1, ge=1, le=1024)
     """Threads for the force evaluation (the opt-in parallel engine) of the explicit
     Runge–Kutta methods; verlet and dopri5 run on one thread. Worth it from about 10^5
     points (the gain is bounded by the memory bandwidth: benchmarks/RESULTS.md)."""
+
+    @model_validator(mode="after")
+    def _control_of_a_static_analysis(self):
+        if self.control == "arc_length" and self.method != "static":
+            raise ValueError(f"control: arc_length is a static analysis: give method: static (not {self.method})")
+        if self.arc_length is not None and self.control != "arc_length":
+            raise ValueError("arc_length sets the increments of control: arc_length: give control: arc_length too")
+        return self
 
 
 class Checkpoint(StrictModel):
@@ -316,8 +349,8 @@ class Output(StrictModel):
     laws (with the event list, always written when there are such elements); 'energy'
     includes the energy they dissipate; 'reaction' the force of the supports and prescribed
     motions on each point (reaction_x, reaction_y); 'static' (static analyses only) the Newton
-    iterations of each frame's step and the tangent's negative eigenvalues there
-    (static_iterations, unstable_modes)."""
+    iterations of each frame's step, the tangent's negative eigenvalues there and the
+    arc-length continuation's load factor (static_iterations, unstable_modes, load_factor)."""
     file: StrictBool = True
     """false: write no result file and keep only the metrics (printed by `fydik run`; a
     sweep keeps them in its manifest and `collect` gathers them): for big sweeps of small

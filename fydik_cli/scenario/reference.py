@@ -38,6 +38,7 @@ def format_models() -> list[type[BaseModel]]:
         models.Load,
         models.Gravity,
         models.Solver,
+        models.ArcLength,
         models.Output,
         models.Checkpoint,
         *laws.LAWS,

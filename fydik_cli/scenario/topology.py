@@ -438,6 +438,14 @@ class _Resolver:
             elif name in CONSTANTS or name in FUNCTIONS:
                 self.add(("parameters", name), f"'{name}' is a built-in name and cannot be a parameter")
         self.points, self.point_ids, self.lookup = _Points(scenario, self.tables, self).resolve()
+        if scenario.solver.control == "arc_length" and self.points.prescribed:
+            moving = [self.point_ids[i] for i in self.points.prescribed]
+            self.add(
+                ("solver", "control"),
+                f"arc_length follows the loads, its load factor found with the displacements: no motion can be "
+                f"prescribed ({len(moving)} point(s) have one, the first '{moving[0]}'); hold points with `fixed`, "
+                "or drive them with control: time",
+            )
         springs = _Springs(self).resolve()
         rotational = _RotationalSprings(self, springs).resolve()
         for n, load in enumerate(scenario.loads):
