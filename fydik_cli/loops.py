@@ -12,8 +12,6 @@ recorded, element), as engine/stepper.advance, the frames recorded from frame 0 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 
@@ -221,7 +219,8 @@ class StaticLoop(Loop):
         return {"static_peak": self.solver.peak}
 
     def _load_factor(self) -> float:
-        return self.solver.load_factor if self.run.compiled.control == "arc_length" else math.nan
+        """λ of the continuation (the column the file holds under control: arc_length only)."""
+        return self.solver.load_factor if self.run.compiled.control == "arc_length" else 0.0
 
     def _work_forces(self, t):
         """(applied forces, every force) at the current state and time t: what the trapezoidal

@@ -162,10 +162,9 @@ TABLE: tuple[Variable, ...] = (
         "static",
         None,
         "1",
-        "load factor of the arc-length continuation: the loads at t = 0 plus it times their change to the end "
-        "time (NaN under control: time)",
+        "load factor of the arc-length continuation: the loads at t = 0 plus it times their change to the end time",
         "static",
-        "static",
+        "arc_length",
         stored_at_precision=False,
     ),
 )
@@ -193,12 +192,14 @@ def sizes(
     spring_history: int | None = None,
     rotational_history: int | None = None,
     static: bool = False,
+    arc_length: bool = False,
 ) -> dict[str, int]:
     """The sizes the table refers to. The elements with history-dependent laws default to
     all of them (as a plan that knows no laws counts them: an upper bound); `static`: a
-    static analysis (its per-frame counts)."""
+    static analysis (its per-frame counts), `arc_length`: by continuation (its load factor)."""
     return {
         "static": int(static),
+        "arc_length": int(arc_length),
         "point": points,
         "spring": springs,
         "rotational_spring": rotational_springs,

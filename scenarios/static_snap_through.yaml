@@ -8,10 +8,12 @@
 # rises to its limit load P_max at y* = sqrt(l*^2 - a^2), l* = (l0 a^2)^(1/3) (here
 # 3.019 N at y* = 0.1147 m), falls through P = 0 at y = 0 (the bars flat) to -P_max at
 # -y* and rises again on the inverted branch. Load control (`control: time`) stops at the
-# limit point with no equilibrium beyond it; `control: arc_length` follows the whole path,
-# the load factor lambda (P = lambda x 5 N) in `load_factor`, the unstable branch between
-# the limit points marked by unstable_modes = 1. tests/test_continuation.py checks every
-# frame against P(y) and the limit load against P_max.
+# limit point with no equilibrium beyond it; `control: arc_length` follows the whole path.
+#
+# What to look at: the load factor lambda (P = lambda x 5 N) in `load_factor` against the
+# apex's y (30 increments of at most 0.02 m), and unstable_modes = 1 on the branch between
+# the two limit points. tests/test_continuation.py checks every frame against P(y) and the
+# limit load against P_max.
 name: static_snap_through
 description: the von Mises truss's snap-through path by arc-length continuation
 parameters:
@@ -29,4 +31,4 @@ springs:
 loads:
   - {point: apex, force: [0, -P], time: {type: ramp, duration: 1}}
 solver: {method: static, control: arc_length, step: 1, end_time: 30, arc_length: {length: 0.01, max_length: 0.02}}
-output: {path: static_snap_through.nc, every: 1, variables: [position, spring_force, energy, reaction, static]}
+output: {path: static_snap_through.nc, every: 1, variables: [position, velocity, spring_force, energy, reaction, static]}

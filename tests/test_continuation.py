@@ -135,7 +135,7 @@ def test_load_control_stops_at_the_truss_limit_point(tmp_path):
     y_star, p_max = truss_limit()
     near = ds.y.values[:, apex] > y_star
     assert np.all(5.0 * ds.time.values[near] <= p_max)
-    assert np.all(np.isnan(ds.load_factor.values))  # no load factor under control: time
+    assert "load_factor" not in ds and "unstable_modes" in ds  # no load factor under control: time
 
 
 # --- the shallow arch: load control through its limit points ---------------------------------
