@@ -263,3 +263,138 @@ def test_an_arc_length_run_stopped_and_resumed_is_the_uninterrupted_one_bit_for_
     assert "arc_length" in ck.read(settings.path).arrays
     fydik.run(loaded, target, checkpoint=settings, resume=True)
     _same(target, reference)
+
+
+# --- the post-buckled pinned column -----------------------------------------------------------
+
+
+def bowed_column_text(N: int, ratios: list[float], EI: float = 1.0, EA: float = 1.0e6, L: float = 1.0) -> str:
+    """A pinned–pinned column of N links (springs EA / l, rest length l) and N − 1 joints
+    (rotational springs EI / l, rest angle 0: straight), pinned at p0 and on a roller at pN,
+    under an axial end load of the given multiples of the chain's critical load
+    4 EI / l² sin²(π / 2N), one a load step. It starts bowed (link angles of half a sine
+    with the elastica's end slope at the first load), so that Newton finds the buckled
+    equilibrium, not the straight one (an equilibrium too, unstable)."""
+    l = L / N
+    critical = 4 * EI / l**2 * math.sin(math.pi / (2 * N)) ** 2
+    theta = start_angles(N, ratios[0])
+    xs = np.concatenate([[0.0], np.cumsum(l * np.cos(theta))])
+    ys = np.concatenate([[0.0], np.cumsum(l * np.sin(theta))])
+    ys[N] = 0.0  # on the roller's line (the sum is 0 to round-off: the angles are antisymmetric)
+    lines = ["name: bowed_column", "points:"]
+    for i in range(N + 1):
+        fixed = ", fixed: [x, y]" if i == 0 else (", fixed: [y]" if i == N else "")
+        lines.append(f"  - {{id: p{i}, x: {float(xs[i])!r}, y: {float(ys[i])!r}, mass: 1.0{fixed}}}")
+    lines.append("springs:")
+    lines += [
+        f"  - {{id: s{i}, points: [p{i}, p{i + 1}], rest_length: {l!r}, function: {{type: linear, k: {EA / l!r}}}}}"
+        for i in range(N)
+    ]
+    lines.append("rotational_springs:")
+    lines += [
+        f"  - {{springs: [s{i}, s{i + 1}], rest_angle: 0.0, correct_angle: true, "
+        f"function: {{type: linear, k: {EI / l!r}}}}}"
+        for i in range(N - 1)
+    ]
+    top = max(ratios)
+    times = list(range(len(ratios) + 1))
+    values = [ratios[0] / top] + [r / top for r in ratios]
+    lines.append("loads:")
+    lines.append(
+        f"  - {{point: p{N}, force: [{-top * critical!r}, 0.0], "
+        f"time: {{type: table, times: {times}, values: {values}}}}}"
+    )
+    lines.append(f"solver: {{method: static, step: 1.0, end_time: {len(ratios)}}}")
+    lines.append("output: {every: 1, variables: [position, spring_force, moment, static]}")
+    return "\n".join(lines) + "\n"
+
+
+def elastica_deflection(ratio: float) -> float:
+    """The inextensible pinned elastica's midspan deflection over its length at P / P_E =
+    ratio: P / P_E = (2 K(p) / π)² and δ / L = p / K(p), p = sin(α / 2), α the end slope
+    (Timoshenko & Gere, Theory of Elastic Stability, § 2.7); K the complete elliptic
+    integral of the first kind (scipy's ellipk takes m = p²)."""
+    from scipy.optimize import brentq
+    from scipy.special import ellipk
+
+    p = brentq(lambda p: (2 * ellipk(p * p) / math.pi) ** 2 - ratio, 1e-12, 1 - 1e-12, xtol=1e-15)
+    return p / float(ellipk(p * p))
+
+
+def start_angles(N: int, ratio: float) -> np.ndarray:
+    """Link angles of a half sine with the elastica's end slope α at P / P_E = ratio
+    (p = sin(α / 2) = (π / 2) K(p)⁻¹ ... from δ / L = p / K(p) and K(p) = (π / 2) √ratio)."""
+    p = elastica_deflection(ratio) * math.pi / 2 * math.sqrt(ratio)
+    return 2 * math.asin(p) * np.cos(np.pi * (np.arange(N) + 0.5) / N)
+
+
+def chain_post_buckled(N: int, ratio: float, EI: float = 1.0, EA: float = 1.0e6, L: float = 1.0):
+    """The discrete column's own buckled equilibrium, independent of the engine: the end
+    load P = ratio × the chain's critical load, its link angles θ_i the unknowns. The roller
+    carries no lateral force (moments about p0), so each link carries (−P, 0): it is
+    shortened by P cos θ_i l / EA, and the part beyond joint j turns it by −P y_j, which its
+    rotational spring balances: (EI / l)(θ_(j+1) − θ_j) = −P y_j; with y_N = 0 that is N
+    equations. Returns the points' (x, y)."""
+    from scipy.optimize import fsolve
+
+    l = L / N
+    load = ratio * 4 * EI / l**2 * math.sin(math.pi / (2 * N)) ** 2
+
+    def shape(theta):
+        lengths = l - load * np.cos(theta) * l / EA
+        return (
+            np.concatenate([[0.0], np.cumsum(lengths * np.cos(theta))]),
+            np.concatenate([[0.0], np.cumsum(lengths * np.sin(theta))]),
+        )
+
+    def unbalance(theta):
+        _, y = shape(theta)
+        return np.concatenate([EI / l * np.diff(theta) + load * y[1:N], [y[N] / l]])
+
+    theta = fsolve(unbalance, start_angles(N, ratio), xtol=1e-14, full_output=True)[0]
+    assert np.abs(unbalance(theta)).max() < 1e-12 * load  # solved (to round-off)
+    x, y = shape(theta)
+    assert y.max() > 0.01 * L  # and buckled: the straight column (θ = 0) solves it too
+    return x, y
+
+
+RATIOS = [1.5, 1.3, 1.1, 1.02]
+"""P / P_cr of the column: each a run of one load step from the elastica's bow at that load
+(Newton from the 1.3 P_cr equilibrium does not reach the 1.1 one in a single step of the
+load: it is drawn to the straight, unstable equilibrium)."""
+
+
+def test_the_post_buckled_column_is_the_discrete_chains_equilibrium():
+    """The column of N = 10 above its critical load, against the chain's own buckled
+    equilibrium: every point within 1e-7 L at each load. The unbalance is <= 1e-9 of the
+    force scale (the load and the links' forces, ~ 1.5 P_cr ~ 15 N) and the least
+    stiffness of the buckled column is its first mode's ~ 2 (P − P_cr) / L... ~ 0.4 N/m
+    at 1.02 P_cr (a point moves r / k_min): 1.5e-8 × 15 / 0.4 ~ 4e-8 L; and every state is
+    stable (no negative eigenvalue: the buckled branch, not the straight one)."""
+    N = 10
+    mid = []
+    for ratio in RATIOS:
+        ds = simulate(bowed_column_text(N, [ratio]))
+        x, y = chain_post_buckled(N, ratio)
+        assert ds.x.values[-1] == pytest.approx(x, abs=1e-7), ratio
+        assert ds.y.values[-1] == pytest.approx(y, abs=1e-7), ratio
+        assert int(ds.unstable_modes.values[-1]) == 0, ratio
+        mid.append(float(ds.y.values[-1, N // 2]))
+    assert np.all(np.diff(mid) < 0) and mid[-1] > 0.05  # buckled at each load, less as P falls
+
+
+def test_the_post_buckled_column_converges_to_the_elastica():
+    """The midspan deflection of the chain of N = 8, 16, 32 links at P = 1.3 P_cr(N)
+    against the elastica's p / K(p) at P / P_E = 1.3: the chain's error falls at second
+    order in 1 / N (its joints are a midpoint rule of the curvature; the links' shortening
+    P / EA ~ 1e-5 is below the N = 32 error ~ 1e-3). The load ratio is the chain's own
+    critical load's, as Timoshenko's relation is to P_E, so the comparison is of the
+    post-buckling shape alone."""
+    sizes = [8, 16, 32]
+    errors = []
+    for N in sizes:
+        ds = simulate(bowed_column_text(N, [1.3]))
+        errors.append(float(ds.y.values[-1, N // 2]) / elastica_deflection(1.3) - 1)
+    order = float(np.polyfit(np.log(1 / np.array(sizes)), np.log(np.abs(errors)), 1)[0])
+    assert order == pytest.approx(2.0, abs=0.15), errors
+    assert abs(errors[-1]) < 2e-3
