@@ -218,6 +218,37 @@ def natural_modes(compiled: CompiledScene, count: int | None = None, solver: str
     )
 
 
+EXACT_FREQUENCY_DOFS = 20_000
+"""`highest_frequency` answers up to this many free dofs (Lanczos on the sparse tangent:
+~0.1 s at 2e4 dofs; above, the Gershgorin bound of the stable-step estimate stands alone)."""
+
+
+def highest_frequency(compiled: CompiledScene) -> float | None:
+    """The exact highest natural frequency (rad/s) about the initial state: the square root
+    of the largest eigenvalue of M^-1/2 K M^-1/2 on the free dofs (dense up to DENSE_LIMIT
+    free dofs, else Lanczos, eigsh's largest algebraic); None above EXACT_FREQUENCY_DOFS
+    free dofs, where the tangent is not finite, or where Lanczos does not converge."""
+    free = free_dofs(compiled.scene)
+    if free.size == 0 or free.size > EXACT_FREQUENCY_DOFS:
+        return None
+    state, committed = linearisation_state(compiled)
+    try:
+        K = _stiffness(compiled, state, committed)[0][free][:, free]
+    except AnalysisError:
+        return None
+    scaling = 1.0 / np.sqrt(mass_diagonal(compiled.scene)[free])
+    reduced = sp.diags(scaling) @ K @ sp.diags(scaling)
+    reduced = (0.5 * (reduced + reduced.T)).tocsc()
+    if free.size <= DENSE_LIMIT:
+        largest = float(scipy.linalg.eigvalsh(reduced.toarray())[-1])
+    else:
+        try:
+            largest = float(spla.eigsh(reduced, k=1, which="LA", tol=1e-10, return_eigenvectors=False)[0])
+        except spla.ArpackNoConvergence:
+            return None
+    return math.sqrt(max(largest, 0.0))
+
+
 def buckling_modes(
     compiled: CompiledScene, count: int | None = None, time: float | None = None, solver: str = "auto"
 ) -> Analysis:

@@ -378,7 +378,7 @@ def highest_frequency(compiled: CompiledScene) -> float:
         lw2 = np.maximum(wx * wx + wy * wy, 1e-300)
         du = np.stack([-uy / lu2, ux / lu2], axis=1)  # gradient of angle(u) with respect to u
         dw = np.stack([-wy / lw2, wx / lw2], axis=1)
-        grad = np.concatenate([du, dw - du, -dw], axis=1)  # d phi / d(p_i, p_j, p_k)
+        grad = np.concatenate([du, -du - dw, dw], axis=1)  # d phi / d(p_i, p_j, p_k)
         hu, hw = _angle_hessian(ux, uy), _angle_hessian(wx, wy)
         zero = np.zeros_like(hu)
         hessian = np.block([[-hu, hu, zero], [hu, -hu + hw, -hw], [zero, -hw, hw]])

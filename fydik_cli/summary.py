@@ -50,9 +50,28 @@ def describe(loaded: LoadedScenario, compiled: CompiledScene) -> list[str]:
         f"solver: {compiled.method} ({method.description}), step {compiled.step:g} s, "
         f"end time {compiled.end_time:g} s: {cost}",
         stable,
+        *([] if not method.dynamic else [exact_frequency(compiled, predicted)]),
         f"output: {sc.output.path or sc.name + '.nc'}, {frames:,} frames (every {compiled.every} steps), "
         f"variables: {', '.join(variables)}, about {size_text(size)} uncompressed",
     ]
+
+
+def exact_frequency(compiled: CompiledScene, predicted) -> str:
+    """The line beside the stable-step estimate: the exact highest natural frequency where
+    the scene is small enough (modes.highest_frequency), against the estimate's bound."""
+    from .modes import EXACT_FREQUENCY_DOFS, highest_frequency
+
+    exact = highest_frequency(compiled)
+    if exact is None:
+        return (
+            f"highest natural frequency: not computed exactly (more than {EXACT_FREQUENCY_DOFS:,} free degrees "
+            "of freedom, or a tangent that is not finite): the estimate's bound stands"
+        )
+    ratio = f", {predicted.omega_max / exact:.3g} times it" if exact > 0 and math.isfinite(predicted.omega_max) else ""
+    return (
+        f"highest natural frequency: {exact:.9g} rad/s exactly, about the initial state (the estimate bounds it by "
+        f"{predicted.omega_max:.6g} rad/s{ratio})"
+    )
 
 
 def warnings(compiled: CompiledScene) -> list[str]:

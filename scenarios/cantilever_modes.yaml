@@ -33,7 +33,7 @@ parameters:
   EA: 1000.0              # axial stiffness (N)
   mu: 1.0                 # mass per length (kg/m)
   P: 0.5 * pi**2 * EI / (4 * L**2)   # the tip load (N): half of Euler's critical load
-  omega_max: 2 * sqrt(EA / (mu * (L / N)**2))   # the highest (axial) frequency, roughly (rad/s)
+  omega_max: sqrt(max(20 * EI / (mu * (L / N)**4), 4 * EA / (mu * (L / N)**2)))   # above the highest frequency (rad/s): bending 1591, axial 1265
 generators:
   - {type: beam, name: beam, start: [0, 0], end: [L, 0], segments: N, EA: EA, EI: EI,
      mass_per_length: mu, supports: {start: clamped}}
