@@ -35,6 +35,7 @@ EXPECTED = {
     "static_arch",
     "pressure_ring",
     "gas_cell",
+    "static_snap_through",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6

@@ -39,6 +39,7 @@ def format_models() -> list[type[BaseModel]]:
         *pressures.PRESSURE_MODELS,
         models.Gravity,
         models.Solver,
+        models.ArcLength,
         models.Output,
         models.Checkpoint,
         models.InitialState,
