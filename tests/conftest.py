@@ -1,13 +1,72 @@
-"""Shared fixtures; and a guard that turns 'no tests collected' into a loud failure."""
+"""Shared fixtures; a guard that turns 'no tests collected' into a loud failure; and, when
+the suite is spread over pytest-xdist workers (`-n auto` in pyproject.toml's addopts), the
+engine's numba cache filled once before they start (warm_engine.py) and the longest files
+handed out first (docs/testing.md)."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
+
+LONGEST_FIRST = (
+    "test_new_law.py",  # compiles an edited copy of the engine from scratch (its own cache)
+    "test_fuzz.py",
+    "test_checkpoint.py",
+    "test_verification.py",
+    "test_sweep.py",
+    "test_view.py",
+    "test_examples.py",
+    "test_slurm.py",
+)
+"""Test files handed to the workers first, longest first (measured: docs/testing.md): a
+long file started last would keep one worker busy while the other has nothing left. The
+others follow in their usual order."""
+WARM_HANG = 1800
+"""s: a warm-up still running after this is a hang (a cold compile is ~45 s of CPU)."""
+
+
+def _distributed(config) -> bool:
+    """This is the controller of an xdist run (not a worker, not a plain single-process run)."""
+    return not hasattr(config, "workerinput") and bool(getattr(config.option, "numprocesses", None))
+
+
+def pytest_sessionstart(session):
+    """Fill numba's disk cache before the workers start, so that they do not compile the
+    same kernels side by side, and no process a test starts waits on the compiler."""
+    config = session.config
+    if not _distributed(config) or config.option.collectonly:
+        return
+    start, cpu = time.perf_counter(), _children_cpu()
+    done = subprocess.run([sys.executable, str(Path(__file__).with_name("warm_engine.py"))], timeout=WARM_HANG)
+    line = f"numba cache warmed for the workers: {time.perf_counter() - start:.0f} s, {_children_cpu() - cpu:.0f} s CPU"
+    config.stash[WARMED] = line if done.returncode == 0 else f"{line}; the warm-up failed (exit {done.returncode})"
+
+
+WARMED = pytest.StashKey[str]()
+
+
+def _children_cpu() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def pytest_report_header(config):
+    return config.stash.get(WARMED, None)
+
+
+def pytest_collection_modifyitems(config, items):
+    """The files of LONGEST_FIRST first (the order of the tests within a file is kept)."""
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
 
 
 def pytest_collection_finish(session):

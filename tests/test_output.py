@@ -241,9 +241,9 @@ def test_ctrl_c_in_a_real_process(tmp_path):
         text=True,
     )
     partial = partial_path(target)
-    deadline = time.monotonic() + 60
-    while not partial.exists() and time.monotonic() < deadline:
-        time.sleep(0.1)
+    deadline = time.monotonic() + 600  # a real hang: the run itself never ends (end_time 1e6 s)
+    while not partial.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)  # until the run is under way (a first compile can take minutes on a busy machine)
     time.sleep(1.0)
     process.send_signal(signal.SIGINT)
     out, err = process.communicate(timeout=30)
