@@ -240,8 +240,12 @@ def highest_frequency(compiled: CompiledScene) -> float | None:
         K = _stiffness(compiled, state, committed)[0][free][:, free]
     except AnalysisError:
         return None
-    scaling = 1.0 / np.sqrt(mass_diagonal(compiled.scene)[free])
-    reduced = sp.diags(scaling) @ K @ sp.diags(scaling)
+    # K and M each divided by its largest entry first: a stiffness of 1e300 on a mass of 1e-300
+    # (valid input) has ω = 1e300 but ω² beyond the floats
+    masses = mass_diagonal(compiled.scene)[free]
+    k_scale, m_scale = float(abs(K).max()) or 1.0, float(masses.max())
+    scaling = 1.0 / np.sqrt(masses / m_scale)
+    reduced = sp.diags(scaling) @ (K / k_scale) @ sp.diags(scaling)
     reduced = (0.5 * (reduced + reduced.T)).tocsc()
     if free.size <= DENSE_LIMIT:
         largest = float(scipy.linalg.eigvalsh(reduced.toarray())[-1])
@@ -250,7 +254,7 @@ def highest_frequency(compiled: CompiledScene) -> float | None:
             largest = float(spla.eigsh(reduced, k=1, which="LA", tol=1e-10, return_eigenvectors=False)[0])
         except spla.ArpackNoConvergence:
             return None
-    return math.sqrt(max(largest, 0.0))
+    return math.sqrt(max(largest, 0.0)) * math.sqrt(k_scale) / math.sqrt(m_scale)
 
 
 def buckling_modes(
