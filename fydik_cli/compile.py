@@ -253,6 +253,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
     spring_start = ints([s for _, s in spring_laws])[springs.law]
     rot_law = ints([k for k, _ in rot_laws])[rotational.law]
     rot_start = ints([s for _, s in rot_laws])[rotational.law]
+    contact = _contact_arrays(sc, points.radius, mass, spring_i, spring_j, spring_law, rotational, rot_law, law_pool)
     pool = law_pool.array()
     linear = np.flatnonzero(spring_law == codes.LINEAR)
     forced = (constant_fx != 0) | (constant_fy != 0)  # gravity or a constant load
@@ -323,6 +324,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         rot_history=np.zeros((hist_rot.size, 2, codes.N_SLOTS)),
         hist_counts=ints([hist_spring.size, hist_rot.size, 0]),
         events=np.zeros((events, 4)),
+        **contact,
         buffer_x=np.zeros((threads, n) if threads > 1 else (1, 0)),
         buffer_y=np.zeros((threads, n) if threads > 1 else (1, 0)),
     )
@@ -341,6 +343,7 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         "rotational_springs": bool(rotational.i.size),
         "nonlinear_laws": bool(np.any(spring_law != codes.LINEAR) or np.any(rot_law != codes.LINEAR)),
         "history_laws": bool(n_history),
+        "contact": sc.contact is not None,
     }
     return CompiledScene(
         scene,
@@ -361,3 +364,81 @@ def compile_scene(loaded: LoadedScenario, threads: int | None = None) -> Compile
         max_iterations=solver.max_iterations,
         load_force=load_force,
     )
+
+
+CONTACT_PAIRS_PER_DISC = 8
+"""Capacity of the contact neighbour list, pairs per disc (a packing of equal discs has
+about 3 per disc in reach; more means discs overlapping far beyond any contact law)."""
+
+
+def _contact_arrays(sc: Scenario, radius, mass, spring_i, spring_j, spring_law, rotational, rot_law, law_pool) -> dict:
+    """The contact fields of the Scene (engine/contact.py), of size 0 without contact."""
+    from .engine import contact as cc
+    from .scenario.contact import restitution_damping_ratio
+
+    n = mass.size
+    contact = sc.contact
+    if contact is None:
+        return {
+            "contact_radius": np.zeros(0),
+            "contact_law": np.zeros(cc.N_LAW),
+            "contact_pairs": np.zeros((0, 2), dtype=INT),
+            "contact_counts": np.zeros(cc.N_COUNTS, dtype=INT),
+            "contact_reference": np.zeros((2, 0)),
+            "contact_cells": np.zeros(0, dtype=INT),
+            "contact_bonds": np.zeros(1, dtype=INT),
+            "walls": np.zeros((0, cc.N_WALL)),
+        }
+    r = np.where(np.isnan(radius), contact.radius or 0.0, radius).astype(FLOAT)
+    r_max = float(r.max())
+    skin = contact.skin if contact.skin is not None else 0.5 * r_max
+    discs = int(np.count_nonzero(r > 0))
+    buckets = 1 << max(4, int(2 * discs - 1).bit_length())
+    law = np.zeros(cc.N_LAW)
+    kind = contact.law.type
+    law[cc.CL_KIND] = {"linear": cc.K_LINEAR, "hertz": cc.K_HERTZ, "table": cc.K_TABLE}[kind]
+    if kind == "table":
+        law[cc.CL_TABLE] = law_pool.add(contact.law.pool_values())
+    else:
+        law[cc.CL_K] = contact.law.k
+    law[cc.CL_DAMPING] = contact.damping or 0.0
+    if contact.restitution is not None:
+        law[cc.CL_ZETA2K] = 2.0 * restitution_damping_ratio(contact.restitution) * math.sqrt(contact.law.k)
+    if contact.friction is not None:
+        law[cc.CL_MU], law[cc.CL_VISCOSITY] = contact.friction.mu, contact.friction.viscosity
+    law[cc.CL_SKIN], law[cc.CL_CELL], law[cc.CL_BUCKETS] = skin, 2.0 * r_max + skin, buckets
+    # the elements joining points: springs (i, j) and rotational springs (each pair of i, j, k)
+    history_spring = np.cumsum(spring_law >= codes.HISTORY) - 1
+    history_rot = np.cumsum(rot_law >= codes.HISTORY) - 1
+    kinds = [np.where(spring_law >= codes.HISTORY, cc.BOND_SPRING, cc.BOND_NEVER_BREAKS)]
+    which = [np.where(spring_law >= codes.HISTORY, history_spring, 0)]
+    ri, rj, rk = (np.asarray(v, dtype=INT) for v in (rotational.i, rotational.j, rotational.k))
+    rot_kind = np.where(rot_law >= codes.HISTORY, cc.BOND_ROTATIONAL, cc.BOND_NEVER_BREAKS)
+    rot_which = np.where(rot_law >= codes.HISTORY, history_rot, 0)
+    a = np.concatenate([spring_i, ri, rj, ri]).astype(INT)
+    b = np.concatenate([spring_j, rj, rk, rk]).astype(INT)
+    kind_of = np.concatenate(kinds + [rot_kind] * 3).astype(INT)
+    index_of = np.concatenate(which + [rot_which] * 3).astype(INT)
+    first, second = np.concatenate([a, b]), np.concatenate([b, a])  # both directions
+    kind_of, index_of = np.concatenate([kind_of, kind_of]), np.concatenate([index_of, index_of])
+    order = np.argsort(first, kind="stable")
+    offsets = np.zeros(n + 1, dtype=INT)
+    np.cumsum(np.bincount(first, minlength=n), out=offsets[1:])
+    entries = np.stack([second[order], kind_of[order], index_of[order]], axis=1).ravel()
+    walls = np.zeros((len(sc.walls), cc.N_WALL))
+    for w, wall in enumerate(sc.walls):
+        normal = np.array(wall.normal, dtype=FLOAT) / math.hypot(*wall.normal)
+        walls[w, [cc.W_X, cc.W_Y]] = wall.point
+        walls[w, [cc.W_NX, cc.W_NY]] = normal
+        if wall.friction is not None:
+            walls[w, [cc.W_MU, cc.W_VISCOSITY]] = wall.friction.mu, wall.friction.viscosity
+    return {
+        "contact_radius": r,
+        "contact_law": law,
+        "contact_pairs": np.zeros((CONTACT_PAIRS_PER_DISC * discs + 64, 2), dtype=INT),
+        "contact_counts": np.zeros(cc.N_COUNTS, dtype=INT),
+        "contact_reference": np.zeros((2, n)),
+        "contact_cells": np.full(buckets + 3 * n, -1, dtype=INT),
+        "contact_bonds": np.concatenate([offsets, entries]).astype(INT),
+        "walls": walls,
+    }

@@ -20,6 +20,7 @@ def scene_sizes(compiled: CompiledScene) -> dict[str, int]:
         sc.spring_history.shape[0],
         sc.rot_history.shape[0],
         static=not METHODS[compiled.method].dynamic,
+        contact=sc.contact_radius.size > 0,
     )
 
 

@@ -319,6 +319,11 @@ def _stiffness(compiled: CompiledScene, state: np.ndarray, committed: np.ndarray
     """(K, the elements' (F, k_t, M, k_r)) at the state, every number finite or an error
     naming the first element (or point) that is not."""
     sc = compiled.scene
+    if sc.contact_radius.size:
+        raise AnalysisError(
+            "the scenario has `contact`, which the linearised analyses have no tangent for: "
+            "leave `contact` and `walls` out for `fydik modes`"
+        )
     n = compiled.n_points
     x, y = state[:n], state[n : 2 * n]
     bad = np.flatnonzero(~np.isfinite(state[: 2 * n]))

@@ -87,6 +87,13 @@ STATUSES: dict[int, Status] = {
         failure=False,
         message="the event buffer is full: the block stopped early for the runner to move the events to the file",
     ),
+    codes.CONTACTS_FULL: Status(
+        "CONTACTS_FULL",
+        failure=True,
+        message="at {where} more pairs of discs were within the contact neighbour list's reach than it holds "
+        "(8 per disc): the discs overlap far more than a contact law allows",
+        advice="stiffen contact.law (or lower the speeds), or give smaller radii or a smaller contact.skin",
+    ),
 }
 """Every kernel status code, by its value."""
 

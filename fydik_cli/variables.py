@@ -86,7 +86,7 @@ TABLE: tuple[Variable, ...] = (
     _rotational("moment", "N m", "moment of rotational spring"),
     _rotational("rotation", "rad", "rotation of rotational spring from its rest angle"),
     _energy("kinetic_energy", "kinetic energy"),
-    _energy("elastic_energy", "elastic energy stored in springs and rotational springs"),
+    _energy("elastic_energy", "elastic energy stored in springs, rotational springs and contacts"),
     _energy("damping_dissipation", "energy dissipated by viscous damping since t = 0"),
     _energy("load_work", "work done by loads and gravity since t = 0"),
     _energy("support_work", "work done by supports and prescribed motions since t = 0"),
@@ -157,6 +157,17 @@ TABLE: tuple[Variable, ...] = (
         "static",
         stored_at_precision=False,
     ),
+    # contact (engine/contact.py): in scenes with `contact` only
+    Variable(
+        "contact_count",
+        "contact",
+        None,
+        "1",
+        "number of overlapping contacts (disc pairs and disc-wall)",
+        "contact",
+        "contact",
+        stored_at_precision=False,
+    ),
 )
 """Every output variable. The order is the files' order within a group, and each field's layout."""
 
@@ -182,12 +193,14 @@ def sizes(
     spring_history: int | None = None,
     rotational_history: int | None = None,
     static: bool = False,
+    contact: bool = False,
 ) -> dict[str, int]:
     """The sizes the table refers to. The elements with history-dependent laws default to
     all of them (as a plan that knows no laws counts them: an upper bound); `static`: a
-    static analysis (its per-frame counts)."""
+    static analysis (its per-frame counts); `contact`: a scene with contact (its count)."""
     return {
         "static": int(static),
+        "contact": int(contact),
         "point": points,
         "spring": springs,
         "rotational_spring": rotational_springs,

@@ -216,7 +216,7 @@ SCENARIO_LAYERS = [
     ["laws", "timefunctions", "paths", "parameters", "problems"],
     # the structures: generator, selection and support models
     ["structures", "selections"],
-    ["sweeps"],
+    ["sweeps", "contact"],
     ["metrics", "models"],
     # what is done with a validated model: table files, the builders and the expansion,
     # cross-references, --set overrides (a list the file leaves at its default is the

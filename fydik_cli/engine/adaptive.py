@@ -27,7 +27,8 @@ import math
 
 import numpy as np
 
-from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK, STEP_TOO_SMALL
+from .codes import CONTACTS_FULL, DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK, STEP_TOO_SMALL
+from .contact import refresh
 from .guard import guard_tick
 from .history import commit, events_full
 from .jit import kernel
@@ -86,6 +87,8 @@ def adaptive_advance(
     if n_steps == 0:
         return OK, 0, 0, -1
     if control[C_STARTED] == 0.0:
+        if sc.contact_radius.size > 0 and refresh(sc, state) != OK:
+            return CONTACTS_FULL, 0, 0, -1
         status = evaluate(sc, t, state, stages[0], committed, angles, fx, fy)
         commit(sc, committed, angles, t)
         if status != OK:
@@ -104,6 +107,9 @@ def adaptive_advance(
             remaining = target - t
             clipped = h >= remaining
             hh = remaining if clipped else h
+            if sc.contact_radius.size > 0 and refresh(sc, state) != OK:  # between attempts
+                control[C_STEP] = h
+                return CONTACTS_FULL, covered, recorded, -1
             status = OK
             for s in range(1, n_stages):
                 for q in range(size):

@@ -130,3 +130,6 @@ DEGENERATE_FRACTION = 1e-6
 ENERGY_GROWTH, STEP_TOO_SMALL = 3, 4
 # EVENTS_FULL: not a failure: the block stopped early for the runner to drain the event buffer.
 EVENTS_FULL = 5
+# CONTACTS_FULL: more contact pairs within the neighbour list's reach than its capacity
+# (engine/contact.py): discs overlapping far beyond what a contact law allows.
+CONTACTS_FULL = 6

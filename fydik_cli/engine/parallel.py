@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
+from .codes import CONTACTS_FULL, DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
+from .contact import add_contact_forces, refresh
 from .guard import G_COUNTER, G_INTERVAL, guard_tick
 from .history import commit, events_full
 from .rhs import (
@@ -65,6 +66,8 @@ def evaluate_parallel(sc, t, state, deriv, committed, angles, fx, fy):
         add_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
         add_history_bend_forces(sc, x, y, committed, angles, bx, by, c, parts)
     load_power, dissipation = add_point_forces(sc, t, state, fx, fy)
+    if sc.contact_radius.size > 0:  # (serial: the pairs' scatter would race)
+        dissipation += add_contact_forces(sc, state, fx, fy)
     for c in prange(parts):
         lo, hi = part(n, c, parts)
         for i in range(lo, hi):
@@ -135,6 +138,8 @@ def advance_parallel(
         index = first_step + m
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
+        if sc.contact_radius.size > 0 and refresh(sc, state) != OK:  # between steps: one pair set per step
+            return CONTACTS_FULL, m, frame - first_frame, -1
         status = OK
         for s in range(n_stages):
             if s > 0:

@@ -14,6 +14,7 @@ from numba import njit
 
 from .atan2 import atan2
 from .codes import AUX_DISSIPATED, AUX_LOAD_WORK, AUX_SUPPORT_WORK, HISTORY, OK, PLASTIC
+from .contact import add_contact_forces, contact_measure, refresh
 from .history import ACTIVE, BROKEN, S0, S1, damage, dissipated_energy, response, stored_energy
 from .jit import inlined, internal, kernel
 from .laws import law_energy, law_value, time_value
@@ -282,6 +283,8 @@ def forces(sc, t, state, committed, angles, fx, fy):
     n = sc.mass.size
     x, y = state[0:n], state[n : 2 * n]
     load_power, dissipation = point_forces(sc, t, state, fx, fy)
+    if sc.contact_radius.size > 0:
+        dissipation += add_contact_forces(sc, state, fx, fy)
     status = add_linear_spring_forces(sc, x, y, fx, fy)
     status = max(status, add_spring_forces(sc, x, y, fx, fy))
     status = max(status, add_history_spring_forces(sc, x, y, fx, fy))
@@ -437,6 +440,8 @@ def measure(sc, t, state, committed, angles, fx, fy, frames, f):
     (LLVM then reloads the Scene's fields in the inner loops; measured on the 100x100
     lattice, as a kernel of its own too, which LLVM merges with `measure_state`).
     """
+    if sc.contact_radius.size > 0:  # (a measured state is an accepted one: between steps)
+        refresh(sc, state)
     frames.time[f] = t
     points = frames.state[f]
     for q in range(points.size):
@@ -454,12 +459,16 @@ def measure(sc, t, state, committed, angles, fx, fy, frames, f):
         frames.rotation[f],
         frames.history[f],
         frames.energy[f],
+        frames.contact[f],
     )
 
 
 @internal
-def measure_state(sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, history, energy):
-    """Element forces, elongations, moments, rotations, history and energies of a state.
+def measure_state(
+    sc, state, committed, angles, spring_force, spring_elongation, moment, rotation, history, energy, contact
+):
+    """Element forces, elongations, moments, rotations, history, energies and the contact
+    count of a state.
 
     Arrays of length zero are skipped (unrequested output); `history` gets per spring
     damage and plastic elongation, then per rotational spring damage and plastic rotation
@@ -538,6 +547,11 @@ def measure_state(sc, state, committed, angles, spring_force, spring_elongation,
                 moment[r] = value
             elastic += e
             material += d
+    if sc.contact_radius.size > 0 and (want_energy or contact.size > 0):
+        count, stored = contact_measure(sc, state)
+        elastic += stored
+        if contact.size > 0:
+            contact[0] = count
     if want_energy:
         kinetic = 0.0
         for i in range(n):

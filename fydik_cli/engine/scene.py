@@ -92,6 +92,17 @@ SCENE_FIELDS = (
     "rot_history",
     "hist_counts",
     "events",
+    # contact (engine/contact.py; every array of size 0 without contact): radii (n), law,
+    # the neighbour list and its counters, the positions it was built at, the build's
+    # workspace, the elements joining points, the walls
+    "contact_radius",
+    "contact_law",
+    "contact_pairs",
+    "contact_counts",
+    "contact_reference",
+    "contact_cells",
+    "contact_bonds",
+    "walls",
     # workspace of the parallel engine: one force buffer per thread (shape (1, 0) when serial)
     "buffer_x",
     "buffer_y",
@@ -102,8 +113,11 @@ Scene = namedtuple("Scene", SCENE_FIELDS)
 STATE_FIELDS = ("hist_spring", "hist_rot", "spring_history", "rot_history", "hist_counts")
 """Scene arrays the kernels write: per-element history (committed once per accepted step).
 A checkpoint saves them with the state. The kernels also write workspace that carries
-nothing from one evaluation to the next (rot_scratch, buffer_x, buffer_y) and the event
-buffer (drained by the runner); everything else in a Scene is read-only. (So two
+nothing from one evaluation to the next (rot_scratch, buffer_x, buffer_y), the event
+buffer (drained by the runner) and the contact neighbour list (contact_pairs,
+contact_counts, contact_reference, contact_cells: rebuilt between steps from the state; a
+resumed run builds it anew, and the forces do not depend on when it was built);
+everything else in a Scene is read-only. (So two
 evaluations must not run on one Scene at the same time.)"""
 
 FRAME_FIELDS = (
@@ -126,6 +140,8 @@ FRAME_FIELDS = (
     # static = Newton iterations and negative tangent eigenvalues of a static step (2), written
     # by fydik_cli/loops.StaticLoop (the compiled loops never touch it)
     "static",
+    # contact = the number of contacts that overlap (1; engine/contact.py)
+    "contact",
 )
 
 FrameRecord = namedtuple("FrameRecord", FRAME_FIELDS)

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .codes import DEGENERATE_SPRING, EVENTS_FULL, NON_FINITE, OK
+from .codes import CONTACTS_FULL, DEGENERATE_SPRING, EVENTS_FULL, NON_FINITE, OK
+from .contact import refresh
 from .history import commit, events_full
 from .jit import inlined, internal, kernel
 from .rhs import evaluate, impose, measure
@@ -50,6 +51,8 @@ def advance(
         index = first_step + m
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
+        if sc.contact_radius.size > 0 and refresh(sc, state) != OK:  # between steps: one pair set per step
+            return CONTACTS_FULL, m, frame - first_frame, -1
         status = OK
         for s in range(n_stages):  # one call site: the right-hand side is inlined here once
             if s > 0:

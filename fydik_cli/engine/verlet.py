@@ -28,7 +28,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .codes import DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
+from .codes import CONTACTS_FULL, DEGENERATE_SPRING, ENERGY_GROWTH, EVENTS_FULL, NON_FINITE, OK
+from .contact import refresh
 from .guard import guard_tick
 from .history import commit, events_full
 from .jit import kernel
@@ -53,6 +54,8 @@ def verlet_advance(
     size = state.size
     frame = np.int64(0)  # not Literal[int](0): one specialisation of conclude_step
     if first_step == 0 and n_steps > 0:
+        if sc.contact_radius.size > 0 and refresh(sc, state) != OK:
+            return CONTACTS_FULL, 0, 0, -1
         status = evaluate(sc, 0.0, state, deriv, committed, angles, fx, fy)
         commit(sc, committed, angles, 0.0)
         if status != OK:
@@ -62,6 +65,8 @@ def verlet_advance(
         t = min(index * step, end_time)
         h = min((index + 1) * step, end_time) - t
         half = 0.5 * h
+        if sc.contact_radius.size > 0 and refresh(sc, state) != OK:  # between steps
+            return CONTACTS_FULL, m, frame, -1
         for q in range(2 * n):
             v_half = state[2 * n + q] + half * deriv[2 * n + q]
             state[2 * n + q] = v_half

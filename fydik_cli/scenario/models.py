@@ -23,6 +23,7 @@ from pydantic_core import PydanticCustomError
 
 from .. import solvers, variables
 from .base import Id, Mass, NonNegative, Num, Pair, Positive, StateVariable, StrictModel
+from .contact import Contact, Wall
 from .laws import Law, LawRef
 from .metrics import Metric
 from .structures import Generator, Selection, Support
@@ -81,6 +82,8 @@ class Point(StrictModel):
     """Initial velocity [vx, vy] (m/s)."""
     damping: Optional[Damping] = None
     """Damping of this point; default: the scenario's `damping`, else none."""
+    radius: Optional[Positive] = None
+    """Contact radius (m) of the point's disc; default `contact.radius` (docs/contact.md)."""
     fixed: list[StateVariable] = []
     """State variables held at their initial value. Fixing x also holds vx = 0."""
     prescribed: dict[StateVariable, TimeFunction] = {}
@@ -397,6 +400,12 @@ class Scenario(StrictModel):
     {acceleration: [gx, gy], time: <time function>} for gravity that changes in time."""
     damping: Optional[Damping] = None
     """Default damping of every point that does not give its own."""
+    contact: Optional[Contact] = None
+    """Contact of the points' discs (their `radius`) with each other and with the `walls`:
+    the force law of the overlap, damping, friction (docs/contact.md); default none."""
+    walls: list[Wall] = []
+    """Rigid half-planes {point: [x, y], normal: [nx, ny], friction: …} that the discs
+    cannot pass, with the `contact` law."""
     solver: Solver
     """Integration method, step and end time."""
     output: Output = Output()
@@ -408,3 +417,9 @@ class Scenario(StrictModel):
     sweep: Optional[Sweep] = None
     """Cases that `fydik sweep` runs (grids, paired lists, ranges, random samples, explicit
     cases over any value addressed as by --set); `fydik run` runs the file as it is."""
+
+    @model_validator(mode="after")
+    def _walls_need_contact(self):
+        if self.walls and self.contact is None:
+            raise ValueError("walls push with the contact law: give `contact` (its law and the discs' radius)")
+        return self

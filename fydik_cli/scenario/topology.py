@@ -49,6 +49,8 @@ class PointColumns(PointState):
     """(n, 4): c, c2, c3 and 1 for per-component damping: the point's own, else the scenario's."""
     prescribed: dict[int, dict]
     """The points with prescribed motions: index -> {state variable: time function}."""
+    radius: np.ndarray
+    """Contact radius of each point given in the YAML or by its generator (NaN: none given)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -446,6 +448,25 @@ class _Resolver:
             self.add(path, message)
         if scenario.metrics:
             self.problems.extend(metric_problems(scenario, self.lookup.index, springs.ids, rotational.ids))
+        if scenario.contact is not None and scenario.contact.radius is None and not np.any(self.points.radius > 0):
+            self.add(
+                ("contact",),
+                "no point has a contact radius: give contact.radius (every point's), or a `radius` "
+                "on points or generators",
+            )
+        if scenario.contact is not None and scenario.solver.method == "static":
+            self.add(
+                ("contact",),
+                "the static analysis (solver.method: static) has no contact tangent: leave `contact` "
+                "out, or use a dynamic method",
+            )
+        if scenario.contact is None and np.any(self.points.radius > 0):
+            where = int(np.argmax(self.points.radius > 0))
+            self.add(
+                ("points",),
+                f"point '{self.point_ids[where]}' has a contact radius, but the scenario has no `contact` "
+                "(its law): give one, or leave the radii out",
+            )
         topology = Topology(
             self.point_ids,
             springs.ids,
@@ -851,6 +872,7 @@ class _Points:
         self.x, self.y, self.mass, self.vx, self.vy = (np.zeros(total) for _ in range(5))
         self.fixed = np.zeros((total, 4), dtype=bool)
         self.damping = np.zeros((total, 4))
+        self.radius = np.full(total, np.nan)
         if scenario.damping is not None:
             self.damping[:] = _damping_row(scenario.damping)
         self.ids: list[str] = []
@@ -872,7 +894,15 @@ class _Points:
         if self.total and not math.isfinite(float(mass.max()) / float(mass.min())):
             self.r.problems.append(_mass_ratio_problem(mass, self.ids, self.layout))
         columns = PointColumns(
-            self.x, self.y, mass, self.vx, self.vy, self.fixed, self.damping, dict(sorted(prescribed.items()))
+            self.x,
+            self.y,
+            mass,
+            self.vx,
+            self.vy,
+            self.fixed,
+            self.damping,
+            dict(sorted(prescribed.items())),
+            self.radius,
         )
         return columns, self.ids, _Lookup(self.index, self.int_keys if self.all_int and self.total else None)
 
@@ -967,6 +997,8 @@ class _Points:
         for where, point in zip(self.yaml_at, points):
             if point.damping is not None:
                 self.damping[where] = _damping_row(point.damping)
+            if point.radius is not None:
+                self.radius[where] = point.radius
             if point.prescribed:
                 prescribed[where] = dict(point.prescribed)
         return prescribed

@@ -230,7 +230,11 @@ def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...],
     total_steps, every = schedule(sc.solver, sc.output)
     frames = frame_count(total_steps, every)
     spec = METHODS.get(sc.solver.method)
-    per_frame = frame_bytes(sizes(*counts, static=not spec.dynamic), sc.output.variables, sc.output.precision)
+    per_frame = frame_bytes(
+        sizes(*counts, static=not spec.dynamic, contact=sc.contact is not None),
+        sc.output.variables,
+        sc.output.precision,
+    )
     stages = getattr(spec, "stages", 4)
     return PlannedCase(
         index, values, cid, overrides, frames, int(frames * per_frame), total_steps * stages * sum(counts)

@@ -1,0 +1,233 @@
+"""Contact (engine/contact.py, docs/contact.md) against exact references.
+
+The references are closed forms of the contact's own equations of motion: two equal discs
+meeting head on are one oscillator of the overlap δ with the reduced mass m* = m/2,
+
+    m* δ'' + c δ' + F(δ) = 0,  δ(0) = 0, δ'(0) = v0 (the approach speed),
+
+for as long as δ > 0. Linear F = k δ, c = 0: a half period, T = π sqrt(m*/k), the speeds
+exchanged. With c = 2ζ sqrt(m* k): T = π / (ω sqrt(1 − ζ²)) and the exit speed is
+exp(−ζπ / sqrt(1 − ζ²)) v0 = e v0 for ζ of `restitution_damping_ratio(e)`. Hertz F = k δ^1.5:
+energy gives δ_max = (5 m* v0² / (4 k))^(2/5) and T = 2 (δ_max / v0) ∫₀¹ du / sqrt(1 − u^2.5)
+= (4/5) B(2/5, 1/2) δ_max / v0 = 2.9432 δ_max / v0.
+
+Tolerances: the contact force has a kink at δ = 0 (its slope jumps from 0 to k), which a
+step straddles at touch and at release; there an explicit method of order p makes a local
+error O(h²) instead of O(h^(p+1)) (a jump in the second derivative of the motion), so the
+speeds and durations are first/second order in h whatever the method. The tests use
+h ≈ T/2000 and bounds a few times the error that order predicts; momentum is conserved to
+round-off by construction (every pair force is added to one point and subtracted from the other).
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import fydik_cli as fydik
+from fydik_cli.scenario.contact import restitution_damping_ratio
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def collision(law: str, method: str = "rk4", step: float = 1e-5, extra: str = "", end: float = 0.06) -> str:
+    return f"""
+name: collision
+points:
+  - {{id: a, x: -0.1005, y: 0.0, mass: 1.0, velocity: [0.5, 0.0]}}
+  - {{id: b, x: 0.1005, y: 0.0, mass: 1.0, velocity: [-0.5, 0.0]}}
+contact:
+  law: {law}
+  radius: 0.1
+  {extra}
+solver: {{method: {method}, step: {step}, end_time: {end}}}
+output: {{every: 1}}
+"""
+
+
+def run(text: str):
+    return fydik.simulate(fydik.load_text(text))
+
+
+def contact_interval(ds) -> tuple[float, float]:
+    """First and last time of overlap, each interpolated linearly in the gap between frames."""
+    t = ds.time.values
+    gap = (ds.x.values[:, 1] - ds.x.values[:, 0]) - 0.2
+    inside = np.flatnonzero(gap < 0)
+    a, b = inside[0], inside[-1]
+
+    def cross(k):  # between frames k and k + 1
+        return t[k] + (t[k + 1] - t[k]) * gap[k] / (gap[k] - gap[k + 1])
+
+    return cross(a - 1), cross(b)
+
+
+def test_linear_head_on_collision_duration_exchange_and_momentum():
+    ds = run(collision("{type: linear, k: 1.0e4}"))
+    m_star, k, v0 = 0.5, 1.0e4, 1.0
+    start, end = contact_interval(ds)
+    assert end - start == pytest.approx(math.pi * math.sqrt(m_star / k), rel=2e-4)
+    vx = ds.vx.values
+    assert vx[-1, 0] == pytest.approx(-0.5, abs=2e-4) and vx[-1, 1] == pytest.approx(0.5, abs=2e-4)
+    momentum = vx[:, 0] + vx[:, 1]
+    assert np.max(np.abs(momentum)) < 1e-14  # to round-off
+    assert ds.contact_count.values.max() == 1 and ds.contact_count.values[-1] == 0
+    energy = ds.kinetic_energy.values + ds.elastic_energy.values
+    assert np.max(np.abs(energy - energy[0])) < 1e-6 * energy[0]  # rk4 between the kinks; O(h^2) across them
+    assert v0 * math.sqrt(m_star / k) == pytest.approx(-np.min(ds.x.values[:, 1] - ds.x.values[:, 0] - 0.2), rel=1e-3)
+
+
+@pytest.mark.parametrize("e", [0.5, 0.9])
+def test_restitution_gives_the_exit_speed_ratio(e):
+    ds = run(collision("{type: linear, k: 1.0e4}", extra=f"restitution: {e}"))
+    vx = ds.vx.values
+    assert (vx[-1, 1] - vx[-1, 0]) / (vx[0, 0] - vx[0, 1]) == pytest.approx(e, rel=5e-4)
+    zeta = restitution_damping_ratio(e)
+    start, end = contact_interval(ds)
+    assert end - start == pytest.approx(math.pi * math.sqrt(0.5 / 1e4) / math.sqrt(1 - zeta**2), rel=5e-4)
+    # the balance closes: what the damping took is what the motion lost
+    total = ds.kinetic_energy.values + ds.elastic_energy.values + ds.damping_dissipation.values
+    assert np.max(np.abs(total - total[0])) < 1e-5 * total[0]
+    assert ds.damping_dissipation.values[-1] == pytest.approx(0.25 * (1 - e * e), rel=1e-3)
+
+
+def test_hertz_impact_time():
+    k = 1.0e5
+    ds = run(collision(f"{{type: hertz, k: {k}}}"))
+    m_star, v0 = 0.5, 1.0
+    delta_max = (5 * m_star * v0**2 / (4 * k)) ** 0.4
+    beta = math.gamma(0.4) * math.gamma(0.5) / math.gamma(0.9)  # B(2/5, 1/2)
+    assert 0.8 * beta == pytest.approx(2.9432, abs=1e-4)
+    start, end = contact_interval(ds)
+    assert end - start == pytest.approx(0.8 * beta * delta_max / v0, rel=5e-4)
+    vx = ds.vx.values
+    assert vx[-1, 1] == pytest.approx(0.5, abs=2e-4)
+
+
+@pytest.mark.parametrize("method", ["verlet", "dopri5", "heun"])
+def test_every_method_sees_the_contact(method):
+    ds = run(collision("{type: linear, k: 1.0e4}", method=method))
+    vx = ds.vx.values
+    assert vx[-1, 1] == pytest.approx(0.5, abs=2e-3)
+    assert np.max(np.abs(vx[:, 0] + vx[:, 1])) < 1e-13
+
+
+def incline(mu: float, theta: float, end: float = 0.5) -> tuple[str, dict]:
+    """A disc resting on a wall inclined at theta, at its static overlap, friction mu."""
+    g, m, r, k, viscosity = 9.81, 1.0, 0.05, 1.0e6, 1.0e4
+    nx, ny = -math.sin(theta), math.cos(theta)
+    overlap = m * g * math.cos(theta) / k
+    x, y = nx * (r - overlap), ny * (r - overlap)
+    text = f"""
+name: incline
+points:
+  - {{id: disc, x: {x!r}, y: {y!r}, mass: {m}}}
+gravity: [0.0, {-g}]
+contact:
+  law: {{type: linear, k: {k}}}
+  radius: {r}
+  damping: 200.0
+walls:
+  - {{point: [0.0, 0.0], normal: [{nx!r}, {ny!r}], friction: {{mu: {mu}, viscosity: {viscosity}}}}}
+solver: {{method: rk4, step: 1.0e-5, end_time: {end}}}
+output: {{every: 100}}
+"""
+    return text, {"g": g, "m": m, "viscosity": viscosity, "down": (math.cos(theta), math.sin(theta))}
+
+
+def down_slope_speed(ds, setting) -> np.ndarray:
+    cx, cy = setting["down"]
+    return -(ds.vx.values[:, 0] * cx + ds.vy.values[:, 0] * cy)
+
+
+def test_disc_on_an_incline_below_the_friction_angle_creeps_only():
+    theta, mu = math.radians(20), 0.5  # tan 20° = 0.364 < mu
+    text, setting = incline(mu, theta)
+    ds = run(text)
+    speed = down_slope_speed(ds, setting)
+    creep = setting["m"] * setting["g"] * math.sin(theta) / setting["viscosity"]  # F_t / c_t
+    assert speed[-1] == pytest.approx(creep, rel=1e-3)
+    assert ds.contact_count.values.min() == 1
+
+
+def test_disc_on_an_incline_above_the_friction_angle_slides():
+    theta, mu = math.radians(30), 0.2  # tan 30° = 0.577 > mu
+    text, setting = incline(mu, theta)
+    ds = run(text)
+    t, speed = ds.time.values, down_slope_speed(ds, setting)
+    late = t > 0.1  # past the regularisation's onset (μ N / c_t of speed)
+    accel = np.polyfit(t[late], speed[late], 1)[0]
+    assert accel == pytest.approx(setting["g"] * (math.sin(theta) - mu * math.cos(theta)), rel=1e-6)
+    # friction power goes into the dissipated integral: the balance closes
+    total = ds.kinetic_energy.values + ds.elastic_energy.values + ds.damping_dissipation.values - ds.load_work.values
+    assert np.max(np.abs(total - total[0])) < 1e-6 * ds.load_work.values[-1]
+
+
+def test_points_joined_by_a_spring_do_not_touch_until_it_breaks():
+    text = """
+name: bonded
+points:
+  - {id: a, x: 0.0, y: 0.0, mass: 1.0, velocity: [1.0, 0.0]}
+  - {id: b, x: 0.25, y: 0.0, mass: 1.0, velocity: [-1.0, 0.0]}
+springs:
+  - {points: [a, b], function: {type: linear, k: 10.0}}
+contact:
+  law: {type: linear, k: 1.0e5}
+  radius: 0.1
+solver: {method: rk4, step: 1.0e-4, end_time: 0.06}
+"""
+    ds = run(text)  # the weak spring lets the discs pass into each other: no contact
+    assert ds.contact_count.values.max() == 0
+    assert np.min(ds.x.values[:, 1] - ds.x.values[:, 0]) < 0.15
+    broken = text.replace("{type: linear, k: 10.0}", "{type: brittle, k: 10.0, compression_limit: 0.01}")
+    ds = run(broken)  # the spring breaks 3 cm before the discs touch: they bounce apart
+    assert ds.contact_count.values.max() == 1
+    assert np.min(ds.x.values[:, 1] - ds.x.values[:, 0]) > 0.19
+    assert ds.vx.values[-1, 1] > 0.9
+
+
+def test_a_collision_through_the_command_line(tmp_path):
+    out = tmp_path / "c.nc"
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "run", str(ROOT / "scenarios" / "contact_collision.yaml"), "-o", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    with xr.open_dataset(out, decode_times=False) as ds:
+        vx = ds.vx.values
+        assert vx[-1, 0] == pytest.approx(-1.0, abs=1e-4) and vx[-1, 1] == pytest.approx(1.0, abs=1e-4)
+        on = ds.time.values[ds.contact_count.values > 0]
+        assert on[-1] - on[0] == pytest.approx(math.pi * math.sqrt(0.5 / 1.0e4), abs=2e-3)  # frames 1 ms apart
+
+
+BAD = [
+    ("contact: {law: {type: linear, k: 1.0}, radius: -0.1}", "contact.radius", "must be > 0"),
+    ("contact: {law: {type: linear, k: 1.0}, radius: 0.1, restitution: 1.5}", "contact", "(0, 1]"),
+    ("contact: {law: {type: linear, k: 1.0}}", "contact", "no point has a contact radius"),
+    ("contact: {law: {type: hertz, k: 1.0}, radius: 0.1, restitution: 0.5}", "contact", "linear law only"),
+    ("walls: [{point: [0, 0], normal: [0, 1]}]", "<scenario>", "walls push with the contact law"),
+    (
+        "contact: {law: {type: linear, k: 1.0}, radius: 0.1}\nwalls: [{point: [0, 0], normal: [0, 0]}]",
+        "walls[0]",
+        "must not be [0, 0]",
+    ),
+]
+
+
+@pytest.mark.parametrize("extra, where, words", BAD)
+def test_bad_contact_input_is_named_with_its_place(tmp_path, extra, where, words):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        "name: bad\npoints:\n  - {id: a, x: 0, y: 0, mass: 1}\nsolver: {step: 0.1, end_time: 1}\n" + extra + "\n"
+    )
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "validate", str(path)], capture_output=True, text=True)
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert where in done.stderr and words in done.stderr and "line" in done.stderr, done.stderr
+    assert "Traceback" not in done.stderr
