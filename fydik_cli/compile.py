@@ -407,6 +407,7 @@ def _contact_arrays(sc: Scenario, radius, mass, spring_i, spring_j, spring_law, 
     if contact.friction is not None:
         law[cc.CL_MU], law[cc.CL_VISCOSITY] = contact.friction.mu, contact.friction.viscosity
     law[cc.CL_SKIN], law[cc.CL_CELL], law[cc.CL_BUCKETS] = skin, 2.0 * r_max + skin, buckets
+    law[cc.CL_OVERLAP] = contact.expected_overlap or 0.1 * float(r[r > 0].min())
     # the elements joining points: springs (i, j) and rotational springs (each pair of i, j, k)
     history_spring = np.cumsum(spring_law >= codes.HISTORY) - 1
     history_rot = np.cumsum(rot_law >= codes.HISTORY) - 1

@@ -614,7 +614,7 @@ class FailureFacts:
         integrator = self._integrator
         sc = self._compiled.scene
         if sc.spring_i.size == 0:
-            return ""
+            return self.deepest_contact
         frames = Frames(self._compiled, ("spring_force",), 1).record
         force = frames.spring_force[0]
         with np.errstate(all="ignore"):
@@ -622,8 +622,31 @@ class FailureFacts:
             magnitude = np.where(np.isfinite(force), np.abs(force), -1.0)
         s = int(np.argmax(magnitude))
         if magnitude[s] < 0:
+            return self.deepest_contact
+        return LARGEST_FORCE.format(spring=self._compiled.spring_ids[s], force=force[s]) + self.deepest_contact
+
+    @property
+    def deepest_contact(self) -> str:
+        """The listed pair of discs that overlaps most at the integrator's state, or ''."""
+        from .engine.contact import N_PAIRS
+
+        sc, n, state = self._compiled.scene, self._compiled.n_points, self._integrator.state
+        if sc.contact_radius.size == 0:
             return ""
-        return LARGEST_FORCE.format(spring=self._compiled.spring_ids[s], force=force[s])
+        i, j = sc.contact_pairs[: sc.contact_counts[N_PAIRS]].T
+        with np.errstate(all="ignore"):
+            overlap = (
+                sc.contact_radius[i] + sc.contact_radius[j] - np.hypot(state[j] - state[i], state[n + j] - state[n + i])
+            )
+            overlap = np.where(np.isfinite(overlap), overlap, -np.inf)
+        if overlap.size == 0 or not overlap.max() > 0:
+            return ""
+        q = int(np.argmax(overlap))
+        ids = self._compiled.point_ids
+        return (
+            f"; the deepest contact is of points '{ids[i[q]]}' and '{ids[j[q]]}' ({overlap[q]:.3g} m of overlap, "
+            f"radii {sc.contact_radius[i[q]]:.3g} and {sc.contact_radius[j[q]]:.3g} m)"
+        )
 
     @property
     def step_advice(self) -> str:

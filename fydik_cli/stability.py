@@ -35,6 +35,12 @@ and the method limits are taken in units of powers of two (exact, so the same nu
 unscaled, but nothing overflows or underflows on the way); only an element stiffness or a rate that is itself beyond the
 floats at the initial state gives "no step is stable".
 
+Contact (engine/contact.py): contacts come and go, so the bound assumes each disc in one
+contact at a time, with the lightest disc, at the law's slope at the expected overlap
+(`contact.expected_overlap`, default a tenth of the smallest radius: a Hertz or table law
+stiffens with the overlap, and a faster impact overlaps more); exact for two discs. The
+contacts' damping and friction rates are not counted.
+
 Everything here is at the initial state: stiffening laws, large rotations or growing
 tension raise the frequencies later, so keep a margin.
 """
@@ -42,13 +48,14 @@ tension raise the frequencies later, so keep a margin.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from decimal import ROUND_CEILING, ROUND_FLOOR, Decimal
 from functools import cache
 
 import numpy as np
 
 from .compile import CompiledScene
+from .engine.codes import TABLE as TABLE_CODE
 from .solvers import METHODS, verlet_matrix  # noqa: F401 - verlet_matrix: a public name here too
 
 TOLERANCE = 1e-12  # |amplification| may exceed 1 by round-off
@@ -92,6 +99,8 @@ class StableStep:
     damping: tuple[float, float]
     """Least and largest damping rate c (1/s) over the free points."""
     adaptive: bool = False
+    contact: bool = False
+    """The contact law's stiffness sets omega_max (the structure alone is slower)."""
 
     @property
     def never(self) -> bool:
@@ -122,6 +131,11 @@ class StableStep:
     def frequency(self) -> str:
         if self.omega_max == 0.0:
             return "nothing elastic oscillates: the limit is from damping alone"
+        if self.contact:
+            return (
+                f"highest frequency <= {bound_text(self.omega_max, 'up', 4)} rad/s: that of the contact law "
+                "at its expected overlap"
+            )
         return f"highest frequency <= {bound_text(self.omega_max, 'up', 4)} rad/s at the initial state"
 
     def describe(self) -> str:
@@ -388,7 +402,42 @@ def highest_frequency(compiled: CompiledScene) -> float:
         )
         rows.add(np.stack([ri, rj, rk], axis=1), k)
 
+    if sc.contact_radius.size:
+        _add_contact_rows(sc, rows)
     return rows.omega()
+
+
+def structure_frequency(compiled: CompiledScene) -> float:
+    """highest_frequency of the scene without its contacts."""
+    sc = compiled.scene
+    return highest_frequency(replace(compiled, scene=sc._replace(contact_radius=np.zeros(0))))
+
+
+def contact_stiffness(sc) -> float:
+    """dF/dδ of the contact law at the expected overlap (contact.expected_overlap)."""
+    from .engine import contact as cc
+
+    law, overlap = sc.contact_law, sc.contact_law[cc.CL_OVERLAP]
+    kind = law[cc.CL_KIND]
+    if kind == cc.K_LINEAR:
+        return float(law[cc.CL_K])
+    if kind == cc.K_HERTZ:
+        return float(1.5 * law[cc.CL_K] * math.sqrt(overlap))
+    start = np.array([int(law[cc.CL_TABLE])])
+    return float(law_slopes(np.array([TABLE_CODE]), start, sc.law_pool, np.array([overlap]))[0])
+
+
+def _add_contact_rows(sc, rows: _GershgorinRows) -> None:
+    """The contacts' share of the bound: each disc in one contact at a time, at the
+    expected overlap, with the lightest disc (or a wall): k_c/m_i + k_c/sqrt(m_i m_lightest)
+    on both of its rows (a pair of equal discs: k_c/m*, its exact frequency squared). A
+    disc pressed by several neighbours at once (a packing) is stiffer: keep a margin."""
+    discs = np.flatnonzero(sc.contact_radius > 0)
+    k_c = abs(contact_stiffness(sc))
+    lightest = float(sc.mass[discs].min())
+    share = k_c * (1.0 + np.sqrt(sc.mass[discs] / lightest))
+    matrices = share[:, None, None] * np.eye(2)[None, :, :]
+    rows.add(discs[:, None], matrices)
 
 
 def damping_rates(compiled: CompiledScene) -> tuple[float, float]:
@@ -417,7 +466,8 @@ def estimate(compiled: CompiledScene, method: str | None = None) -> StableStep:
         omega = highest_frequency(compiled)
         c_min, c_max = damping_rates(compiled)
         step = method_limit(method, omega, c_min, c_max)
-    return StableStep(method, step, omega, (c_min, c_max), adaptive=METHODS[method].adaptive)
+        contact = bool(compiled.scene.contact_radius.size) and structure_frequency(compiled) < omega
+    return StableStep(method, step, omega, (c_min, c_max), adaptive=METHODS[method].adaptive, contact=contact)
 
 
 def step_warning(compiled: CompiledScene, predicted: StableStep) -> str | None:

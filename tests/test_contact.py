@@ -231,3 +231,28 @@ def test_bad_contact_input_is_named_with_its_place(tmp_path, extra, where, words
     assert done.returncode == 2, done.stdout + done.stderr
     assert where in done.stderr and words in done.stderr and "line" in done.stderr, done.stderr
     assert "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize(
+    "law, slope", [("{type: linear, k: 1.0e4}", 1.0e4), ("{type: hertz, k: 1.0e6}", 1.5e6 * math.sqrt(0.01))]
+)
+def test_the_stable_step_estimate_counts_the_contact(law, slope):
+    from fydik_cli.compile import compile_scene
+    from fydik_cli.stability import estimate
+
+    compiled = compile_scene(fydik.load_text(collision(law)))  # radius 0.1: expected overlap 0.01
+    predicted = estimate(compiled)
+    assert predicted.omega_max == pytest.approx(math.sqrt(slope / 0.5), rel=1e-12)  # exact for one pair
+    assert predicted.step == pytest.approx(2 * math.sqrt(2) / predicted.omega_max, rel=1e-3)  # rk4
+
+
+def test_a_contact_blow_up_names_the_contact_stiffness(tmp_path):
+    path = tmp_path / "stiff.yaml"
+    path.write_text(collision("{type: linear, k: 1.0e8}", step=1.0e-3, end=0.2))
+    done = subprocess.run(
+        [sys.executable, "-m", "fydik_cli", "run", str(path), "-o", str(tmp_path / "o.nc")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 1
+    assert "blew up" in done.stderr and "that of the contact law at its expected overlap" in done.stderr, done.stderr

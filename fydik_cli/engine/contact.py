@@ -46,8 +46,11 @@ from .jit import internal
 from .laws import law_energy, law_value
 
 # contact_law
-CL_KIND, CL_K, CL_TABLE, CL_DAMPING, CL_ZETA2K, CL_MU, CL_VISCOSITY, CL_SKIN, CL_CELL, CL_BUCKETS = range(10)
-N_LAW = 10
+# (CL_OVERLAP: the expected overlap of the stable-step estimate, fydik_cli/stability.py)
+CL_KIND, CL_K, CL_TABLE, CL_DAMPING, CL_ZETA2K, CL_MU, CL_VISCOSITY, CL_SKIN, CL_CELL, CL_BUCKETS, CL_OVERLAP = range(
+    11
+)
+N_LAW = 11
 K_LINEAR, K_HERTZ, K_TABLE = 0, 1, 2
 # contact_counts: disc pairs, wall pairs, live history elements at the build, built?, builds
 N_PAIRS, N_WALL_PAIRS, N_LIVE, N_BUILT, N_BUILDS = range(5)
