@@ -256,3 +256,88 @@ def test_a_contact_blow_up_names_the_contact_stiffness(tmp_path):
     )
     assert done.returncode == 1
     assert "blew up" in done.stderr and "that of the contact law at its expected overlap" in done.stderr, done.stderr
+
+
+def test_the_neighbour_list_finds_every_overlap_of_a_brute_force_search(tmp_path):
+    """A gas of discs of several radii in a box of walls: at the end, the overlapping pairs
+    the list holds are exactly those of an all-pairs search, the count is theirs plus the
+    wall contacts, and the list was rebuilt far less often than every step."""
+    from fydik_cli.engine.contact import N_BUILDS, N_PAIRS
+
+    rng = np.random.default_rng(7)
+    n = 120
+    side = np.arange(n)
+    xy = np.stack([(side % 12) * 0.08 + 0.05, (side // 12) * 0.08 + 0.05], axis=1) + rng.uniform(-0.005, 0.005, (n, 2))
+    radius = rng.uniform(0.02, 0.038, n)
+    velocity = rng.uniform(-1.0, 1.0, (n, 2))
+    points = [
+        {
+            "id": f"p{i}",
+            "x": float(xy[i, 0]),
+            "y": float(xy[i, 1]),
+            "mass": 0.01,
+            "radius": float(radius[i]),
+            "velocity": [float(velocity[i, 0]), float(velocity[i, 1])],
+        }
+        for i in range(n)
+    ]
+    walls = [
+        {"point": [0.0, 0.0], "normal": [1.0, 0.0]},
+        {"point": [0.0, 0.0], "normal": [0.0, 1.0]},
+        {"point": [0.96, 0.0], "normal": [-1.0, 0.0]},
+        {"point": [0.0, 0.8], "normal": [0.0, -1.0]},
+    ]
+    data = {
+        "name": "gas",
+        "points": points,
+        "contact": {"law": {"type": "linear", "k": 2.0e3}},
+        "walls": walls,
+        "solver": {"method": "rk4", "step": 2.0e-4, "end_time": 0.4},
+        "output": {"every": 100},
+    }
+    result = fydik.run(fydik.load_data(data), tmp_path / "gas.nc")
+    sc = result.compiled.scene
+    with xr.open_dataset(result.path, decode_times=False) as ds:
+        x, y, count = ds.x.values[-1], ds.y.values[-1], int(ds.contact_count.values[-1])
+        assert ds.contact_count.values.max() > 5  # the gas collides
+    d = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+    overlap = radius[:, None] + radius[None, :] - d
+    brute = {(i, j) for i in range(n) for j in range(i + 1, n) if overlap[i, j] > 0}
+    listed = {(int(i), int(j)) for i, j in sc.contact_pairs[: sc.contact_counts[N_PAIRS]]}
+    assert brute and brute == {p for p in listed if overlap[p] > 0}
+    walls_touching = sum(
+        int(r - ((px - w["point"][0]) * w["normal"][0] + (py - w["point"][1]) * w["normal"][1]) > 0)
+        for px, py, r in zip(x, y, radius)
+        for w in walls
+    )
+    assert count == len(brute) + walls_touching
+    assert 1 < sc.contact_counts[N_BUILDS] < 2000 / 5  # rebuilt, but not at every step
+
+
+def test_a_generator_gives_its_points_a_contact_radius():
+    from fydik_cli.compile import compile_scene
+
+    text = """
+name: chain
+generators:
+  - {type: beam, name: b, start: [0, 0], end: [1, 0], segments: 4, EA: 1.0e3, EI: 1.0, mass_per_length: 1.0,
+     contact_radius: 0.05, supports: {start: clamped}}
+points:
+  - {id: free, x: 0.5, y: 1.0, mass: 1.0}
+contact: {law: {type: linear, k: 1.0e3}}
+solver: {step: 1.0e-3, end_time: 0.01}
+"""
+    compiled = compile_scene(fydik.load_text(text))
+    radius = dict(zip(compiled.point_ids, compiled.scene.contact_radius))
+    assert radius["free"] == 0.0  # no radius of its own and no contact.radius
+    assert [radius[f"b.{k}"] for k in range(5)] == [0.05] * 5
+    assert all(v == 0.0 for pid, v in radius.items() if pid not in {f"b.{k}" for k in range(5)} | {"free"})
+
+
+def test_radii_without_contact_are_refused(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(
+        "name: bad\npoints:\n  - {id: a, x: 0, y: 0, mass: 1, radius: 0.1}\nsolver: {step: 0.1, end_time: 1}\n"
+    )
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "validate", str(path)], capture_output=True, text=True)
+    assert done.returncode == 2 and "point 'a' has a contact radius" in done.stderr, done.stderr

@@ -33,6 +33,7 @@ EXPECTED = {
     "base_excitation",
     "static_cantilever",
     "static_arch",
+    "contact_collision",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
@@ -326,6 +327,18 @@ def turning_number(x, y):
     turn = np.roll(heading, -1, axis=-1) - heading
     turn = (turn + np.pi) % (2 * np.pi) - np.pi
     return turn.sum(axis=-1) / (2 * np.pi)
+
+
+def test_contact_collision_exchanges_the_velocities(results):
+    _, ds = results["contact_collision"]
+    vx = ds.vx.values
+    # the comments: an elastic impact of equal discs; the kink of the law at touch and
+    # release makes rk4's error there O(h^2) per step: ~1e-6 of the speed at h = T/222
+    assert vx[-1, 0] == pytest.approx(-1.0, abs=1e-4) and vx[-1, 1] == pytest.approx(1.0, abs=1e-4)
+    assert np.max(np.abs(vx[:, 0] + vx[:, 1])) < 1e-14
+    assert ds.contact_count.values.max() == 1 and ds.contact_count.values[-1] == 0
+    energy = ds.kinetic_energy.values + ds.elastic_energy.values
+    assert np.max(np.abs(energy - 1.0)) < 1e-4
 
 
 def test_ring_stays_at_rest(results):

@@ -56,7 +56,7 @@ class Contact(StrictModel):
     """The normal force of the overlap δ (m): `{type: linear, k}`, `{type: hertz, k}` or a `table` of δ."""
     radius: Optional[Positive] = None
     """Radius (m) of every point that gives none of its own (a point's `radius`, a generator's
-    `radius`); points without any radius take no part in contact."""
+    `contact_radius`); points without any radius take no part in contact."""
     damping: Optional[NonNegative] = None
     """Normal damping F = −c·dδ/dt with this c (N·s/m); or give `restitution`."""
     restitution: Optional[Annotated[Num, Field(json_schema_extra={"exclusiveMinimum": 0, "maximum": 1})]] = None

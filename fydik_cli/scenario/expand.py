@@ -245,10 +245,10 @@ def _build_all(generators: list[tuple]) -> tuple[list[Built], list[Problem]]:
         if light is not None:
             problems.append(Problem(("generators", n), f"the mass of point '{light[0]}' {light[1]}"))
             continue
-        if getattr(gen, "radius", None) is not None:  # the generator's contact radius on its points
+        if gen.contact_radius is not None:  # the generator's contact radius on its points
             for p in b.points:
                 if p["id"] not in b.ghosts:
-                    p["radius"] = gen.radius
+                    p["radius"] = gen.contact_radius
         total += len(b.points)
         if total > MAX_POINTS:
             problems.append(Problem(("generators", n), f"the generators create more than {MAX_POINTS:,} points"))

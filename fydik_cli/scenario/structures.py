@@ -255,8 +255,9 @@ class GeneratorModel(StrictModel):
     type: str
     name: Name
     """Unique name; the prefix of the generated ids and selections."""
-    radius: Optional[Positive] = None
-    """Contact radius (m) of the generated points; default `contact.radius` (docs/contact.md)."""
+    contact_radius: Optional[Positive] = None
+    """Contact radius (m) of the generated points' discs (their `radius`); default
+    `contact.radius` (docs/contact.md)."""
 
 
 class Section(GeneratorModel):
