@@ -258,12 +258,8 @@ def test_a_contact_blow_up_names_the_contact_stiffness(tmp_path):
     assert "blew up" in done.stderr and "that of the contact law at its expected overlap" in done.stderr, done.stderr
 
 
-def test_the_neighbour_list_finds_every_overlap_of_a_brute_force_search(tmp_path):
-    """A gas of discs of several radii in a box of walls: at the end, the overlapping pairs
-    the list holds are exactly those of an all-pairs search, the count is theirs plus the
-    wall contacts, and the list was rebuilt far less often than every step."""
-    from fydik_cli.engine.contact import N_BUILDS, N_PAIRS
-
+def gas(skin=None) -> dict:
+    """A gas of 120 discs of several radii in a box of four walls."""
     rng = np.random.default_rng(7)
     n = 120
     side = np.arange(n)
@@ -295,6 +291,20 @@ def test_the_neighbour_list_finds_every_overlap_of_a_brute_force_search(tmp_path
         "solver": {"method": "rk4", "step": 2.0e-4, "end_time": 0.4},
         "output": {"every": 100},
     }
+    if skin is not None:
+        data["contact"]["skin"] = skin
+    return data
+
+
+def test_the_neighbour_list_finds_every_overlap_of_a_brute_force_search(tmp_path):
+    """At the end of the gas's run, the overlapping pairs the list holds are exactly those
+    of an all-pairs search, the count is theirs plus the wall contacts, and the list was
+    rebuilt far less often than every step."""
+    from fydik_cli.engine.contact import N_BUILDS, N_PAIRS
+
+    data = gas()
+    radius = np.array([p["radius"] for p in data["points"]])
+    walls, n = data["walls"], len(data["points"])
     result = fydik.run(fydik.load_data(data), tmp_path / "gas.nc")
     sc = result.compiled.scene
     with xr.open_dataset(result.path, decode_times=False) as ds:
@@ -341,3 +351,12 @@ def test_radii_without_contact_are_refused(tmp_path):
     )
     done = subprocess.run([sys.executable, "-m", "fydik_cli", "validate", str(path)], capture_output=True, text=True)
     assert done.returncode == 2 and "point 'a' has a contact radius" in done.stderr, done.stderr
+
+
+def test_the_forces_do_not_depend_on_when_the_list_was_built():
+    """Two skins rebuild the list at different steps (and hold different pairs): the runs
+    are the same bit for bit (the list is sorted, so the overlapping pairs are summed in
+    one order)."""
+    a = fydik.simulate(fydik.load_data(gas(skin=0.004)))
+    b = fydik.simulate(fydik.load_data(gas(skin=0.03)))
+    assert np.array_equal(a.x.values, b.x.values) and np.array_equal(a.vy.values, b.vy.values)
