@@ -360,3 +360,42 @@ def test_the_forces_do_not_depend_on_when_the_list_was_built():
     a = fydik.simulate(fydik.load_data(gas(skin=0.004)))
     b = fydik.simulate(fydik.load_data(gas(skin=0.03)))
     assert np.array_equal(a.x.values, b.x.values) and np.array_equal(a.vy.values, b.vy.values)
+
+
+def pressed_pair(tangential: float, end: float) -> str:
+    """Two discs pressed together along x by opposite loads F, pulled apart along y by ±T
+    (large discs, so that the line of centres turns little as they slide: by s / 2r)."""
+    r, k, force = 5.0, 1.0e6, 10.0
+    overlap = force / k
+    return f"""
+name: pressed
+points:
+  - {{id: a, x: {-(r - overlap / 2)!r}, y: 0.0, mass: 1.0}}
+  - {{id: b, x: {r - overlap / 2!r}, y: 0.0, mass: 1.0}}
+loads:
+  - {{point: a, force: [{force}, {-tangential}]}}
+  - {{point: b, force: [{-force}, {tangential}]}}
+contact:
+  law: {{type: linear, k: {k}}}
+  radius: {r}
+  damping: 300.0
+  friction: {{mu: 0.5, viscosity: 1.0e4}}
+solver: {{method: rk4, step: 1.0e-5, end_time: {end}}}
+output: {{every: 100}}
+"""
+
+
+def test_friction_between_discs_holds_below_the_limit_and_slides_above():
+    ds = run(pressed_pair(1.0, 0.2))  # T = 1 N < mu F = 5 N: creep at the tangential load / c_t
+    dx, dy = (ds.x.values[-1, 1] - ds.x.values[-1, 0]), (ds.y.values[-1, 1] - ds.y.values[-1, 0])
+    nx, ny = dx / math.hypot(dx, dy), dy / math.hypot(dx, dy)
+    load_along_t = 10.0 * ny + 1.0 * nx  # b's load (-F, T) on t = (-n_y, n_x): the creep turns n a little
+    slip = (ds.vx.values[-1, 1] - ds.vx.values[-1, 0]) * -ny + (ds.vy.values[-1, 1] - ds.vy.values[-1, 0]) * nx
+    assert slip == pytest.approx(load_along_t / 1.0e4, rel=1e-6)
+    assert slip == pytest.approx(1.0e-4, rel=5e-3)
+    ds = run(pressed_pair(6.0, 0.05))  # T = 6 N > 5 N: each disc accelerates at (T - mu F) / m
+    t, vy = ds.time.values, ds.vy.values[:, 1]
+    late = t > 0.01
+    # the line of centres turns by s/2r (s the slip, 2.5 mm at the end): F s / 2r adds up to 0.25 % to the drive
+    assert np.polyfit(t[late], vy[late], 1)[0] == pytest.approx(1.0, rel=3e-3)
+    assert np.max(np.abs(ds.vy.values[:, 0] + ds.vy.values[:, 1])) < 1e-12  # momentum
