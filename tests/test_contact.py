@@ -399,3 +399,14 @@ def test_friction_between_discs_holds_below_the_limit_and_slides_above():
     # the line of centres turns by s/2r (s the slip, 2.5 mm at the end): F s / 2r adds up to 0.25 % to the drive
     assert np.polyfit(t[late], vy[late], 1)[0] == pytest.approx(1.0, rel=3e-3)
     assert np.max(np.abs(ds.vy.values[:, 0] + ds.vy.values[:, 1])) < 1e-12  # momentum
+
+
+def test_static_analysis_and_modes_refuse_contact(tmp_path):
+    static = tmp_path / "static.yaml"
+    static.write_text(collision("{type: linear, k: 1.0e4}", method="static"))
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "validate", str(static)], capture_output=True, text=True)
+    assert done.returncode == 2 and "has no contact tangent" in done.stderr and "line" in done.stderr, done.stderr
+    dynamic = tmp_path / "dynamic.yaml"
+    dynamic.write_text(collision("{type: linear, k: 1.0e4}"))
+    done = subprocess.run([sys.executable, "-m", "fydik_cli", "modes", str(dynamic)], capture_output=True, text=True)
+    assert done.returncode == 2 and "no tangent" in done.stderr and "Traceback" not in done.stderr, done.stderr
