@@ -102,10 +102,11 @@ def friction(normal, slip, mu, viscosity):
     return f, -f * slip
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@internal
 def add_contact_forces(sc, state, fx, fy):
     """Add the contact forces of the listed pairs (those that overlap); returns the power
-    dissipated by their damping and friction."""
+    dissipated by their damping and friction. A function of its own, not inlined: compiled
+    once, not into each of the right-hand sides that call it (cold start)."""
     n = sc.mass.size
     x, y, vx, vy = state[0:n], state[n : 2 * n], state[2 * n : 3 * n], state[3 * n : 4 * n]
     law, pool, radius, mass, pairs = sc.contact_law, sc.law_pool, sc.contact_radius, sc.mass, sc.contact_pairs
