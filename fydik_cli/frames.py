@@ -21,6 +21,7 @@ def scene_sizes(compiled: CompiledScene) -> dict[str, int]:
         sc.rot_history.shape[0],
         static=not METHODS[compiled.method].dynamic,
         arc_length=compiled.control == "arc_length",
+        contact=sc.contact_radius.size > 0,
     )
 
 

@@ -255,6 +255,9 @@ class GeneratorModel(StrictModel):
     type: str
     name: Name
     """Unique name; the prefix of the generated ids and selections."""
+    contact_radius: Optional[Positive] = None
+    """Contact radius (m) of the generated points' discs (their `radius`); default
+    `contact.radius` (docs/contact.md)."""
 
 
 class Section(GeneratorModel):

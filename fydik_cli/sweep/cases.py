@@ -231,7 +231,12 @@ def planned_case(index: int, values: dict, cid: str, overrides: tuple[str, ...],
     frames = frame_count(total_steps, every)
     spec = METHODS.get(sc.solver.method)
     per_frame = frame_bytes(
-        sizes(*counts, static=not spec.dynamic, arc_length=sc.solver.control == "arc_length"),
+        sizes(
+            *counts,
+            static=not spec.dynamic,
+            arc_length=sc.solver.control == "arc_length",
+            contact=sc.contact is not None,
+        ),
         sc.output.variables,
         sc.output.precision,
     )
