@@ -9,7 +9,7 @@ from .cost import long_run_warning
 from .frames import scene_sizes
 from .scenario import LoadedScenario
 from .solvers import METHODS
-from .stability import estimate
+from .stability import bound_text, estimate, method_limit
 from .variables import frame_bytes, size_text
 
 
@@ -68,9 +68,14 @@ def exact_frequency(compiled: CompiledScene, predicted) -> str:
             "of freedom, or a tangent that is not finite): the estimate's bound stands"
         )
     ratio = f", {predicted.omega_max / exact:.3g} times it" if exact > 0 and math.isfinite(predicted.omega_max) else ""
+    step = ""
+    if not predicted.adaptive and exact > 0:  # the exact stable step at the initial state, from the exact frequency
+        limit = method_limit(predicted.method, exact, *predicted.damping)
+        if 0 < limit < math.inf:
+            step = f"; so the stable step is h <= {bound_text(limit, 'down', 6)} s for {predicted.method} exactly"
     return (
         f"highest natural frequency: {exact:.9g} rad/s exactly, about the initial state (the estimate bounds it by "
-        f"{predicted.omega_max:.6g} rad/s{ratio})"
+        f"{predicted.omega_max:.6g} rad/s{ratio}){step}"
     )
 
 

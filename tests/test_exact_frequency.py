@@ -51,6 +51,11 @@ def test_validate_prints_the_chains_exact_highest_frequency(tmp_path):
     assert exact == pytest.approx(closed, rel=5e-9)
     bound = float(line.split("bounds it by")[1].split()[0])
     assert bound >= exact * (1 - 1e-6)
+    # and the stable step from it, exact for the undamped chain: rk4's limit 2 sqrt(2) / omega
+    # (printed rounded down to 6 digits: at most the true step, within 1e-5 of it)
+    step = float(line.split("stable step is h <=")[1].split()[0])
+    true_step = 2 * math.sqrt(2) / closed
+    assert true_step * (1 - 1e-5) <= step <= true_step
 
 
 @pytest.mark.parametrize("name", ["cantilever_modes", "frame", "shallow_arch", "column"])
