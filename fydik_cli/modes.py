@@ -231,10 +231,11 @@ def highest_frequency(compiled: CompiledScene) -> float | None:
     """The exact highest natural frequency (rad/s) about the initial state: the square root
     of the largest eigenvalue of M^-1/2 K M^-1/2 on the free dofs (dense up to DENSE_LIMIT
     free dofs, else Lanczos, eigsh's largest algebraic); None above EXACT_FREQUENCY_DOFS
-    free dofs, where the tangent is not finite, or where Lanczos does not converge."""
+    free dofs, where the tangent is not finite or leaves a force out (pressure loads,
+    contact), or where Lanczos does not converge."""
     free = free_dofs(compiled.scene)
-    if free.size == 0 or free.size > EXACT_FREQUENCY_DOFS:
-        return None
+    if free.size == 0 or free.size > EXACT_FREQUENCY_DOFS or compiled.features.get("pressures"):
+        return None  # (pressure loads: their follower stiffness is not in the tangent)
     state, committed = linearisation_state(compiled)
     try:
         K = _stiffness(compiled, state, committed)[0][free][:, free]

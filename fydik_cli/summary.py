@@ -65,7 +65,8 @@ def exact_frequency(compiled: CompiledScene, predicted) -> str:
     if exact is None:
         return (
             f"highest natural frequency: not computed exactly (more than {EXACT_FREQUENCY_DOFS:,} free degrees "
-            "of freedom, or a tangent that is not finite): the estimate's bound stands"
+            "of freedom, a tangent that is not finite, or pressure loads or contact, which the tangent leaves "
+            "out): the estimate's bound stands"
         )
     ratio = f", {predicted.omega_max / exact:.3g} times it" if exact > 0 and math.isfinite(predicted.omega_max) else ""
     step = ""

@@ -37,6 +37,7 @@ EXPECTED = {
     "gas_cell",
     "static_snap_through",
     "contact_collision",
+    "dam_wall",
 }
 SCHEMA_LINE = "# yaml-language-server: $schema=../schemas/scenario.schema.json"
 # "small": steps x (points + springs + rotational springs) per example; about 1e6
@@ -388,6 +389,22 @@ def test_gas_cell_piston_force_follows_p_a_gamma(results):
     expected = 2 * accel - (2.0 * pressure - sides)
     assert np.allclose(ds.reaction_y.values[:, top].sum(axis=1), expected, rtol=1e-12, atol=1e-12)
     assert pressure[-1] == pytest.approx(2**1.4)
+
+
+def test_dam_wall_clamp_carries_the_waters_horizontal_force(results):
+    """The horizontal force of water on any wall shape is that on its vertical projection,
+    rho g h^2 / 2 (the consistent nodal loads integrate p dy exactly along each straight
+    spring); settled (damped near critically for 2 s: the motion is ~1e-13 m/s), the clamp
+    carries all of it. The balance load_work = kinetic + elastic + damping dissipation closes
+    to RK4's truncation error: 1.2e-6 of the water's work at this step, 1.4e-8 at half of it
+    (measured), so 1e-5 leaves a margin and a missing term (which would not shrink) shows."""
+    _, ds = results["dam_wall"]
+    force = 1000.0 * 9.81 * 1.0**2 / 2
+    assert ds.reaction_x.values[-1].sum() == pytest.approx(-force, rel=1e-12)
+    assert np.abs(ds.vx.values[-1]).max() < 1e-9
+    assert ds.x.values[-1, -1] > 0.1  # the wall leans away from the water (+x)
+    balance = ds.kinetic_energy.values + ds.elastic_energy.values + ds.damping_dissipation.values - ds.load_work.values
+    assert np.abs(balance - balance[0]).max() < 1e-5 * ds.load_work.values[-1]
 
 
 def test_lattice_energy_symmetry_and_decay(results):
