@@ -123,32 +123,20 @@ class Continuation(Equilibrium):
             if status != 0 or not np.all(np.isfinite(residual)):
                 return self._failed(iterations, residual, total, 0.0, state, "the forces became non-finite")
             scale = self.scale(0.0, state, total)
-            worst = int(np.argmax(np.abs(residual))) if residual.size else 0
-            largest = float(np.abs(residual[worst])) if residual.size else 0.0
-            if largest <= self.tolerance * scale:
-                self.peak[0] = scale
-                self.previous[:] = moved
-                return Outcome(True, iterations, largest, scale, int(free[worst]) if free.size else -1)
-            if iterations >= self.max_iterations:
-                return Outcome(
-                    False,
-                    iterations,
-                    largest,
-                    scale,
-                    int(free[worst]),
-                    f"not converged in {self.max_iterations} iterations (solver.max_iterations)",
-                )
+            verdict = self.verdict(iterations, residual, scale)
+            if verdict is not None:
+                if verdict.converged:
+                    self.previous[:] = moved
+                return verdict
             iterations += 1
             stiffness = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[free][:, free].tocsc()
             correction = linear_solve(stiffness, residual, 0.0)
             tangent = _tangent_solve(stiffness, self.reference[free])
             if correction is None or tangent is None:
-                return Outcome(False, iterations, largest, scale, int(free[worst]), "the tangent stiffness is singular")
+                return self.outcome(False, iterations, residual, scale, "the tangent stiffness is singular")
             change = _constrained_change(moved, correction, tangent, length)
             if change is None:
-                return Outcome(
-                    False, iterations, largest, scale, int(free[worst]), "the arc-length constraint has no real root"
-                )
+                return self.outcome(False, iterations, residual, scale, "the arc-length constraint has no real root")
             moved = moved + correction + change * tangent
             self.numbers[A_LOAD_FACTOR] += change
             state[free] = origin + moved

@@ -72,6 +72,24 @@ class Equilibrium:
         """[the largest force scale of a converged step so far] (`scale`; an array: a
         checkpoint carries it)."""
 
+    def outcome(self, converged: bool, iterations: int, residual: np.ndarray, scale: float, reason: str = ""):
+        """The Outcome at this residual (free dofs): its largest unbalance and where it is."""
+        worst = int(np.argmax(np.abs(residual))) if residual.size else 0
+        largest = float(np.abs(residual[worst])) if residual.size else 0.0
+        return Outcome(converged, iterations, largest, scale, int(self.free[worst]) if self.free.size else -1, reason)
+
+    def verdict(self, iterations: int, residual: np.ndarray, scale: float) -> Outcome | None:
+        """How a Newton iteration ends at this residual (free dofs), if it ends: converged (the
+        largest unbalance within tolerance of `scale`) or out of iterations; None: go on."""
+        largest = float(np.abs(residual).max()) if residual.size else 0.0
+        if largest <= self.tolerance * scale:
+            self.peak[0] = scale
+            return self.outcome(True, iterations, residual, scale)
+        if iterations >= self.max_iterations:
+            reason = f"not converged in {self.max_iterations} iterations (solver.max_iterations)"
+            return self.outcome(False, iterations, residual, scale, reason)
+        return None
+
     def forces(self, t: float, state: np.ndarray, committed: np.ndarray, work) -> tuple[np.ndarray, int]:
         """(every force on the 2n dofs at the state, the engine's status). Prescriptions imposed
         on `state` first, every velocity zero."""
@@ -112,20 +130,9 @@ class Equilibrium:
                     iterations, residual, total, t, state, "the forces became non-finite or an element degenerate"
                 )
             scale = self.scale(t, state, total)
-            worst = int(np.argmax(np.abs(residual))) if residual.size else 0
-            largest = float(np.abs(residual[worst])) if residual.size else 0.0
-            if largest <= self.tolerance * scale:
-                self.peak[0] = scale
-                return Outcome(True, iterations, largest, scale, int(free[worst]) if free.size else -1)
-            if iterations >= self.max_iterations:
-                return Outcome(
-                    False,
-                    iterations,
-                    largest,
-                    scale,
-                    int(free[worst]),
-                    f"not converged in {self.max_iterations} iterations (solver.max_iterations)",
-                )
+            verdict = self.verdict(iterations, residual, scale)
+            if verdict is not None:
+                return verdict
             k = consistent_stiffness(self.compiled.scene, state[: 2 * n], committed)[free][:, free].tocsc()
             iterations += 1
             for shift in SHIFTS:
@@ -141,12 +148,11 @@ class Equilibrium:
                     relaxed.iterations += iterations
                     return relaxed
                 state[...] = start
-                return Outcome(
+                return self.outcome(
                     False,
                     iterations,
-                    largest,
+                    residual,
                     scale,
-                    int(free[worst]),
                     "no Newton step, even on a shifted tangent, lowers the unbalance, nor did dynamic "
                     f"relaxation reach an equilibrium in {RELAXATION_STEPS:,} steps (past a limit point of the "
                     "load, a mechanism, or too large a step)",
@@ -202,11 +208,9 @@ class Equilibrium:
             if status != 0 or not np.all(np.isfinite(residual)):
                 break
             scale = self.scale(t, state, total)
-            worst = int(np.argmax(np.abs(residual))) if residual.size else 0
-            if residual.size == 0 or abs(residual[worst]) <= self.tolerance * scale:
+            if residual.size == 0 or float(np.abs(residual).max()) <= self.tolerance * scale:
                 self.peak[0] = scale
-                largest = float(abs(residual[worst])) if residual.size else 0.0
-                return Outcome(True, evaluation, largest, scale, int(free[worst]) if free.size else -1)
+                return self.outcome(True, evaluation, residual, scale)
             with np.errstate(all="ignore"):
                 velocity += residual / masses
                 now = float(masses @ velocity**2)
