@@ -120,8 +120,9 @@ def test_reference_documents_every_key():
 
     text = markdown()
     for model in format_models():
-        for name in model.model_fields:
-            assert f"| `{name}` |" in text
+        for name, field in model.model_fields.items():
+            key = field.alias or name  # the YAML key (initial_state's `from` is the field from_)
+            assert f"| `{key}` |" in text, key
 
 
 # --- help as printed by the real process ---------------------------------------------
